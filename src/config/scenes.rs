@@ -1,0 +1,48 @@
+//! The built-in scenes.
+
+use super::Config;
+use crate::error::{Error, Result};
+
+/// Name and one-line description of each built-in scene.
+pub const SCENES: [(&str, &str); 4] = [
+    (
+        "quick",
+        "128 x 64 porous (c = 0.1) notched lattice, N = 2000: fails in seconds (default)",
+    ),
+    (
+        "paper",
+        "1024 x 201, c = 0.3, notch 50, N = 1e5: the paper's T* ~ 80 test",
+    ),
+    (
+        "paper-cold",
+        "as paper with N = 1e6: the paper's T* ~ 8 test",
+    ),
+    ("paper-intact", "as paper with c = 0: the intact lattice"),
+];
+
+/// The names of the built-in scenes.
+pub fn scene_names() -> Vec<&'static str> {
+    SCENES.iter().map(|(n, _)| *n).collect()
+}
+
+pub(super) fn build(name: &str) -> Result<Config> {
+    let mut c = Config {
+        name: name.to_string(),
+        ..Config::default()
+    };
+    match name {
+        "quick" => {
+            c.lattice.nx = 128;
+            c.lattice.ny = 64;
+            c.lattice.porosity = 0.1;
+            c.lattice.notch = 16;
+            c.strain.steps_between = 2000;
+            c.measure.fit_start = 0.002;
+        }
+        "paper" => {}
+        "paper-cold" => c.strain.steps_between = 1_000_000,
+        "paper-intact" => c.lattice.porosity = 0.0,
+        _ => return Err(Error::UnknownScene(name.to_string())),
+    }
+    Ok(c)
+}

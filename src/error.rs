@@ -1,0 +1,66 @@
+//! Typed errors of the library. Each one reads as a sentence that names what
+//! is wrong and, where it helps, how to fix it.
+
+use std::path::PathBuf;
+
+/// Everything that can go wrong when a user's input is turned into a run.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A configuration value outside its allowed range.
+    #[error("invalid value for `{key}`: {value} ({reason})")]
+    InvalidValue {
+        key: String,
+        value: String,
+        reason: String,
+    },
+    /// A configuration file or `--set` override that does not parse.
+    #[error("cannot read the configuration {origin}: {message}")]
+    Config { origin: String, message: String },
+    /// A scene name that is not built in.
+    #[error("unknown scene `{0}` (run `fracnet scenes` for the list, or pass --config FILE)")]
+    UnknownScene(String),
+    /// A malformed input file (lattice, profile, contour, state), with its line.
+    #[error("{path}:{line}: {message}")]
+    Parse {
+        path: PathBuf,
+        line: usize,
+        message: String,
+    },
+    /// A file or directory that cannot be read or written.
+    #[error("{path}: {source}")]
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    /// An output directory that already holds a run.
+    #[error(
+        "{0} already exists and is not empty; pass --force to overwrite it or choose another --out"
+    )]
+    OutputExists(PathBuf),
+    /// An analysis that cannot be carried out on the data it was given.
+    #[error("{0}")]
+    Analysis(String),
+}
+
+impl Error {
+    /// Shorthand for [`Error::InvalidValue`].
+    pub fn invalid(key: &str, value: impl std::fmt::Display, reason: &str) -> Self {
+        Error::InvalidValue {
+            key: key.to_string(),
+            value: value.to_string(),
+            reason: reason.to_string(),
+        }
+    }
+
+    /// Wraps an I/O error with the path it concerns.
+    pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
+        Error::Io {
+            path: path.into(),
+            source,
+        }
+    }
+}
+
+/// The library's result type.
+pub type Result<T> = std::result::Result<T, Error>;

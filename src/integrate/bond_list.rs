@@ -1,0 +1,91 @@
+//! The general kernel: any network given as a list of bonds (for lattices read
+//! from LAMMPS data files). Three plain passes per step: forces, kick and
+//! drift, breaking check.
+
+use super::{damping_of, spring_forces, Dynamics, Kernel, State, StepReport};
+use crate::breaking::{self, Candidate};
+use crate::lattice::{role, BondState, Network};
+
+/// Leap-frog over a bond list.
+#[derive(Clone, Debug)]
+pub struct BondListKernel {
+    fx: Vec<f64>,
+    fy: Vec<f64>,
+    candidates: Vec<Candidate>,
+    scratch: breaking::Scratch,
+}
+
+impl BondListKernel {
+    /// A kernel with work space for `net`.
+    pub fn new(net: &Network) -> Self {
+        BondListKernel {
+            fx: vec![0.0; net.atoms()],
+            fy: vec![0.0; net.atoms()],
+            candidates: Vec::new(),
+            scratch: breaking::Scratch::default(),
+        }
+    }
+}
+
+impl Kernel for BondListKernel {
+    fn step(
+        &mut self,
+        net: &mut Network,
+        s: &mut State,
+        d: &Dynamics,
+        kick: f64,
+        want_ke: bool,
+    ) -> StepReport {
+        spring_forces(net, s, &d.spring, &mut self.fx, &mut self.fy);
+        let dt = d.dt;
+        let mut ke = 0.0;
+        let amp = d.langevin.map(|l| l.amplitude(dt)).unwrap_or(0.0);
+        for a in 0..net.atoms() {
+            let flags = net.flags[a];
+            if flags & role::FROZEN != 0 {
+                continue;
+            }
+            let (mut fx, mut fy) = (self.fx[a], self.fy[a]);
+            if let Some(l) = &d.langevin {
+                fx += -s.vx[a] / l.damp + amp * l.noise(s.step, a, 0);
+                fy += -s.vy[a] / l.damp + amp * l.noise(s.step, a, 1);
+            }
+            let g = damping_of(flags, d.gamma);
+            let (vx, vy) = (s.vx[a], s.vy[a]);
+            if want_ke {
+                let (wx, wy) = (vx + 0.5 * dt * (fx - g * vx), vy + 0.5 * dt * (fy - g * vy));
+                ke += wx * wx + wy * wy;
+            }
+            let (nvx, nvy) = (vx + kick * (fx - g * vx), vy + kick * (fy - g * vy));
+            s.vx[a] = nvx;
+            s.vy[a] = nvy;
+            s.ux[a] += dt * nvx;
+            s.uy[a] += dt * nvy;
+        }
+        s.step += 1;
+        let lim2 = d.break_length * d.break_length;
+        for b in 0..net.slots() {
+            if net.bond_state[b] != BondState::Intact {
+                continue;
+            }
+            let (i, j) = (net.bond_i[b] as usize, net.bond_j[b] as usize);
+            let rx = net.bond_rest[b][0] + (s.ux[j] - s.ux[i]);
+            let ry = net.bond_rest[b][1] + (s.uy[j] - s.uy[i]);
+            let r2 = rx * rx + ry * ry;
+            if r2 > lim2 {
+                self.candidates.push(Candidate { bond: b as u32, r2 });
+            }
+        }
+        let broken = breaking::select(net, &mut self.candidates, d.rule, &mut self.scratch);
+        StepReport {
+            broken,
+            kinetic_energy: want_ke.then_some(0.5 * ke),
+        }
+    }
+
+    fn sync_bonds(&mut self, _net: &Network) {}
+
+    fn name(&self) -> &'static str {
+        "bond-list"
+    }
+}

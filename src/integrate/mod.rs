@@ -1,0 +1,214 @@
+//! Time integration: leap-frog with border damping, bond breaking after each
+//! position update, and an optional Langevin thermostat.
+//!
+//! One step from integer time t, with `v` the velocity at t - dt/2:
+//!
+//! ```text
+//! F(t)        = spring forces at x(t)            (+ Langevin force)
+//! v(t + dt/2) = v + kick (F(t) - gamma v) / m     (kick = dt)
+//! x(t + dt)   = x(t) + dt v(t + dt/2)
+//! check bonds at x(t + dt); the broken ones exert no force from then on
+//! ```
+//!
+//! The damping force uses the previous half-step velocity, which is step for
+//! step what LAMMPS velocity-Verlet with `fix viscous` computes. After a
+//! measurement the velocity is the full-step `v(t)` and the next step uses
+//! `kick = dt/2`, exactly as LAMMPS does across two `run` commands (see
+//! [`crate::simulation`]). Clamped and removed atoms never move.
+//!
+//! Two kernels implement [`Kernel`]: [`lattice_kernel::LatticeKernel`], fused
+//! and found by index arithmetic on the triangular lattice, and
+//! [`bond_list::BondListKernel`], for any network. Both give the same results
+//! to rounding.
+
+pub mod bond_list;
+pub mod lattice_kernel;
+
+use crate::bond::Harmonic;
+use crate::breaking::BreakRule;
+use crate::lattice::{role, BondState, Network};
+
+/// Parameters of the dynamics.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Dynamics {
+    /// Time step.
+    pub dt: f64,
+    /// Damping coefficient of the border atoms.
+    pub gamma: f64,
+    /// The spring.
+    pub spring: Harmonic,
+    /// Breaking length d* (an absolute length, like LAMMPS `fix bond/break` Rmax).
+    pub break_length: f64,
+    /// Which candidates break at a check.
+    pub rule: BreakRule,
+    /// Langevin thermostat on the mobile atoms, if any.
+    pub langevin: Option<Langevin>,
+}
+
+/// A Langevin thermostat, as LAMMPS `fix langevin` with its default uniform noise:
+/// `F += -m v / damp + sqrt(24 kT m / (damp dt)) (U - 1/2)` per component.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Langevin {
+    /// Target kT per atom (energy units). In 2D the mean kinetic energy of
+    /// n mobile atoms is n kT, so T* = n kT / eps_c.
+    pub kt: f64,
+    /// Damping time.
+    pub damp: f64,
+    /// Seed of the noise.
+    pub seed: u64,
+}
+
+impl Langevin {
+    /// Amplitude of the uniform noise for a time step `dt` (unit mass).
+    pub fn amplitude(&self, dt: f64) -> f64 {
+        (24.0 * self.kt / (self.damp * dt)).sqrt()
+    }
+
+    /// Noise in [-1/2, 1/2) for one atom, component and step. It is a hash of
+    /// (seed, step, atom, component) (SplitMix64 finaliser), so it does not
+    /// depend on the order in which atoms are visited or on the thread count.
+    #[inline]
+    pub fn noise(&self, step: u64, atom: usize, component: u64) -> f64 {
+        let mut z = self
+            .seed
+            .wrapping_add(step.wrapping_mul(0x9E37_79B9_7F4A_7C15))
+            .wrapping_add((atom as u64).wrapping_mul(0xD1B5_4A32_D192_ED03))
+            .wrapping_add(component.wrapping_mul(0x8CB9_2BA7_2F3D_8DD7));
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        (z >> 11) as f64 * (1.0 / (1u64 << 53) as f64) - 0.5
+    }
+}
+
+/// Positions and velocities. Positions are displacements `u` from the
+/// reference sites, so that a 1e-4 strain step is not lost in the rounding of
+/// absolute coordinates near 900.
+#[derive(Clone, Debug, PartialEq)]
+pub struct State {
+    /// Displacement along x.
+    pub ux: Vec<f64>,
+    /// Displacement along y.
+    pub uy: Vec<f64>,
+    /// Velocity along x (half-step between steps, full-step after a measurement).
+    pub vx: Vec<f64>,
+    /// Velocity along y.
+    pub vy: Vec<f64>,
+    /// Integer time steps done so far.
+    pub step: u64,
+}
+
+impl State {
+    /// All atoms at their sites, at rest.
+    pub fn at_rest(n: usize) -> Self {
+        State {
+            ux: vec![0.0; n],
+            uy: vec![0.0; n],
+            vx: vec![0.0; n],
+            vy: vec![0.0; n],
+            step: 0,
+        }
+    }
+
+    /// Kinetic energy sum 0.5 m v^2 (unit mass), summed in atom order.
+    pub fn kinetic_energy(&self) -> f64 {
+        0.5 * self
+            .vx
+            .iter()
+            .zip(&self.vy)
+            .map(|(vx, vy)| vx * vx + vy * vy)
+            .sum::<f64>()
+    }
+}
+
+/// What one step did.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct StepReport {
+    /// Bonds broken at this step's check, in id order.
+    pub broken: Vec<u32>,
+    /// Kinetic energy at the integer time the step started from (from the
+    /// full-step velocity), when asked for.
+    pub kinetic_energy: Option<f64>,
+}
+
+/// An integrator of the network's dynamics.
+pub trait Kernel: Send {
+    /// Advances one step. `kick` is `dt` when the velocities are half-step
+    /// ones and `dt/2` right after a measurement. With `want_ke` the step also
+    /// returns the kinetic energy at its starting integer time.
+    fn step(
+        &mut self,
+        net: &mut Network,
+        state: &mut State,
+        dynamics: &Dynamics,
+        kick: f64,
+        want_ke: bool,
+    ) -> StepReport;
+
+    /// Re-reads the bond states of `net` (after they were changed outside the kernel).
+    fn sync_bonds(&mut self, net: &Network);
+
+    /// A short name for reports.
+    fn name(&self) -> &'static str;
+}
+
+/// Spring forces on every atom at the current positions (no damping, no
+/// noise), summed bond by bond in id order. Used by the bond-list kernel and
+/// by the measurements.
+pub fn spring_forces(
+    net: &Network,
+    state: &State,
+    spring: &Harmonic,
+    fx: &mut [f64],
+    fy: &mut [f64],
+) {
+    fx.fill(0.0);
+    fy.fill(0.0);
+    for b in 0..net.slots() {
+        if net.bond_state[b] != BondState::Intact {
+            continue;
+        }
+        let (i, j) = (net.bond_i[b] as usize, net.bond_j[b] as usize);
+        let rx = net.bond_rest[b][0] + (state.ux[j] - state.ux[i]);
+        let ry = net.bond_rest[b][1] + (state.uy[j] - state.uy[i]);
+        let (f_x, f_y) = spring.force(rx, ry, net.rest_length[b]);
+        fx[i] += f_x;
+        fy[i] += f_y;
+        fx[j] -= f_x;
+        fy[j] -= f_y;
+    }
+}
+
+/// Elastic energy of the intact bonds.
+pub fn potential_energy(net: &Network, state: &State, spring: &Harmonic) -> f64 {
+    let mut e = 0.0;
+    for b in 0..net.slots() {
+        if net.bond_state[b] != BondState::Intact {
+            continue;
+        }
+        let (i, j) = (net.bond_i[b] as usize, net.bond_j[b] as usize);
+        let rx = net.bond_rest[b][0] + (state.ux[j] - state.ux[i]);
+        let ry = net.bond_rest[b][1] + (state.uy[j] - state.uy[i]);
+        e += spring.energy((rx * rx + ry * ry).sqrt(), net.rest_length[b]);
+    }
+    e
+}
+
+/// Damping coefficient of atom `a`: `gamma` on damped atoms, 0 elsewhere.
+#[inline]
+pub fn damping_of(flags: u8, gamma: f64) -> f64 {
+    if flags & role::DAMPED != 0 {
+        gamma
+    } else {
+        0.0
+    }
+}
+
+/// Builds the fastest kernel that handles `net`: the fused lattice kernel on
+/// a triangular lattice with unit rest lengths, the bond-list kernel otherwise.
+pub fn best_kernel(net: &Network) -> Box<dyn Kernel> {
+    match lattice_kernel::LatticeKernel::new(net) {
+        Some(k) => Box::new(k),
+        None => Box::new(bond_list::BondListKernel::new(net)),
+    }
+}

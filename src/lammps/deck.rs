@@ -1,0 +1,1 @@
+//! LAMMPS input decks (see the module below).

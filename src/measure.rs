@@ -1,0 +1,68 @@
+//! Measurements taken just before each strain increase.
+//!
+//! * Reactions: the total spring force along y on the top clamps and on the
+//!   bottom clamps. Stresses are per unit sample length `L` (force/length),
+//!   positive in tension: `stress_top = -F_top / L`, `stress_bottom =
+//!   F_bottom / L`, and `stress_sum = stress_top + stress_bottom`, the
+//!   paper's convention (its stiffness 2.5 of the intact lattice is the sum),
+//!   used for `sigma_max` and the stiffness.
+//! * Kinetic energy: `E = sum 0.5 m v^2` from the full-step velocities at the
+//!   integer time step, as LAMMPS `compute ke` reports it.
+//! * Temperature: `T* = E / eps_c`, eps_c = 0.5 alpha (d* - 1)^2.
+
+use crate::lattice::{role, Network};
+use serde::{Deserialize, Serialize};
+
+/// One row of `steps.csv`: the state just before a strain increase.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Row {
+    /// Strain step number, from 1.
+    pub strain_step: usize,
+    /// MD steps done so far.
+    pub md_step: u64,
+    /// Strain eps.
+    pub strain: f64,
+    /// Stress from the top reaction (force per unit length).
+    pub stress_top: f64,
+    /// Stress from the bottom reaction.
+    pub stress_bottom: f64,
+    /// Their sum, the paper's convention.
+    pub stress_sum: f64,
+    /// Kinetic energy at this integer step.
+    pub kinetic_energy: f64,
+    /// T* = kinetic_energy / eps_c.
+    pub t_star: f64,
+    /// Mean kinetic energy over the last part of the interval (the averaging window).
+    pub kinetic_energy_mean: f64,
+    /// Mean T* over the same window.
+    pub t_star_mean: f64,
+    /// Bonds broken since the start.
+    pub broken_total: usize,
+    /// Bonds broken during this interval.
+    pub broken_step: usize,
+    /// Whether an intact path still joins the clamps.
+    pub connected: bool,
+    /// Wall-clock seconds since the start of the run.
+    pub wall_seconds: f64,
+}
+
+/// Sums of the y forces on the top and bottom clamps.
+pub fn clamp_reactions(net: &Network, fy: &[f64]) -> (f64, f64) {
+    let (mut top, mut bottom) = (0.0, 0.0);
+    for (&f, &flags) in fy.iter().zip(&net.flags) {
+        if flags & role::CLAMP_TOP != 0 {
+            top += f;
+        }
+        if flags & role::CLAMP_BOTTOM != 0 {
+            bottom += f;
+        }
+    }
+    (top, bottom)
+}
+
+/// Stresses (top, bottom, sum) from the clamp reactions, per unit length `length`.
+pub fn stresses(top_force: f64, bottom_force: f64, length: f64) -> (f64, f64, f64) {
+    let top = -top_force / length;
+    let bottom = bottom_force / length;
+    (top, bottom, top + bottom)
+}

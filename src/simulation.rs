@@ -1,0 +1,300 @@
+//! The strain test: build the network, then strain step after strain step,
+//! run the dynamics and measure.
+//!
+//! One strain step, as the LAMMPS deck does it with one `run N` per step:
+//!
+//! 1. the strain rises by `de` ([`crate::protocol::apply_strain`]);
+//! 2. N leap-frog steps; the first one starts from the full-step velocity of
+//!    the last measurement with a half kick (LAMMPS's `setup` + velocity
+//!    Verlet across two `run` commands), the kinetic energy is averaged over
+//!    the last `ke_window` of them;
+//! 3. measurement at the integer step: forces, full-step velocities
+//!    `v = v(t - dt/2) + dt/2 (F - gamma v(t - dt/2))`, reactions, kinetic
+//!    energy, and whether the clamps are still joined.
+
+use crate::config::{Config, KernelChoice};
+use crate::error::{Error, Result};
+use crate::failure::{self, FitRange, Outcome};
+use crate::integrate::{
+    self, bond_list::BondListKernel, lattice_kernel::LatticeKernel, Dynamics, Kernel, Langevin,
+    State,
+};
+use crate::lattice::{notch, porosity, role, Network, Triangular};
+use crate::measure::{self, Row};
+use crate::{bond::Harmonic, connectivity, protocol, units};
+use std::time::Instant;
+
+/// A bond that broke, when and where.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct BreakEvent {
+    /// Bond slot id.
+    pub bond: u32,
+    /// MD step of the check that broke it.
+    pub md_step: u64,
+    /// Strain at that time.
+    pub strain: f64,
+}
+
+/// Builds the network a configuration describes: the lattice (or the data
+/// file), then the porosity, then the notch.
+pub fn build_network(cfg: &Config) -> Result<Network> {
+    let l = &cfg.lattice;
+    let mut net = match &l.file {
+        Some(path) => crate::lammps::data::read(path)?,
+        None => {
+            let lat = Triangular {
+                nx: l.nx,
+                ny: l.ny,
+                periodic_x: l.periodic_x,
+            };
+            lat.build(l.damped_columns)
+        }
+    };
+    porosity::apply(&mut net, l.porosity, cfg.seed);
+    if let (Some(lat), None) = (net.lattice, &l.file) {
+        notch::carve(&mut net, &lat, l.notch);
+    }
+    Ok(net)
+}
+
+/// The dynamics a configuration describes, for a network of `mobile` atoms.
+pub fn dynamics(cfg: &Config, mobile: usize) -> Dynamics {
+    let d = &cfg.dynamics;
+    let eps_c = units::breaking_energy(d.alpha, d.break_length);
+    Dynamics {
+        dt: d.dt,
+        gamma: d.gamma,
+        spring: Harmonic { alpha: d.alpha },
+        break_length: d.break_length,
+        rule: d.breaking,
+        langevin: cfg.thermostat.t_star.map(|t| Langevin {
+            kt: t * eps_c / mobile.max(1) as f64,
+            damp: cfg.thermostat.damp,
+            seed: cfg.seed,
+        }),
+    }
+}
+
+/// A strain test in progress.
+pub struct Simulation {
+    /// The configuration it runs.
+    pub config: Config,
+    /// The network, with the bond states as they are now.
+    pub net: Network,
+    /// Positions and velocities.
+    pub state: State,
+    /// The dynamics.
+    pub dynamics: Dynamics,
+    kernel: Box<dyn Kernel>,
+    weights: Vec<f64>,
+    fx: Vec<f64>,
+    fy: Vec<f64>,
+    strain_step: usize,
+    strain: f64,
+    broken_total: usize,
+    connected: bool,
+    /// Every bond broken so far, in order.
+    pub breaks: Vec<BreakEvent>,
+    /// The measurements so far.
+    pub rows: Vec<Row>,
+    started: Instant,
+}
+
+impl Simulation {
+    /// Validates `cfg` and builds the network, the state and the kernel.
+    pub fn new(cfg: &Config) -> Result<Self> {
+        cfg.validate()?;
+        let net = build_network(cfg)?;
+        Self::with_network(cfg, net)
+    }
+
+    /// A simulation of a given network (the lattice part of `cfg` is ignored).
+    pub fn with_network(cfg: &Config, net: Network) -> Result<Self> {
+        cfg.validate()?;
+        let kernel: Box<dyn Kernel> = match cfg.dynamics.kernel {
+            KernelChoice::Auto => integrate::best_kernel(&net),
+            KernelChoice::BondList => Box::new(BondListKernel::new(&net)),
+            KernelChoice::Lattice => Box::new(LatticeKernel::new(&net).ok_or_else(|| {
+                Error::invalid(
+                    "dynamics.kernel",
+                    "lattice",
+                    "the network is not a plain triangular lattice; use \"auto\" or \"bond-list\"",
+                )
+            })?),
+        };
+        let mobile = net.flags.iter().filter(|&&f| f & role::FROZEN == 0).count();
+        let n = net.atoms();
+        Ok(Simulation {
+            dynamics: dynamics(cfg, mobile),
+            config: cfg.clone(),
+            state: State::at_rest(n),
+            weights: protocol::strain_weights(&net),
+            kernel,
+            fx: vec![0.0; n],
+            fy: vec![0.0; n],
+            strain_step: 0,
+            strain: 0.0,
+            broken_total: 0,
+            connected: true,
+            breaks: Vec::new(),
+            rows: Vec::new(),
+            started: Instant::now(),
+            net,
+        })
+    }
+
+    /// Name of the kernel in use.
+    pub fn kernel_name(&self) -> &'static str {
+        self.kernel.name()
+    }
+
+    /// Current strain.
+    pub fn strain(&self) -> f64 {
+        self.strain
+    }
+
+    /// eps_c, the energy that breaks one bond.
+    pub fn breaking_energy(&self) -> f64 {
+        units::breaking_energy(self.dynamics.spring.alpha, self.dynamics.break_length)
+    }
+
+    /// Whether the test is over: the clamps are no longer joined, or the
+    /// maximum strain is reached.
+    pub fn finished(&self) -> bool {
+        !self.connected || self.strain >= self.config.strain.max_strain - 1e-12
+    }
+
+    /// Runs `n` MD steps; `kick_first` gives the first one a half kick (the
+    /// velocities are then full-step ones). Returns the kinetic energies at
+    /// the integer steps asked for by `want_ke(k)` (k = 0..n, step index).
+    fn advance(
+        &mut self,
+        n: u64,
+        kick_first: bool,
+        mut want_ke: impl FnMut(u64) -> bool,
+    ) -> (usize, f64, usize) {
+        let dt = self.dynamics.dt;
+        let (mut broken, mut ke_sum, mut ke_count) = (0, 0.0, 0);
+        for k in 0..n {
+            let kick = if kick_first && k == 0 { 0.5 * dt } else { dt };
+            // The first step's velocities are already full-step: its KE comes from the state.
+            let ke_here = want_ke(k) && !(kick_first && k == 0);
+            let report = self.kernel.step(
+                &mut self.net,
+                &mut self.state,
+                &self.dynamics,
+                kick,
+                ke_here,
+            );
+            if let Some(e) = report.kinetic_energy {
+                ke_sum += e;
+                ke_count += 1;
+            }
+            for &b in &report.broken {
+                self.breaks.push(BreakEvent {
+                    bond: b,
+                    md_step: self.state.step,
+                    strain: self.strain,
+                });
+            }
+            broken += report.broken.len();
+        }
+        (broken, ke_sum, ke_count)
+    }
+
+    /// Forces at the current positions, full-step velocities written into the
+    /// state, and (kinetic energy, top reaction, bottom reaction).
+    fn measure_now(&mut self) -> (f64, f64, f64) {
+        integrate::spring_forces(
+            &self.net,
+            &self.state,
+            &self.dynamics.spring,
+            &mut self.fx,
+            &mut self.fy,
+        );
+        let (top, bottom) = measure::clamp_reactions(&self.net, &self.fy);
+        let (dt, gamma) = (self.dynamics.dt, self.dynamics.gamma);
+        let s = &mut self.state;
+        for a in 0..self.net.atoms() {
+            let f = self.net.flags[a];
+            if f & role::FROZEN != 0 {
+                continue;
+            }
+            let (mut fx, mut fy) = (self.fx[a], self.fy[a]);
+            if let Some(l) = &self.dynamics.langevin {
+                let amp = l.amplitude(dt);
+                fx += -s.vx[a] / l.damp + amp * l.noise(s.step, a, 2);
+                fy += -s.vy[a] / l.damp + amp * l.noise(s.step, a, 3);
+            }
+            let g = integrate::damping_of(f, gamma);
+            s.vx[a] += 0.5 * dt * (fx - g * s.vx[a]);
+            s.vy[a] += 0.5 * dt * (fy - g * s.vy[a]);
+        }
+        (s.kinetic_energy(), top, bottom)
+    }
+
+    /// One strain step: increase the strain, run N steps, measure. Returns the row.
+    pub fn strain_step(&mut self) -> Row {
+        let cfg = &self.config.strain;
+        let (n, de, mode, window) = (cfg.steps_between, cfg.increment, cfg.mode, cfg.ke_window);
+        self.strain_step += 1;
+        let new_strain = self.strain_step as f64 * de;
+        protocol::apply_strain(
+            &self.net,
+            &mut self.state,
+            mode,
+            new_strain - self.strain,
+            &self.weights,
+        );
+        self.strain = new_strain;
+        // Integer steps k = n - w + 1 .. n are averaged; the last one is the measurement.
+        let w = ((window * n as f64).ceil() as u64).clamp(1, n);
+        let (broken, ke_sum, ke_count) = self.advance(n, true, |k| k + w > n);
+        let (ke, top, bottom) = self.measure_now();
+        self.connected = connectivity::spans(&self.net);
+        self.broken_total += broken;
+        let eps_c = self.breaking_energy();
+        let ke_mean = (ke_sum + ke) / (ke_count + 1) as f64;
+        let (st, sb, ss) = measure::stresses(top, bottom, self.net.length);
+        let row = Row {
+            strain_step: self.strain_step,
+            md_step: self.state.step,
+            strain: self.strain,
+            stress_top: st,
+            stress_bottom: sb,
+            stress_sum: ss,
+            kinetic_energy: ke,
+            t_star: ke / eps_c,
+            kinetic_energy_mean: ke_mean,
+            t_star_mean: ke_mean / eps_c,
+            broken_total: self.broken_total,
+            broken_step: broken,
+            connected: self.connected,
+            wall_seconds: self.started.elapsed().as_secs_f64(),
+        };
+        self.rows.push(row.clone());
+        row
+    }
+
+    /// Runs strain steps until [`Self::finished`], calling `on_row` after each.
+    pub fn run_to_end(&mut self, mut on_row: impl FnMut(&Row)) -> Vec<Row> {
+        while !self.finished() {
+            let row = self.strain_step();
+            on_row(&row);
+        }
+        self.rows.clone()
+    }
+
+    /// The outcome of the rows so far.
+    pub fn outcome(&self) -> Option<Outcome> {
+        let m = &self.config.measure;
+        failure::outcome(
+            &self.rows,
+            FitRange {
+                start: m.fit_start,
+                end: m.fit_end,
+                fraction_of_peak: m.fit_fraction,
+            },
+        )
+    }
+}
