@@ -73,8 +73,9 @@ pub struct Outcome {
     pub eps_at_sigma_max: f64,
     /// Peak of `stress_sum`.
     pub sigma_max: f64,
-    /// Strain at complete failure (first row with no spanning path), or the
-    /// last strain reached if the sample never failed.
+    /// Strain at complete failure (first row with no spanning path or with
+    /// the stress fallen to zero, see [`failure_row`]), or the last strain
+    /// reached if the sample never failed.
     pub eps_max: f64,
     /// Whether the sample failed before the maximum strain.
     pub failed: bool,
@@ -111,8 +112,25 @@ fn mean_std(v: impl Iterator<Item = f64> + Clone) -> (f64, f64) {
     (m, var.sqrt())
 }
 
+/// Index of the first row at which the sample has failed: no intact path
+/// joins the clamps, or, past the peak, `stress_sum <= stop_fraction * peak`.
+pub fn failure_row(rows: &[Row], stop_fraction: f64) -> Option<usize> {
+    let mut peak = f64::NEG_INFINITY;
+    for (k, r) in rows.iter().enumerate() {
+        if !r.connected {
+            return Some(k);
+        }
+        let past_peak = peak > 0.0 && r.stress_sum < peak;
+        if stop_fraction > 0.0 && past_peak && r.stress_sum <= stop_fraction * peak {
+            return Some(k);
+        }
+        peak = peak.max(r.stress_sum);
+    }
+    None
+}
+
 /// Summarises the rows of a test; `None` without rows.
-pub fn outcome(rows: &[Row], range: FitRange) -> Option<Outcome> {
+pub fn outcome(rows: &[Row], range: FitRange, stop_fraction: f64) -> Option<Outcome> {
     let first = rows.first()?;
     let peak = rows.iter().fold(first, |best, r| {
         if r.stress_sum > best.stress_sum {
@@ -121,7 +139,7 @@ pub fn outcome(rows: &[Row], range: FitRange) -> Option<Outcome> {
             best
         }
     });
-    let broken = rows.iter().find(|r| !r.connected);
+    let broken = failure_row(rows, stop_fraction).map(|k| &rows[k]);
     let last = rows.last()?;
     let hi = range.end.unwrap_or(range.fraction_of_peak * peak.strain);
     let pick = |lo: f64, hi: f64| -> Vec<&Row> {

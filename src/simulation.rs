@@ -158,10 +158,11 @@ impl Simulation {
         units::breaking_energy(self.dynamics.spring.alpha, self.dynamics.break_length)
     }
 
-    /// Whether the test is over: the clamps are no longer joined, or the
-    /// maximum strain is reached.
+    /// Whether the test is over: the sample has failed (see
+    /// [`failure::failure_row`]), or the maximum strain is reached.
     pub fn finished(&self) -> bool {
-        !self.connected || self.strain >= self.config.strain.max_strain - 1e-12
+        failure::failure_row(&self.rows, self.config.strain.stop_stress_fraction).is_some()
+            || self.strain >= self.config.strain.max_strain - 1e-12
     }
 
     /// Runs `n` MD steps; `kick_first` gives the first one a half kick (the
@@ -295,6 +296,14 @@ impl Simulation {
                 end: m.fit_end,
                 fraction_of_peak: m.fit_fraction,
             },
+            self.config.strain.stop_stress_fraction,
         )
+    }
+
+    /// Runs `n` MD steps at the current strain with no measurement, for
+    /// timings (a first step right after a measurement takes the full-step
+    /// velocities for half-step ones, which a timing does not mind).
+    pub fn advance_plain(&mut self, n: u64) {
+        self.advance(n, false, |_| false);
     }
 }

@@ -122,6 +122,10 @@ pub struct StrainConfig {
     pub max_strain: f64,
     /// Fraction of each interval, at its end, over which the kinetic energy is averaged, in (0, 1]. Default 0.1.
     pub ke_window: f64,
+    /// The sample has failed when, past the peak, `stress_sum` falls to this
+    /// fraction of `sigma_max` or below (a floppy path may still join the
+    /// clamps), in [0, 1); 0 leaves only the connectivity test. Default 0.05.
+    pub stop_stress_fraction: f64,
 }
 
 /// Optional Langevin thermostat (LAMMPS `fix langevin`) on the mobile atoms.
@@ -209,6 +213,7 @@ impl Default for StrainConfig {
             steps_between: 100_000,
             max_strain: 0.06,
             ke_window: 0.1,
+            stop_stress_fraction: 0.05,
         }
     }
 }
@@ -377,6 +382,15 @@ impl Config {
                 "strain.ke_window",
                 s.ke_window,
                 "must lie in (0, 1]",
+            ));
+        }
+        if !(finite("strain.stop_stress_fraction", s.stop_stress_fraction)? >= 0.0
+            && s.stop_stress_fraction < 1.0)
+        {
+            return Err(Error::invalid(
+                "strain.stop_stress_fraction",
+                s.stop_stress_fraction,
+                "must lie in [0, 1)",
             ));
         }
         if let Some(t) = self.thermostat.t_star {

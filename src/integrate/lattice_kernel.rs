@@ -55,6 +55,10 @@ impl LatticeKernel {
             let d = net.flags[lat.index(c, 0)] & role::DAMPED != 0;
             for r in 0..ny {
                 let f = net.flags[lat.index(c, r)];
+                if f & role::REMOVED != 0 {
+                    // Notch atoms lose their roles; they have no bonds and never move.
+                    continue;
+                }
                 let clamp = if r == 0 {
                     role::CLAMP_BOTTOM
                 } else if r == ny - 1 {

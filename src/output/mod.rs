@@ -1,1 +1,197 @@
-//! Run directories.
+//! Run directories and the files in them.
+//!
+//! A run directory holds:
+//!
+//! | file | content |
+//! |------|---------|
+//! | `config.toml` | the resolved configuration (rerun it with `fracnet run --config`) |
+//! | `steps.csv` | one row per strain step, see [`crate::measure::Row`] for the columns |
+//! | `breaks.csv` | every broken bond: `bond,atom_i,atom_j,md_step,strain` |
+//! | `summary.json` | the outcome, see [`Summary`] |
+//! | `final.state` | positions, velocities and bond states at the end, see [`state`] |
+//! | `snapshots/` | optional states during the run, `strain-step-NNNNN.state` |
+//!
+//! Rows are written and flushed as they come, so an interrupted run keeps
+//! what it measured.
+
+pub mod state;
+
+use crate::error::{Error, Result};
+use crate::failure::Outcome;
+use crate::measure::Row;
+use crate::simulation::{BreakEvent, Simulation};
+use serde::Serialize;
+use std::fs::File;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// `summary.json`.
+#[derive(Clone, Debug, Serialize)]
+pub struct Summary {
+    /// fracnet version.
+    pub version: String,
+    /// Scene name.
+    pub scene: String,
+    /// Seed.
+    pub seed: u64,
+    /// Kernel that ran the dynamics.
+    pub kernel: String,
+    /// Strain mode ("boundary" or "affine").
+    pub strain_mode: crate::protocol::StrainMode,
+    /// Breaking rule ("all" or "lammps").
+    pub breaking: crate::breaking::BreakRule,
+    /// Stress convention of sigma_max and stiffness.
+    pub stress_convention: &'static str,
+    /// Atoms present.
+    pub atoms: usize,
+    /// Bonds before loading.
+    pub bonds: usize,
+    /// Bonds removed by the porosity.
+    pub porous_bonds: usize,
+    /// MD steps run.
+    pub md_steps: u64,
+    /// Strain steps run.
+    pub strain_steps: usize,
+    /// Wall-clock seconds of the run.
+    pub wall_seconds: f64,
+    /// Why the run stopped: "failure" or "max_strain".
+    pub stop_reason: &'static str,
+    /// The measured outcome.
+    #[serde(flatten)]
+    pub outcome: Outcome,
+}
+
+impl Summary {
+    /// The summary of a finished (or stopped) simulation; `None` before the first strain step.
+    pub fn of(sim: &Simulation, wall_seconds: f64) -> Option<Summary> {
+        let outcome = sim.outcome()?;
+        Some(Summary {
+            version: crate::VERSION.to_string(),
+            scene: sim.config.name.clone(),
+            seed: sim.config.seed,
+            kernel: sim.kernel_name().to_string(),
+            strain_mode: sim.config.strain.mode,
+            breaking: sim.config.dynamics.breaking,
+            stress_convention: "sum of top and bottom reactions per unit length",
+            atoms: sim.net.present_atoms(),
+            bonds: sim.net.loaded_bonds(),
+            porous_bonds: sim.net.count(crate::lattice::BondState::Porous),
+            md_steps: sim.state.step,
+            strain_steps: sim.rows.len(),
+            wall_seconds,
+            stop_reason: if outcome.failed {
+                "failure"
+            } else {
+                "max_strain"
+            },
+            outcome,
+        })
+    }
+}
+
+/// An open run directory.
+pub struct RunDir {
+    path: PathBuf,
+    steps: csv::Writer<File>,
+}
+
+/// The first of `base`, `base-2`, `base-3`, ... that does not exist yet.
+pub fn fresh_path(base: &Path) -> PathBuf {
+    if !base.exists() {
+        return base.to_path_buf();
+    }
+    (2..)
+        .map(|k| PathBuf::from(format!("{}-{k}", base.display())))
+        .find(|p| !p.exists())
+        .expect("some suffix is free")
+}
+
+impl RunDir {
+    /// Creates the directory (refusing a non-empty one unless `force`) and
+    /// writes `config.toml`.
+    pub fn create(path: &Path, force: bool, config_toml: &str) -> Result<RunDir> {
+        if path.is_file() {
+            return Err(Error::io(
+                path,
+                std::io::Error::other("is a file, not a directory"),
+            ));
+        }
+        if path.is_dir() {
+            let non_empty = std::fs::read_dir(path)
+                .map_err(|e| Error::io(path, e))?
+                .next()
+                .is_some();
+            if non_empty && !force {
+                return Err(Error::OutputExists(path.to_path_buf()));
+            }
+            let snaps = path.join("snapshots");
+            if snaps.is_dir() {
+                std::fs::remove_dir_all(&snaps).map_err(|e| Error::io(&snaps, e))?;
+            }
+        }
+        std::fs::create_dir_all(path).map_err(|e| Error::io(path, e))?;
+        let cfg = path.join("config.toml");
+        std::fs::write(&cfg, config_toml).map_err(|e| Error::io(&cfg, e))?;
+        let steps_path = path.join("steps.csv");
+        let steps =
+            csv::Writer::from_path(&steps_path).map_err(|e| Error::io(&steps_path, e.into()))?;
+        Ok(RunDir {
+            path: path.to_path_buf(),
+            steps,
+        })
+    }
+
+    /// The directory.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Appends a row to `steps.csv` and flushes it.
+    pub fn write_row(&mut self, row: &Row) -> Result<()> {
+        let p = self.path.join("steps.csv");
+        self.steps
+            .serialize(row)
+            .map_err(|e| Error::io(&p, e.into()))?;
+        self.steps.flush().map_err(|e| Error::io(&p, e))
+    }
+
+    /// Writes a snapshot of the simulation's state.
+    pub fn write_snapshot(&self, sim: &Simulation) -> Result<PathBuf> {
+        let dir = self.path.join("snapshots");
+        std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
+        let p = dir.join(format!("strain-step-{:05}.state", sim.rows.len()));
+        state::write(&p, &sim.net, &sim.state, sim.strain())?;
+        Ok(p)
+    }
+
+    /// Writes `breaks.csv`, `summary.json` and `final.state`.
+    pub fn finish(&self, sim: &Simulation, summary: Option<&Summary>) -> Result<()> {
+        write_breaks(&self.path.join("breaks.csv"), sim, &sim.breaks)?;
+        if let Some(s) = summary {
+            let p = self.path.join("summary.json");
+            let text = serde_json::to_string_pretty(s).expect("a summary always serialises");
+            std::fs::write(&p, text + "\n").map_err(|e| Error::io(&p, e))?;
+        }
+        state::write(
+            &self.path.join("final.state"),
+            &sim.net,
+            &sim.state,
+            sim.strain(),
+        )
+    }
+}
+
+fn write_breaks(path: &Path, sim: &Simulation, breaks: &[BreakEvent]) -> Result<()> {
+    let mut f = std::io::BufWriter::new(File::create(path).map_err(|e| Error::io(path, e))?);
+    let mut text = String::from("bond,atom_i,atom_j,md_step,strain\n");
+    for e in breaks {
+        let b = e.bond as usize;
+        text.push_str(&format!(
+            "{},{},{},{},{}\n",
+            e.bond, sim.net.bond_i[b], sim.net.bond_j[b], e.md_step, e.strain
+        ));
+    }
+    f.write_all(text.as_bytes())
+        .and_then(|_| f.flush())
+        .map_err(|e| Error::io(path, e))
+}

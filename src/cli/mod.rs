@@ -1,0 +1,82 @@
+//! Command-line interface: argument parsing and the subcommands. The work is
+//! done by the library; this is glue.
+
+mod bench;
+mod run;
+
+use anyhow::Result;
+use clap::{Parser, Subcommand};
+use fracnet::config::{self, Config};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Fracture of 2D networks of elastic bonds.
+#[derive(Parser, Debug)]
+#[command(name = "fracnet", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+/// Where a configuration comes from: a scene name or a file, plus overrides.
+#[derive(clap::Args, Debug, Clone)]
+pub struct SceneArgs {
+    /// Built-in scene (see `fracnet scenes`); default `quick`.
+    pub scene: Option<String>,
+    /// TOML configuration file instead of a scene.
+    #[arg(long, conflicts_with = "scene")]
+    pub config: Option<PathBuf>,
+    /// Override a value: `--set seed=7 --set strain.steps_between=20000`.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub sets: Vec<String>,
+    /// Run on the network of a LAMMPS data file (atom types 1 mobile, 2 damped, 3/4 bottom/top clamp); porosity 0 unless set.
+    #[arg(long, value_name = "FILE.data")]
+    pub lattice: Option<PathBuf>,
+}
+
+impl SceneArgs {
+    /// The resolved, validated configuration.
+    pub fn resolve(&self) -> Result<Config> {
+        let mut base = match (&self.config, &self.scene) {
+            (Some(path), _) => Config::from_file(path)?,
+            (None, Some(name)) => Config::scene(name)?,
+            (None, None) => Config::scene("quick")?,
+        };
+        if let Some(file) = &self.lattice {
+            base.lattice.file = Some(file.clone());
+            base.lattice.porosity = 0.0;
+        }
+        Ok(config::apply_overrides(&base, &self.sets)?)
+    }
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Run the strain test of a scene and write its results.
+    Run(run::RunArgs),
+    /// List the built-in scenes.
+    Scenes,
+    /// Print a scene's resolved configuration as TOML.
+    Show(SceneArgs),
+    /// Time MD steps of the native kernels.
+    Bench(bench::BenchArgs),
+}
+
+/// Parses the command line and runs it.
+pub fn main() -> Result<ExitCode> {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Run(args) => run::run(args),
+        Command::Scenes => {
+            for (name, about) in config::SCENES {
+                println!("{name:<14} {about}");
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Show(args) => {
+            print!("{}", args.resolve()?.to_toml());
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Bench(args) => bench::run(args),
+    }
+}
