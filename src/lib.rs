@@ -49,6 +49,7 @@ pub mod lattice;
 pub mod measure;
 pub mod output;
 pub mod protocol;
+pub mod quasistatic;
 pub mod simulation;
 pub mod units;
 

@@ -7,11 +7,14 @@
 //! * [`StrainMode::Boundary`] (the paper, default): only the top clamps move,
 //!   by `de H`; the interior answers dynamically, and the wave each step
 //!   launches is the source of the residual kinetic energy (the temperature).
-//! * [`StrainMode::Affine`]: every atom moves by `de H w_a`, with `w_a` its
-//!   [`strain_weights`] (its fractional height between the clamps: 0 on the
-//!   bottom clamps, 1 on the top ones), so the clamps follow the same path as
-//!   in `boundary` mode. LAMMPS does the same with `displace_atoms ... move`
-//!   and an atom-style variable read from a file of the weights.
+//! * [`StrainMode::Affine`]: every atom moves by `de H w_a` with `w_a =
+//!   (y_a - y_0) / H` its [`strain_weights`] (y_a its reference height, y_0
+//!   that of the lowest bottom clamp): a uniform strain of the reference
+//!   lattice, clamps included. On the lattice the clamps of odd columns, half
+//!   a spacing higher, therefore move by `de/2` more than in `boundary` mode
+//!   (bottom: `de/2`, top: `de (H + 1/2)`). LAMMPS does the same with
+//!   `displace_atoms ... move` and an atom-style variable read from a file of
+//!   the weights.
 
 use crate::integrate::State;
 use crate::lattice::{role, Network};
@@ -27,38 +30,17 @@ pub enum StrainMode {
     Affine,
 }
 
-/// Fraction of the top displacement that an affine strain step gives each
-/// atom: `row / (ny - 1)` on the lattice; for other networks the reference
-/// height between the lowest bottom clamp and the highest top clamp (clamps
-/// themselves get exactly 0 and 1).
+/// Fraction of `de H` that an affine strain step gives each atom:
+/// `(y_a - y_0) / H`, with y_0 the lowest reference height of a bottom clamp.
 pub fn strain_weights(net: &Network) -> Vec<f64> {
-    if let Some(lat) = net.lattice {
-        return (0..net.atoms())
-            .map(|a| lat.column_row(a).1 as f64 / (lat.ny - 1) as f64)
-            .collect();
-    }
-    let ys = |bit: u8| {
-        net.ref_y
-            .iter()
-            .zip(&net.flags)
-            .filter(move |(_, &f)| f & bit != 0)
-            .map(|(y, _)| *y)
-    };
-    let lo = ys(role::CLAMP_BOTTOM).fold(f64::INFINITY, f64::min);
-    let hi = ys(role::CLAMP_TOP).fold(f64::NEG_INFINITY, f64::max);
-    net.ref_y
+    let y0 = net
+        .ref_y
         .iter()
         .zip(&net.flags)
-        .map(|(&y, &f)| {
-            if f & role::CLAMP_BOTTOM != 0 {
-                0.0
-            } else if f & role::CLAMP_TOP != 0 {
-                1.0
-            } else {
-                ((y - lo) / (hi - lo)).clamp(0.0, 1.0)
-            }
-        })
-        .collect()
+        .filter(|(_, &f)| f & role::CLAMP_BOTTOM != 0)
+        .map(|(y, _)| *y)
+        .fold(f64::INFINITY, f64::min);
+    net.ref_y.iter().map(|&y| (y - y0) / net.height).collect()
 }
 
 /// Applies one strain increment `de`: moves the atoms as `mode` says.

@@ -1,0 +1,120 @@
+//! The quasi-static limit (T* -> 0): the network relaxed to its nearest
+//! energy minimum with the clamps held, by FIRE (Bitzek et al., PRL 97,
+//! 170201, 2006) with its standard parameters.
+
+use crate::bond::Harmonic;
+use crate::integrate::{spring_forces, State};
+use crate::lattice::{role, Network};
+
+/// FIRE settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Fire {
+    /// Stop when the largest force on a mobile atom is below this.
+    pub force_tol: f64,
+    /// Give up after this many iterations.
+    pub max_iter: usize,
+    /// Initial time step (the maximum is 10 times it).
+    pub dt: f64,
+}
+
+impl Default for Fire {
+    fn default() -> Self {
+        Fire {
+            force_tol: 1e-10,
+            max_iter: 200_000,
+            dt: 0.05,
+        }
+    }
+}
+
+/// How a relaxation ended.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Relaxed {
+    /// Iterations done.
+    pub iterations: usize,
+    /// Largest remaining force on a mobile atom.
+    pub max_force: f64,
+    /// Whether `max_force < force_tol`.
+    pub converged: bool,
+}
+
+/// Relaxes the mobile atoms of `net` (clamped and removed ones stay put).
+/// The velocities of `state` are zero afterwards.
+pub fn relax(net: &Network, state: &mut State, spring: &Harmonic, fire: &Fire) -> Relaxed {
+    const N_MIN: usize = 5;
+    const F_INC: f64 = 1.1;
+    const F_DEC: f64 = 0.5;
+    const ALPHA_START: f64 = 0.1;
+    const F_ALPHA: f64 = 0.99;
+    let n = net.atoms();
+    let mobile: Vec<usize> = (0..n)
+        .filter(|&a| net.flags[a] & role::FROZEN == 0)
+        .collect();
+    let (mut fx, mut fy) = (vec![0.0; n], vec![0.0; n]);
+    state.vx.fill(0.0);
+    state.vy.fill(0.0);
+    let (mut dt, dt_max) = (fire.dt, 10.0 * fire.dt);
+    let mut alpha = ALPHA_START;
+    let mut since_negative = 0;
+    let mut max_force = f64::INFINITY;
+    for it in 0..fire.max_iter {
+        spring_forces(net, state, spring, &mut fx, &mut fy);
+        max_force = mobile
+            .iter()
+            .map(|&a| fx[a].hypot(fy[a]))
+            .fold(0.0, f64::max);
+        if max_force < fire.force_tol {
+            state.vx.fill(0.0);
+            state.vy.fill(0.0);
+            return Relaxed {
+                iterations: it,
+                max_force,
+                converged: true,
+            };
+        }
+        let (mut p, mut vv, mut ff) = (0.0, 0.0, 0.0);
+        for &a in &mobile {
+            p += fx[a] * state.vx[a] + fy[a] * state.vy[a];
+            vv += state.vx[a] * state.vx[a] + state.vy[a] * state.vy[a];
+            ff += fx[a] * fx[a] + fy[a] * fy[a];
+        }
+        if p > 0.0 {
+            let scale = if ff > 0.0 {
+                alpha * (vv / ff).sqrt()
+            } else {
+                0.0
+            };
+            for &a in &mobile {
+                state.vx[a] = (1.0 - alpha) * state.vx[a] + scale * fx[a];
+                state.vy[a] = (1.0 - alpha) * state.vy[a] + scale * fy[a];
+            }
+            since_negative += 1;
+            if since_negative > N_MIN {
+                dt = (dt * F_INC).min(dt_max);
+                alpha *= F_ALPHA;
+            }
+        } else {
+            since_negative = 0;
+            dt *= F_DEC;
+            alpha = ALPHA_START;
+            for &a in &mobile {
+                state.vx[a] = 0.0;
+                state.vy[a] = 0.0;
+            }
+        }
+        // Semi-implicit Euler, unit mass.
+        for &a in &mobile {
+            state.vx[a] += dt * fx[a];
+            state.vy[a] += dt * fy[a];
+            state.ux[a] += dt * state.vx[a];
+            state.uy[a] += dt * state.vy[a];
+        }
+    }
+    state.vx.fill(0.0);
+    state.vy.fill(0.0);
+    Relaxed {
+        iterations: fire.max_iter,
+        max_force,
+        converged: false,
+    }
+}

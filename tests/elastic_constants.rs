@@ -1,0 +1,169 @@
+//! Elastic constants of the perfect lattice against their analytic values
+//! (SPEC section 4): C22 = 3 sqrt(3)/4 under uniaxial strain with x periodic,
+//! and the free-sided 128 x 48 top-reaction slope 1.2513 of a linear static
+//! solve, reached both by energy minimisation and by damped MD.
+
+use fracnet::bond::Harmonic;
+use fracnet::config::Config;
+use fracnet::integrate::{spring_forces, State};
+use fracnet::lattice::Triangular;
+use fracnet::measure::clamp_reactions;
+use fracnet::protocol::{apply_strain, strain_weights, StrainMode};
+use fracnet::quasistatic::{relax, Fire};
+use fracnet::simulation::Simulation;
+
+const C22: f64 = 1.299_038_105_676_658; // 3 sqrt(3) / 4
+const FREE_128X48_TOP: f64 = 1.2513;
+
+fn top_stress(net: &fracnet::lattice::Network, state: &State) -> f64 {
+    let n = net.atoms();
+    let (mut fx, mut fy) = (vec![0.0; n], vec![0.0; n]);
+    spring_forces(net, state, &Harmonic { alpha: 1.0 }, &mut fx, &mut fy);
+    -clamp_reactions(net, &fy).0 / net.length
+}
+
+#[test]
+fn periodic_lattice_under_uniaxial_strain_gives_c22() {
+    let lat = Triangular {
+        nx: 32,
+        ny: 21,
+        periodic_x: true,
+    };
+    let net = lat.build(0);
+    let mut state = State::at_rest(net.atoms());
+    let eps = 1e-4;
+    apply_strain(
+        &net,
+        &mut state,
+        StrainMode::Affine,
+        eps,
+        &strain_weights(&net),
+    );
+    let ratio = top_stress(&net, &state) / eps / C22;
+    // The affine state is the exact equilibrium of a Bravais lattice; the only
+    // departure from C22 is the nonlinearity of the bond geometry, O(eps) = 1e-4.
+    assert!((ratio - 1.0).abs() < 5e-3, "sigma/eps/C22 = {ratio}");
+    assert!((ratio - 1.0).abs() < 1e-3, "sigma/eps/C22 = {ratio}");
+}
+
+/// Top-stress / (eps C22) of a periodic lattice after a boundary-mode step,
+/// relaxed by energy minimisation.
+fn periodic_boundary_static_ratio(ny: usize) -> f64 {
+    let net = Triangular {
+        nx: 16,
+        ny,
+        periodic_x: true,
+    }
+    .build(0);
+    let mut state = State::at_rest(net.atoms());
+    apply_strain(&net, &mut state, StrainMode::Boundary, 1e-4, &[]);
+    let r = relax(&net, &mut state, &Harmonic { alpha: 1.0 }, &Fire::default());
+    assert!(r.converged, "{r:?}");
+    top_stress(&net, &state) / 1e-4 / C22
+}
+
+#[test]
+fn periodic_lattice_relaxes_to_c22_from_a_boundary_step() {
+    // In boundary mode both clamp rows move rigidly, although the clamps of
+    // odd columns sit half a spacing off the even ones: a boundary layer of a
+    // few rows that stiffens the sample by O(1/H). It must vanish as 1/H.
+    let (r21, r41) = (
+        periodic_boundary_static_ratio(21),
+        periodic_boundary_static_ratio(41),
+    );
+    // Within the 0.5% the specification asks of a laterally uniform lattice at ny = 41.
+    assert!((r41 - 1.0).abs() < 5e-3, "ny = 41: {r41}");
+    // 1/H scaling: doubling H (20 -> 40) halves the excess; 20% slack covers
+    // the O(1/H^2) terms and the O(eps) nonlinearity.
+    let scaling = (r21 - 1.0) / (r41 - 1.0);
+    assert!(
+        (1.6..2.4).contains(&scaling),
+        "excess ratio {scaling} (r21 {r21}, r41 {r41})"
+    );
+
+    // Damped MD everywhere reaches the same state as the minimisation.
+    let mut cfg = Config::scene("quick").unwrap();
+    cfg.lattice.periodic_x = true;
+    let mut net = Triangular {
+        nx: 16,
+        ny: 21,
+        periodic_x: true,
+    }
+    .build(0);
+    for f in net.flags.iter_mut() {
+        *f |= fracnet::lattice::role::DAMPED;
+    }
+    cfg.dynamics.gamma = 0.3;
+    cfg.strain.increment = 1e-4;
+    cfg.strain.steps_between = 20_000;
+    let mut sim = Simulation::with_network(&cfg, net).unwrap();
+    let row = sim.strain_step();
+    // The slowest mode (wavelength 40, omega ~ 0.17) decays in ~20 time units
+    // under gamma = 0.3; 200 time units leave e^-10 of it, far below 1e-4.
+    let md = row.stress_top / 1e-4 / C22;
+    assert!((md - r21).abs() < 1e-4, "MD {md} vs static {r21}");
+    // Both clamps carry the same reaction at equilibrium.
+    assert!((row.stress_top - row.stress_bottom).abs() < 1e-4 * row.stress_top);
+}
+
+#[test]
+fn free_sided_128x48_static_slope_matches_the_linear_solve() {
+    let lat = Triangular {
+        nx: 128,
+        ny: 48,
+        periodic_x: false,
+    };
+    let net = lat.build(1);
+    let mut state = State::at_rest(net.atoms());
+    let eps = 1e-4;
+    apply_strain(&net, &mut state, StrainMode::Boundary, eps, &[]);
+    let r = relax(
+        &net,
+        &mut state,
+        &Harmonic { alpha: 1.0 },
+        &Fire {
+            force_tol: 1e-11,
+            ..Fire::default()
+        },
+    );
+    assert!(r.converged, "{r:?}");
+    let slope = top_stress(&net, &state) / eps;
+    // SPEC gives 1.2513 (4 digits); the nonlinearity at eps = 1e-4 is 1e-4.
+    // 1% is the bound the specification asks for; the 0.1% check shows how close it is.
+    assert!(
+        (slope / FREE_128X48_TOP - 1.0).abs() < 1e-2,
+        "slope {slope}"
+    );
+    assert!(
+        (slope / FREE_128X48_TOP - 1.0).abs() < 1e-3,
+        "slope {slope}"
+    );
+}
+
+#[test]
+fn free_sided_128x48_damped_md_slope_matches_the_linear_solve() {
+    let mut cfg = Config::scene("quick").unwrap();
+    cfg.lattice.nx = 128;
+    cfg.lattice.ny = 48;
+    cfg.lattice.porosity = 0.0;
+    cfg.lattice.notch = 0;
+    cfg.lattice.damped_columns = 64; // every column damped
+    cfg.dynamics.gamma = 0.15;
+    cfg.strain.increment = 1e-4;
+    cfg.strain.steps_between = 40_000;
+    let mut sim = Simulation::new(&cfg).unwrap();
+    let row = sim.strain_step();
+    // gamma = 0.15 is near critical for the slowest stretching mode
+    // (omega ~ 0.07); 400 time units leave its amplitude below 1e-3.
+    let slope = row.stress_top / 1e-4;
+    assert!(
+        (slope / FREE_128X48_TOP - 1.0).abs() < 1e-2,
+        "slope {slope}"
+    );
+    // The sum convention doubles it (SPEC: 2.5026).
+    assert!(
+        (row.stress_sum / 1e-4 / 2.5026 - 1.0).abs() < 1e-2,
+        "sum {}",
+        row.stress_sum / 1e-4
+    );
+}
