@@ -1,0 +1,164 @@
+//! The `fracnet` executable, run for real in temporary directories.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn fracnet(dir: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_fracnet"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("the fracnet binary runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[test]
+fn run_quick_writes_the_run_directory() {
+    let tmp = tempfile::tempdir().unwrap();
+    let o = fracnet(tmp.path(), &["run", "quick", "--out", "r", "--quiet"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let dir = tmp.path().join("r");
+    for f in [
+        "config.toml",
+        "steps.csv",
+        "summary.json",
+        "final.state",
+        "breaks.csv",
+    ] {
+        assert!(dir.join(f).is_file(), "missing {f}");
+    }
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    for key in [
+        "eps_at_sigma_max",
+        "sigma_max",
+        "eps_max",
+        "stiffness",
+        "stiffness_intercept",
+        "t_star_mean",
+        "t_star_std",
+        "broken_bonds",
+        "atoms",
+        "bonds",
+        "md_steps",
+        "wall_seconds",
+        "seed",
+        "version",
+    ] {
+        assert!(summary.get(key).is_some(), "summary.json lacks {key}");
+    }
+    assert_eq!(
+        summary["failed"], true,
+        "the quick scene must fail: {summary}"
+    );
+    let steps = std::fs::read_to_string(dir.join("steps.csv")).unwrap();
+    let header = steps.lines().next().unwrap();
+    assert!(header.starts_with(
+        "strain_step,md_step,strain,stress_top,stress_bottom,stress_sum,kinetic_energy,t_star"
+    ));
+    assert_eq!(
+        steps.lines().count() - 1,
+        summary["strain_steps"].as_u64().unwrap() as usize
+    );
+    // The resolved configuration reruns as a file.
+    let cfg = fracnet::config::Config::from_file(&dir.join("config.toml")).unwrap();
+    assert_eq!(cfg, fracnet::config::Config::scene("quick").unwrap());
+    // The final state reads back with the run's bond states.
+    let snap = fracnet::output::state::read(&dir.join("final.state")).unwrap();
+    let broken = snap.net.count(fracnet::lattice::BondState::Broken);
+    assert_eq!(broken as u64, summary["broken_bonds"].as_u64().unwrap());
+
+    // A second run into the same directory is refused and leaves it intact.
+    let before = std::fs::read(dir.join("summary.json")).unwrap();
+    let o = fracnet(
+        tmp.path(),
+        &[
+            "run",
+            "quick",
+            "--out",
+            "r",
+            "--quiet",
+            "--set",
+            "strain.max_strain=0.001",
+        ],
+    );
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("--force"), "{}", stderr(&o));
+    assert_eq!(std::fs::read(dir.join("summary.json")).unwrap(), before);
+    // With --force it is replaced.
+    let o = fracnet(
+        tmp.path(),
+        &[
+            "run",
+            "quick",
+            "--out",
+            "r",
+            "--quiet",
+            "--force",
+            "--set",
+            "strain.max_strain=0.001",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_ne!(std::fs::read(dir.join("summary.json")).unwrap(), before);
+}
+
+#[test]
+fn bad_input_gets_one_clear_line_and_a_non_zero_exit() {
+    let tmp = tempfile::tempdir().unwrap();
+    std::fs::write(
+        tmp.path().join("unknown.toml"),
+        "version = 1\n[lattice]\nnx = 64\nporsity = 0.2\n",
+    )
+    .unwrap();
+    std::fs::write(tmp.path().join("nan.toml"), "[dynamics]\ndt = nan\n").unwrap();
+    let cases: [(&[&str], &str); 8] = [
+        (
+            &["run", "--set", "lattice.porosity=1.0"],
+            "lattice.porosity",
+        ),
+        (
+            &["run", "--set", "lattice.porosity=-0.1"],
+            "lattice.porosity",
+        ),
+        (&["run", "--set", "dynamics.dt=0"], "dynamics.dt"),
+        (&["run", "--set", "dynamics.dt=-0.01"], "dynamics.dt"),
+        (&["run", "--set", "dynamics.dt=nan"], "dynamics.dt"),
+        (&["run", "--config", "nan.toml"], "dynamics.dt"),
+        (&["run", "--config", "unknown.toml"], "porsity"),
+        (&["run", "--config", "missing.toml"], "missing.toml"),
+    ];
+    for (args, needle) in cases {
+        let o = fracnet(tmp.path(), args);
+        let err = stderr(&o);
+        assert!(!o.status.success(), "{args:?} succeeded");
+        assert!(err.contains(needle), "{args:?}: {err}");
+        assert_eq!(
+            err.trim().lines().count(),
+            1,
+            "{args:?}: not one line: {err}"
+        );
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+    }
+    let o = fracnet(tmp.path(), &["run", "no-such-scene"]);
+    assert!(!o.status.success() && stderr(&o).contains("fracnet scenes"));
+    // Nothing was written by the failed runs.
+    assert!(!tmp.path().join("runs").exists());
+}
+
+#[test]
+fn scenes_lists_every_built_in_scene() {
+    let tmp = tempfile::tempdir().unwrap();
+    let o = fracnet(tmp.path(), &["scenes"]);
+    assert!(o.status.success());
+    let out = String::from_utf8_lossy(&o.stdout);
+    for name in ["quick", "paper", "paper-cold", "paper-intact"] {
+        assert!(
+            out.lines().any(|l| l.starts_with(name)),
+            "{name} missing from:\n{out}"
+        );
+    }
+}

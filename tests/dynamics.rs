@@ -1,0 +1,234 @@
+//! The force law and the integrator: Newton's third law, F = -dE/dr,
+//! energy conservation without damping and loading, energy loss only through
+//! the damped border atoms, and the two kernels agreeing to rounding.
+
+use fracnet::bond::Harmonic;
+use fracnet::config::{Config, KernelChoice};
+use fracnet::integrate::{
+    bond_list::BondListKernel, lattice_kernel::LatticeKernel, potential_energy, spring_forces,
+    Dynamics, Kernel, State,
+};
+use fracnet::lattice::{porosity, role, Network, Triangular};
+use fracnet::simulation::{dynamics, Simulation};
+use rand::{RngExt, SeedableRng};
+
+const SPRING: Harmonic = Harmonic { alpha: 1.0 };
+
+/// A porous lattice with every mobile atom displaced at random by up to `amp`.
+fn jiggled(nx: usize, ny: usize, amp: f64, seed: u64) -> (Network, State) {
+    let mut net = Triangular {
+        nx,
+        ny,
+        periodic_x: false,
+    }
+    .build(1);
+    porosity::apply(&mut net, 0.2, seed);
+    let mut s = State::at_rest(net.atoms());
+    let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(seed);
+    for a in 0..net.atoms() {
+        if net.flags[a] & role::FROZEN == 0 {
+            s.ux[a] = amp * (rng.random::<f64>() - 0.5);
+            s.uy[a] = amp * (rng.random::<f64>() - 0.5);
+        }
+    }
+    (net, s)
+}
+
+fn forces(net: &Network, s: &State) -> (Vec<f64>, Vec<f64>) {
+    let (mut fx, mut fy) = (vec![0.0; net.atoms()], vec![0.0; net.atoms()]);
+    spring_forces(net, s, &SPRING, &mut fx, &mut fy);
+    (fx, fy)
+}
+
+#[test]
+fn internal_forces_sum_to_zero() {
+    let (net, s) = jiggled(24, 16, 0.2, 3);
+    let (fx, fy) = forces(&net, &s);
+    let (sx, sy): (f64, f64) = (fx.iter().sum(), fy.iter().sum());
+    let scale: f64 = fx.iter().map(|f| f.abs()).sum();
+    // Each bond adds +f and -f: the sum is rounding only, ~1e-16 per term.
+    assert!(
+        sx.abs() < 1e-13 * scale && sy.abs() < 1e-13 * scale,
+        "{sx} {sy} (scale {scale})"
+    );
+    assert!(scale > 1.0, "the test needs real forces");
+}
+
+#[test]
+fn force_is_minus_the_energy_gradient() {
+    let (net, mut s) = jiggled(12, 10, 0.2, 5);
+    let (fx, fy) = forces(&net, &s);
+    let h = 1e-6;
+    for a in [13usize, 37, 58, 71] {
+        for comp in 0..2 {
+            let u = if comp == 0 { &mut s.ux } else { &mut s.uy };
+            let u0 = u[a];
+            u[a] = u0 + h;
+            let ep = potential_energy(&net, &s, &SPRING);
+            let u = if comp == 0 { &mut s.ux } else { &mut s.uy };
+            u[a] = u0 - h;
+            let em = potential_energy(&net, &s, &SPRING);
+            let u = if comp == 0 { &mut s.ux } else { &mut s.uy };
+            u[a] = u0;
+            let numeric = -(ep - em) / (2.0 * h);
+            let analytic = if comp == 0 { fx[a] } else { fy[a] };
+            // Central differences: truncation O(h^2 E''') ~ 1e-12, rounding
+            // O(eps E / h) ~ 1e-16 * 1 / 1e-6 = 1e-10.
+            assert!(
+                (numeric - analytic).abs() < 1e-8,
+                "atom {a} comp {comp}: {numeric} vs {analytic}"
+            );
+        }
+    }
+}
+
+fn undamped(d: &mut Dynamics) {
+    d.gamma = 0.0;
+    d.break_length = 1e9; // nothing breaks
+}
+
+fn total_energy(
+    net: &Network,
+    s: &State,
+    k: &mut dyn Kernel,
+    d: &Dynamics,
+    net_mut: &mut Network,
+) -> f64 {
+    // E at an integer step: potential at x(t) + kinetic from the full-step
+    // velocity, which the next step reports.
+    let mut probe = s.clone();
+    let ke = k
+        .step(net_mut, &mut probe, d, d.dt, true)
+        .kinetic_energy
+        .unwrap();
+    ke + potential_energy(net, s, &SPRING)
+}
+
+#[test]
+fn energy_is_conserved_without_damping_or_loading() {
+    let (mut net, mut s) = jiggled(32, 24, 0.1, 7);
+    let cfg = Config::scene("quick").unwrap();
+    let mut d = dynamics(&cfg, net.atoms());
+    undamped(&mut d);
+    let mut k = LatticeKernel::new(&net).unwrap();
+    let mut net2 = net.clone();
+    let e0 = total_energy(&net, &s, &mut k, &d, &mut net2);
+    let mut worst: f64 = 0.0;
+    // First step from rest: half kick, then 20 000 leap-frog steps (200 time units).
+    k.step(&mut net, &mut s, &d, 0.5 * d.dt, false);
+    for i in 0..20_000 {
+        k.step(&mut net, &mut s, &d, d.dt, false);
+        if i % 1000 == 999 {
+            let e = total_energy(&net, &s, &mut k, &d, &mut net2);
+            worst = worst.max((e - e0).abs() / e0);
+        }
+    }
+    // Leap-frog is symplectic: the energy error does not drift, it oscillates
+    // with amplitude ~ (omega_max dt)^2 / 8 (omega_max = sqrt(6) ~ 2.45 for
+    // this lattice: 7.5e-5 at dt = 0.01), times the share of the energy in
+    // the fastest modes. 2e-4 bounds it; a drifting (non-symplectic) scheme
+    // would exceed it by orders of magnitude over 20 000 steps.
+    assert!(worst < 2e-4, "relative energy error {worst}");
+    assert!(worst > 0.0);
+}
+
+#[test]
+fn damping_removes_energy_only_through_the_border_atoms() {
+    let (mut net, mut s) = jiggled(32, 24, 0.1, 9);
+    let cfg = Config::scene("quick").unwrap();
+    let mut d = dynamics(&cfg, net.atoms());
+    d.break_length = 1e9;
+    d.gamma = 0.5;
+    let mut k = BondListKernel::new(&net);
+    let mut net2 = net.clone();
+    let e0 = total_energy(&net, &s, &mut k, &d, &mut net2);
+    let dt = d.dt;
+    let mut dissipated = 0.0;
+    let mut first = true;
+    for _ in 0..5000 {
+        let (vx0, vy0) = (s.vx.clone(), s.vy.clone());
+        let kick = if first { 0.5 * dt } else { dt };
+        k.step(&mut net, &mut s, &d, kick, false);
+        // Work of the damping force -gamma v(t - dt/2) over the step, on the
+        // mean velocity of the step: only damped atoms contribute.
+        for a in 0..net.atoms() {
+            if net.flags[a] & role::DAMPED != 0 && net.flags[a] & role::FROZEN == 0 {
+                let vbar_x = 0.5 * (vx0[a] + s.vx[a]);
+                let vbar_y = 0.5 * (vy0[a] + s.vy[a]);
+                dissipated += kick * d.gamma * (vx0[a] * vbar_x + vy0[a] * vbar_y);
+            }
+        }
+        first = false;
+    }
+    let e1 = total_energy(&net, &s, &mut k, &d, &mut net2);
+    assert!(
+        dissipated > 0.05 * e0,
+        "the border must dissipate a real share: {dissipated} of {e0}"
+    );
+    // Energy balance: E0 - E1 = work of the border damping, up to the O(dt^2)
+    // discretisation of that work and of E (1% of the dissipated energy).
+    assert!(
+        ((e0 - e1) - dissipated).abs() < 1e-2 * dissipated,
+        "lost {} dissipated {dissipated}",
+        e0 - e1
+    );
+
+    // Damping only the border: with gamma on and every velocity outside the
+    // border zero, a step changes nothing that an undamped step would not.
+    let (net_b, s_b) = jiggled(16, 12, 0.0, 1);
+    let mut s_b = s_b;
+    for a in 0..net_b.atoms() {
+        if net_b.flags[a] & (role::DAMPED | role::FROZEN) == 0 {
+            s_b.vx[a] = 0.01 * (a % 7) as f64;
+        }
+    }
+    let (mut n1, mut n2) = (net_b.clone(), net_b.clone());
+    let (mut s1, mut s2) = (s_b.clone(), s_b.clone());
+    let mut d0 = d;
+    d0.gamma = 0.0;
+    BondListKernel::new(&n1).step(&mut n1, &mut s1, &d, dt, false);
+    BondListKernel::new(&n2).step(&mut n2, &mut s2, &d0, dt, false);
+    assert_eq!(s1, s2, "damping acted on an atom outside the border");
+}
+
+#[test]
+fn lattice_and_bond_list_kernels_agree_to_rounding() {
+    let mut cfg = Config::scene("quick").unwrap();
+    cfg.lattice.nx = 48;
+    cfg.lattice.ny = 30;
+    cfg.lattice.notch = 10;
+    cfg.strain.steps_between = 400;
+    cfg.strain.increment = 0.004;
+    cfg.dynamics.breaking = fracnet::breaking::BreakRule::Lammps;
+    let run = |kernel| {
+        let mut c = cfg.clone();
+        c.dynamics.kernel = kernel;
+        let mut sim = Simulation::new(&c).unwrap();
+        let row = sim.strain_step();
+        (sim, row)
+    };
+    let (a, ra) = run(KernelChoice::Lattice);
+    let (b, rb) = run(KernelChoice::BondList);
+    assert_eq!(a.kernel_name(), "lattice");
+    assert_eq!(b.kernel_name(), "bond-list");
+    let dev = a
+        .state
+        .ux
+        .iter()
+        .zip(&b.state.ux)
+        .chain(a.state.uy.iter().zip(&b.state.uy))
+        .map(|(p, q)| (p - q).abs())
+        .fold(0.0, f64::max);
+    // Same arithmetic per bond, different summation order of the forces on an
+    // atom: differences start at 1 ulp (~1e-16) and grow over 400 steps of
+    // mildly chaotic dynamics; 1e-10 is far above rounding growth and far
+    // below any real discrepancy (a missing bond moves atoms by ~1e-3).
+    assert!(dev < 1e-10, "max position difference {dev}");
+    assert_eq!(ra.broken_total, rb.broken_total);
+    assert!(
+        ra.broken_total > 0,
+        "the test must break bonds (strain 0.004 x 400 steps)"
+    );
+    assert!((ra.stress_sum - rb.stress_sum).abs() < 1e-10);
+    assert_eq!(a.net.bond_state, b.net.bond_state);
+}

@@ -1,0 +1,157 @@
+//! The network a scene builds (porosity statistics, seeds) and the loading
+//! protocol (clamps move only by strain steps), and bit-for-bit
+//! reproducibility.
+
+use fracnet::config::Config;
+use fracnet::lattice::{porosity, role, BondState, Triangular};
+use fracnet::protocol::StrainMode;
+use fracnet::simulation::{build_network, Simulation};
+
+#[test]
+fn porosity_removes_the_asked_fraction_within_statistical_bounds() {
+    let lat = Triangular {
+        nx: 200,
+        ny: 100,
+        periodic_x: false,
+    };
+    for (c, seed) in [(0.1, 1), (0.3, 2), (0.5, 3)] {
+        let mut net = lat.build(1);
+        let bonds = net.count(BondState::Intact) as f64;
+        let removed = porosity::apply(&mut net, c, seed) as f64;
+        let sigma = (c * (1.0 - c) / bonds).sqrt();
+        // Binomial: 4 standard deviations, a 6e-5 two-sided chance per case.
+        assert!(
+            (removed / bonds - c).abs() < 4.0 * sigma,
+            "c = {c}: removed {}",
+            removed / bonds
+        );
+        assert_eq!(net.count(BondState::Porous) as f64, removed);
+    }
+}
+
+fn small(seed: u64) -> Config {
+    let mut cfg = Config::scene("quick").unwrap();
+    cfg.seed = seed;
+    cfg.lattice.nx = 40;
+    cfg.lattice.ny = 24;
+    cfg.lattice.notch = 8;
+    cfg.lattice.porosity = 0.2;
+    cfg.strain.steps_between = 300;
+    cfg.strain.increment = 0.002;
+    cfg
+}
+
+#[test]
+fn the_same_seed_gives_the_same_lattice_and_different_seeds_differ() {
+    let a = build_network(&small(11)).unwrap();
+    let b = build_network(&small(11)).unwrap();
+    let c = build_network(&small(12)).unwrap();
+    assert_eq!(a.bond_state, b.bond_state);
+    assert_ne!(a.bond_state, c.bond_state);
+    let differing = a
+        .bond_state
+        .iter()
+        .zip(&c.bond_state)
+        .filter(|(x, y)| x != y)
+        .count();
+    // Independent draws at c = 0.2 differ on 2 c (1 - c) = 32% of the bonds.
+    assert!(
+        differing > a.loaded_bonds() / 5,
+        "only {differing} bonds differ"
+    );
+}
+
+#[test]
+fn the_same_seed_gives_the_same_bits() {
+    let mut cfg = small(5);
+    cfg.strain.increment = 0.005;
+    let run = || {
+        let mut sim = Simulation::new(&cfg).unwrap();
+        let rows: Vec<_> = (0..6).map(|_| sim.strain_step()).collect();
+        (sim.state.clone(), sim.net.bond_state.clone(), rows)
+    };
+    let (s1, b1, r1) = run();
+    let (s2, b2, r2) = run();
+    assert_eq!(s1, s2);
+    assert_eq!(b1, b2);
+    for (x, y) in r1.iter().zip(&r2) {
+        assert_eq!(x.stress_sum.to_bits(), y.stress_sum.to_bits());
+        assert_eq!(x.kinetic_energy.to_bits(), y.kinetic_energy.to_bits());
+        assert_eq!(x.broken_total, y.broken_total);
+    }
+    assert!(
+        r1.last().unwrap().broken_total > 0,
+        "the comparison should cover breaking"
+    );
+}
+
+#[test]
+fn clamped_rows_move_only_by_strain_steps() {
+    for mode in [StrainMode::Boundary, StrainMode::Affine] {
+        let mut cfg = small(3);
+        cfg.strain.mode = mode;
+        let mut sim = Simulation::new(&cfg).unwrap();
+        let h = sim.net.height;
+        for k in 1..=4 {
+            sim.strain_step();
+            let eps = k as f64 * cfg.strain.increment;
+            for a in 0..sim.net.atoms() {
+                let f = sim.net.flags[a];
+                if f & role::CLAMPED == 0 {
+                    continue;
+                }
+                assert_eq!(sim.state.ux[a], 0.0, "a clamp moved along x");
+                assert_eq!((sim.state.vx[a], sim.state.vy[a]), (0.0, 0.0));
+                let expected = match mode {
+                    StrainMode::Boundary => {
+                        if f & role::CLAMP_TOP != 0 {
+                            eps * h
+                        } else {
+                            0.0
+                        }
+                    }
+                    StrainMode::Affine => eps * sim.net.ref_y[a],
+                };
+                // Increments are summed step by step: a few ulps of eps h ~ 0.2.
+                assert!(
+                    (sim.state.uy[a] - expected).abs() < 1e-14,
+                    "{mode:?} atom {a}: {} vs {expected}",
+                    sim.state.uy[a]
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn the_lammps_rule_and_langevin_runs_are_reproducible_too() {
+    let mut cfg = small(8);
+    cfg.dynamics.breaking = fracnet::breaking::BreakRule::Lammps;
+    cfg.thermostat.t_star = Some(50.0);
+    let run = || {
+        let mut sim = Simulation::new(&cfg).unwrap();
+        (0..3)
+            .map(|_| sim.strain_step().kinetic_energy.to_bits())
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(run(), run());
+}
+
+#[test]
+fn the_langevin_thermostat_holds_the_asked_temperature() {
+    let mut cfg = small(4);
+    cfg.lattice.porosity = 0.0;
+    cfg.lattice.notch = 0;
+    cfg.strain.increment = 1e-6; // no breaking, negligible loading
+    cfg.strain.steps_between = 2000;
+    cfg.thermostat.t_star = Some(40.0);
+    cfg.thermostat.damp = 0.5;
+    let mut sim = Simulation::new(&cfg).unwrap();
+    sim.strain_step(); // equilibrate (20 time units = 40 damping times)
+    let t: Vec<f64> = (0..10).map(|_| sim.strain_step().t_star_mean).collect();
+    let mean = t.iter().sum::<f64>() / t.len() as f64;
+    // E = n kT in 2D. The window means fluctuate by ~ 1/sqrt(n_atoms x
+    // correlated samples) ~ 2%; leap-frog at dt = 0.01 shifts T by O(dt/damp) = 2%,
+    // and the border damping takes a little. 10% covers it.
+    assert!((mean / 40.0 - 1.0).abs() < 0.1, "T* = {mean}");
+}
