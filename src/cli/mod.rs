@@ -2,6 +2,7 @@
 //! done by the library; this is glue.
 
 mod bench;
+mod lammps;
 mod run;
 
 use anyhow::Result;
@@ -60,6 +61,8 @@ enum Command {
     Show(SceneArgs),
     /// Time MD steps of the native kernels.
     Bench(bench::BenchArgs),
+    /// Write the LAMMPS deck and data file of a scene.
+    Lammps(lammps::LammpsArgs),
 }
 
 /// Parses the command line and runs it.
@@ -78,5 +81,6 @@ pub fn main() -> Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
         Command::Bench(args) => bench::run(args),
+        Command::Lammps(args) => lammps::run(args),
     }
 }

@@ -89,7 +89,7 @@ pub fn write_string(net: &Network, state: &State, title: &str) -> String {
     let _ = writeln!(s, "{:.17e} {:.17e} ylo yhi", ymin - 1.0, ymax + 1.0);
     let _ = writeln!(s, "-0.5 0.5 zlo zhi\n");
     let _ = writeln!(s, "Masses\n\n1 1.0\n2 1.0\n3 1.0\n4 1.0\n");
-    let _ = writeln!(s, "Bond Coeffs # harmonic: K = alpha/2, r0\n");
+    let _ = writeln!(s, "Bond Coeffs # harmonic\n");
     let _ = writeln!(s, "1 0.5 1.0\n");
     let _ = writeln!(s, "Atoms # bond\n");
     for a in 0..net.atoms() {

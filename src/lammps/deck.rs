@@ -1,1 +1,147 @@
-//! LAMMPS input decks (see the module below).
+//! LAMMPS input decks that reproduce a scene's protocol on the same network.
+//!
+//! The deck is `lammps_inputs/template/in.fracnet.template` with the scene's
+//! values filled in; it reads the data file written by [`super::data`]. One
+//! `run N` per strain step, exactly as the native engine (see
+//! [`crate::simulation`]): LAMMPS's velocity Verlet with `fix viscous`
+//! computes the native leap-frog step for step, and a new `run` starts with a
+//! half kick from the full-step velocity, as the native engine does after a
+//! measurement.
+
+use crate::config::Config;
+use crate::error::{Error, Result};
+use crate::integrate::State;
+use crate::lattice::{role, Network};
+use crate::protocol::StrainMode;
+use std::path::Path;
+
+/// The deck template, with `{{NAME}}` placeholders.
+pub const TEMPLATE: &str = include_str!("../../lammps_inputs/template/in.fracnet.template");
+
+/// File name of the input deck in a deck directory.
+pub const INPUT_FILE: &str = "in.fracnet";
+/// File name of the data file in a deck directory.
+pub const DATA_FILE: &str = "lattice.data";
+
+/// What to add to the plain deck.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct DeckOptions {
+    /// Strain steps to run; default `max_strain / increment` rounded up.
+    pub strain_steps: Option<usize>,
+    /// Dump positions (`traj.dump`, sorted by id, 17 digits) every this many MD steps.
+    pub dump_every: Option<u64>,
+}
+
+/// A generated deck: input text and data file text.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Deck {
+    /// `in.fracnet`.
+    pub input: String,
+    /// `lattice.data`.
+    pub data: String,
+}
+
+/// Number of strain steps that reach `max_strain`.
+pub fn strain_steps(cfg: &Config) -> usize {
+    (cfg.strain.max_strain / cfg.strain.increment - 1e-9).ceil() as usize
+}
+
+fn num(v: f64) -> String {
+    // Shortest text that reads back to the same f64.
+    format!("{v:?}")
+}
+
+/// Fills the template for `cfg` and the network `net` (at rest).
+pub fn generate(cfg: &Config, net: &Network, opts: &DeckOptions) -> Deck {
+    let state = State::at_rest(net.atoms());
+    let data = super::data::write_string(
+        net,
+        &state,
+        &format!("scene {} seed {}", cfg.name, cfg.seed),
+    );
+    let nsteps = opts.strain_steps.unwrap_or_else(|| strain_steps(cfg));
+    let boundary = if net.periodic_x.is_some() {
+        "p s p"
+    } else {
+        "s s p"
+    };
+    let thermostat = match cfg.thermostat.t_star {
+        Some(t) => {
+            let mobile = net.flags.iter().filter(|&&f| f & role::FROZEN == 0).count();
+            let eps_c =
+                crate::units::breaking_energy(cfg.dynamics.alpha, cfg.dynamics.break_length);
+            // E = n kT in 2D (kB = 1 in lj units): kT = T* eps_c / n_mobile.
+            let kt = t * eps_c / mobile.max(1) as f64;
+            format!(
+                "# Langevin thermostat at T* = {t}: kT = T* eps_c / n_mobile = {kt:?}.\n\
+                 variable        kT      index {kt:?}\n\
+                 fix             thermostat mobile langevin ${{kT}} ${{kT}} {} {}\n",
+                num(cfg.thermostat.damp),
+                1 + cfg.seed % 900_000_000
+            )
+        }
+        None => String::new(),
+    };
+    let (strain_setup, displace) = match cfg.strain.mode {
+        StrainMode::Boundary => (
+            String::new(),
+            "# boundary mode: only the top clamps move.\ndisplace_atoms  top move 0.0 ${dY} 0.0 units box".to_string(),
+        ),
+        StrainMode::Affine => {
+            let y0 = net
+                .ref_y
+                .iter()
+                .zip(&net.flags)
+                .filter(|(_, &f)| f & role::CLAMP_BOTTOM != 0)
+                .map(|(y, _)| *y)
+                .fold(f64::INFINITY, f64::min);
+            (
+                format!(
+                    "\n# affine mode: every atom moves by dY (y_ref - y0) / H, y_ref its initial height.\n\
+                     fix             yref all store/state 0 y\n\
+                     variable        dyaff atom ${{dY}}*(f_yref-({}))/${{H}}\n",
+                    num(y0)
+                ),
+                "displace_atoms  all move 0.0 v_dyaff 0.0 units box".to_string(),
+            )
+        }
+    };
+    let trajectory = match opts.dump_every {
+        Some(k) => format!(
+            "\n# positions for the trajectory comparison\n\
+             dump            traj all custom {k} traj.dump id x y\n\
+             dump_modify     traj sort id format float %.17g\n"
+        ),
+        None => String::new(),
+    };
+    let input = TEMPLATE
+        .replace("{{VERSION}}", crate::VERSION)
+        .replace("{{SCENE}}", &cfg.name)
+        .replace("{{SEED}}", &cfg.seed.to_string())
+        .replace("{{DATA}}", DATA_FILE)
+        .replace("{{DT}}", &num(cfg.dynamics.dt))
+        .replace("{{N}}", &cfg.strain.steps_between.to_string())
+        .replace("{{DE}}", &num(cfg.strain.increment))
+        .replace("{{NSTEPS}}", &nsteps.to_string())
+        .replace("{{GAMMA}}", &num(cfg.dynamics.gamma))
+        .replace("{{RMAX}}", &num(cfg.dynamics.break_length))
+        .replace("{{H}}", &num(net.height))
+        .replace("{{L}}", &num(net.length))
+        .replace("{{BOUNDARY}}", boundary)
+        .replace("{{K}}", &num(0.5 * cfg.dynamics.alpha))
+        .replace("{{THERMOSTAT}}", thermostat.trim_end())
+        .replace("{{STRAIN_SETUP}}", &strain_setup)
+        .replace("{{TRAJECTORY}}", &trajectory)
+        .replace("{{DISPLACE}}", &displace);
+    Deck { input, data }
+}
+
+/// Writes `in.fracnet` and `lattice.data` into `dir` (created if needed).
+pub fn write(dir: &Path, deck: &Deck) -> Result<()> {
+    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    for (name, text) in [(INPUT_FILE, &deck.input), (DATA_FILE, &deck.data)] {
+        let p = dir.join(name);
+        std::fs::write(&p, text).map_err(|e| Error::io(&p, e))?;
+    }
+    Ok(())
+}

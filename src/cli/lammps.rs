@@ -1,0 +1,57 @@
+//! `fracnet lammps`: the LAMMPS deck of a scene.
+
+use super::SceneArgs;
+use anyhow::Result;
+use fracnet::lammps::deck::{self, DeckOptions};
+use fracnet::simulation::build_network;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Arguments of `fracnet lammps`.
+#[derive(clap::Args, Debug)]
+pub struct LammpsArgs {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// Directory for `in.fracnet` and `lattice.data`.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Overwrite a deck already there.
+    #[arg(long)]
+    pub force: bool,
+    /// Strain steps to run (default: up to the scene's max strain).
+    #[arg(long)]
+    pub strain_steps: Option<usize>,
+    /// Also dump positions every this many MD steps (traj.dump).
+    #[arg(long)]
+    pub dump_every: Option<u64>,
+}
+
+pub fn run(args: LammpsArgs) -> Result<ExitCode> {
+    let cfg = args.scene.resolve()?;
+    if !args.force && args.out.join(deck::INPUT_FILE).exists() {
+        anyhow::bail!(
+            "{} already holds a deck; pass --force to overwrite it",
+            args.out.display()
+        );
+    }
+    if args.dump_every == Some(0) {
+        anyhow::bail!("--dump-every must be at least 1");
+    }
+    let net = build_network(&cfg)?;
+    let opts = DeckOptions {
+        strain_steps: args.strain_steps,
+        dump_every: args.dump_every,
+    };
+    let d = deck::generate(&cfg, &net, &opts);
+    deck::write(&args.out, &d)?;
+    std::fs::write(args.out.join("config.toml"), cfg.to_toml())?;
+    eprintln!(
+        "wrote {}/{{{},{},config.toml}}; run it with: cd {} && lmp -in {}",
+        args.out.display(),
+        deck::INPUT_FILE,
+        deck::DATA_FILE,
+        args.out.display(),
+        deck::INPUT_FILE
+    );
+    Ok(ExitCode::SUCCESS)
+}
