@@ -53,8 +53,7 @@ pub fn native(name: &str, steps: Option<u64>, repeats: usize) -> Result<Vec<Benc
         sim.strain_step();
         let atoms = sim.net.present_atoms();
         let bonds = sim.net.count(BondState::Intact);
-        let n =
-            steps.unwrap_or_else(|| ((2.5e8 / (bonds.max(1) as f64)) as u64).clamp(10, 100_000));
+        let n = steps.unwrap_or_else(|| ((2.5e8 / (bonds.max(1) as f64)) as u64).clamp(10, 100_000));
         let mut times = Vec::with_capacity(repeats);
         sim.advance_plain(n.min(20));
         for _ in 0..repeats {
@@ -85,15 +84,7 @@ pub fn native(name: &str, steps: Option<u64>, repeats: usize) -> Result<Vec<Benc
 pub fn table(rows: &[BenchRow]) -> String {
     let mut s = format!(
         "{:<8} {:>8} {:>8} {:<10} {:<5} {:>7} {:>10} {:>10} {:>14}\n",
-        "lattice",
-        "atoms",
-        "bonds",
-        "kernel",
-        "prec",
-        "threads",
-        "ms/step",
-        "ns/bond",
-        "atom-steps/s"
+        "lattice", "atoms", "bonds", "kernel", "prec", "threads", "ms/step", "ns/bond", "atom-steps/s"
     );
     for r in rows {
         s += &format!(

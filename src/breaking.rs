@@ -46,12 +46,7 @@ pub struct Scratch {
 ///
 /// `candidates` may come in any order; they are sorted by bond id first, so
 /// the result does not depend on how the kernel found them.
-pub fn select(
-    net: &mut Network,
-    candidates: &mut Vec<Candidate>,
-    rule: BreakRule,
-    scratch: &mut Scratch,
-) -> Vec<u32> {
+pub fn select(net: &mut Network, candidates: &mut Vec<Candidate>, rule: BreakRule, scratch: &mut Scratch) -> Vec<u32> {
     if candidates.is_empty() {
         return Vec::new();
     }
@@ -78,10 +73,7 @@ pub fn select(
                 .iter()
                 .map(|c| c.bond)
                 .filter(|&b| {
-                    let (i, j) = (
-                        net.bond_i[b as usize] as usize,
-                        net.bond_j[b as usize] as usize,
-                    );
+                    let (i, j) = (net.bond_i[b as usize] as usize, net.bond_j[b as usize] as usize);
                     scratch.best_bond[i] == b && scratch.best_bond[j] == b
                 })
                 .collect();

@@ -92,10 +92,7 @@ mod tests {
             if net.bond_state[b] != BondState::Intact {
                 continue;
             }
-            let (yi, yj) = (
-                net.ref_y[net.bond_i[b] as usize],
-                net.ref_y[net.bond_j[b] as usize],
-            );
+            let (yi, yj) = (net.ref_y[net.bond_i[b] as usize], net.ref_y[net.bond_j[b] as usize]);
             if (yi < 2.75) != (yj < 2.75) {
                 net.bond_state[b] = BondState::Broken;
             }

@@ -8,11 +8,7 @@ use std::path::PathBuf;
 pub enum Error {
     /// A configuration value outside its allowed range.
     #[error("invalid value for `{key}`: {value} ({reason})")]
-    InvalidValue {
-        key: String,
-        value: String,
-        reason: String,
-    },
+    InvalidValue { key: String, value: String, reason: String },
     /// A configuration file or `--set` override that does not parse.
     #[error("cannot read the configuration {origin}: {message}")]
     Config { origin: String, message: String },
@@ -34,9 +30,7 @@ pub enum Error {
         source: std::io::Error,
     },
     /// An output directory that already holds a run.
-    #[error(
-        "{0} already exists and is not empty; pass --force to overwrite it or choose another --out"
-    )]
+    #[error("{0} already exists and is not empty; pass --force to overwrite it or choose another --out")]
     OutputExists(PathBuf),
     /// An analysis that cannot be carried out on the data it was given.
     #[error("{0}")]

@@ -36,11 +36,7 @@ pub fn fit_line(x: &[f64], y: &[f64]) -> Option<LineFit> {
     let slope = sxy / sxx;
     let intercept = my - slope * mx;
     let (slope_stderr, intercept_stderr) = if n > 2 {
-        let rss: f64 = x
-            .iter()
-            .zip(y)
-            .map(|(a, b)| (b - intercept - slope * a).powi(2))
-            .sum();
+        let rss: f64 = x.iter().zip(y).map(|(a, b)| (b - intercept - slope * a).powi(2)).sum();
         let s2 = rss / (nf - 2.0);
         ((s2 / sxx).sqrt(), (s2 * (1.0 / nf + mx * mx / sxx)).sqrt())
     } else {
@@ -132,13 +128,9 @@ pub fn failure_row(rows: &[Row], stop_fraction: f64) -> Option<usize> {
 /// Summarises the rows of a test; `None` without rows.
 pub fn outcome(rows: &[Row], range: FitRange, stop_fraction: f64) -> Option<Outcome> {
     let first = rows.first()?;
-    let peak = rows.iter().fold(first, |best, r| {
-        if r.stress_sum > best.stress_sum {
-            r
-        } else {
-            best
-        }
-    });
+    let peak = rows
+        .iter()
+        .fold(first, |best, r| if r.stress_sum > best.stress_sum { r } else { best });
     let broken = failure_row(rows, stop_fraction).map(|k| &rows[k]);
     let last = rows.last()?;
     let hi = range.end.unwrap_or(range.fraction_of_peak * peak.strain);

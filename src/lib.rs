@@ -48,6 +48,7 @@ pub mod lammps;
 pub mod lattice;
 pub mod measure;
 pub mod output;
+pub mod plot;
 pub mod protocol;
 pub mod quasistatic;
 pub mod simulation;

@@ -47,9 +47,7 @@ pub fn relax(net: &Network, state: &mut State, spring: &Harmonic, fire: &Fire) -
     const ALPHA_START: f64 = 0.1;
     const F_ALPHA: f64 = 0.99;
     let n = net.atoms();
-    let mobile: Vec<usize> = (0..n)
-        .filter(|&a| net.flags[a] & role::FROZEN == 0)
-        .collect();
+    let mobile: Vec<usize> = (0..n).filter(|&a| net.flags[a] & role::FROZEN == 0).collect();
     let (mut fx, mut fy) = (vec![0.0; n], vec![0.0; n]);
     state.vx.fill(0.0);
     state.vy.fill(0.0);
@@ -59,10 +57,7 @@ pub fn relax(net: &Network, state: &mut State, spring: &Harmonic, fire: &Fire) -
     let mut max_force = f64::INFINITY;
     for it in 0..fire.max_iter {
         spring_forces(net, state, spring, &mut fx, &mut fy);
-        max_force = mobile
-            .iter()
-            .map(|&a| fx[a].hypot(fy[a]))
-            .fold(0.0, f64::max);
+        max_force = mobile.iter().map(|&a| fx[a].hypot(fy[a])).fold(0.0, f64::max);
         if max_force < fire.force_tol {
             state.vx.fill(0.0);
             state.vy.fill(0.0);
@@ -79,11 +74,7 @@ pub fn relax(net: &Network, state: &mut State, spring: &Harmonic, fire: &Fire) -
             ff += fx[a] * fx[a] + fy[a] * fy[a];
         }
         if p > 0.0 {
-            let scale = if ff > 0.0 {
-                alpha * (vv / ff).sqrt()
-            } else {
-                0.0
-            };
+            let scale = if ff > 0.0 { alpha * (vv / ff).sqrt() } else { 0.0 };
             for &a in &mobile {
                 state.vx[a] = (1.0 - alpha) * state.vx[a] + scale * fx[a];
                 state.vy[a] = (1.0 - alpha) * state.vy[a] + scale * fy[a];

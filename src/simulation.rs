@@ -16,8 +16,7 @@ use crate::config::{Config, KernelChoice};
 use crate::error::{Error, Result};
 use crate::failure::{self, FitRange, Outcome};
 use crate::integrate::{
-    self, bond_list::BondListKernel, lattice_kernel::LatticeKernel, Dynamics, Kernel, Langevin,
-    State,
+    self, bond_list::BondListKernel, lattice_kernel::LatticeKernel, Dynamics, Kernel, Langevin, State,
 };
 use crate::lattice::{notch, porosity, role, Network, Triangular};
 use crate::measure::{self, Row};
@@ -168,25 +167,16 @@ impl Simulation {
     /// Runs `n` MD steps; `kick_first` gives the first one a half kick (the
     /// velocities are then full-step ones). Returns the kinetic energies at
     /// the integer steps asked for by `want_ke(k)` (k = 0..n, step index).
-    fn advance(
-        &mut self,
-        n: u64,
-        kick_first: bool,
-        mut want_ke: impl FnMut(u64) -> bool,
-    ) -> (usize, f64, usize) {
+    fn advance(&mut self, n: u64, kick_first: bool, mut want_ke: impl FnMut(u64) -> bool) -> (usize, f64, usize) {
         let dt = self.dynamics.dt;
         let (mut broken, mut ke_sum, mut ke_count) = (0, 0.0, 0);
         for k in 0..n {
             let kick = if kick_first && k == 0 { 0.5 * dt } else { dt };
             // The first step's velocities are already full-step: its KE comes from the state.
             let ke_here = want_ke(k) && !(kick_first && k == 0);
-            let report = self.kernel.step(
-                &mut self.net,
-                &mut self.state,
-                &self.dynamics,
-                kick,
-                ke_here,
-            );
+            let report = self
+                .kernel
+                .step(&mut self.net, &mut self.state, &self.dynamics, kick, ke_here);
             if let Some(e) = report.kinetic_energy {
                 ke_sum += e;
                 ke_count += 1;

@@ -52,11 +52,7 @@ fn a_bond_breaks_just_above_the_threshold_and_never_below() {
             let mut k = BondListKernel::new(&net);
             // Both atoms are clamps: the step moves nothing and checks the bond.
             let r = k.step(&mut net, &mut s, &d, d.dt, false);
-            assert_eq!(
-                !r.broken.is_empty(),
-                breaks,
-                "rule {rule:?}, length {stretch}"
-            );
+            assert_eq!(!r.broken.is_empty(), breaks, "rule {rule:?}, length {stretch}");
             assert_eq!(net.bond_state[0] == BondState::Broken, breaks);
         }
     }
@@ -76,11 +72,7 @@ fn broken_bonds_never_reform_and_exert_no_force() {
     let d = dyn_with(BreakRule::All);
     let mut k = LatticeKernel::new(&net).unwrap();
     let r = k.step(&mut net, &mut s, &d, d.dt, false);
-    assert!(
-        r.broken.contains(&((3 * lat.index(3, 1)) as u32)),
-        "{:?}",
-        r.broken
-    );
+    assert!(r.broken.contains(&((3 * lat.index(3, 1)) as u32)), "{:?}", r.broken);
     // Bring the atom back: the bond stays broken, and the dynamics is
     // bit for bit that of a lattice that never had the bond.
     let b = 3 * lat.index(3, 1);
@@ -137,13 +129,7 @@ fn lammps_rule_breaks_one_bond_per_atom_per_step_on_a_stretched_chain() {
     assert_eq!(per_step, expected);
     // The paper's rule breaks them all at once.
     let mut net = chain(n);
-    let r = BondListKernel::new(&net).step(
-        &mut net,
-        &mut s.clone(),
-        &dyn_with(BreakRule::All),
-        0.01,
-        false,
-    );
+    let r = BondListKernel::new(&net).step(&mut net, &mut s.clone(), &dyn_with(BreakRule::All), 0.01, false);
     assert_eq!(r.broken.len(), n - 1);
 }
 

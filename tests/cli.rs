@@ -21,13 +21,7 @@ fn run_quick_writes_the_run_directory() {
     let o = fracnet(tmp.path(), &["run", "quick", "--out", "r", "--quiet"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let dir = tmp.path().join("r");
-    for f in [
-        "config.toml",
-        "steps.csv",
-        "summary.json",
-        "final.state",
-        "breaks.csv",
-    ] {
+    for f in ["config.toml", "steps.csv", "summary.json", "final.state", "breaks.csv"] {
         assert!(dir.join(f).is_file(), "missing {f}");
     }
     let summary: serde_json::Value =
@@ -50,15 +44,10 @@ fn run_quick_writes_the_run_directory() {
     ] {
         assert!(summary.get(key).is_some(), "summary.json lacks {key}");
     }
-    assert_eq!(
-        summary["failed"], true,
-        "the quick scene must fail: {summary}"
-    );
+    assert_eq!(summary["failed"], true, "the quick scene must fail: {summary}");
     let steps = std::fs::read_to_string(dir.join("steps.csv")).unwrap();
     let header = steps.lines().next().unwrap();
-    assert!(header.starts_with(
-        "strain_step,md_step,strain,stress_top,stress_bottom,stress_sum,kinetic_energy,t_star"
-    ));
+    assert!(header.starts_with("strain_step,md_step,strain,stress_top,stress_bottom,stress_sum,kinetic_energy,t_star"));
     assert_eq!(
         steps.lines().count() - 1,
         summary["strain_steps"].as_u64().unwrap() as usize
@@ -116,14 +105,8 @@ fn bad_input_gets_one_clear_line_and_a_non_zero_exit() {
     .unwrap();
     std::fs::write(tmp.path().join("nan.toml"), "[dynamics]\ndt = nan\n").unwrap();
     let cases: [(&[&str], &str); 8] = [
-        (
-            &["run", "--set", "lattice.porosity=1.0"],
-            "lattice.porosity",
-        ),
-        (
-            &["run", "--set", "lattice.porosity=-0.1"],
-            "lattice.porosity",
-        ),
+        (&["run", "--set", "lattice.porosity=1.0"], "lattice.porosity"),
+        (&["run", "--set", "lattice.porosity=-0.1"], "lattice.porosity"),
         (&["run", "--set", "dynamics.dt=0"], "dynamics.dt"),
         (&["run", "--set", "dynamics.dt=-0.01"], "dynamics.dt"),
         (&["run", "--set", "dynamics.dt=nan"], "dynamics.dt"),
@@ -136,11 +119,7 @@ fn bad_input_gets_one_clear_line_and_a_non_zero_exit() {
         let err = stderr(&o);
         assert!(!o.status.success(), "{args:?} succeeded");
         assert!(err.contains(needle), "{args:?}: {err}");
-        assert_eq!(
-            err.trim().lines().count(),
-            1,
-            "{args:?}: not one line: {err}"
-        );
+        assert_eq!(err.trim().lines().count(), 1, "{args:?}: not one line: {err}");
         assert!(!err.contains("panicked"), "{args:?}: {err}");
     }
     let o = fracnet(tmp.path(), &["run", "no-such-scene"]);
@@ -156,9 +135,6 @@ fn scenes_lists_every_built_in_scene() {
     assert!(o.status.success());
     let out = String::from_utf8_lossy(&o.stdout);
     for name in ["quick", "paper", "paper-cold", "paper-intact"] {
-        assert!(
-            out.lines().any(|l| l.starts_with(name)),
-            "{name} missing from:\n{out}"
-        );
+        assert!(out.lines().any(|l| l.starts_with(name)), "{name} missing from:\n{out}");
     }
 }

@@ -5,8 +5,7 @@
 use fracnet::bond::Harmonic;
 use fracnet::config::{Config, KernelChoice};
 use fracnet::integrate::{
-    bond_list::BondListKernel, lattice_kernel::LatticeKernel, potential_energy, spring_forces,
-    Dynamics, Kernel, State,
+    bond_list::BondListKernel, lattice_kernel::LatticeKernel, potential_energy, spring_forces, Dynamics, Kernel, State,
 };
 use fracnet::lattice::{porosity, role, Network, Triangular};
 use fracnet::simulation::{dynamics, Simulation};
@@ -87,20 +86,11 @@ fn undamped(d: &mut Dynamics) {
     d.break_length = 1e9; // nothing breaks
 }
 
-fn total_energy(
-    net: &Network,
-    s: &State,
-    k: &mut dyn Kernel,
-    d: &Dynamics,
-    net_mut: &mut Network,
-) -> f64 {
+fn total_energy(net: &Network, s: &State, k: &mut dyn Kernel, d: &Dynamics, net_mut: &mut Network) -> f64 {
     // E at an integer step: potential at x(t) + kinetic from the full-step
     // velocity, which the next step reports.
     let mut probe = s.clone();
-    let ke = k
-        .step(net_mut, &mut probe, d, d.dt, true)
-        .kinetic_energy
-        .unwrap();
+    let ke = k.step(net_mut, &mut probe, d, d.dt, true).kinetic_energy.unwrap();
     ke + potential_energy(net, s, &SPRING)
 }
 

@@ -32,13 +32,7 @@ fn periodic_lattice_under_uniaxial_strain_gives_c22() {
     let net = lat.build(0);
     let mut state = State::at_rest(net.atoms());
     let eps = 1e-4;
-    apply_strain(
-        &net,
-        &mut state,
-        StrainMode::Affine,
-        eps,
-        &strain_weights(&net),
-    );
+    apply_strain(&net, &mut state, StrainMode::Affine, eps, &strain_weights(&net));
     let ratio = top_stress(&net, &state) / eps / C22;
     // The affine state is the exact equilibrium of a Bravais lattice; the only
     // departure from C22 is the nonlinearity of the bond geometry, O(eps) = 1e-4.
@@ -67,10 +61,7 @@ fn periodic_lattice_relaxes_to_c22_from_a_boundary_step() {
     // In boundary mode both clamp rows move rigidly, although the clamps of
     // odd columns sit half a spacing off the even ones: a boundary layer of a
     // few rows that stiffens the sample by O(1/H). It must vanish as 1/H.
-    let (r21, r41) = (
-        periodic_boundary_static_ratio(21),
-        periodic_boundary_static_ratio(41),
-    );
+    let (r21, r41) = (periodic_boundary_static_ratio(21), periodic_boundary_static_ratio(41));
     // Within the 0.5% the specification asks of a laterally uniform lattice at ny = 41.
     assert!((r41 - 1.0).abs() < 5e-3, "ny = 41: {r41}");
     // 1/H scaling: doubling H (20 -> 40) halves the excess; 20% slack covers
@@ -130,14 +121,8 @@ fn free_sided_128x48_static_slope_matches_the_linear_solve() {
     let slope = top_stress(&net, &state) / eps;
     // SPEC gives 1.2513 (4 digits); the nonlinearity at eps = 1e-4 is 1e-4.
     // 1% is the bound the specification asks for; the 0.1% check shows how close it is.
-    assert!(
-        (slope / FREE_128X48_TOP - 1.0).abs() < 1e-2,
-        "slope {slope}"
-    );
-    assert!(
-        (slope / FREE_128X48_TOP - 1.0).abs() < 1e-3,
-        "slope {slope}"
-    );
+    assert!((slope / FREE_128X48_TOP - 1.0).abs() < 1e-2, "slope {slope}");
+    assert!((slope / FREE_128X48_TOP - 1.0).abs() < 1e-3, "slope {slope}");
 }
 
 #[test]
@@ -156,10 +141,7 @@ fn free_sided_128x48_damped_md_slope_matches_the_linear_solve() {
     // gamma = 0.15 is near critical for the slowest stretching mode
     // (omega ~ 0.07); 400 time units leave its amplitude below 1e-3.
     let slope = row.stress_top / 1e-4;
-    assert!(
-        (slope / FREE_128X48_TOP - 1.0).abs() < 1e-2,
-        "slope {slope}"
-    );
+    assert!((slope / FREE_128X48_TOP - 1.0).abs() < 1e-2, "slope {slope}");
     // The sum convention doubles it (SPEC: 2.5026).
     assert!(
         (row.stress_sum / 1e-4 / 2.5026 - 1.0).abs() < 1e-2,

@@ -48,17 +48,9 @@ fn the_same_seed_gives_the_same_lattice_and_different_seeds_differ() {
     let c = build_network(&small(12)).unwrap();
     assert_eq!(a.bond_state, b.bond_state);
     assert_ne!(a.bond_state, c.bond_state);
-    let differing = a
-        .bond_state
-        .iter()
-        .zip(&c.bond_state)
-        .filter(|(x, y)| x != y)
-        .count();
+    let differing = a.bond_state.iter().zip(&c.bond_state).filter(|(x, y)| x != y).count();
     // Independent draws at c = 0.2 differ on 2 c (1 - c) = 32% of the bonds.
-    assert!(
-        differing > a.loaded_bonds() / 5,
-        "only {differing} bonds differ"
-    );
+    assert!(differing > a.loaded_bonds() / 5, "only {differing} bonds differ");
 }
 
 #[test]

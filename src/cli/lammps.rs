@@ -24,6 +24,9 @@ pub struct LammpsArgs {
     /// Also dump positions every this many MD steps (traj.dump).
     #[arg(long)]
     pub dump_every: Option<u64>,
+    /// Relax every strain step by `minimize` instead of MD (the static limit).
+    #[arg(long)]
+    pub minimize: bool,
 }
 
 pub fn run(args: LammpsArgs) -> Result<ExitCode> {
@@ -41,6 +44,7 @@ pub fn run(args: LammpsArgs) -> Result<ExitCode> {
     let opts = DeckOptions {
         strain_steps: args.strain_steps,
         dump_every: args.dump_every,
+        minimize: args.minimize,
     };
     let d = deck::generate(&cfg, &net, &opts);
     deck::write(&args.out, &d)?;

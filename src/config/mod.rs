@@ -301,11 +301,7 @@ impl Config {
         let l = &self.lattice;
         if l.file.is_none() {
             if l.nx < 2 {
-                return Err(Error::invalid(
-                    "lattice.nx",
-                    l.nx,
-                    "needs at least 2 columns",
-                ));
+                return Err(Error::invalid("lattice.nx", l.nx, "needs at least 2 columns"));
             }
             if l.ny < 3 {
                 return Err(Error::invalid(
@@ -344,20 +340,12 @@ impl Config {
             }
         }
         if !(finite("lattice.porosity", l.porosity)? >= 0.0 && l.porosity < 1.0) {
-            return Err(Error::invalid(
-                "lattice.porosity",
-                l.porosity,
-                "must lie in [0, 1)",
-            ));
+            return Err(Error::invalid("lattice.porosity", l.porosity, "must lie in [0, 1)"));
         }
         let d = &self.dynamics;
         positive("dynamics.dt", d.dt)?;
         if finite("dynamics.gamma", d.gamma)? < 0.0 {
-            return Err(Error::invalid(
-                "dynamics.gamma",
-                d.gamma,
-                "must not be negative",
-            ));
+            return Err(Error::invalid("dynamics.gamma", d.gamma, "must not be negative"));
         }
         positive("dynamics.alpha", d.alpha)?;
         if finite("dynamics.break_length", d.break_length)? <= 1.0 {
@@ -370,23 +358,13 @@ impl Config {
         let s = &self.strain;
         positive("strain.increment", s.increment)?;
         if s.steps_between == 0 {
-            return Err(Error::invalid(
-                "strain.steps_between",
-                0,
-                "must be at least 1",
-            ));
+            return Err(Error::invalid("strain.steps_between", 0, "must be at least 1"));
         }
         positive("strain.max_strain", s.max_strain)?;
         if !(finite("strain.ke_window", s.ke_window)? > 0.0 && s.ke_window <= 1.0) {
-            return Err(Error::invalid(
-                "strain.ke_window",
-                s.ke_window,
-                "must lie in (0, 1]",
-            ));
+            return Err(Error::invalid("strain.ke_window", s.ke_window, "must lie in (0, 1]"));
         }
-        if !(finite("strain.stop_stress_fraction", s.stop_stress_fraction)? >= 0.0
-            && s.stop_stress_fraction < 1.0)
-        {
+        if !(finite("strain.stop_stress_fraction", s.stop_stress_fraction)? >= 0.0 && s.stop_stress_fraction < 1.0) {
             return Err(Error::invalid(
                 "strain.stop_stress_fraction",
                 s.stop_stress_fraction,
@@ -399,19 +377,11 @@ impl Config {
         positive("thermostat.damp", self.thermostat.damp)?;
         let m = &self.measure;
         if finite("measure.fit_start", m.fit_start)? < 0.0 {
-            return Err(Error::invalid(
-                "measure.fit_start",
-                m.fit_start,
-                "must not be negative",
-            ));
+            return Err(Error::invalid("measure.fit_start", m.fit_start, "must not be negative"));
         }
         if let Some(e) = m.fit_end {
             if finite("measure.fit_end", e)? <= m.fit_start {
-                return Err(Error::invalid(
-                    "measure.fit_end",
-                    e,
-                    "must exceed measure.fit_start",
-                ));
+                return Err(Error::invalid("measure.fit_end", e, "must exceed measure.fit_start"));
             }
         }
         if !(finite("measure.fit_fraction", m.fit_fraction)? > 0.0 && m.fit_fraction <= 1.0) {

@@ -15,9 +15,7 @@ pub fn apply_overrides(cfg: &Config, sets: &[String]) -> Result<Config> {
             origin: format!("override `{set}`"),
             message,
         };
-        let (key, raw) = set
-            .split_once('=')
-            .ok_or_else(|| bad("expected KEY=VALUE".into()))?;
+        let (key, raw) = set.split_once('=').ok_or_else(|| bad("expected KEY=VALUE".into()))?;
         let key = key.trim();
         let raw = raw.trim();
         let value = toml::from_str::<toml::Table>(&format!("v = {raw}"))
@@ -66,9 +64,6 @@ mod tests {
         let err = apply_overrides(&base, &["lattice.porosity=1.5".into()])
             .unwrap_err()
             .to_string();
-        assert!(
-            err.contains("lattice.porosity") && err.contains("[0, 1)"),
-            "{err}"
-        );
+        assert!(err.contains("lattice.porosity") && err.contains("[0, 1)"), "{err}");
     }
 }

@@ -4,19 +4,21 @@ use super::Config;
 use crate::error::{Error, Result};
 
 /// Name and one-line description of each built-in scene.
-pub const SCENES: [(&str, &str); 4] = [
+pub const SCENES: [(&str, &str); 6] = [
     (
         "quick",
         "128 x 64 porous (c = 0.1) notched lattice, N = 2000: fails in seconds (default)",
     ),
     (
+        "small",
+        "64 x 32 intact notched lattice, LAMMPS breaking rule, de = 0.002, N = 4000: the deterministic cross-check",
+    ),
+    ("small-porous", "as small with c = 0.2: the cross-check over seeds"),
+    (
         "paper",
         "1024 x 201, c = 0.3, notch 50, N = 1e5: the paper's T* ~ 80 test",
     ),
-    (
-        "paper-cold",
-        "as paper with N = 1e6: the paper's T* ~ 8 test",
-    ),
+    ("paper-cold", "as paper with N = 1e6: the paper's T* ~ 8 test"),
     ("paper-intact", "as paper with c = 0: the intact lattice"),
 ];
 
@@ -38,6 +40,17 @@ pub(super) fn build(name: &str) -> Result<Config> {
             c.lattice.notch = 16;
             c.strain.steps_between = 2000;
             c.measure.fit_start = 0.002;
+        }
+        "small" | "small-porous" => {
+            c.lattice.nx = 64;
+            c.lattice.ny = 32;
+            c.lattice.porosity = if name == "small" { 0.0 } else { 0.2 };
+            c.lattice.notch = 8;
+            c.dynamics.breaking = crate::breaking::BreakRule::Lammps;
+            c.strain.increment = 0.002;
+            c.strain.steps_between = 4000;
+            c.strain.max_strain = 0.08;
+            c.measure.fit_start = 0.004;
         }
         "paper" => {}
         "paper-cold" => c.strain.steps_between = 1_000_000,

@@ -28,14 +28,7 @@ impl BondListKernel {
 }
 
 impl Kernel for BondListKernel {
-    fn step(
-        &mut self,
-        net: &mut Network,
-        s: &mut State,
-        d: &Dynamics,
-        kick: f64,
-        want_ke: bool,
-    ) -> StepReport {
+    fn step(&mut self, net: &mut Network, s: &mut State, d: &Dynamics, kick: f64, want_ke: bool) -> StepReport {
         spring_forces(net, s, &d.spring, &mut self.fx, &mut self.fy);
         let dt = d.dt;
         let mut ke = 0.0;

@@ -72,11 +72,7 @@ impl LatticeKernel {
             }
             damped_column[c] = d;
         }
-        let mobile = net
-            .flags
-            .iter()
-            .map(|&f| u8::from(f & role::FROZEN == 0))
-            .collect();
+        let mobile = net.flags.iter().map(|&f| u8::from(f & role::FROZEN == 0)).collect();
         let zeros = || vec![0.0; ny];
         let mut k = LatticeKernel {
             lat,
@@ -252,15 +248,7 @@ impl LatticeKernel {
             &mut self.bx,
             &mut self.by,
         );
-        Self::scatter(
-            &mut self.fcur,
-            &mut self.fnext,
-            &self.bx,
-            &self.by,
-            0,
-            s1,
-            n1,
-        );
+        Self::scatter(&mut self.fcur, &mut self.fnext, &self.bx, &self.by, 0, s1, n1);
         // -30 deg: (r, r - s2) of the next column.
         let s2 = Triangular::s2(c);
         let n2 = ny - s2;
@@ -275,27 +263,11 @@ impl LatticeKernel {
             &mut self.bx,
             &mut self.by,
         );
-        Self::scatter(
-            &mut self.fcur,
-            &mut self.fnext,
-            &self.bx,
-            &self.by,
-            s2,
-            0,
-            n2,
-        );
+        Self::scatter(&mut self.fcur, &mut self.fnext, &self.bx, &self.by, s2, 0, n2);
     }
 
     #[inline(always)]
-    fn scatter(
-        fi: &mut [Vec<f64>; 2],
-        fj: &mut [Vec<f64>; 2],
-        bx: &[f64],
-        by: &[f64],
-        oi: usize,
-        oj: usize,
-        n: usize,
-    ) {
+    fn scatter(fi: &mut [Vec<f64>; 2], fj: &mut [Vec<f64>; 2], bx: &[f64], by: &[f64], oi: usize, oj: usize, n: usize) {
         let [fix, fiy] = fi;
         let [fjx, fjy] = fj;
         for (f, b) in fix[oi..oi + n].iter_mut().zip(&bx[..n]) {
@@ -366,14 +338,7 @@ impl LatticeKernel {
 }
 
 impl Kernel for LatticeKernel {
-    fn step(
-        &mut self,
-        net: &mut Network,
-        s: &mut State,
-        d: &Dynamics,
-        kick: f64,
-        want_ke: bool,
-    ) -> StepReport {
+    fn step(&mut self, net: &mut Network, s: &mut State, d: &Dynamics, kick: f64, want_ke: bool) -> StepReport {
         let nx = self.lat.nx;
         let periodic = self.lat.periodic_x;
         let alpha = d.spring.alpha;

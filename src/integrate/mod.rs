@@ -155,13 +155,7 @@ pub trait Kernel: Send {
 /// Spring forces on every atom at the current positions (no damping, no
 /// noise), summed bond by bond in id order. Used by the bond-list kernel and
 /// by the measurements.
-pub fn spring_forces(
-    net: &Network,
-    state: &State,
-    spring: &Harmonic,
-    fx: &mut [f64],
-    fy: &mut [f64],
-) {
+pub fn spring_forces(net: &Network, state: &State, spring: &Harmonic, fx: &mut [f64], fy: &mut [f64]) {
     fx.fill(0.0);
     fy.fill(0.0);
     for b in 0..net.slots() {

@@ -61,12 +61,8 @@ pub fn write_string(net: &Network, state: &State, title: &str) -> String {
     let ys = (0..net.atoms())
         .filter(|&a| ids[a] > 0)
         .map(|a| net.ref_y[a] + state.uy[a]);
-    let (xmin, xmax) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
-        (lo.min(x), hi.max(x))
-    });
-    let (ymin, ymax) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), y| {
-        (lo.min(y), hi.max(y))
-    });
+    let (xmin, xmax) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| (lo.min(x), hi.max(x)));
+    let (ymin, ymax) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), y| (lo.min(y), hi.max(y)));
     let (xlo, xhi) = match net.periodic_x {
         Some(l) => (
             -0.5 * crate::units::COLUMN_SPACING,
@@ -75,16 +71,9 @@ pub fn write_string(net: &Network, state: &State, title: &str) -> String {
         None => (xmin - 1.0, xmax + 1.0),
     };
     let mut s = String::with_capacity(64 * (atoms + bonds) + 512);
-    let periodic = if net.periodic_x.is_some() {
-        " periodic_x"
-    } else {
-        ""
-    };
+    let periodic = if net.periodic_x.is_some() { " periodic_x" } else { "" };
     let _ = writeln!(s, "fracnet {title}{periodic}\n");
-    let _ = writeln!(
-        s,
-        "{atoms} atoms\n{bonds} bonds\n4 atom types\n1 bond types\n"
-    );
+    let _ = writeln!(s, "{atoms} atoms\n{bonds} bonds\n4 atom types\n1 bond types\n");
     let _ = writeln!(s, "{xlo:.17e} {xhi:.17e} xlo xhi");
     let _ = writeln!(s, "{:.17e} {:.17e} ylo yhi", ymin - 1.0, ymax + 1.0);
     let _ = writeln!(s, "-0.5 0.5 zlo zhi\n");
@@ -157,11 +146,7 @@ pub fn parse(text: &str, path: &Path) -> Result<Network> {
             k += 1;
             continue;
         }
-        if words[0]
-            .chars()
-            .next()
-            .is_some_and(|c| c.is_ascii_alphabetic())
-        {
+        if words[0].chars().next().is_some_and(|c| c.is_ascii_alphabetic()) {
             break;
         }
         let num = |w: &str| {
@@ -219,27 +204,23 @@ pub fn parse(text: &str, path: &Path) -> Result<Network> {
                 }
                 let t = int(w[2])? as u32;
                 if !(1..=4).contains(&t) {
-                    return Err(err(path, line_no, format!("atom type {t} is not 1 (mobile), 2 (damped), 3 (bottom clamp) or 4 (top clamp)")));
+                    return Err(err(
+                        path,
+                        line_no,
+                        format!("atom type {t} is not 1 (mobile), 2 (damped), 3 (bottom clamp) or 4 (top clamp)"),
+                    ));
                 }
                 atoms.push((int(w[0])?, t, real(w[3])?, real(w[4])?, line_no));
             }
             "Bonds" => {
                 if w.len() < 4 {
-                    return Err(err(
-                        path,
-                        line_no,
-                        "a bond line needs `id type atom1 atom2`",
-                    ));
+                    return Err(err(path, line_no, "a bond line needs `id type atom1 atom2`"));
                 }
                 bonds.push((int(w[2])?, int(w[3])?, line_no));
             }
             "Bond Coeffs" => {
                 if w.len() < 3 {
-                    return Err(err(
-                        path,
-                        line_no,
-                        "a harmonic bond coefficient line needs `type K r0`",
-                    ));
+                    return Err(err(path, line_no, "a harmonic bond coefficient line needs `type K r0`"));
                 }
                 rest_of_type.insert(int(w[0])?, real(w[2])?);
             }

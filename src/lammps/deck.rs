@@ -30,6 +30,9 @@ pub struct DeckOptions {
     pub strain_steps: Option<usize>,
     /// Dump positions (`traj.dump`, sorted by id, 17 digits) every this many MD steps.
     pub dump_every: Option<u64>,
+    /// Relax each strain step by energy minimisation (`minimize`, force
+    /// tolerance 1e-13) instead of N MD steps: the static limit.
+    pub minimize: bool,
 }
 
 /// A generated deck: input text and data file text.
@@ -54,22 +57,13 @@ fn num(v: f64) -> String {
 /// Fills the template for `cfg` and the network `net` (at rest).
 pub fn generate(cfg: &Config, net: &Network, opts: &DeckOptions) -> Deck {
     let state = State::at_rest(net.atoms());
-    let data = super::data::write_string(
-        net,
-        &state,
-        &format!("scene {} seed {}", cfg.name, cfg.seed),
-    );
+    let data = super::data::write_string(net, &state, &format!("scene {} seed {}", cfg.name, cfg.seed));
     let nsteps = opts.strain_steps.unwrap_or_else(|| strain_steps(cfg));
-    let boundary = if net.periodic_x.is_some() {
-        "p s p"
-    } else {
-        "s s p"
-    };
+    let boundary = if net.periodic_x.is_some() { "p s p" } else { "s s p" };
     let thermostat = match cfg.thermostat.t_star {
         Some(t) => {
             let mobile = net.flags.iter().filter(|&&f| f & role::FROZEN == 0).count();
-            let eps_c =
-                crate::units::breaking_energy(cfg.dynamics.alpha, cfg.dynamics.break_length);
+            let eps_c = crate::units::breaking_energy(cfg.dynamics.alpha, cfg.dynamics.break_length);
             // E = n kT in 2D (kB = 1 in lj units): kT = T* eps_c / n_mobile.
             let kt = t * eps_c / mobile.max(1) as f64;
             format!(
@@ -133,6 +127,14 @@ pub fn generate(cfg: &Config, net: &Network, opts: &DeckOptions) -> Deck {
         .replace("{{STRAIN_SETUP}}", &strain_setup)
         .replace("{{TRAJECTORY}}", &trajectory)
         .replace("{{DISPLACE}}", &displace);
+    let input = if opts.minimize {
+        input.replace(
+            "run             ${N} post no",
+            "# static limit: relax to the energy minimum with the clamps held.\nminimize        0.0 1.0e-13 100000 1000000",
+        )
+    } else {
+        input
+    };
     Deck { input, data }
 }
 

@@ -110,10 +110,7 @@ impl Network {
 
     /// Number of atoms present (not removed by the notch).
     pub fn present_atoms(&self) -> usize {
-        self.flags
-            .iter()
-            .filter(|&&f| f & role::REMOVED == 0)
-            .count()
+        self.flags.iter().filter(|&&f| f & role::REMOVED == 0).count()
     }
 
     /// Number of atoms with a given role bit.

@@ -72,10 +72,7 @@ mod tests {
         for b in 0..net.slots() {
             let (i, j) = (net.bond_i[b] as usize, net.bond_j[b] as usize);
             if net.flags[i] & role::REMOVED != 0 || net.flags[j] & role::REMOVED != 0 {
-                assert!(matches!(
-                    net.bond_state[b],
-                    BondState::Notch | BondState::Absent
-                ));
+                assert!(matches!(net.bond_state[b], BondState::Notch | BondState::Absent));
             }
         }
     }

@@ -179,10 +179,7 @@ mod tests {
             let dy = net.ref_y[j] - net.ref_y[i];
             // The sites are exact multiples of sqrt(3)/2 and 1/2: 1e-15 is rounding.
             assert!(((dx * dx + dy * dy).sqrt() - 1.0).abs() < 1e-15, "bond {b}");
-            assert!(
-                (dx - net.bond_rest[b][0]).abs() < 1e-15
-                    && (dy - net.bond_rest[b][1]).abs() < 1e-15
-            );
+            assert!((dx - net.bond_rest[b][0]).abs() < 1e-15 && (dy - net.bond_rest[b][1]).abs() < 1e-15);
         }
         // Bulk atoms have 6 neighbours: 3 nx ny - (nx) vertical ends - 2 (ny) right
         // column - (nx - 1) missing diagonals at the top/bottom edges.
@@ -210,10 +207,6 @@ mod tests {
                 assert_eq!(degree[lat.index(c, r)], 6, "atom ({c},{r})");
             }
         }
-        assert_eq!(
-            net.count_role(role::DAMPED),
-            0,
-            "no damped border when periodic"
-        );
+        assert_eq!(net.count_role(role::DAMPED), 0, "no damped border when periodic");
     }
 }

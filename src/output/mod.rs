@@ -79,11 +79,7 @@ impl Summary {
             md_steps: sim.state.step,
             strain_steps: sim.rows.len(),
             wall_seconds,
-            stop_reason: if outcome.failed {
-                "failure"
-            } else {
-                "max_strain"
-            },
+            stop_reason: if outcome.failed { "failure" } else { "max_strain" },
             outcome,
         })
     }
@@ -111,10 +107,7 @@ impl RunDir {
     /// writes `config.toml`.
     pub fn create(path: &Path, force: bool, config_toml: &str) -> Result<RunDir> {
         if path.is_file() {
-            return Err(Error::io(
-                path,
-                std::io::Error::other("is a file, not a directory"),
-            ));
+            return Err(Error::io(path, std::io::Error::other("is a file, not a directory")));
         }
         if path.is_dir() {
             let non_empty = std::fs::read_dir(path)
@@ -133,8 +126,7 @@ impl RunDir {
         let cfg = path.join("config.toml");
         std::fs::write(&cfg, config_toml).map_err(|e| Error::io(&cfg, e))?;
         let steps_path = path.join("steps.csv");
-        let steps =
-            csv::Writer::from_path(&steps_path).map_err(|e| Error::io(&steps_path, e.into()))?;
+        let steps = csv::Writer::from_path(&steps_path).map_err(|e| Error::io(&steps_path, e.into()))?;
         Ok(RunDir {
             path: path.to_path_buf(),
             steps,
@@ -149,9 +141,7 @@ impl RunDir {
     /// Appends a row to `steps.csv` and flushes it.
     pub fn write_row(&mut self, row: &Row) -> Result<()> {
         let p = self.path.join("steps.csv");
-        self.steps
-            .serialize(row)
-            .map_err(|e| Error::io(&p, e.into()))?;
+        self.steps.serialize(row).map_err(|e| Error::io(&p, e.into()))?;
         self.steps.flush().map_err(|e| Error::io(&p, e))
     }
 
@@ -172,12 +162,7 @@ impl RunDir {
             let text = serde_json::to_string_pretty(s).expect("a summary always serialises");
             std::fs::write(&p, text + "\n").map_err(|e| Error::io(&p, e))?;
         }
-        state::write(
-            &self.path.join("final.state"),
-            &sim.net,
-            &sim.state,
-            sim.strain(),
-        )
+        state::write(&self.path.join("final.state"), &sim.net, &sim.state, sim.strain())
     }
 }
 

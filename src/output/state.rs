@@ -124,9 +124,7 @@ pub fn write(path: &Path, net: &Network, state: &State, strain: f64) -> Result<(
     let mut out = serde_json::to_vec(&header).expect("a header always serialises");
     out.push(b'\n');
     out.reserve(n * 49 + m * 17);
-    for v in [
-        &state.ux, &state.uy, &state.vx, &state.vy, &net.ref_x, &net.ref_y,
-    ] {
+    for v in [&state.ux, &state.uy, &state.vx, &state.vy, &net.ref_x, &net.ref_y] {
         f64s(v, &mut out);
     }
     out.extend_from_slice(&net.flags);
@@ -154,8 +152,7 @@ pub fn read(path: &Path) -> Result<Snapshot> {
     let mut r = std::io::BufReader::new(file);
     let mut line = String::new();
     r.read_line(&mut line).map_err(|e| Error::io(path, e))?;
-    let h: Header = serde_json::from_str(&line)
-        .map_err(|e| bad(1, &format!("not a fracnet state header ({e})")))?;
+    let h: Header = serde_json::from_str(&line).map_err(|e| bad(1, &format!("not a fracnet state header ({e})")))?;
     if h.format != "fracnet-state" || h.version != 1 {
         return Err(bad(1, "not a fracnet state file of version 1"));
     }
@@ -187,10 +184,7 @@ pub fn read(path: &Path) -> Result<Snapshot> {
     let (bond_i, bond_j) = (u(m)?, u(m)?);
     let bond_state = take(m)?
         .iter()
-        .map(|&c| {
-            BondState::from_code(c)
-                .ok_or_else(|| bad(2, &format!("bond state code {c} is not 0-4")))
-        })
+        .map(|&c| BondState::from_code(c).ok_or_else(|| bad(2, &format!("bond state code {c} is not 0-4"))))
         .collect::<Result<Vec<_>>>()?;
     let general = h.lattice.is_none();
     let rest_length = if general {

@@ -1,0 +1,146 @@
+//! PNG plots: stress-strain overlays, log-log fits. Drawn with plotters into
+//! a memory buffer with an embedded font (DejaVu Sans, see
+//! `assets/fonts/DejaVu-LICENSE`), so the output does not depend on the
+//! fonts a machine has.
+
+use crate::error::{Error, Result};
+use plotters::prelude::*;
+use std::path::Path;
+use std::sync::Once;
+
+static FONT: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
+static REGISTER: Once = Once::new();
+
+/// How a series is drawn.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mark {
+    /// A polyline.
+    Line,
+    /// Dots.
+    Points,
+}
+
+/// One data series.
+#[derive(Clone, Debug)]
+pub struct Series {
+    /// Legend text.
+    pub label: String,
+    /// (x, y) points.
+    pub points: Vec<(f64, f64)>,
+    /// Line or dots.
+    pub mark: Mark,
+}
+
+/// A figure with axes and series. With `log_axes`, the data are plotted as
+/// log10 x against log10 y and the axis labels say so.
+#[derive(Clone, Debug)]
+pub struct Figure {
+    /// Title.
+    pub title: String,
+    /// x axis label.
+    pub x_label: String,
+    /// y axis label.
+    pub y_label: String,
+    /// Plot log10 of both coordinates.
+    pub log_axes: bool,
+    /// The series.
+    pub series: Vec<Series>,
+}
+
+const COLORS: [RGBColor; 6] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(255, 127, 14),
+    RGBColor(148, 103, 189),
+    RGBColor(0, 0, 0),
+];
+
+fn draw_err<E: std::fmt::Debug>(path: &Path, e: E) -> Error {
+    Error::io(path, std::io::Error::other(format!("cannot draw the plot: {e:?}")))
+}
+
+/// Draws `fig` as a `width` x `height` PNG at `path`.
+pub fn write_png(fig: &Figure, path: &Path, width: u32, height: u32) -> Result<()> {
+    REGISTER.call_once(|| {
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
+    });
+    let tr = |v: f64| if fig.log_axes { v.log10() } else { v };
+    let series: Vec<(usize, &Series, Vec<(f64, f64)>)> = fig
+        .series
+        .iter()
+        .enumerate()
+        .map(|(k, s)| {
+            let pts = s
+                .points
+                .iter()
+                .filter(|(x, y)| !fig.log_axes || (*x > 0.0 && *y > 0.0))
+                .map(|&(x, y)| (tr(x), tr(y)))
+                .filter(|(x, y)| x.is_finite() && y.is_finite())
+                .collect();
+            (k, s, pts)
+        })
+        .collect();
+    let all = series.iter().flat_map(|(_, _, p)| p.iter());
+    let (mut x0, mut x1, mut y0, mut y1) = all.fold(
+        (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY),
+        |(a, b, c, d), &(x, y)| (a.min(x), b.max(x), c.min(y), d.max(y)),
+    );
+    if !(x0 < x1) {
+        (x0, x1) = (x0.min(0.0) - 1.0, x1.max(0.0) + 1.0);
+    }
+    if !(y0 < y1) {
+        (y0, y1) = (y0.min(0.0) - 1.0, y1.max(0.0) + 1.0);
+    }
+    let (dx, dy) = (0.05 * (x1 - x0), 0.05 * (y1 - y0));
+    let mut buf = vec![0u8; (width * height * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, (width, height)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| draw_err(path, e))?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(&fig.title, ("sans-serif", 20))
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(70)
+            .build_cartesian_2d((x0 - dx)..(x1 + dx), (y0 - dy)..(y1 + dy))
+            .map_err(|e| draw_err(path, e))?;
+        let (xl, yl) = if fig.log_axes {
+            (format!("log10 {}", fig.x_label), format!("log10 {}", fig.y_label))
+        } else {
+            (fig.x_label.clone(), fig.y_label.clone())
+        };
+        chart
+            .configure_mesh()
+            .x_desc(xl)
+            .y_desc(yl)
+            .label_style(("sans-serif", 14))
+            .draw()
+            .map_err(|e| draw_err(path, e))?;
+        for (k, s, pts) in &series {
+            let color = COLORS[k % COLORS.len()];
+            let drawn = match s.mark {
+                Mark::Line => chart.draw_series(LineSeries::new(pts.iter().copied(), color.stroke_width(2))),
+                Mark::Points => chart.draw_series(pts.iter().map(|&p| Circle::new(p, 3, color.filled()))),
+            }
+            .map_err(|e| draw_err(path, e))?;
+            drawn
+                .label(s.label.clone())
+                .legend(move |(x, y)| Rectangle::new([(x, y - 4), (x + 16, y + 4)], color.filled()));
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 14))
+            .draw()
+            .map_err(|e| draw_err(path, e))?;
+        root.present().map_err(|e| draw_err(path, e))?;
+    }
+    let file = std::fs::File::create(path).map_err(|e| Error::io(path, e))?;
+    let mut enc = png::Encoder::new(std::io::BufWriter::new(file), width, height);
+    enc.set_color(png::ColorType::Rgb);
+    enc.set_depth(png::BitDepth::Eight);
+    let mut w = enc.write_header().map_err(|e| draw_err(path, e))?;
+    w.write_image_data(&buf).map_err(|e| draw_err(path, e))?;
+    Ok(())
+}

@@ -1,0 +1,389 @@
+//! The two engines on the same lattice, compared.
+//!
+//! For each seed: the native run to failure, then the generated deck on
+//! LAMMPS for as many strain steps (plus a few, so that LAMMPS may fail a
+//! little later), with positions dumped at every strain step. Compared:
+//!
+//! 1. positions at the strain steps before the first break;
+//! 2. the stiffness (slope of `stress_sum`) over the native fit range, and
+//!    the top and bottom stresses before the first break;
+//! 3. T* per strain step before the first break, and its mean over the run;
+//! 4. eps at sigma_max, sigma_max, eps_max and broken bonds. LAMMPS reports
+//!    no connectivity, so failure is judged by the stress rule in both
+//!    engines (stress back to `stop_stress_fraction` of its peak);
+//! 5. wall time per MD step of each engine;
+//! 6. with `mpi`, the same deck on K ranks against the serial LAMMPS run.
+
+use crate::lammps_run::{read_dump, Lammps, LammpsRow};
+use anyhow::Result;
+use fracnet::config::Config;
+use fracnet::failure::{self, FitRange, Outcome};
+use fracnet::lammps::{data::atom_ids, deck};
+use fracnet::measure::Row;
+use fracnet::simulation::Simulation;
+use serde::Serialize;
+use std::path::Path;
+use std::time::Instant;
+
+/// One comparison with its figure and tolerance.
+#[derive(Clone, Debug, Serialize)]
+pub struct Check {
+    /// What is compared.
+    pub name: String,
+    /// The measured figure (a difference, or a value against a reference).
+    pub figure: f64,
+    /// The bound it must stay within.
+    pub tolerance: f64,
+    /// Whether it did.
+    pub passed: bool,
+    /// How the figure is defined.
+    pub note: String,
+}
+
+impl Check {
+    /// `|value / reference - 1| <= tol`.
+    pub fn relative(name: &str, value: f64, reference: f64, tol: f64) -> Check {
+        let figure = (value / reference - 1.0).abs();
+        Check {
+            name: name.into(),
+            figure,
+            tolerance: tol,
+            passed: figure <= tol,
+            note: format!("value {value:.6e}, reference {reference:.6e}, relative difference"),
+        }
+    }
+
+    /// `figure <= tol` for an already computed difference.
+    pub fn bound(name: &str, figure: f64, tol: f64, note: &str) -> Check {
+        Check {
+            name: name.into(),
+            figure,
+            tolerance: tol,
+            passed: figure <= tol,
+            note: note.into(),
+        }
+    }
+}
+
+/// One engine's run of one seed.
+#[derive(Clone, Debug, Serialize)]
+pub struct EngineRun {
+    /// "fracnet", "LAMMPS" or "LAMMPS mpirun -np K".
+    pub engine: String,
+    /// Rows, stresses per unit length (LAMMPS totals converted).
+    pub rows: Vec<Row>,
+    /// Outcome by the stress rule.
+    pub outcome: Outcome,
+    /// Milliseconds per MD step (LAMMPS: its loop time, setup excluded).
+    pub ms_per_step: f64,
+    /// Strain steps run before the first break.
+    pub rows_before_break: usize,
+}
+
+/// Everything about one seed.
+#[derive(Clone, Debug, Serialize)]
+pub struct SeedRun {
+    /// The seed.
+    pub seed: u64,
+    /// Native run.
+    pub native: EngineRun,
+    /// Serial LAMMPS run.
+    pub lammps: EngineRun,
+    /// MPI LAMMPS run, if asked for.
+    pub mpi: Option<EngineRun>,
+    /// Largest position difference native vs LAMMPS before the first break.
+    pub trajectory_max_dev: f64,
+    /// Frames compared.
+    pub trajectory_frames: usize,
+    /// Largest position difference serial vs MPI LAMMPS before the first break.
+    pub mpi_trajectory_max_dev: Option<f64>,
+}
+
+fn outcome_of(cfg: &Config, rows: &[Row]) -> Outcome {
+    let m = &cfg.measure;
+    let range = FitRange {
+        start: m.fit_start,
+        end: m.fit_end,
+        fraction_of_peak: m.fit_fraction,
+    };
+    failure::outcome(rows, range, cfg.strain.stop_stress_fraction).expect("a run has rows")
+}
+
+/// Converts LAMMPS totals to rows in fracnet's convention, cut at the stress-rule failure.
+fn lammps_rows(cfg: &Config, length: f64, rows: &[LammpsRow]) -> Vec<Row> {
+    let eps_c = fracnet::units::breaking_energy(cfg.dynamics.alpha, cfg.dynamics.break_length);
+    let mut out: Vec<Row> = Vec::new();
+    let mut prev_broken = 0;
+    for r in rows {
+        let (st, sb, ss) = fracnet::measure::stresses(r.top_force, r.bottom_force, length);
+        out.push(Row {
+            strain_step: r.strain_step,
+            md_step: r.md_step,
+            strain: r.strain,
+            stress_top: st,
+            stress_bottom: sb,
+            stress_sum: ss,
+            kinetic_energy: r.kinetic_energy,
+            t_star: r.kinetic_energy / eps_c,
+            kinetic_energy_mean: r.kinetic_energy,
+            t_star_mean: r.kinetic_energy / eps_c,
+            broken_total: r.broken_total,
+            broken_step: r.broken_total - prev_broken,
+            connected: true,
+            wall_seconds: 0.0,
+        });
+        prev_broken = r.broken_total;
+        if failure::failure_row(&out, cfg.strain.stop_stress_fraction).is_some() {
+            break;
+        }
+    }
+    out
+}
+
+fn before_break(rows: &[Row]) -> usize {
+    rows.iter().take_while(|r| r.broken_total == 0).count()
+}
+
+/// Largest |difference| between positions by LAMMPS id, at the MD steps of
+/// `steps`, minimum image along a periodic x.
+fn max_dev(
+    a: &[(u64, Vec<f64>, Vec<f64>)],
+    b: &[(u64, Vec<f64>, Vec<f64>)],
+    steps: &[u64],
+    period: Option<f64>,
+) -> (f64, usize) {
+    let mut worst: f64 = 0.0;
+    let mut frames = 0;
+    for &s in steps {
+        let (Some(fa), Some(fb)) = (a.iter().find(|f| f.0 == s), b.iter().find(|f| f.0 == s)) else {
+            continue;
+        };
+        frames += 1;
+        for k in 0..fa.1.len().min(fb.1.len()) {
+            let mut dx = fa.1[k] - fb.1[k];
+            if let Some(l) = period {
+                dx -= l * (dx / l).round();
+            }
+            worst = worst.max(dx.abs()).max((fa.2[k] - fb.2[k]).abs());
+        }
+    }
+    (worst, frames)
+}
+
+/// Runs one seed on both engines (and MPI LAMMPS with `mpi = Some(K)`).
+pub fn run_seed(cfg: &Config, lmp: &Lammps, dir: &Path, mpi: Option<usize>) -> Result<SeedRun> {
+    const EXTRA_STEPS: usize = 3;
+    // Native run, with positions at every strain step before the first break.
+    let mut sim = Simulation::new(cfg)?;
+    let ids = atom_ids(&sim.net);
+    let present: Vec<usize> = (0..sim.net.atoms()).filter(|&a| ids[a] > 0).collect();
+    let mut frames = Vec::new();
+    let mut md_seconds = 0.0;
+    while !sim.finished() {
+        let t = Instant::now();
+        let row = sim.strain_step();
+        md_seconds += t.elapsed().as_secs_f64();
+        if row.broken_total == 0 {
+            let x = present.iter().map(|&a| sim.net.ref_x[a] + sim.state.ux[a]).collect();
+            let y = present.iter().map(|&a| sim.net.ref_y[a] + sim.state.uy[a]).collect();
+            frames.push((row.md_step, x, y));
+        }
+    }
+    let mut native_rows = sim.rows.clone();
+    for r in native_rows.iter_mut() {
+        r.connected = true; // judged by the stress rule, like LAMMPS
+    }
+    if let Some(k) = failure::failure_row(&native_rows, cfg.strain.stop_stress_fraction) {
+        native_rows.truncate(k + 1);
+    }
+    let native = EngineRun {
+        engine: "fracnet".into(),
+        outcome: outcome_of(cfg, &native_rows),
+        rows_before_break: before_break(&native_rows),
+        rows: native_rows,
+        ms_per_step: md_seconds * 1e3 / sim.state.step as f64,
+    };
+    // LAMMPS on the same network.
+    let nsteps = sim.rows.len() + EXTRA_STEPS;
+    let net = fracnet::simulation::build_network(cfg)?;
+    let d = deck::generate(
+        cfg,
+        &net,
+        &deck::DeckOptions {
+            strain_steps: Some(nsteps),
+            dump_every: Some(cfg.strain.steps_between),
+            minimize: false,
+        },
+    );
+    let run_lammps = |sub: &str, ranks: usize| -> Result<(EngineRun, Vec<(u64, Vec<f64>, Vec<f64>)>)> {
+        let d_dir = dir.join(sub);
+        deck::write(&d_dir, &d)?;
+        let run = lmp.run(&d_dir, ranks, nsteps)?;
+        let rows = lammps_rows(cfg, net.length, &run.rows);
+        let frames = read_dump(&d_dir.join("traj.dump"))?
+            .into_iter()
+            .map(|f| (f.step, f.x, f.y))
+            .collect();
+        let engine = if ranks > 1 {
+            format!("LAMMPS mpirun -np {ranks}")
+        } else {
+            "LAMMPS".into()
+        };
+        Ok((
+            EngineRun {
+                engine,
+                outcome: outcome_of(cfg, &rows),
+                rows_before_break: before_break(&rows),
+                rows,
+                ms_per_step: run.loop_seconds * 1e3 / run.loop_steps.max(1) as f64,
+            },
+            frames,
+        ))
+    };
+    let (lammps, lframes) = run_lammps("lammps", 1)?;
+    let common = native.rows_before_break.min(lammps.rows_before_break);
+    let steps: Vec<u64> = native.rows[..common].iter().map(|r| r.md_step).collect();
+    let (trajectory_max_dev, trajectory_frames) = max_dev(&frames, &lframes, &steps, net.periodic_x);
+    let (mpi_run, mpi_trajectory_max_dev) = match mpi {
+        Some(k) if k > 1 => {
+            let (m, mframes) = run_lammps(&format!("lammps-np{k}"), k)?;
+            let common = lammps.rows_before_break.min(m.rows_before_break);
+            let steps: Vec<u64> = lammps.rows[..common].iter().map(|r| r.md_step).collect();
+            let dev = max_dev(&lframes, &mframes, &steps, net.periodic_x).0;
+            (Some(m), Some(dev))
+        }
+        _ => (None, None),
+    };
+    Ok(SeedRun {
+        seed: cfg.seed,
+        native,
+        lammps,
+        mpi: mpi_run,
+        trajectory_max_dev,
+        trajectory_frames,
+        mpi_trajectory_max_dev,
+    })
+}
+
+/// Largest relative difference of a row quantity over the first `n` rows.
+fn max_rel(a: &[Row], b: &[Row], n: usize, f: impl Fn(&Row) -> f64) -> f64 {
+    a.iter()
+        .zip(b)
+        .take(n)
+        .map(|(x, y)| ((f(x) - f(y)) / f(y)).abs())
+        .fold(0.0, f64::max)
+}
+
+fn mean_se(v: &[f64]) -> (f64, f64) {
+    let n = v.len() as f64;
+    let m = v.iter().sum::<f64>() / n;
+    if v.len() < 2 {
+        return (m, 0.0);
+    }
+    let var = v.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / (n - 1.0);
+    (m, (var / n).sqrt())
+}
+
+/// The checks over all seeds.
+pub fn checks(cfg: &Config, runs: &[SeedRun]) -> Vec<Check> {
+    let mut out = Vec::new();
+    let de = cfg.strain.increment;
+    for r in runs {
+        let s = r.seed;
+        // 1e-9: the two integrators do the same arithmetic in a different
+        // order (LAMMPS kicks twice by dt/2), so positions of size ~100 agree
+        // to a few ulps per step, growing slowly over the steps compared.
+        out.push(Check::bound(
+            &format!("seed {s}: positions before the first break"),
+            r.trajectory_max_dev,
+            1e-9,
+            &format!(
+                "largest |x_fracnet - x_LAMMPS| over {} strain-step frames",
+                r.trajectory_frames
+            ),
+        ));
+        let n = r.native.rows_before_break.min(r.lammps.rows_before_break);
+        // Same reason, relative: 1e-8 leaves room for stresses that are
+        // differences of large opposite bond forces.
+        out.push(Check::bound(
+            &format!("seed {s}: T* per strain step before the first break"),
+            max_rel(&r.native.rows, &r.lammps.rows, n, |x| x.t_star),
+            1e-8,
+            &format!("largest relative difference over {n} strain steps"),
+        ));
+        out.push(Check::bound(
+            &format!("seed {s}: stress_sum per strain step before the first break"),
+            max_rel(&r.native.rows, &r.lammps.rows, n, |x| x.stress_sum),
+            1e-8,
+            &format!("largest relative difference over {n} strain steps"),
+        ));
+        if let (Some(m), Some(dev)) = (&r.mpi, r.mpi_trajectory_max_dev) {
+            let n = r.lammps.rows_before_break.min(m.rows_before_break);
+            out.push(Check::bound(
+                &format!("seed {s}: {} positions vs serial before the first break", m.engine),
+                dev,
+                1e-9,
+                "domain decomposition changes the summation order only",
+            ));
+            out.push(Check::bound(
+                &format!("seed {s}: {} T* vs serial before the first break", m.engine),
+                max_rel(&r.lammps.rows, &m.rows, n, |x| x.t_star),
+                1e-8,
+                &format!("largest relative difference over {n} strain steps"),
+            ));
+            out.push(Check::bound(
+                &format!("seed {s}: {} eps_max vs serial", m.engine),
+                (r.lammps.outcome.eps_max - m.outcome.eps_max).abs(),
+                de + 1e-12,
+                "within one strain step",
+            ));
+        }
+    }
+    // Quantities after the first break: dynamics there amplifies rounding
+    // (ties of the breaking rule, chaotic crack paths), so they are compared
+    // as means over seeds against their combined standard error, with a floor
+    // of one strain step for strains and the tolerances below otherwise.
+    let stat = |name: &str, f: &dyn Fn(&EngineRun) -> f64, floor: f64, what: &str| -> Check {
+        let a: Vec<f64> = runs.iter().map(|r| f(&r.native)).collect();
+        let b: Vec<f64> = runs.iter().map(|r| f(&r.lammps)).collect();
+        let ((ma, sa), (mb, sb)) = (mean_se(&a), mean_se(&b));
+        let tol = floor + 2.0 * (sa * sa + sb * sb).sqrt();
+        Check::bound(name, (ma - mb).abs(), tol, &format!("|mean fracnet - mean LAMMPS| over {} seeds: {ma:.6} vs {mb:.6}; tolerance {what} + 2 combined standard errors", runs.len()))
+    };
+    let mean_sigma = runs.iter().map(|r| r.native.outcome.sigma_max).sum::<f64>() / runs.len() as f64;
+    let mean_broken = runs.iter().map(|r| r.native.outcome.broken_bonds as f64).sum::<f64>() / runs.len() as f64;
+    let mean_t = runs.iter().map(|r| r.native.outcome.t_star_mean).sum::<f64>() / runs.len() as f64;
+    let mean_k = runs.iter().map(|r| r.native.outcome.stiffness).sum::<f64>() / runs.len() as f64;
+    out.push(stat(
+        "stiffness (slope of stress_sum)",
+        &|e| e.outcome.stiffness,
+        0.02 * mean_k.abs(),
+        "2% of the stiffness",
+    ));
+    out.push(stat(
+        "eps at sigma_max",
+        &|e| e.outcome.eps_at_sigma_max,
+        de + 1e-12,
+        "one strain step",
+    ));
+    out.push(stat("eps_max", &|e| e.outcome.eps_max, de + 1e-12, "one strain step"));
+    out.push(stat(
+        "sigma_max",
+        &|e| e.outcome.sigma_max,
+        0.05 * mean_sigma,
+        "5% of sigma_max",
+    ));
+    out.push(stat(
+        "broken bonds",
+        &|e| e.outcome.broken_bonds as f64,
+        0.15 * mean_broken,
+        "15% of the count",
+    ));
+    out.push(stat(
+        "mean T* over the run",
+        &|e| e.outcome.t_star_mean,
+        0.05 * mean_t,
+        "5% of T*",
+    ));
+    out
+}
