@@ -109,14 +109,16 @@ fn mean_std(v: impl Iterator<Item = f64> + Clone) -> (f64, f64) {
 }
 
 /// Index of the first row at which the sample has failed: no intact path
-/// joins the clamps, or, past the peak, `stress_sum <= stop_fraction * peak`.
+/// joins the clamps, or, once bonds have broken and past the peak,
+/// `stress_sum <= stop_fraction * peak` (without the breaking condition the
+/// stress oscillations of the first strain steps would pass for a failure).
 pub fn failure_row(rows: &[Row], stop_fraction: f64) -> Option<usize> {
     let mut peak = f64::NEG_INFINITY;
     for (k, r) in rows.iter().enumerate() {
         if !r.connected {
             return Some(k);
         }
-        let past_peak = peak > 0.0 && r.stress_sum < peak;
+        let past_peak = peak > 0.0 && r.stress_sum < peak && r.broken_total > 0;
         if stop_fraction > 0.0 && past_peak && r.stress_sum <= stop_fraction * peak {
             return Some(k);
         }

@@ -203,6 +203,7 @@ pub fn run_seed(cfg: &Config, lmp: &Lammps, dir: &Path, mpi: Option<usize>) -> R
         rows: native_rows,
         ms_per_step: md_seconds * 1e3 / sim.state.step as f64,
     };
+    let (native_failed, native_len) = (native.outcome.failed, native.rows.len());
     // LAMMPS on the same network.
     let nsteps = sim.rows.len() + EXTRA_STEPS;
     let net = fracnet::simulation::build_network(cfg)?;
@@ -219,7 +220,11 @@ pub fn run_seed(cfg: &Config, lmp: &Lammps, dir: &Path, mpi: Option<usize>) -> R
         let d_dir = dir.join(sub);
         deck::write(&d_dir, &d)?;
         let run = lmp.run(&d_dir, ranks, nsteps)?;
-        let rows = lammps_rows(cfg, net.length, &run.rows);
+        let mut rows = lammps_rows(cfg, net.length, &run.rows);
+        if !native_failed {
+            // The native run stopped at the maximum strain: compare the same range.
+            rows.truncate(native_len);
+        }
         let frames = read_dump(&d_dir.join("traj.dump"))?
             .into_iter()
             .map(|f| (f.step, f.x, f.y))

@@ -1,0 +1,85 @@
+//! The CI regression against real LAMMPS: the elastic constants of both
+//! engines against their analytic values, and `validate` on the small scenes.
+//!
+//! Without `lmp` these tests say that they were skipped; with
+//! `FRACNET_REQUIRE_LAMMPS` set (as `.ci/run` does) a missing LAMMPS fails them.
+
+use std::process::Command;
+use validate::lammps_run::Lammps;
+
+fn lammps() -> Option<Lammps> {
+    match Lammps::find() {
+        Ok(l) => Some(l),
+        Err(e) if std::env::var_os("FRACNET_REQUIRE_LAMMPS").is_some() => panic!("FRACNET_REQUIRE_LAMMPS is set: {e}"),
+        Err(e) => {
+            eprintln!("SKIPPED (no LAMMPS): {e}");
+            None
+        }
+    }
+}
+
+#[test]
+fn elastic_constants_of_both_engines_match_the_analytic_values() {
+    let Some(lmp) = lammps() else { return };
+    let tmp = tempfile::tempdir().unwrap();
+    let checks = validate::elastic::checks(&lmp, tmp.path()).unwrap();
+    assert_eq!(checks.len(), 4);
+    for c in &checks {
+        assert!(c.passed, "{c:?}");
+    }
+}
+
+fn validate(args: &[&str]) -> (bool, String) {
+    let tmp = tempfile::tempdir().unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_validate"))
+        .args(args)
+        .arg("--out")
+        .arg(tmp.path().join("r"))
+        .output()
+        .unwrap();
+    let report = std::fs::read_to_string(tmp.path().join("r/report.md")).unwrap_or_default();
+    let text = format!(
+        "{}\n{}\n{report}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(
+        tmp.path().join("r/report.json").is_file() && tmp.path().join("r/stress_strain.png").is_file(),
+        "{text}"
+    );
+    (o.status.success(), text)
+}
+
+#[test]
+fn validate_passes_on_the_deterministic_small_scene_serial_and_mpi() {
+    if lammps().is_none() {
+        return;
+    }
+    let (ok, text) = validate(&["small", "--mpi", "2"]);
+    assert!(ok, "{text}");
+    assert!(
+        text.contains("positions before the first break") && text.contains("mpirun -np 2"),
+        "{text}"
+    );
+}
+
+#[test]
+fn validate_passes_over_seeds_on_the_porous_scene() {
+    if lammps().is_none() {
+        return;
+    }
+    let (ok, text) = validate(&["small-porous", "--seeds", "2", "--set", "strain.max_strain=0.05"]);
+    assert!(ok, "{text}");
+}
+
+#[test]
+fn validate_reports_a_missing_lammps_in_one_sentence() {
+    let o = Command::new(env!("CARGO_BIN_EXE_validate"))
+        .args(["small"])
+        .env("LAMMPS_BIN", "/nonexistent/lmp")
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("LAMMPS_BIN") && err.trim().lines().count() == 1, "{err}");
+}
