@@ -4,17 +4,24 @@
 //! between the clamped rows (`ny - 1` on the lattice). It rises by `de` per
 //! strain step and the dynamics runs `N` steps between two increases.
 //!
-//! * [`StrainMode::Boundary`] (the paper, default): only the top clamps move,
-//!   by `de H`; the interior answers dynamically, and the wave each step
-//!   launches is the source of the residual kinetic energy (the temperature).
-//! * [`StrainMode::Affine`]: every atom moves by `de H w_a` with `w_a =
-//!   (y_a - y_0) / H` its [`strain_weights`] (y_a its reference height, y_0
-//!   that of the lowest bottom clamp): a uniform strain of the reference
-//!   lattice, clamps included. On the lattice the clamps of odd columns, half
-//!   a spacing higher, therefore move by `de/2` more than in `boundary` mode
-//!   (bottom: `de/2`, top: `de (H + 1/2)`). LAMMPS does the same with
-//!   `displace_atoms ... move` and an atom-style variable read from a file of
-//!   the weights.
+//! * [`StrainMode::Boundary`] (default): the strain "acts vertically along
+//!   the upper and lower sides" (the paper): the top clamps move up by
+//!   `de H / 2` and the bottom clamps down by as much; the interior answers
+//!   dynamically, and the wave each step launches is the source of the
+//!   residual kinetic energy (the temperature). Splitting the step keeps the
+//!   jump a bond next to a clamp takes at `de H / 2` (0.0725 on the paper's
+//!   lattice, under the 0.1 that breaks it; moving one side by 0.145 would
+//!   break every vertical bond at that clamp on the first step).
+//! * [`StrainMode::Top`]: only the top clamps move, by `de H` (SPEC section 4's
+//!   static setting; the same static state up to a rigid shift).
+//! * [`StrainMode::Affine`]: every atom moves by `de H w_a` with
+//!   `w_a = (y_a - y_mid) / H` its [`strain_weights`] (y_a its reference
+//!   height, y_mid the mid-height between the lowest bottom clamp and the
+//!   top clamps): a uniform strain of the reference lattice, clamps included.
+//!   On the lattice the clamps of even columns move as in `boundary` mode;
+//!   those of odd columns, half a spacing higher, by `de/2` more upwards.
+//!   LAMMPS does the same with `displace_atoms ... move` and an atom-style
+//!   variable of the initial heights.
 
 use crate::integrate::State;
 use crate::lattice::{role, Network};
@@ -24,15 +31,24 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum StrainMode {
-    /// Only the top clamps move.
+    /// Both clamp rows move apart, by half the step each.
     Boundary,
+    /// Only the top clamps move.
+    Top,
     /// Every atom moves in proportion to its height.
     Affine,
 }
 
 /// Fraction of `de H` that an affine strain step gives each atom:
-/// `(y_a - y_0) / H`, with y_0 the lowest reference height of a bottom clamp.
+/// `(y_a - y_mid) / H`, with `y_mid = y_0 + H/2` and y_0 the lowest reference
+/// height of a bottom clamp.
 pub fn strain_weights(net: &Network) -> Vec<f64> {
+    let ymid = mid_height(net);
+    net.ref_y.iter().map(|&y| (y - ymid) / net.height).collect()
+}
+
+/// `y_0 + H/2`, y_0 the lowest reference height of a bottom clamp.
+pub fn mid_height(net: &Network) -> f64 {
     let y0 = net
         .ref_y
         .iter()
@@ -40,7 +56,7 @@ pub fn strain_weights(net: &Network) -> Vec<f64> {
         .filter(|(_, &f)| f & role::CLAMP_BOTTOM != 0)
         .map(|(y, _)| *y)
         .fold(f64::INFINITY, f64::min);
-    net.ref_y.iter().map(|&y| (y - y0) / net.height).collect()
+    y0 + 0.5 * net.height
 }
 
 /// Applies one strain increment `de`: moves the atoms as `mode` says.
@@ -49,6 +65,15 @@ pub fn apply_strain(net: &Network, state: &mut State, mode: StrainMode, de: f64,
     let dy = de * net.height;
     match mode {
         StrainMode::Boundary => {
+            for (u, &f) in state.uy.iter_mut().zip(&net.flags) {
+                if f & role::CLAMP_TOP != 0 {
+                    *u += 0.5 * dy;
+                } else if f & role::CLAMP_BOTTOM != 0 {
+                    *u -= 0.5 * dy;
+                }
+            }
+        }
+        StrainMode::Top => {
             for (u, &f) in state.uy.iter_mut().zip(&net.flags) {
                 if f & role::CLAMP_TOP != 0 {
                     *u += dy;

@@ -188,7 +188,7 @@ fn lattice_and_bond_list_kernels_agree_to_rounding() {
     cfg.lattice.ny = 30;
     cfg.lattice.notch = 10;
     cfg.strain.steps_between = 400;
-    cfg.strain.increment = 0.004;
+    cfg.strain.increment = 0.008;
     cfg.dynamics.breaking = fracnet::breaking::BreakRule::Lammps;
     let run = |kernel| {
         let mut c = cfg.clone();
@@ -217,7 +217,7 @@ fn lattice_and_bond_list_kernels_agree_to_rounding() {
     assert_eq!(ra.broken_total, rb.broken_total);
     assert!(
         ra.broken_total > 0,
-        "the test must break bonds (strain 0.004 x 400 steps)"
+        "the test must break bonds (a jump of 0.008 x 29 / 2 = 0.116 at the clamps)"
     );
     assert!((ra.stress_sum - rb.stress_sum).abs() < 1e-10);
     assert_eq!(a.net.bond_state, b.net.bond_state);

@@ -54,7 +54,8 @@ fn the_deck_carries_the_lammps_conventions() {
         "fix             breaking all bond/break 1 1 ${rmax}",
         "thermo_modify   norm no",
         "variable        N       index 4000",
-        "displace_atoms  top move 0.0 ${dY} 0.0 units box",
+        "displace_atoms  top move 0.0 $(0.5*v_dY) 0.0 units box",
+        "displace_atoms  bottom move 0.0 $(-0.5*v_dY) 0.0 units box",
     ] {
         assert!(d.input.contains(needle), "deck lacks `{needle}`");
     }

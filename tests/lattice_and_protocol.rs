@@ -79,7 +79,7 @@ fn the_same_seed_gives_the_same_bits() {
 
 #[test]
 fn clamped_rows_move_only_by_strain_steps() {
-    for mode in [StrainMode::Boundary, StrainMode::Affine] {
+    for mode in [StrainMode::Boundary, StrainMode::Top, StrainMode::Affine] {
         let mut cfg = small(3);
         cfg.strain.mode = mode;
         let mut sim = Simulation::new(&cfg).unwrap();
@@ -94,15 +94,23 @@ fn clamped_rows_move_only_by_strain_steps() {
                 }
                 assert_eq!(sim.state.ux[a], 0.0, "a clamp moved along x");
                 assert_eq!((sim.state.vx[a], sim.state.vy[a]), (0.0, 0.0));
+                let top = f & role::CLAMP_TOP != 0;
                 let expected = match mode {
                     StrainMode::Boundary => {
-                        if f & role::CLAMP_TOP != 0 {
+                        if top {
+                            0.5 * eps * h
+                        } else {
+                            -0.5 * eps * h
+                        }
+                    }
+                    StrainMode::Top => {
+                        if top {
                             eps * h
                         } else {
                             0.0
                         }
                     }
-                    StrainMode::Affine => eps * sim.net.ref_y[a],
+                    StrainMode::Affine => eps * (sim.net.ref_y[a] - 0.5 * h),
                 };
                 // Increments are summed step by step: a few ulps of eps h ~ 0.2.
                 assert!(

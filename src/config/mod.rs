@@ -112,7 +112,7 @@ pub enum KernelChoice {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct StrainConfig {
-    /// "boundary" (only the top clamps move, default) or "affine" (every atom moves).
+    /// "boundary" (both clamp rows move apart by de H / 2, default), "top" (only the top clamps, by de H) or "affine" (every atom moves).
     pub mode: StrainMode,
     /// Strain increment de per strain step (dimensionless). Default 0.000725.
     pub increment: f64,

@@ -79,26 +79,24 @@ pub fn generate(cfg: &Config, net: &Network, opts: &DeckOptions) -> Deck {
     let (strain_setup, displace) = match cfg.strain.mode {
         StrainMode::Boundary => (
             String::new(),
-            "# boundary mode: only the top clamps move.\ndisplace_atoms  top move 0.0 ${dY} 0.0 units box".to_string(),
+            "# boundary mode: the clamp rows move apart by dY/2 each.\n\
+             displace_atoms  top move 0.0 $(0.5*v_dY) 0.0 units box\n\
+             displace_atoms  bottom move 0.0 $(-0.5*v_dY) 0.0 units box"
+                .to_string(),
         ),
-        StrainMode::Affine => {
-            let y0 = net
-                .ref_y
-                .iter()
-                .zip(&net.flags)
-                .filter(|(_, &f)| f & role::CLAMP_BOTTOM != 0)
-                .map(|(y, _)| *y)
-                .fold(f64::INFINITY, f64::min);
-            (
-                format!(
-                    "\n# affine mode: every atom moves by dY (y_ref - y0) / H, y_ref its initial height.\n\
-                     fix             yref all store/state 0 y\n\
-                     variable        dyaff atom ${{dY}}*(f_yref-({}))/${{H}}\n",
-                    num(y0)
-                ),
-                "displace_atoms  all move 0.0 v_dyaff 0.0 units box".to_string(),
-            )
-        }
+        StrainMode::Top => (
+            String::new(),
+            "# top mode: only the top clamps move.\ndisplace_atoms  top move 0.0 ${dY} 0.0 units box".to_string(),
+        ),
+        StrainMode::Affine => (
+            format!(
+                "\n# affine mode: every atom moves by dY (y_ref - y_mid) / H, y_ref its initial height.\n\
+                 fix             yref all store/state 0 y\n\
+                 variable        dyaff atom ${{dY}}*(f_yref-({}))/${{H}}\n",
+                num(crate::protocol::mid_height(net))
+            ),
+            "displace_atoms  all move 0.0 v_dyaff 0.0 units box".to_string(),
+        ),
     };
     let trajectory = match opts.dump_every {
         Some(k) => format!(

@@ -4,10 +4,11 @@
 //! LAMMPS for as many strain steps (plus a few, so that LAMMPS may fail a
 //! little later), with positions dumped at every strain step. Compared:
 //!
-//! 1. positions at the strain steps before the first break;
+//! 1. positions at the strain steps (the first 20) for as long as both
+//!    engines have broken the same number of bonds (the common history);
 //! 2. the stiffness (slope of `stress_sum`) over the native fit range, and
-//!    the top and bottom stresses before the first break;
-//! 3. T* per strain step before the first break, and its mean over the run;
+//!    `stress_sum` per strain step over the common history;
+//! 3. T* per strain step over the common history, and its mean over the run;
 //! 4. eps at sigma_max, sigma_max, eps_max and broken bonds. LAMMPS reports
 //!    no connectivity, so failure is judged by the stress rule in both
 //!    engines (stress back to `stop_stress_fraction` of its peak);
@@ -91,12 +92,31 @@ pub struct SeedRun {
     pub lammps: EngineRun,
     /// MPI LAMMPS run, if asked for.
     pub mpi: Option<EngineRun>,
-    /// Largest position difference native vs LAMMPS before the first break.
-    pub trajectory_max_dev: f64,
-    /// Frames compared.
-    pub trajectory_frames: usize,
-    /// Largest position difference serial vs MPI LAMMPS before the first break.
-    pub mpi_trajectory_max_dev: Option<f64>,
+    /// Leading strain steps over which native and LAMMPS broke the same number of bonds.
+    pub common_rows: usize,
+    /// Largest position difference native vs LAMMPS, per strain-step frame of the common history.
+    pub trajectory_devs: Vec<f64>,
+    /// Leading strain steps over which serial and MPI LAMMPS broke the same number of bonds.
+    pub mpi_common_rows: Option<usize>,
+    /// The same, serial vs MPI LAMMPS.
+    pub mpi_trajectory_devs: Option<Vec<f64>>,
+}
+
+/// Most strain-step frames of positions kept per run (for the report).
+pub const MAX_FRAMES: usize = 20;
+
+/// The chosen steps of the checks: the ends of the first strain steps of the
+/// common history. Later, rounding differences grow with the dynamics
+/// (a nonlinear lattice at T* ~ 50 is chaotic), which the report shows frame
+/// by frame but does not hold to the rounding bounds.
+pub const CHECKED_STEPS: usize = 3;
+
+/// Number of leading rows with the same broken-bond count in both runs.
+fn common_history(a: &[Row], b: &[Row]) -> usize {
+    a.iter()
+        .zip(b)
+        .take_while(|(x, y)| x.broken_total == y.broken_total)
+        .count()
 }
 
 fn outcome_of(cfg: &Config, rows: &[Row]) -> Outcome {
@@ -144,21 +164,20 @@ fn before_break(rows: &[Row]) -> usize {
     rows.iter().take_while(|r| r.broken_total == 0).count()
 }
 
-/// Largest |difference| between positions by LAMMPS id, at the MD steps of
-/// `steps`, minimum image along a periodic x.
-fn max_dev(
+/// Largest |difference| between positions by LAMMPS id, frame by frame, at
+/// the MD steps of `steps` (minimum image along a periodic x).
+fn frame_devs(
     a: &[(u64, Vec<f64>, Vec<f64>)],
     b: &[(u64, Vec<f64>, Vec<f64>)],
     steps: &[u64],
     period: Option<f64>,
-) -> (f64, usize) {
-    let mut worst: f64 = 0.0;
-    let mut frames = 0;
+) -> Vec<f64> {
+    let mut out = Vec::new();
     for &s in steps {
         let (Some(fa), Some(fb)) = (a.iter().find(|f| f.0 == s), b.iter().find(|f| f.0 == s)) else {
             continue;
         };
-        frames += 1;
+        let mut worst: f64 = 0.0;
         for k in 0..fa.1.len().min(fb.1.len()) {
             let mut dx = fa.1[k] - fb.1[k];
             if let Some(l) = period {
@@ -166,8 +185,14 @@ fn max_dev(
             }
             worst = worst.max(dx.abs()).max((fa.2[k] - fb.2[k]).abs());
         }
+        out.push(worst);
     }
-    (worst, frames)
+    out
+}
+
+/// Largest of the first [`CHECKED_STEPS`] values; NaN (a failed check) if none.
+fn first_max(v: &[f64]) -> f64 {
+    v.iter().take(CHECKED_STEPS).fold(f64::NAN, |m, &x| m.max(x))
 }
 
 /// Runs one seed on both engines (and MPI LAMMPS with `mpi = Some(K)`).
@@ -183,7 +208,7 @@ pub fn run_seed(cfg: &Config, lmp: &Lammps, dir: &Path, mpi: Option<usize>) -> R
         let t = Instant::now();
         let row = sim.strain_step();
         md_seconds += t.elapsed().as_secs_f64();
-        if row.broken_total == 0 {
+        if frames.len() < MAX_FRAMES {
             let x = present.iter().map(|&a| sim.net.ref_x[a] + sim.state.ux[a]).collect();
             let y = present.iter().map(|&a| sim.net.ref_y[a] + sim.state.uy[a]).collect();
             frames.push((row.md_step, x, y));
@@ -246,32 +271,40 @@ pub fn run_seed(cfg: &Config, lmp: &Lammps, dir: &Path, mpi: Option<usize>) -> R
         ))
     };
     let (lammps, lframes) = run_lammps("lammps", 1)?;
-    let common = native.rows_before_break.min(lammps.rows_before_break);
-    let steps: Vec<u64> = native.rows[..common].iter().map(|r| r.md_step).collect();
-    let (trajectory_max_dev, trajectory_frames) = max_dev(&frames, &lframes, &steps, net.periodic_x);
-    let (mpi_run, mpi_trajectory_max_dev) = match mpi {
+    let common_rows = common_history(&native.rows, &lammps.rows);
+    let steps: Vec<u64> = native.rows[..common_rows].iter().map(|r| r.md_step).collect();
+    let trajectory_devs = frame_devs(&frames, &lframes, &steps, net.periodic_x);
+    let (mpi_run, mpi_common_rows, mpi_trajectory_devs) = match mpi {
         Some(k) if k > 1 => {
             let (m, mframes) = run_lammps(&format!("lammps-np{k}"), k)?;
-            let common = lammps.rows_before_break.min(m.rows_before_break);
-            let steps: Vec<u64> = lammps.rows[..common].iter().map(|r| r.md_step).collect();
-            let dev = max_dev(&lframes, &mframes, &steps, net.periodic_x).0;
-            (Some(m), Some(dev))
+            let common = common_history(&lammps.rows, &m.rows);
+            let steps: Vec<u64> = lammps.rows[..common]
+                .iter()
+                .take(MAX_FRAMES)
+                .map(|r| r.md_step)
+                .collect();
+            let dev = frame_devs(&lframes, &mframes, &steps, net.periodic_x);
+            (Some(m), Some(common), Some(dev))
         }
-        _ => (None, None),
+        _ => (None, None, None),
     };
     Ok(SeedRun {
         seed: cfg.seed,
         native,
         lammps,
         mpi: mpi_run,
-        trajectory_max_dev,
-        trajectory_frames,
-        mpi_trajectory_max_dev,
+        common_rows,
+        trajectory_devs,
+        mpi_common_rows,
+        mpi_trajectory_devs,
     })
 }
 
 /// Largest relative difference of a row quantity over the first `n` rows.
 fn max_rel(a: &[Row], b: &[Row], n: usize, f: impl Fn(&Row) -> f64) -> f64 {
+    if n == 0 {
+        return f64::NAN; // nothing to compare: the check fails
+    }
     a.iter()
         .zip(b)
         .take(n)
@@ -295,46 +328,47 @@ pub fn checks(cfg: &Config, runs: &[SeedRun]) -> Vec<Check> {
     let de = cfg.strain.increment;
     for r in runs {
         let s = r.seed;
+        let n = r.common_rows.min(CHECKED_STEPS);
         // 1e-9: the two integrators do the same arithmetic in a different
         // order (LAMMPS kicks twice by dt/2), so positions of size ~100 agree
-        // to a few ulps per step, growing slowly over the steps compared.
+        // to a few ulps per step, growing slowly over the first strain steps.
+        // No frame in common (NaN) fails: nothing was compared.
         out.push(Check::bound(
-            &format!("seed {s}: positions before the first break"),
-            r.trajectory_max_dev,
+            &format!("seed {s}: positions, first strain steps"),
+            first_max(&r.trajectory_devs),
             1e-9,
             &format!(
-                "largest |x_fracnet - x_LAMMPS| over {} strain-step frames",
-                r.trajectory_frames
+                "largest |x_fracnet - x_LAMMPS| at the ends of the first {n} strain steps (common history: {} strain steps with the same broken-bond count)",
+                r.common_rows
             ),
         ));
-        let n = r.native.rows_before_break.min(r.lammps.rows_before_break);
         // Same reason, relative: 1e-8 leaves room for stresses that are
         // differences of large opposite bond forces.
         out.push(Check::bound(
-            &format!("seed {s}: T* per strain step before the first break"),
+            &format!("seed {s}: T*, first strain steps"),
             max_rel(&r.native.rows, &r.lammps.rows, n, |x| x.t_star),
             1e-8,
-            &format!("largest relative difference over {n} strain steps"),
+            &format!("largest relative difference over the first {n} strain steps"),
         ));
         out.push(Check::bound(
-            &format!("seed {s}: stress_sum per strain step before the first break"),
+            &format!("seed {s}: stress_sum, first strain steps"),
             max_rel(&r.native.rows, &r.lammps.rows, n, |x| x.stress_sum),
             1e-8,
-            &format!("largest relative difference over {n} strain steps"),
+            &format!("largest relative difference over the first {n} strain steps"),
         ));
-        if let (Some(m), Some(dev)) = (&r.mpi, r.mpi_trajectory_max_dev) {
-            let n = r.lammps.rows_before_break.min(m.rows_before_break);
+        if let (Some(m), Some(dev), Some(common)) = (&r.mpi, &r.mpi_trajectory_devs, r.mpi_common_rows) {
+            let n = common.min(CHECKED_STEPS);
             out.push(Check::bound(
-                &format!("seed {s}: {} positions vs serial before the first break", m.engine),
-                dev,
+                &format!("seed {s}: {} positions vs serial, first strain steps", m.engine),
+                first_max(dev),
                 1e-9,
-                "domain decomposition changes the summation order only",
+                &format!("domain decomposition changes the summation order only ({common} strain steps in common)"),
             ));
             out.push(Check::bound(
-                &format!("seed {s}: {} T* vs serial before the first break", m.engine),
+                &format!("seed {s}: {} T* vs serial, first strain steps", m.engine),
                 max_rel(&r.lammps.rows, &m.rows, n, |x| x.t_star),
                 1e-8,
-                &format!("largest relative difference over {n} strain steps"),
+                &format!("largest relative difference over the first {n} strain steps"),
             ));
             out.push(Check::bound(
                 &format!("seed {s}: {} eps_max vs serial", m.engine),

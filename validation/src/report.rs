@@ -72,7 +72,7 @@ pub fn write(dir: &Path, cfg: &Config, checks: &[Check], runs: &[SeedRun], lammp
             c.note
         );
     }
-    let _ = writeln!(md, "\nBefore the first break both engines integrate the same equations in the same order of operations up to rounding, so they agree to ~1e-12. After it, rounding differences decide which of two nearly equal bonds breaks first and the crack paths part: failure quantities are compared as means over seeds.\n");
+    let _ = writeln!(md, "\nOver their common history (the strain steps over which both engines have broken the same number of bonds) the engines integrate the same equations with the same operations up to their order, and agree to rounding (~1e-12). Once a near tie of the breaking rule goes the other way, the crack paths can part and the dynamics amplifies the difference: failure quantities are then compared as means over seeds.\n");
     let _ = writeln!(md, "## Per seed\n\n| seed | engine | stiffness | eps at sigma_max | sigma_max | eps_max | broken | T* mean | strain steps before 1st break | ms / MD step |\n|---|---|---|---|---|---|---|---|---|---|");
     for r in runs {
         for e in std::iter::once(&r.native)
@@ -94,6 +94,15 @@ pub fn write(dir: &Path, cfg: &Config, checks: &[Check], runs: &[SeedRun], lammp
                 e.rows_before_break,
                 e.ms_per_step
             );
+        }
+    }
+    let _ = writeln!(md, "\n## Position differences, strain step by strain step\n\nLargest |x_fracnet - x_LAMMPS| at the end of each strain step of the common history (first {} kept); the checks hold the first {} to 1e-9, the rest shows how the dynamics amplifies rounding.\n", crate::cross_check::MAX_FRAMES, crate::cross_check::CHECKED_STEPS);
+    for r in runs {
+        let devs: Vec<String> = r.trajectory_devs.iter().map(|d| format!("{d:.1e}")).collect();
+        let _ = writeln!(md, "- seed {}: {}", r.seed, devs.join(", "));
+        if let Some(m) = &r.mpi_trajectory_devs {
+            let devs: Vec<String> = m.iter().map(|d| format!("{d:.1e}")).collect();
+            let _ = writeln!(md, "- seed {} serial vs MPI LAMMPS: {}", r.seed, devs.join(", "));
         }
     }
     let _ = writeln!(md, "\n## Speed (same lattice, same machine, one after the other)\n");

@@ -58,7 +58,7 @@ fn validate_passes_on_the_deterministic_small_scene_serial_and_mpi() {
     let (ok, text) = validate(&["small", "--mpi", "2"]);
     assert!(ok, "{text}");
     assert!(
-        text.contains("positions before the first break") && text.contains("mpirun -np 2"),
+        text.contains("positions, first strain steps") && text.contains("mpirun -np 2"),
         "{text}"
     );
 }
