@@ -138,3 +138,91 @@ fn scenes_lists_every_built_in_scene() {
         assert!(out.lines().any(|l| l.starts_with(name)), "{name} missing from:\n{out}");
     }
 }
+
+#[test]
+fn analyze_reads_profiles_contours_and_run_directories() {
+    let tmp = tempfile::tempdir().unwrap();
+    let z = fracnet::analysis::synthetic::fbm(1024, 0.7, 3);
+    let text: String = std::iter::once("x,z\n".to_string())
+        .chain(z.iter().enumerate().map(|(i, v)| format!("{i},{v}\n")))
+        .collect();
+    std::fs::write(tmp.path().join("p.csv"), text).unwrap();
+    for method in ["awc", "minmax"] {
+        let o = fracnet(
+            tmp.path(),
+            &[
+                "analyze",
+                "--profile",
+                "p.csv",
+                "--method",
+                method,
+                "--json",
+                "--plot",
+                "fit.png",
+            ],
+        );
+        assert!(o.status.success(), "{}", stderr(&o));
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        let zeta = v["zeta"].as_f64().unwrap();
+        // One realisation: AWC within 0.15, min-max (reads high) within 0.25.
+        assert!((zeta - 0.7).abs() < 0.25, "{method}: {zeta}");
+        assert!(tmp.path().join("fit.png").is_file());
+    }
+    let koch: String = fracnet::analysis::synthetic::koch(6)
+        .iter()
+        .map(|p| format!("{},{}\n", p[0], p[1]))
+        .collect();
+    std::fs::write(tmp.path().join("c.csv"), koch).unwrap();
+    let o = fracnet(
+        tmp.path(),
+        &["analyze", "--contour", "c.csv", "--method", "mass", "--json"],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!((v["dimension"].as_f64().unwrap() - 1.2619).abs() < 0.03, "{v}");
+    // Bad input: one line, non-zero exit.
+    std::fs::write(tmp.path().join("bad.csv"), "x,z\n0,1\n1,nan\n").unwrap();
+    std::fs::write(tmp.path().join("empty.csv"), "").unwrap();
+    for f in ["bad.csv", "empty.csv", "missing.csv"] {
+        let o = fracnet(tmp.path(), &["analyze", "--profile", f, "--method", "awc"]);
+        assert!(
+            !o.status.success() && stderr(&o).trim().lines().count() == 1 && stderr(&o).contains(f),
+            "{f}: {}",
+            stderr(&o)
+        );
+    }
+    // A run directory of a scene that fails: profiles, roughness, cavities.
+    let o = fracnet(
+        tmp.path(),
+        &[
+            "run",
+            "small",
+            "--out",
+            "r",
+            "--quiet",
+            "--set",
+            "output.snapshot_every=5",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = fracnet(tmp.path(), &["analyze", "r"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let a: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(tmp.path().join("r/analysis/analysis.json")).unwrap()).unwrap();
+    assert!(a["zeta_awc"].as_f64().is_some(), "{}", a["profile_note"]);
+    let profiles = std::fs::read_to_string(tmp.path().join("r/analysis/profiles.csv")).unwrap();
+    assert_eq!(profiles.lines().count(), 1 + 64, "one row per column");
+    assert!(
+        a["stages"].as_array().unwrap().len() >= 2,
+        "snapshots and the final state"
+    );
+    for f in [
+        "awc.png",
+        "minmax.png",
+        "profiles.png",
+        "cavities.csv",
+        "contour_top.csv",
+    ] {
+        assert!(tmp.path().join("r/analysis").join(f).is_file(), "{f}");
+    }
+}

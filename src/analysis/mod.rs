@@ -21,5 +21,6 @@ pub mod input;
 pub mod mass;
 pub mod minmax;
 pub mod profile;
+pub mod report;
 pub mod synthetic;
 pub mod wavelet;

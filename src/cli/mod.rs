@@ -1,6 +1,7 @@
 //! Command-line interface: argument parsing and the subcommands. The work is
 //! done by the library; this is glue.
 
+mod analyze;
 mod bench;
 mod lammps;
 mod run;
@@ -61,6 +62,8 @@ enum Command {
     Show(SceneArgs),
     /// Time MD steps of the native kernels.
     Bench(bench::BenchArgs),
+    /// Crack roughness and cavities of a run, or of profile/contour files.
+    Analyze(analyze::AnalyzeArgs),
     /// Write the LAMMPS deck and data file of a scene.
     Lammps(lammps::LammpsArgs),
 }
@@ -82,5 +85,6 @@ pub fn main() -> Result<ExitCode> {
         }
         Command::Bench(args) => bench::run(args),
         Command::Lammps(args) => lammps::run(args),
+        Command::Analyze(args) => analyze::run(args),
     }
 }

@@ -7,7 +7,7 @@ use crate::error::{Error, Result};
 pub const SCENES: [(&str, &str); 6] = [
     (
         "quick",
-        "128 x 64 porous (c = 0.1) notched lattice, N = 2000: fails in seconds (default)",
+        "128 x 64 porous (c = 0.1) notched lattice, de = 0.0015, N = 8000: fails in about 20 s (default)",
     ),
     (
         "small",
@@ -38,8 +38,9 @@ pub(super) fn build(name: &str) -> Result<Config> {
             c.lattice.ny = 64;
             c.lattice.porosity = 0.1;
             c.lattice.notch = 16;
-            c.strain.steps_between = 2000;
-            c.measure.fit_start = 0.002;
+            c.strain.increment = 0.0015;
+            c.strain.steps_between = 8000;
+            c.measure.fit_start = 0.003;
         }
         "small" | "small-porous" => {
             c.lattice.nx = 64;
