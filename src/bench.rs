@@ -45,9 +45,16 @@ pub fn lattice_config(name: &str) -> Result<Config> {
 /// Times the native kernels on a lattice.
 pub fn native(name: &str, steps: Option<u64>, repeats: usize) -> Result<Vec<BenchRow>> {
     let mut rows = Vec::new();
-    for kernel in [KernelChoice::Lattice, KernelChoice::BondList] {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let mut cases = vec![(KernelChoice::Lattice, 1)];
+    if cores > 1 {
+        cases.push((KernelChoice::Lattice, cores));
+    }
+    cases.push((KernelChoice::BondList, 1));
+    for (kernel, threads) in cases {
         let mut cfg = lattice_config(name)?;
         cfg.dynamics.kernel = kernel;
+        cfg.dynamics.threads = threads;
         let mut sim = Simulation::new(&cfg)?;
         // One strain step so that the lattice is stressed and moving.
         sim.strain_step();
@@ -69,7 +76,7 @@ pub fn native(name: &str, steps: Option<u64>, repeats: usize) -> Result<Vec<Benc
             bonds,
             kernel: sim.kernel_name().to_string(),
             precision: "f64".into(),
-            threads: 1,
+            threads: sim.kernel_threads(),
             steps: n,
             ms_per_step: med * 1e3,
             ms_per_step_min: times[0] * 1e3,

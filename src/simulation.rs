@@ -111,9 +111,9 @@ impl Simulation {
     pub fn with_network(cfg: &Config, net: Network) -> Result<Self> {
         cfg.validate()?;
         let kernel: Box<dyn Kernel> = match cfg.dynamics.kernel {
-            KernelChoice::Auto => integrate::best_kernel(&net),
+            KernelChoice::Auto => integrate::best_kernel(&net, cfg.dynamics.threads),
             KernelChoice::BondList => Box::new(BondListKernel::new(&net)),
-            KernelChoice::Lattice => Box::new(LatticeKernel::new(&net).ok_or_else(|| {
+            KernelChoice::Lattice => Box::new(LatticeKernel::new(&net, cfg.dynamics.threads).ok_or_else(|| {
                 Error::invalid(
                     "dynamics.kernel",
                     "lattice",
@@ -140,6 +140,11 @@ impl Simulation {
             started: Instant::now(),
             net,
         })
+    }
+
+    /// Threads the kernel runs on.
+    pub fn kernel_threads(&self) -> usize {
+        self.kernel.threads()
     }
 
     /// Name of the kernel in use.

@@ -100,7 +100,7 @@ fn energy_is_conserved_without_damping_or_loading() {
     let cfg = Config::scene("quick").unwrap();
     let mut d = dynamics(&cfg, net.atoms());
     undamped(&mut d);
-    let mut k = LatticeKernel::new(&net).unwrap();
+    let mut k = LatticeKernel::new(&net, 1).unwrap();
     let mut net2 = net.clone();
     let e0 = total_energy(&net, &s, &mut k, &d, &mut net2);
     let mut worst: f64 = 0.0;

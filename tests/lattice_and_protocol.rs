@@ -155,3 +155,40 @@ fn the_langevin_thermostat_holds_the_asked_temperature() {
     // and the border damping takes a little. 10% covers it.
     assert!((mean / 40.0 - 1.0).abs() < 0.1, "T* = {mean}");
 }
+
+#[test]
+fn results_are_bit_identical_for_any_thread_count() {
+    // Wide enough for several strips (32 columns each), hot enough to break bonds.
+    let mut cfg = small(6);
+    cfg.lattice.nx = 160;
+    cfg.strain.increment = 0.005;
+    cfg.thermostat.t_star = Some(30.0);
+    let run = |threads| {
+        let mut c = cfg.clone();
+        c.dynamics.threads = threads;
+        let mut sim = Simulation::new(&c).unwrap();
+        let rows: Vec<_> = (0..4).map(|_| sim.strain_step()).collect();
+        (
+            sim.kernel_threads(),
+            sim.state.clone(),
+            sim.net.bond_state.clone(),
+            rows,
+        )
+    };
+    let (t1, s1, b1, r1) = run(1);
+    assert_eq!(t1, 1);
+    assert!(
+        r1.last().unwrap().broken_total > 0,
+        "the comparison should cover breaking"
+    );
+    for threads in [2, 3, 5] {
+        let (t, s, b, r) = run(threads);
+        assert_eq!(t, threads, "160 columns hold {threads} strips of 32");
+        assert_eq!(s, s1, "{threads} threads");
+        assert_eq!(b, b1);
+        for (x, y) in r.iter().zip(&r1) {
+            assert_eq!(x.kinetic_energy.to_bits(), y.kinetic_energy.to_bits());
+            assert_eq!(x.stress_sum.to_bits(), y.stress_sum.to_bits());
+        }
+    }
+}

@@ -94,6 +94,8 @@ pub struct DynamicsConfig {
     pub breaking: BreakRule,
     /// Kernel: "auto", "lattice" (fused, triangular only) or "bond-list". Default "auto".
     pub kernel: KernelChoice,
+    /// Threads of the lattice kernel (0: all cores); results do not depend on it. Default 0.
+    pub threads: usize,
 }
 
 /// Which integrator kernel runs the dynamics.
@@ -201,6 +203,7 @@ impl Default for DynamicsConfig {
             break_length: 1.1,
             breaking: BreakRule::All,
             kernel: KernelChoice::Auto,
+            threads: 0,
         }
     }
 }

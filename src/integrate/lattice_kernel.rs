@@ -14,15 +14,29 @@
 //!    atoms have both moved are tested against d*^2: the check of the next
 //!    step, done while the data are in cache.
 //!
-//! With periodic x, column 0 waits for the last column and moves at the end.
+//! **Threads.** The columns are cut into strips, one per thread. A strip
+//! reads copies of the positions of its two neighbouring columns taken before
+//! the step (halos), recomputes the diagonal bonds from the column on its
+//! left exactly as the serial sweep does (same operations, same order, hence
+//! the same bits), and leaves the check of the bonds that cross its left edge
+//! to a serial pass after the strips are done. Kinetic energies are summed
+//! per column and added in column order, candidates are sorted by bond id:
+//! the results are bit-identical for any thread count.
+//!
+//! With periodic x, column 0 waits for the last column and moves at the end
+//! (one strip only).
 
 use super::{Dynamics, Kernel, State, StepReport};
 use crate::breaking::{self, Candidate};
 use crate::lattice::triangular::DIRECTIONS;
 use crate::lattice::{role, BondState, Network, Triangular};
+use rayon::prelude::*;
+use wide::f64x4;
+
+/// Narrowest strip worth a thread, in columns.
+const MIN_STRIP: usize = 32;
 
 /// Fused leap-frog on a triangular lattice.
-#[derive(Clone, Debug)]
 pub struct LatticeKernel {
     lat: Triangular,
     /// `alive[dir][atom]`: 1 while the bond slot holds an intact bond.
@@ -31,20 +45,401 @@ pub struct LatticeKernel {
     mobile: Vec<u8>,
     /// Whether each column is damped.
     damped_column: Vec<bool>,
+    /// Strips: first column of each, plus `nx` at the end.
+    bounds: Vec<usize>,
+    workers: Vec<Worker>,
+    /// Per strip: x and y of the column left of it, then of the column right of it.
+    halos: Vec<[Vec<f64>; 4]>,
+    column_ke: Vec<f64>,
+    pool: Option<rayon::ThreadPool>,
+    candidates: Vec<Candidate>,
+    scratch: breaking::Scratch,
+}
+
+/// Work space of one strip.
+#[derive(Clone, Debug)]
+struct Worker {
     fcur: [Vec<f64>; 2],
     fnext: [Vec<f64>; 2],
     fsave: [Vec<f64>; 2],
     bx: Vec<f64>,
     by: Vec<f64>,
     candidates: Vec<Candidate>,
-    scratch: breaking::Scratch,
+}
+
+/// What a strip sees: its own columns (mutable) and the halo copies.
+struct Cols<'a> {
+    c0: usize,
+    c1: usize,
+    ny: usize,
+    ux: &'a mut [f64],
+    uy: &'a mut [f64],
+    vx: &'a mut [f64],
+    vy: &'a mut [f64],
+    /// Positions (x, y) of column c0 - 1 and c1 before the step, when they exist.
+    left: Option<[&'a [f64]; 2]>,
+    right: Option<[&'a [f64]; 2]>,
+}
+
+impl Cols<'_> {
+    fn u(&self, c: usize) -> [&[f64]; 2] {
+        let ny = self.ny;
+        if c >= self.c0 && c < self.c1 {
+            let o = (c - self.c0) * ny;
+            [&self.ux[o..o + ny], &self.uy[o..o + ny]]
+        } else if c == self.c1 {
+            self.right.expect("right halo")
+        } else {
+            self.left.expect("left halo")
+        }
+    }
+}
+
+/// Shared, read-only inputs of a step.
+struct Ctx<'a> {
+    lat: Triangular,
+    alive: &'a [Vec<u8>; 3],
+    mobile: &'a [u8],
+    damped_column: &'a [bool],
+    d: &'a Dynamics,
+    kick: f64,
+    want_ke: bool,
+    step: u64,
+}
+
+/// Forces of one block of bonds of direction `e`: `b = s r` on atom i.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn bond_block(
+    alpha: f64,
+    e: [f64; 2],
+    uxi: &[f64],
+    uyi: &[f64],
+    uxj: &[f64],
+    uyj: &[f64],
+    alive: &[u8],
+    bx: &mut [f64],
+    by: &mut [f64],
+) {
+    let n = alive.len();
+    let (uxi, uyi, uxj, uyj) = (&uxi[..n], &uyi[..n], &uxj[..n], &uyj[..n]);
+    let (bx, by) = (&mut bx[..n], &mut by[..n]);
+    // Explicit 4-wide SIMD (stable Rust, `wide`): the same IEEE operations
+    // as the scalar tail, so the results do not depend on the split.
+    const W: usize = 4;
+    let body = |k: usize, bx: &mut [f64], by: &mut [f64]| {
+        let rx = e[0] + (uxj[k] - uxi[k]);
+        let ry = e[1] + (uyj[k] - uyi[k]);
+        let len = (rx * rx + ry * ry).sqrt();
+        let s = alpha * (len - 1.0) / len;
+        let s = if alive[k] != 0 { s } else { 0.0 };
+        bx[k] = s * rx;
+        by[k] = s * ry;
+    };
+    let full = n / W * W;
+    let load = |v: &[f64], k: usize| f64x4::from(<[f64; W]>::try_from(&v[k..k + W]).expect("W values"));
+    let (ex, ey, a, one, zero) = (
+        f64x4::splat(e[0]),
+        f64x4::splat(e[1]),
+        f64x4::splat(alpha),
+        f64x4::splat(1.0),
+        f64x4::splat(0.0),
+    );
+    for k in (0..full).step_by(W) {
+        let rx = ex + (load(uxj, k) - load(uxi, k));
+        let ry = ey + (load(uyj, k) - load(uyi, k));
+        let len = (rx * rx + ry * ry).sqrt();
+        let s = a * (len - one) / len;
+        let al = &alive[k..k + W];
+        let mask = f64x4::from([al[0] as f64, al[1] as f64, al[2] as f64, al[3] as f64]).simd_ne(zero);
+        let s = mask.bitselect(s, zero);
+        bx[k..k + W].copy_from_slice(&(s * rx).to_array());
+        by[k..k + W].copy_from_slice(&(s * ry).to_array());
+    }
+    for k in full..n {
+        body(k, bx, by);
+    }
+}
+
+/// Pushes the alive bonds of one block longer than sqrt(lim2).
+#[allow(clippy::too_many_arguments)]
+fn check_block(
+    lim2: f64,
+    e: [f64; 2],
+    dir: usize,
+    first_atom: usize,
+    uxi: &[f64],
+    uyi: &[f64],
+    uxj: &[f64],
+    uyj: &[f64],
+    alive: &[u8],
+    out: &mut Vec<Candidate>,
+) {
+    let n = alive.len();
+    let (uxi, uyi, uxj, uyj) = (&uxi[..n], &uyi[..n], &uxj[..n], &uyj[..n]);
+    let r2_of = |k: usize| {
+        let rx = e[0] + (uxj[k] - uxi[k]);
+        let ry = e[1] + (uyj[k] - uyi[k]);
+        rx * rx + ry * ry
+    };
+    let mut max = 0.0f64;
+    for k in 0..n {
+        let r2 = if alive[k] != 0 { r2_of(k) } else { 0.0 };
+        max = max.max(r2);
+    }
+    if max > lim2 {
+        for k in 0..n {
+            let r2 = r2_of(k);
+            if alive[k] != 0 && r2 > lim2 {
+                out.push(Candidate {
+                    bond: (3 * (first_atom + k) + dir) as u32,
+                    r2,
+                });
+            }
+        }
+    }
+}
+
+/// Rows of the owner column and of the partner column for direction `dir`
+/// of column `c`: (owner start, partner start, count).
+#[inline]
+fn rows(dir: usize, c: usize, ny: usize) -> (usize, usize, usize) {
+    match dir {
+        0 => (0, 1, ny - 1),
+        1 => {
+            let s1 = Triangular::s1(c);
+            (0, s1, ny - s1)
+        }
+        _ => {
+            let s2 = Triangular::s2(c);
+            (s2, 0, ny - s2)
+        }
+    }
+}
+
+/// Tests the bonds `dirs` owned by column `c`, with positions `own` (column
+/// c) and `next` (the partner column of the diagonals).
+fn check_column(
+    ctx: &Ctx,
+    c: usize,
+    own: [&[f64]; 2],
+    next: Option<[&[f64]; 2]>,
+    dirs: &[usize],
+    out: &mut Vec<Candidate>,
+) {
+    let ny = ctx.lat.ny;
+    let lim2 = ctx.d.break_length * ctx.d.break_length;
+    let base = c * ny;
+    for &dir in dirs {
+        let other = if dir == 0 {
+            own
+        } else if let Some(n) = next {
+            n
+        } else {
+            continue;
+        };
+        let (oi, oj, n) = rows(dir, c, ny);
+        check_block(
+            lim2,
+            DIRECTIONS[dir],
+            dir,
+            base + oi,
+            &own[0][oi..oi + n],
+            &own[1][oi..oi + n],
+            &other[0][oj..oj + n],
+            &other[1][oj..oj + n],
+            &ctx.alive[dir][base + oi..base + oi + n],
+            out,
+        );
+    }
+}
+
+impl Worker {
+    fn new(ny: usize) -> Self {
+        let z = || vec![0.0; ny];
+        Worker {
+            fcur: [z(), z()],
+            fnext: [z(), z()],
+            fsave: [z(), z()],
+            bx: z(),
+            by: z(),
+            candidates: Vec::new(),
+        }
+    }
+
+    /// Adds the forces of the diagonal bonds owned by column `c` (positions
+    /// `own`, partner column `next`) to `fi` (column c) and `fj` (next column).
+    fn diagonals(&mut self, ctx: &Ctx, c: usize, own: [&[f64]; 2], next: [&[f64]; 2], to_own: bool) {
+        let ny = ctx.lat.ny;
+        let base = c * ny;
+        for dir in [1, 2] {
+            let (oi, oj, n) = rows(dir, c, ny);
+            bond_block(
+                ctx.d.spring.alpha,
+                DIRECTIONS[dir],
+                &own[0][oi..],
+                &own[1][oi..],
+                &next[0][oj..],
+                &next[1][oj..],
+                &ctx.alive[dir][base + oi..base + oi + n],
+                &mut self.bx,
+                &mut self.by,
+            );
+            if to_own {
+                let [fx, fy] = &mut self.fcur;
+                for (f, b) in fx[oi..oi + n].iter_mut().zip(&self.bx[..n]) {
+                    *f += b;
+                }
+                for (f, b) in fy[oi..oi + n].iter_mut().zip(&self.by[..n]) {
+                    *f += b;
+                }
+            }
+            let [fx, fy] = &mut self.fnext;
+            for (f, b) in fx[oj..oj + n].iter_mut().zip(&self.bx[..n]) {
+                *f -= b;
+            }
+            for (f, b) in fy[oj..oj + n].iter_mut().zip(&self.by[..n]) {
+                *f -= b;
+            }
+        }
+    }
+
+    /// Adds the forces of column `c`'s forward bonds to `fcur` and `fnext`.
+    fn column_forces(&mut self, ctx: &Ctx, cols: &Cols, c: usize) {
+        let ny = ctx.lat.ny;
+        let base = c * ny;
+        let own = cols.u(c);
+        bond_block(
+            ctx.d.spring.alpha,
+            DIRECTIONS[0],
+            own[0],
+            own[1],
+            &own[0][1..],
+            &own[1][1..],
+            &ctx.alive[0][base..base + ny - 1],
+            &mut self.bx,
+            &mut self.by,
+        );
+        let [fx, fy] = &mut self.fcur;
+        for r in 0..ny - 1 {
+            fx[r] += self.bx[r];
+            fy[r] += self.by[r];
+        }
+        for r in 0..ny - 1 {
+            fx[r + 1] -= self.bx[r];
+            fy[r + 1] -= self.by[r];
+        }
+        if let Some(cn) = ctx.lat.next_column(c) {
+            self.diagonals(ctx, c, own, cols.u(cn), true);
+        }
+    }
+
+    /// Kick and drift of column `c` with the force `f`; the column's sum of
+    /// full-step v^2 when `want_ke`.
+    fn move_column(ctx: &Ctx, cols: &mut Cols, c: usize, f: &mut [Vec<f64>; 2]) -> f64 {
+        let ny = ctx.lat.ny;
+        let d = ctx.d;
+        let g = if ctx.damped_column[c] { d.gamma } else { 0.0 };
+        let (dt, kick) = (d.dt, ctx.kick);
+        let o = (c - cols.c0) * ny;
+        let (lo, hi) = (o + 1, o + ny - 1);
+        let [fx, fy] = f;
+        let (fx, fy) = (&mut fx[1..ny - 1], &mut fy[1..ny - 1]);
+        let (ux, uy) = (&mut cols.ux[lo..hi], &mut cols.uy[lo..hi]);
+        let (vx, vy) = (&mut cols.vx[lo..hi], &mut cols.vy[lo..hi]);
+        if let Some(l) = &d.langevin {
+            let amp = l.amplitude(dt);
+            let first = c * ny + 1;
+            let mobile = &ctx.mobile[first..first + ny - 2];
+            for k in 0..ny - 2 {
+                if mobile[k] != 0 {
+                    let a = first + k;
+                    fx[k] += -vx[k] / l.damp + amp * l.noise(ctx.step, a, 0);
+                    fy[k] += -vy[k] / l.damp + amp * l.noise(ctx.step, a, 1);
+                }
+            }
+        }
+        let mut ke = 0.0;
+        if ctx.want_ke {
+            for k in 0..ny - 2 {
+                let wx = vx[k] + 0.5 * dt * (fx[k] - g * vx[k]);
+                let wy = vy[k] + 0.5 * dt * (fy[k] - g * vy[k]);
+                ke += wx * wx + wy * wy;
+            }
+        }
+        for k in 0..ny - 2 {
+            // Removed atoms have no bonds and no velocity: f = v = 0 keeps them still.
+            let nvx = vx[k] + kick * (fx[k] - g * vx[k]);
+            let nvy = vy[k] + kick * (fy[k] - g * vy[k]);
+            vx[k] = nvx;
+            vy[k] = nvy;
+            ux[k] += dt * nvx;
+            uy[k] += dt * nvy;
+        }
+        ke
+    }
+
+    /// One step of the strip `cols`; per-column kinetic energies into `ke`.
+    fn sweep(&mut self, ctx: &Ctx, mut cols: Cols, ke: &mut [f64]) {
+        let nx = ctx.lat.nx;
+        let periodic = ctx.lat.periodic_x;
+        let (c0, c1) = (cols.c0, cols.c1);
+        for v in self.fnext.iter_mut() {
+            v.fill(0.0);
+        }
+        if c0 > 0 {
+            // Column c0 - 1's diagonals into column c0, exactly as its own strip computes them.
+            let left = cols.left.expect("left halo");
+            let own = cols.u(c0);
+            self.diagonals(ctx, c0 - 1, left, own, false);
+        }
+        for c in c0..c1 {
+            std::mem::swap(&mut self.fcur, &mut self.fnext);
+            for v in self.fnext.iter_mut() {
+                v.fill(0.0);
+            }
+            self.column_forces(ctx, &cols, c);
+            if periodic && c == 0 {
+                // Column 0 still waits for the last column's bonds.
+                std::mem::swap(&mut self.fsave, &mut self.fcur);
+                continue;
+            }
+            let mut f = std::mem::take(&mut self.fcur);
+            ke[c - c0] = Self::move_column(ctx, &mut cols, c, &mut f);
+            self.fcur = f;
+            let own = cols.u(c);
+            check_column(ctx, c, own, None, &[0], &mut self.candidates);
+            if c > c0 && !(periodic && c == 1) {
+                check_column(ctx, c - 1, cols.u(c - 1), Some(own), &[1, 2], &mut self.candidates);
+            }
+        }
+        if periodic {
+            let mut f = std::mem::take(&mut self.fsave);
+            for k in 0..2 {
+                for (a, b) in f[k].iter_mut().zip(&self.fnext[k]) {
+                    *a += b;
+                }
+            }
+            ke[0] = Self::move_column(ctx, &mut cols, 0, &mut f);
+            self.fsave = f;
+            check_column(ctx, 0, cols.u(0), Some(cols.u(1)), &[0, 1, 2], &mut self.candidates);
+            check_column(
+                ctx,
+                nx - 1,
+                cols.u(nx - 1),
+                Some(cols.u(0)),
+                &[1, 2],
+                &mut self.candidates,
+            );
+        }
+    }
 }
 
 impl LatticeKernel {
-    /// The kernel for `net`, or `None` if `net` is not a plain triangular
-    /// lattice (unit rest lengths, clamps on the first and last rows, the same
-    /// damping on every atom of a column).
-    pub fn new(net: &Network) -> Option<Self> {
+    /// The kernel for `net` on `threads` threads (0: all cores), or `None` if
+    /// `net` is not a plain triangular lattice (unit rest lengths, clamps on
+    /// the first and last rows, the same damping on every atom of a column).
+    pub fn new(net: &Network, threads: usize) -> Option<Self> {
         let lat = net.lattice?;
         let (nx, ny) = (lat.nx, lat.ny);
         if net.rest_length.iter().any(|&r| r != 1.0) || ny < 3 {
@@ -72,18 +467,32 @@ impl LatticeKernel {
             }
             damped_column[c] = d;
         }
-        let mobile = net.flags.iter().map(|&f| u8::from(f & role::FROZEN == 0)).collect();
-        let zeros = || vec![0.0; ny];
+        let threads = if threads == 0 {
+            std::thread::available_parallelism().map_or(1, |n| n.get())
+        } else {
+            threads
+        };
+        let strips = if lat.periodic_x {
+            1
+        } else {
+            threads.min(nx / MIN_STRIP).max(1)
+        };
+        let bounds: Vec<usize> = (0..=strips).map(|k| k * nx / strips).collect();
+        let pool = (strips > 1)
+            .then(|| rayon::ThreadPoolBuilder::new().num_threads(strips).build().ok())
+            .flatten();
         let mut k = LatticeKernel {
             lat,
             alive: [vec![0; nx * ny], vec![0; nx * ny], vec![0; nx * ny]],
-            mobile,
+            mobile: net.flags.iter().map(|&f| u8::from(f & role::FROZEN == 0)).collect(),
             damped_column,
-            fcur: [zeros(), zeros()],
-            fnext: [zeros(), zeros()],
-            fsave: [zeros(), zeros()],
-            bx: zeros(),
-            by: zeros(),
+            workers: (0..strips).map(|_| Worker::new(ny)).collect(),
+            halos: (0..strips)
+                .map(|_| [vec![0.0; ny], vec![0.0; ny], vec![0.0; ny], vec![0.0; ny]])
+                .collect(),
+            bounds,
+            column_ke: vec![0.0; nx],
+            pool,
             candidates: Vec::new(),
             scratch: breaking::Scratch::default(),
         };
@@ -91,294 +500,100 @@ impl LatticeKernel {
         Some(k)
     }
 
-    /// Forces of the bonds of direction `dir` owned by column `c`, between
-    /// rows `own` of column `c` and rows `other` of column `cj`, added with
-    /// `+` to `fcur[own]` and with `-` to `fj[other]`.
-    #[allow(clippy::too_many_arguments)]
-    #[inline(always)]
-    fn bond_block(
-        alpha: f64,
-        e: [f64; 2],
-        uxi: &[f64],
-        uyi: &[f64],
-        uxj: &[f64],
-        uyj: &[f64],
-        alive: &[u8],
-        bx: &mut [f64],
-        by: &mut [f64],
-    ) {
-        let n = alive.len();
-        let (uxi, uyi, uxj, uyj) = (&uxi[..n], &uyi[..n], &uxj[..n], &uyj[..n]);
-        let (bx, by) = (&mut bx[..n], &mut by[..n]);
-        for k in 0..n {
-            let rx = e[0] + (uxj[k] - uxi[k]);
-            let ry = e[1] + (uyj[k] - uyi[k]);
-            let len = (rx * rx + ry * ry).sqrt();
-            let s = alpha * (len - 1.0) / len;
-            let s = if alive[k] != 0 { s } else { 0.0 };
-            bx[k] = s * rx;
-            by[k] = s * ry;
-        }
-    }
-
-    /// Largest squared length among the alive bonds of one block, and the
-    /// candidates over `lim2` pushed with their slot ids.
-    #[allow(clippy::too_many_arguments)]
-    fn check_block(
-        lim2: f64,
-        e: [f64; 2],
-        dir: usize,
-        first_atom: usize,
-        uxi: &[f64],
-        uyi: &[f64],
-        uxj: &[f64],
-        uyj: &[f64],
-        alive: &[u8],
-        out: &mut Vec<Candidate>,
-    ) {
-        let n = alive.len();
-        let (uxi, uyi, uxj, uyj) = (&uxi[..n], &uyi[..n], &uxj[..n], &uyj[..n]);
-        let r2_of = |k: usize| {
-            let rx = e[0] + (uxj[k] - uxi[k]);
-            let ry = e[1] + (uyj[k] - uyi[k]);
-            rx * rx + ry * ry
-        };
-        let mut max = 0.0f64;
-        for k in 0..n {
-            let r2 = if alive[k] != 0 { r2_of(k) } else { 0.0 };
-            max = max.max(r2);
-        }
-        if max > lim2 {
-            for k in 0..n {
-                let r2 = r2_of(k);
-                if alive[k] != 0 && r2 > lim2 {
-                    out.push(Candidate {
-                        bond: (3 * (first_atom + k) + dir) as u32,
-                        r2,
-                    });
-                }
-            }
-        }
-    }
-
-    /// Tests the bonds of direction `dirs` owned by column `c` (all of whose
-    /// atoms have moved already).
-    fn check_column(&mut self, s: &State, c: usize, dirs: &[usize], lim2: f64) {
-        let ny = self.lat.ny;
-        let base = c * ny;
-        for &dir in dirs {
-            let (own, other_base, other_off) = match dir {
-                0 => (0..ny - 1, base, 1usize as isize),
-                _ => {
-                    let Some(cn) = self.lat.next_column(c) else {
-                        continue;
-                    };
-                    if dir == 1 {
-                        let s1 = Triangular::s1(c);
-                        (0..ny - s1, cn * ny, s1 as isize)
-                    } else {
-                        let s2 = Triangular::s2(c);
-                        (s2..ny, cn * ny, -(s2 as isize))
-                    }
-                }
-            };
-            let (lo, hi) = (own.start, own.end);
-            let jlo = (lo as isize + other_off) as usize;
-            let jhi = (hi as isize + other_off) as usize;
-            Self::check_block(
-                lim2,
-                DIRECTIONS[dir],
-                dir,
-                base + lo,
-                &s.ux[base + lo..base + hi],
-                &s.uy[base + lo..base + hi],
-                &s.ux[other_base + jlo..other_base + jhi],
-                &s.uy[other_base + jlo..other_base + jhi],
-                &self.alive[dir][base + lo..base + hi],
-                &mut self.candidates,
-            );
-        }
-    }
-
-    /// Adds the forces of column `c`'s forward bonds to `fcur` (column c) and
-    /// `fnext` (the next column).
-    fn column_forces(&mut self, s: &State, c: usize, alpha: f64) {
-        let ny = self.lat.ny;
-        let base = c * ny;
-        let (ux, uy) = (&s.ux[base..base + ny], &s.uy[base..base + ny]);
-        // Vertical bonds (r, r + 1).
-        Self::bond_block(
-            alpha,
-            DIRECTIONS[0],
-            ux,
-            uy,
-            &ux[1..],
-            &uy[1..],
-            &self.alive[0][base..base + ny - 1],
-            &mut self.bx,
-            &mut self.by,
-        );
-        {
-            let [fx, fy] = &mut self.fcur;
-            for r in 0..ny - 1 {
-                fx[r] += self.bx[r];
-                fy[r] += self.by[r];
-            }
-            for r in 0..ny - 1 {
-                fx[r + 1] -= self.bx[r];
-                fy[r + 1] -= self.by[r];
-            }
-        }
-        let Some(cn) = self.lat.next_column(c) else {
-            return;
-        };
-        let nb = cn * ny;
-        let (vx, vy) = (&s.ux[nb..nb + ny], &s.uy[nb..nb + ny]);
-        // +30 deg: (r, r + s1) of the next column.
-        let s1 = Triangular::s1(c);
-        let n1 = ny - s1;
-        Self::bond_block(
-            alpha,
-            DIRECTIONS[1],
-            &ux[..n1],
-            &uy[..n1],
-            &vx[s1..],
-            &vy[s1..],
-            &self.alive[1][base..base + n1],
-            &mut self.bx,
-            &mut self.by,
-        );
-        Self::scatter(&mut self.fcur, &mut self.fnext, &self.bx, &self.by, 0, s1, n1);
-        // -30 deg: (r, r - s2) of the next column.
-        let s2 = Triangular::s2(c);
-        let n2 = ny - s2;
-        Self::bond_block(
-            alpha,
-            DIRECTIONS[2],
-            &ux[s2..],
-            &uy[s2..],
-            &vx[..n2],
-            &vy[..n2],
-            &self.alive[2][base + s2..base + ny],
-            &mut self.bx,
-            &mut self.by,
-        );
-        Self::scatter(&mut self.fcur, &mut self.fnext, &self.bx, &self.by, s2, 0, n2);
-    }
-
-    #[inline(always)]
-    fn scatter(fi: &mut [Vec<f64>; 2], fj: &mut [Vec<f64>; 2], bx: &[f64], by: &[f64], oi: usize, oj: usize, n: usize) {
-        let [fix, fiy] = fi;
-        let [fjx, fjy] = fj;
-        for (f, b) in fix[oi..oi + n].iter_mut().zip(&bx[..n]) {
-            *f += b;
-        }
-        for (f, b) in fiy[oi..oi + n].iter_mut().zip(&by[..n]) {
-            *f += b;
-        }
-        for (f, b) in fjx[oj..oj + n].iter_mut().zip(&bx[..n]) {
-            *f -= b;
-        }
-        for (f, b) in fjy[oj..oj + n].iter_mut().zip(&by[..n]) {
-            *f -= b;
-        }
-    }
-
-    /// Kick and drift of column `c` with its complete force `f`; returns the
-    /// column's sum of full-step v^2 when `want_ke`.
-    #[allow(clippy::too_many_arguments)]
-    fn move_column(
-        &self,
-        s: &mut State,
-        c: usize,
-        f: &mut [Vec<f64>; 2],
-        d: &Dynamics,
-        kick: f64,
-        want_ke: bool,
-    ) -> f64 {
-        let ny = self.lat.ny;
-        let base = c * ny;
-        let g = if self.damped_column[c] { d.gamma } else { 0.0 };
-        let dt = d.dt;
-        let (lo, hi) = (base + 1, base + ny - 1);
-        let [fx, fy] = f;
-        let (fx, fy) = (&mut fx[1..ny - 1], &mut fy[1..ny - 1]);
-        let mobile = &self.mobile[lo..hi];
-        if let Some(l) = &d.langevin {
-            let amp = l.amplitude(dt);
-            for k in 0..ny - 2 {
-                if mobile[k] != 0 {
-                    let a = lo + k;
-                    fx[k] += -s.vx[a] / l.damp + amp * l.noise(s.step, a, 0);
-                    fy[k] += -s.vy[a] / l.damp + amp * l.noise(s.step, a, 1);
-                }
-            }
-        }
-        let (ux, uy) = (&mut s.ux[lo..hi], &mut s.uy[lo..hi]);
-        let (vx, vy) = (&mut s.vx[lo..hi], &mut s.vy[lo..hi]);
-        let mut ke = 0.0;
-        if want_ke {
-            for k in 0..ny - 2 {
-                let wx = vx[k] + 0.5 * dt * (fx[k] - g * vx[k]);
-                let wy = vy[k] + 0.5 * dt * (fy[k] - g * vy[k]);
-                ke += wx * wx + wy * wy;
-            }
-        }
-        for k in 0..ny - 2 {
-            // Removed atoms have no bonds and no velocity: f = v = 0 keeps them still.
-            let nvx = vx[k] + kick * (fx[k] - g * vx[k]);
-            let nvy = vy[k] + kick * (fy[k] - g * vy[k]);
-            vx[k] = nvx;
-            vy[k] = nvy;
-            ux[k] += dt * nvx;
-            uy[k] += dt * nvy;
-        }
-        ke
+    /// Number of strips (threads) the kernel runs on.
+    pub fn strips(&self) -> usize {
+        self.workers.len()
     }
 }
 
 impl Kernel for LatticeKernel {
     fn step(&mut self, net: &mut Network, s: &mut State, d: &Dynamics, kick: f64, want_ke: bool) -> StepReport {
-        let nx = self.lat.nx;
-        let periodic = self.lat.periodic_x;
-        let alpha = d.spring.alpha;
-        let lim2 = d.break_length * d.break_length;
-        for v in self.fnext.iter_mut() {
-            v.fill(0.0);
-        }
-        let mut ke = 0.0;
-        for c in 0..nx {
-            std::mem::swap(&mut self.fcur, &mut self.fnext);
-            for v in self.fnext.iter_mut() {
-                v.fill(0.0);
+        let ny = self.lat.ny;
+        let ctx = Ctx {
+            lat: self.lat,
+            alive: &self.alive,
+            mobile: &self.mobile,
+            damped_column: &self.damped_column,
+            d,
+            kick,
+            want_ke,
+            step: s.step,
+        };
+        let strips = self.workers.len();
+        // Halos: the positions of each strip's neighbour columns before the step.
+        for (k, h) in self.halos.iter_mut().enumerate() {
+            let (c0, c1) = (self.bounds[k], self.bounds[k + 1]);
+            if c0 > 0 {
+                h[0].copy_from_slice(&s.ux[(c0 - 1) * ny..c0 * ny]);
+                h[1].copy_from_slice(&s.uy[(c0 - 1) * ny..c0 * ny]);
             }
-            self.column_forces(s, c, alpha);
-            if periodic && c == 0 {
-                // Column 0 still waits for the last column's bonds.
-                std::mem::swap(&mut self.fsave, &mut self.fcur);
-                continue;
-            }
-            let mut f = std::mem::take(&mut self.fcur);
-            ke += self.move_column(s, c, &mut f, d, kick, want_ke);
-            self.fcur = f;
-            self.check_column(s, c, &[0], lim2);
-            if c >= 1 && !(periodic && c == 1) {
-                self.check_column(s, c - 1, &[1, 2], lim2);
+            if c1 < self.lat.nx {
+                h[2].copy_from_slice(&s.ux[c1 * ny..(c1 + 1) * ny]);
+                h[3].copy_from_slice(&s.uy[c1 * ny..(c1 + 1) * ny]);
             }
         }
-        if periodic {
-            let mut f = std::mem::take(&mut self.fsave);
-            for k in 0..2 {
-                for (a, b) in f[k].iter_mut().zip(&self.fnext[k]) {
-                    *a += b;
-                }
+        {
+            let mut jobs = Vec::with_capacity(strips);
+            let (mut ux, mut uy, mut vx, mut vy) = (&mut s.ux[..], &mut s.uy[..], &mut s.vx[..], &mut s.vy[..]);
+            let mut ke = &mut self.column_ke[..];
+            for (k, (w, h)) in self.workers.iter_mut().zip(&self.halos).enumerate() {
+                let (c0, c1) = (self.bounds[k], self.bounds[k + 1]);
+                let len = (c1 - c0) * ny;
+                let (a, rest) = std::mem::take(&mut ux).split_at_mut(len);
+                ux = rest;
+                let (b, rest) = std::mem::take(&mut uy).split_at_mut(len);
+                uy = rest;
+                let (e, rest) = std::mem::take(&mut vx).split_at_mut(len);
+                vx = rest;
+                let (f, rest) = std::mem::take(&mut vy).split_at_mut(len);
+                vy = rest;
+                let (kk, rest) = std::mem::take(&mut ke).split_at_mut(c1 - c0);
+                ke = rest;
+                jobs.push((w, c0, c1, a, b, e, f, kk, h));
             }
-            // Column 0's KE is added last: the sum order is fixed, so the result is too.
-            ke += self.move_column(s, 0, &mut f, d, kick, want_ke);
-            self.fsave = f;
-            self.check_column(s, 0, &[0, 1, 2], lim2);
-            self.check_column(s, nx - 1, &[1, 2], lim2);
+            type Job<'a> = (
+                &'a mut Worker,
+                usize,
+                usize,
+                &'a mut [f64],
+                &'a mut [f64],
+                &'a mut [f64],
+                &'a mut [f64],
+                &'a mut [f64],
+                &'a [Vec<f64>; 4],
+            );
+            let run = |(w, c0, c1, ux, uy, vx, vy, ke, h): Job| {
+                let cols = Cols {
+                    c0,
+                    c1,
+                    ny,
+                    ux,
+                    uy,
+                    vx,
+                    vy,
+                    left: (c0 > 0).then(|| [&h[0][..], &h[1][..]]),
+                    right: (c1 < ctx.lat.nx).then(|| [&h[2][..], &h[3][..]]),
+                };
+                w.sweep(&ctx, cols, ke);
+            };
+            match &self.pool {
+                Some(pool) => pool.install(|| jobs.into_par_iter().for_each(run)),
+                None => jobs.into_iter().for_each(run),
+            }
         }
+        // Bonds across strip edges: both columns have moved now.
+        for k in 1..strips {
+            let c = self.bounds[k];
+            let (own, next) = (
+                [&s.ux[(c - 1) * ny..c * ny], &s.uy[(c - 1) * ny..c * ny]],
+                [&s.ux[c * ny..(c + 1) * ny], &s.uy[c * ny..(c + 1) * ny]],
+            );
+            check_column(&ctx, c - 1, own, Some(next), &[1, 2], &mut self.candidates);
+        }
+        for w in self.workers.iter_mut() {
+            self.candidates.append(&mut w.candidates);
+        }
+        let ke = self.column_ke.iter().sum::<f64>();
         s.step += 1;
         let broken = breaking::select(net, &mut self.candidates, d.rule, &mut self.scratch);
         for &b in &broken {
@@ -398,5 +613,9 @@ impl Kernel for LatticeKernel {
 
     fn name(&self) -> &'static str {
         "lattice"
+    }
+
+    fn threads(&self) -> usize {
+        self.workers.len()
     }
 }

@@ -150,6 +150,11 @@ pub trait Kernel: Send {
 
     /// A short name for reports.
     fn name(&self) -> &'static str;
+
+    /// Threads it runs on.
+    fn threads(&self) -> usize {
+        1
+    }
 }
 
 /// Spring forces on every atom at the current positions (no damping, no
@@ -199,9 +204,10 @@ pub fn damping_of(flags: u8, gamma: f64) -> f64 {
 }
 
 /// Builds the fastest kernel that handles `net`: the fused lattice kernel on
-/// a triangular lattice with unit rest lengths, the bond-list kernel otherwise.
-pub fn best_kernel(net: &Network) -> Box<dyn Kernel> {
-    match lattice_kernel::LatticeKernel::new(net) {
+/// a triangular lattice with unit rest lengths (on `threads` threads, 0: all
+/// cores), the bond-list kernel otherwise.
+pub fn best_kernel(net: &Network, threads: usize) -> Box<dyn Kernel> {
+    match lattice_kernel::LatticeKernel::new(net, threads) {
         Some(k) => Box::new(k),
         None => Box::new(bond_list::BondListKernel::new(net)),
     }
