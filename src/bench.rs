@@ -3,6 +3,7 @@
 
 use crate::config::{Config, KernelChoice};
 use crate::error::Result;
+use crate::integrate::Precision;
 use crate::lattice::BondState;
 use crate::simulation::Simulation;
 use serde::Serialize;
@@ -46,15 +47,19 @@ pub fn lattice_config(name: &str) -> Result<Config> {
 pub fn native(name: &str, steps: Option<u64>, repeats: usize) -> Result<Vec<BenchRow>> {
     let mut rows = Vec::new();
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let mut cases = vec![(KernelChoice::Lattice, 1)];
-    if cores > 1 {
-        cases.push((KernelChoice::Lattice, cores));
+    let mut cases = Vec::new();
+    for precision in [Precision::F64, Precision::Mixed] {
+        cases.push((KernelChoice::Lattice, 1, precision));
+        if cores > 1 {
+            cases.push((KernelChoice::Lattice, cores, precision));
+        }
     }
-    cases.push((KernelChoice::BondList, 1));
-    for (kernel, threads) in cases {
+    cases.push((KernelChoice::BondList, 1, Precision::F64));
+    for (kernel, threads, precision) in cases {
         let mut cfg = lattice_config(name)?;
         cfg.dynamics.kernel = kernel;
         cfg.dynamics.threads = threads;
+        cfg.dynamics.precision = precision;
         let mut sim = Simulation::new(&cfg)?;
         // One strain step so that the lattice is stressed and moving.
         sim.strain_step();
@@ -75,7 +80,10 @@ pub fn native(name: &str, steps: Option<u64>, repeats: usize) -> Result<Vec<Benc
             atoms,
             bonds,
             kernel: sim.kernel_name().to_string(),
-            precision: "f64".into(),
+            precision: match sim.kernel_precision() {
+                Precision::F64 => "f64".into(),
+                Precision::Mixed => "mixed".into(),
+            },
             threads: sim.kernel_threads(),
             steps: n,
             ms_per_step: med * 1e3,

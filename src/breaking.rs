@@ -51,6 +51,8 @@ pub fn select(net: &mut Network, candidates: &mut Vec<Candidate>, rule: BreakRul
         return Vec::new();
     }
     candidates.sort_unstable_by_key(|c| c.bond);
+    // A kernel may find a bond twice (threads recompute the bonds at strip edges).
+    candidates.dedup_by_key(|c| c.bond);
     let broken: Vec<u32> = match rule {
         BreakRule::All => candidates.iter().map(|c| c.bond).collect(),
         BreakRule::Lammps => {

@@ -111,15 +111,17 @@ impl Simulation {
     pub fn with_network(cfg: &Config, net: Network) -> Result<Self> {
         cfg.validate()?;
         let kernel: Box<dyn Kernel> = match cfg.dynamics.kernel {
-            KernelChoice::Auto => integrate::best_kernel(&net, cfg.dynamics.threads),
+            KernelChoice::Auto => integrate::best_kernel(&net, cfg.dynamics.threads, cfg.dynamics.precision),
             KernelChoice::BondList => Box::new(BondListKernel::new(&net)),
-            KernelChoice::Lattice => Box::new(LatticeKernel::new(&net, cfg.dynamics.threads).ok_or_else(|| {
-                Error::invalid(
-                    "dynamics.kernel",
-                    "lattice",
-                    "the network is not a plain triangular lattice; use \"auto\" or \"bond-list\"",
-                )
-            })?),
+            KernelChoice::Lattice => Box::new(
+                LatticeKernel::new(&net, cfg.dynamics.threads, cfg.dynamics.precision).ok_or_else(|| {
+                    Error::invalid(
+                        "dynamics.kernel",
+                        "lattice",
+                        "the network is not a plain triangular lattice; use \"auto\" or \"bond-list\"",
+                    )
+                })?,
+            ),
         };
         let mobile = net.flags.iter().filter(|&&f| f & role::FROZEN == 0).count();
         let n = net.atoms();
@@ -140,6 +142,11 @@ impl Simulation {
             started: Instant::now(),
             net,
         })
+    }
+
+    /// Arithmetic of the kernel's force factor.
+    pub fn kernel_precision(&self) -> crate::integrate::Precision {
+        self.kernel.precision()
     }
 
     /// Threads the kernel runs on.
@@ -198,6 +205,20 @@ impl Simulation {
         (broken, ke_sum, ke_count)
     }
 
+    /// The breaking check of the current positions, if the kernel left it to
+    /// the next step; returns how many bonds broke.
+    fn pending_check(&mut self) -> usize {
+        let broken = self.kernel.check_pending(&mut self.net, &self.state, &self.dynamics);
+        for &b in &broken {
+            self.breaks.push(BreakEvent {
+                bond: b,
+                md_step: self.state.step,
+                strain: self.strain,
+            });
+        }
+        broken.len()
+    }
+
     /// Forces at the current positions, full-step velocities written into the
     /// state, and (kinetic energy, top reaction, bottom reaction).
     fn measure_now(&mut self) -> (f64, f64, f64) {
@@ -245,7 +266,8 @@ impl Simulation {
         self.strain = new_strain;
         // Integer steps k = n - w + 1 .. n are averaged; the last one is the measurement.
         let w = ((window * n as f64).ceil() as u64).clamp(1, n);
-        let (broken, ke_sum, ke_count) = self.advance(n, true, |k| k + w > n);
+        let (mut broken, ke_sum, ke_count) = self.advance(n, true, |k| k + w > n);
+        broken += self.pending_check();
         let (ke, top, bottom) = self.measure_now();
         self.connected = connectivity::spans(&self.net);
         self.broken_total += broken;

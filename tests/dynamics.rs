@@ -100,7 +100,7 @@ fn energy_is_conserved_without_damping_or_loading() {
     let cfg = Config::scene("quick").unwrap();
     let mut d = dynamics(&cfg, net.atoms());
     undamped(&mut d);
-    let mut k = LatticeKernel::new(&net, 1).unwrap();
+    let mut k = LatticeKernel::new(&net, 1, fracnet::integrate::Precision::F64).unwrap();
     let mut net2 = net.clone();
     let e0 = total_energy(&net, &s, &mut k, &d, &mut net2);
     let mut worst: f64 = 0.0;
@@ -181,15 +181,14 @@ fn damping_removes_energy_only_through_the_border_atoms() {
     assert_eq!(s1, s2, "damping acted on an atom outside the border");
 }
 
-#[test]
-fn lattice_and_bond_list_kernels_agree_to_rounding() {
+fn kernels_agree(rule: fracnet::breaking::BreakRule) {
     let mut cfg = Config::scene("quick").unwrap();
     cfg.lattice.nx = 48;
     cfg.lattice.ny = 30;
     cfg.lattice.notch = 10;
     cfg.strain.steps_between = 400;
     cfg.strain.increment = 0.008;
-    cfg.dynamics.breaking = fracnet::breaking::BreakRule::Lammps;
+    cfg.dynamics.breaking = rule;
     let run = |kernel| {
         let mut c = cfg.clone();
         c.dynamics.kernel = kernel;
@@ -221,4 +220,50 @@ fn lattice_and_bond_list_kernels_agree_to_rounding() {
     );
     assert!((ra.stress_sum - rb.stress_sum).abs() < 1e-10);
     assert_eq!(a.net.bond_state, b.net.bond_state);
+}
+
+#[test]
+fn lattice_and_bond_list_kernels_agree_to_rounding() {
+    // The LAMMPS rule (lagged check in the lattice kernel) and the paper's
+    // rule (check fused into the force pass): both must match the plain kernel.
+    kernels_agree(fracnet::breaking::BreakRule::Lammps);
+    kernels_agree(fracnet::breaking::BreakRule::All);
+}
+
+#[test]
+fn mixed_precision_stays_close_to_f64() {
+    let mut cfg = Config::scene("quick").unwrap();
+    cfg.lattice.nx = 48;
+    cfg.lattice.ny = 30;
+    cfg.lattice.notch = 10;
+    cfg.strain.steps_between = 400;
+    cfg.strain.increment = 0.002;
+    cfg.dynamics.kernel = KernelChoice::Lattice;
+    let run = |p| {
+        let mut c = cfg.clone();
+        c.dynamics.precision = p;
+        let mut sim = Simulation::new(&c).unwrap();
+        let rows: Vec<_> = (0..3).map(|_| sim.strain_step()).collect();
+        (sim, rows)
+    };
+    let (a, ra) = run(fracnet::integrate::Precision::F64);
+    let (b, rb) = run(fracnet::integrate::Precision::Mixed);
+    assert_eq!(b.kernel_precision(), fracnet::integrate::Precision::Mixed);
+    let dev = a
+        .state
+        .uy
+        .iter()
+        .zip(&b.state.uy)
+        .map(|(p, q)| (p - q).abs())
+        .fold(0.0, f64::max);
+    // f32 square root and division: relative force error ~6e-8 per step
+    // (half an f32 ulp), on displacements ~0.1 over 1200 steps: ~1e-7 to
+    // 1e-6; 1e-5 bounds it with room, and a wrong formula misses by far more.
+    assert!(dev < 1e-5 && dev > 0.0, "max |uy_f64 - uy_mixed| = {dev}");
+    for (x, y) in ra.iter().zip(&rb) {
+        assert!(
+            (x.stress_sum - y.stress_sum).abs() < 1e-4 * x.stress_sum.abs().max(1e-3),
+            "{x:?} {y:?}"
+        );
+    }
 }

@@ -96,6 +96,8 @@ pub struct DynamicsConfig {
     pub kernel: KernelChoice,
     /// Threads of the lattice kernel (0: all cores); results do not depend on it. Default 0.
     pub threads: usize,
+    /// Force-factor arithmetic of the lattice kernel: "f64" or "mixed" (f32 square root and division). Default "f64".
+    pub precision: crate::integrate::Precision,
 }
 
 /// Which integrator kernel runs the dynamics.
@@ -204,6 +206,7 @@ impl Default for DynamicsConfig {
             breaking: BreakRule::All,
             kernel: KernelChoice::Auto,
             threads: 0,
+            precision: crate::integrate::Precision::F64,
         }
     }
 }

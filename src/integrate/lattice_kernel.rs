@@ -26,12 +26,12 @@
 //! With periodic x, column 0 waits for the last column and moves at the end
 //! (one strip only).
 
-use super::{Dynamics, Kernel, State, StepReport};
-use crate::breaking::{self, Candidate};
+use super::{Dynamics, Kernel, Precision, State, StepReport};
+use crate::breaking::{self, BreakRule, Candidate};
 use crate::lattice::triangular::DIRECTIONS;
 use crate::lattice::{role, BondState, Network, Triangular};
 use rayon::prelude::*;
-use wide::f64x4;
+use wide::{f32x4, f64x4};
 
 /// Narrowest strip worth a thread, in columns.
 const MIN_STRIP: usize = 32;
@@ -52,6 +52,7 @@ pub struct LatticeKernel {
     halos: Vec<[Vec<f64>; 4]>,
     column_ke: Vec<f64>,
     pool: Option<rayon::ThreadPool>,
+    mixed: bool,
     candidates: Vec<Candidate>,
     scratch: breaking::Scratch,
 }
@@ -105,12 +106,33 @@ struct Ctx<'a> {
     kick: f64,
     want_ke: bool,
     step: u64,
+    /// Force factor with f32 square root and division.
+    mixed: bool,
+    /// Rule `all`: the check of this step's start positions is done inside
+    /// the force pass (not on the first step after a measurement: those
+    /// positions were checked before it, or just moved by a strain step).
+    fused_check: bool,
+    /// Rule `lammps`: the check of the next step runs lagged in this pass.
+    lagged_check: bool,
 }
 
-/// Forces of one block of bonds of direction `e`: `b = s r` on atom i.
+/// The breaking check done inside the force pass (rule `all`): bonds of
+/// this block longer than sqrt(lim2) exert no force and are reported.
+#[derive(Clone, Copy, Debug)]
+struct Fuse {
+    lim2: f64,
+    dir: usize,
+    first_atom: usize,
+}
+
+/// Forces of one block of bonds of direction `e`: `b = s r` on atom i, with
+/// `s = alpha (len - 1) / len`. With `MIXED`, `s = alpha (r^2 - 1) / (len
+/// (len + 1))` with r^2 - 1 in f64 and the denominator (which needs no more
+/// than its relative precision) in f32: the costly square root and division
+/// run at single precision.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn bond_block(
+fn bond_block<const MIXED: bool>(
     alpha: f64,
     e: [f64; 2],
     uxi: &[f64],
@@ -120,22 +142,26 @@ fn bond_block(
     alive: &[u8],
     bx: &mut [f64],
     by: &mut [f64],
+    fuse: Option<Fuse>,
+    out: &mut Vec<Candidate>,
 ) {
     let n = alive.len();
     let (uxi, uyi, uxj, uyj) = (&uxi[..n], &uyi[..n], &uxj[..n], &uyj[..n]);
     let (bx, by) = (&mut bx[..n], &mut by[..n]);
+    let lim2 = fuse.map_or(f64::INFINITY, |f| f.lim2);
     // Explicit 4-wide SIMD (stable Rust, `wide`): the same IEEE operations
     // as the scalar tail, so the results do not depend on the split.
     const W: usize = 4;
-    let body = |k: usize, bx: &mut [f64], by: &mut [f64]| {
-        let rx = e[0] + (uxj[k] - uxi[k]);
-        let ry = e[1] + (uyj[k] - uyi[k]);
-        let len = (rx * rx + ry * ry).sqrt();
-        let s = alpha * (len - 1.0) / len;
-        let s = if alive[k] != 0 { s } else { 0.0 };
-        bx[k] = s * rx;
-        by[k] = s * ry;
+    let factor = |r2: f64| -> f64 {
+        if MIXED {
+            let l = (r2 as f32).sqrt();
+            alpha * (r2 - 1.0) * (1.0 / (l * (l + 1.0))) as f64
+        } else {
+            let len = r2.sqrt();
+            alpha * (len - 1.0) / len
+        }
     };
+    let mut over = false;
     let full = n / W * W;
     let load = |v: &[f64], k: usize| f64x4::from(<[f64; W]>::try_from(&v[k..k + W]).expect("W values"));
     let (ex, ey, a, one, zero) = (
@@ -145,19 +171,52 @@ fn bond_block(
         f64x4::splat(1.0),
         f64x4::splat(0.0),
     );
+    let (onef, lim) = (f32x4::splat(1.0), f64x4::splat(lim2));
     for k in (0..full).step_by(W) {
         let rx = ex + (load(uxj, k) - load(uxi, k));
         let ry = ey + (load(uyj, k) - load(uyi, k));
-        let len = (rx * rx + ry * ry).sqrt();
-        let s = a * (len - one) / len;
+        let r2 = rx * rx + ry * ry;
+        let s = if MIXED {
+            let r = r2.to_array();
+            let l = f32x4::from([r[0] as f32, r[1] as f32, r[2] as f32, r[3] as f32]).sqrt();
+            let d = (onef / (l * (l + onef))).to_array();
+            a * (r2 - one) * f64x4::from([d[0] as f64, d[1] as f64, d[2] as f64, d[3] as f64])
+        } else {
+            let len = r2.sqrt();
+            a * (len - one) / len
+        };
         let al = &alive[k..k + W];
         let mask = f64x4::from([al[0] as f64, al[1] as f64, al[2] as f64, al[3] as f64]).simd_ne(zero);
+        over |= (mask & r2.simd_gt(lim)).any();
         let s = mask.bitselect(s, zero);
         bx[k..k + W].copy_from_slice(&(s * rx).to_array());
         by[k..k + W].copy_from_slice(&(s * ry).to_array());
     }
     for k in full..n {
-        body(k, bx, by);
+        let rx = e[0] + (uxj[k] - uxi[k]);
+        let ry = e[1] + (uyj[k] - uyi[k]);
+        let r2 = rx * rx + ry * ry;
+        over |= alive[k] != 0 && r2 > lim2;
+        let s = if alive[k] != 0 { factor(r2) } else { 0.0 };
+        bx[k] = s * rx;
+        by[k] = s * ry;
+    }
+    if let (true, Some(f)) = (over, fuse) {
+        // Rare: some bond of the block is over threshold. It breaks before
+        // this step's forces, so it exerts none.
+        for k in 0..n {
+            let rx = e[0] + (uxj[k] - uxi[k]);
+            let ry = e[1] + (uyj[k] - uyi[k]);
+            let r2 = rx * rx + ry * ry;
+            if alive[k] != 0 && r2 > f.lim2 {
+                bx[k] = 0.0;
+                by[k] = 0.0;
+                out.push(Candidate {
+                    bond: (3 * (f.first_atom + k) + f.dir) as u32,
+                    r2,
+                });
+            }
+        }
     }
 }
 
@@ -267,6 +326,24 @@ impl Worker {
         }
     }
 
+    /// Bond forces of `n` bonds of direction `dir` owned by the atoms from
+    /// `first_atom` on, into `bx`, `by`.
+    fn block(&mut self, ctx: &Ctx, dir: usize, first_atom: usize, own: [&[f64]; 2], other: [&[f64]; 2], n: usize) {
+        let alive = &ctx.alive[dir][first_atom..first_atom + n];
+        let fuse = ctx.fused_check.then(|| Fuse {
+            lim2: ctx.d.break_length * ctx.d.break_length,
+            dir,
+            first_atom,
+        });
+        let (alpha, e) = (ctx.d.spring.alpha, DIRECTIONS[dir]);
+        let (bx, by, out) = (&mut self.bx, &mut self.by, &mut self.candidates);
+        if ctx.mixed {
+            bond_block::<true>(alpha, e, own[0], own[1], other[0], other[1], alive, bx, by, fuse, out);
+        } else {
+            bond_block::<false>(alpha, e, own[0], own[1], other[0], other[1], alive, bx, by, fuse, out);
+        }
+    }
+
     /// Adds the forces of the diagonal bonds owned by column `c` (positions
     /// `own`, partner column `next`) to `fi` (column c) and `fj` (next column).
     fn diagonals(&mut self, ctx: &Ctx, c: usize, own: [&[f64]; 2], next: [&[f64]; 2], to_own: bool) {
@@ -274,16 +351,13 @@ impl Worker {
         let base = c * ny;
         for dir in [1, 2] {
             let (oi, oj, n) = rows(dir, c, ny);
-            bond_block(
-                ctx.d.spring.alpha,
-                DIRECTIONS[dir],
-                &own[0][oi..],
-                &own[1][oi..],
-                &next[0][oj..],
-                &next[1][oj..],
-                &ctx.alive[dir][base + oi..base + oi + n],
-                &mut self.bx,
-                &mut self.by,
+            self.block(
+                ctx,
+                dir,
+                base + oi,
+                [&own[0][oi..], &own[1][oi..]],
+                [&next[0][oj..], &next[1][oj..]],
+                n,
             );
             if to_own {
                 let [fx, fy] = &mut self.fcur;
@@ -309,25 +383,24 @@ impl Worker {
         let ny = ctx.lat.ny;
         let base = c * ny;
         let own = cols.u(c);
-        bond_block(
-            ctx.d.spring.alpha,
-            DIRECTIONS[0],
-            own[0],
-            own[1],
-            &own[0][1..],
-            &own[1][1..],
-            &ctx.alive[0][base..base + ny - 1],
-            &mut self.bx,
-            &mut self.by,
-        );
-        let [fx, fy] = &mut self.fcur;
-        for r in 0..ny - 1 {
-            fx[r] += self.bx[r];
-            fy[r] += self.by[r];
+        self.block(ctx, 0, base, own, [&own[0][1..], &own[1][1..]], ny - 1);
+        // Local slices of disjoint fields: the compiler can then keep the
+        // pointers in registers and vectorise.
+        let Worker {
+            fcur: [fx, fy], bx, by, ..
+        } = self;
+        let (bx, by) = (&bx[..ny - 1], &by[..ny - 1]);
+        for (f, b) in fx[..ny - 1].iter_mut().zip(bx) {
+            *f += b;
         }
-        for r in 0..ny - 1 {
-            fx[r + 1] -= self.bx[r];
-            fy[r + 1] -= self.by[r];
+        for (f, b) in fy[..ny - 1].iter_mut().zip(by) {
+            *f += b;
+        }
+        for (f, b) in fx[1..ny].iter_mut().zip(bx) {
+            *f -= b;
+        }
+        for (f, b) in fy[1..ny].iter_mut().zip(by) {
+            *f -= b;
         }
         if let Some(cn) = ctx.lat.next_column(c) {
             self.diagonals(ctx, c, own, cols.u(cn), true);
@@ -407,10 +480,12 @@ impl Worker {
             let mut f = std::mem::take(&mut self.fcur);
             ke[c - c0] = Self::move_column(ctx, &mut cols, c, &mut f);
             self.fcur = f;
-            let own = cols.u(c);
-            check_column(ctx, c, own, None, &[0], &mut self.candidates);
-            if c > c0 && !(periodic && c == 1) {
-                check_column(ctx, c - 1, cols.u(c - 1), Some(own), &[1, 2], &mut self.candidates);
+            if ctx.lagged_check {
+                let own = cols.u(c);
+                check_column(ctx, c, own, None, &[0], &mut self.candidates);
+                if c > c0 && !(periodic && c == 1) {
+                    check_column(ctx, c - 1, cols.u(c - 1), Some(own), &[1, 2], &mut self.candidates);
+                }
             }
         }
         if periodic {
@@ -422,15 +497,17 @@ impl Worker {
             }
             ke[0] = Self::move_column(ctx, &mut cols, 0, &mut f);
             self.fsave = f;
-            check_column(ctx, 0, cols.u(0), Some(cols.u(1)), &[0, 1, 2], &mut self.candidates);
-            check_column(
-                ctx,
-                nx - 1,
-                cols.u(nx - 1),
-                Some(cols.u(0)),
-                &[1, 2],
-                &mut self.candidates,
-            );
+            if ctx.lagged_check {
+                check_column(ctx, 0, cols.u(0), Some(cols.u(1)), &[0, 1, 2], &mut self.candidates);
+                check_column(
+                    ctx,
+                    nx - 1,
+                    cols.u(nx - 1),
+                    Some(cols.u(0)),
+                    &[1, 2],
+                    &mut self.candidates,
+                );
+            }
         }
     }
 }
@@ -439,7 +516,7 @@ impl LatticeKernel {
     /// The kernel for `net` on `threads` threads (0: all cores), or `None` if
     /// `net` is not a plain triangular lattice (unit rest lengths, clamps on
     /// the first and last rows, the same damping on every atom of a column).
-    pub fn new(net: &Network, threads: usize) -> Option<Self> {
+    pub fn new(net: &Network, threads: usize, precision: Precision) -> Option<Self> {
         let lat = net.lattice?;
         let (nx, ny) = (lat.nx, lat.ny);
         if net.rest_length.iter().any(|&r| r != 1.0) || ny < 3 {
@@ -493,6 +570,7 @@ impl LatticeKernel {
             bounds,
             column_ke: vec![0.0; nx],
             pool,
+            mixed: precision == Precision::Mixed,
             candidates: Vec::new(),
             scratch: breaking::Scratch::default(),
         };
@@ -518,6 +596,9 @@ impl Kernel for LatticeKernel {
             kick,
             want_ke,
             step: s.step,
+            mixed: self.mixed,
+            fused_check: d.rule == BreakRule::All && kick == d.dt,
+            lagged_check: d.rule == BreakRule::Lammps,
         };
         let strips = self.workers.len();
         // Halos: the positions of each strip's neighbour columns before the step.
@@ -582,7 +663,7 @@ impl Kernel for LatticeKernel {
             }
         }
         // Bonds across strip edges: both columns have moved now.
-        for k in 1..strips {
+        for k in (1..strips).filter(|_| ctx.lagged_check) {
             let c = self.bounds[k];
             let (own, next) = (
                 [&s.ux[(c - 1) * ny..c * ny], &s.uy[(c - 1) * ny..c * ny]],
@@ -617,5 +698,46 @@ impl Kernel for LatticeKernel {
 
     fn threads(&self) -> usize {
         self.workers.len()
+    }
+
+    fn precision(&self) -> Precision {
+        if self.mixed {
+            Precision::Mixed
+        } else {
+            Precision::F64
+        }
+    }
+
+    fn check_pending(&mut self, net: &mut Network, s: &State, d: &Dynamics) -> Vec<u32> {
+        if d.rule != BreakRule::All {
+            return Vec::new(); // the lagged check already covered these positions
+        }
+        let ny = self.lat.ny;
+        let ctx = Ctx {
+            lat: self.lat,
+            alive: &self.alive,
+            mobile: &self.mobile,
+            damped_column: &self.damped_column,
+            d,
+            kick: d.dt,
+            want_ke: false,
+            step: s.step,
+            mixed: self.mixed,
+            fused_check: false,
+            lagged_check: true,
+        };
+        for c in 0..self.lat.nx {
+            let own = [&s.ux[c * ny..(c + 1) * ny], &s.uy[c * ny..(c + 1) * ny]];
+            let next = self
+                .lat
+                .next_column(c)
+                .map(|n| [&s.ux[n * ny..(n + 1) * ny], &s.uy[n * ny..(n + 1) * ny]]);
+            check_column(&ctx, c, own, next, &[0, 1, 2], &mut self.candidates);
+        }
+        let broken = breaking::select(net, &mut self.candidates, d.rule, &mut self.scratch);
+        for &b in &broken {
+            self.alive[b as usize % 3][b as usize / 3] = 0;
+        }
+        broken
     }
 }

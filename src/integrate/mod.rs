@@ -155,6 +155,18 @@ pub trait Kernel: Send {
     fn threads(&self) -> usize {
         1
     }
+
+    /// Arithmetic of the force factor.
+    fn precision(&self) -> Precision {
+        Precision::F64
+    }
+
+    /// Runs the breaking check of the current positions if the kernel has
+    /// not done it yet (the fused kernel checks at the start of the next
+    /// step under rule `all`); call it before measuring. Returns the broken bonds.
+    fn check_pending(&mut self, _net: &mut Network, _state: &State, _d: &Dynamics) -> Vec<u32> {
+        Vec::new()
+    }
 }
 
 /// Spring forces on every atom at the current positions (no damping, no
@@ -203,11 +215,23 @@ pub fn damping_of(flags: u8, gamma: f64) -> f64 {
     }
 }
 
+/// Arithmetic of the bond force factor `alpha (len - 1) / len`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Precision {
+    /// Everything in f64.
+    F64,
+    /// Square root and division in f32 on the form `alpha (r^2 - 1) / (len
+    /// (len + 1))`, with r^2 - 1 and all state in f64: relative force error
+    /// ~1e-7 (lattice kernel only; the bond-list kernel ignores it).
+    Mixed,
+}
+
 /// Builds the fastest kernel that handles `net`: the fused lattice kernel on
 /// a triangular lattice with unit rest lengths (on `threads` threads, 0: all
 /// cores), the bond-list kernel otherwise.
-pub fn best_kernel(net: &Network, threads: usize) -> Box<dyn Kernel> {
-    match lattice_kernel::LatticeKernel::new(net, threads) {
+pub fn best_kernel(net: &Network, threads: usize, precision: Precision) -> Box<dyn Kernel> {
+    match lattice_kernel::LatticeKernel::new(net, threads, precision) {
         Some(k) => Box::new(k),
         None => Box::new(bond_list::BondListKernel::new(net)),
     }
