@@ -34,6 +34,98 @@ pub struct BenchRow {
     pub ns_per_bond_step: f64,
     /// Atom-steps per second.
     pub atom_steps_per_s: f64,
+    /// LAMMPS ms/step on the same lattice in the same run divided by this
+    /// row's (absent when LAMMPS did not run).
+    pub speedup_vs_lammps: Option<f64>,
+}
+
+/// Memory bandwidth of this machine on the kernel's working set.
+#[derive(Clone, Debug, Serialize)]
+pub struct Bandwidth {
+    /// Lattice name.
+    pub lattice: String,
+    /// Bytes read and written per pass (4 f64 arrays of the atom count, read and written).
+    pub bytes_per_pass: f64,
+    /// Median GB/s.
+    pub gb_per_s: f64,
+    /// Bytes the fused kernel streams per step (positions, velocities read
+    /// and written, three alive masks and the mobile mask read).
+    pub kernel_bytes_per_step: f64,
+    /// The kernel's floor at that bandwidth, ms/step.
+    pub floor_ms_per_step: f64,
+}
+
+/// Streams four arrays of the lattice's atom count (read and write, as the
+/// kernel does with ux, uy, vx, vy) and reports the bandwidth.
+pub fn bandwidth(name: &str, repeats: usize) -> Result<Bandwidth> {
+    let cfg = lattice_config(name)?;
+    let n = cfg.lattice.nx * cfg.lattice.ny;
+    let (mut ux, mut uy, mut vx, mut vy) = (vec![0.0f64; n], vec![1.0f64; n], vec![0.5f64; n], vec![0.25f64; n]);
+    let mut times = Vec::new();
+    for _ in 0..repeats.max(3) * 10 {
+        let t = Instant::now();
+        for k in 0..n {
+            vx[k] += 1e-3 * ux[k];
+            vy[k] += 1e-3 * uy[k];
+            ux[k] += 1e-2 * vx[k];
+            uy[k] += 1e-2 * vy[k];
+        }
+        times.push(t.elapsed().as_secs_f64());
+    }
+    std::hint::black_box((&ux, &uy, &vx, &vy));
+    times.sort_by(f64::total_cmp);
+    let bytes = 64.0 * n as f64;
+    let gbs = bytes / times[times.len() / 2] / 1e9;
+    let kernel_bytes = n as f64 * (64.0 + 4.0);
+    Ok(Bandwidth {
+        lattice: name.to_string(),
+        bytes_per_pass: bytes,
+        gb_per_s: gbs,
+        kernel_bytes_per_step: kernel_bytes,
+        floor_ms_per_step: kernel_bytes / (gbs * 1e9) * 1e3,
+    })
+}
+
+/// Serial LAMMPS (`fix bond/break` every step) on the same lattice: `steps`
+/// MD steps of one strain step, its loop time only. `Ok(None)` without `lmp`.
+pub fn lammps(name: &str, steps: u64) -> Result<Option<BenchRow>> {
+    let Ok(lmp) = crate::lammps::run::Lammps::find() else {
+        return Ok(None);
+    };
+    let mut cfg = lattice_config(name)?;
+    cfg.strain.steps_between = steps;
+    let net = crate::simulation::build_network(&cfg)?;
+    let dir = std::env::temp_dir().join(format!("fracnet-bench-{}-{name}", std::process::id()));
+    let deck = crate::lammps::deck::generate(
+        &cfg,
+        &net,
+        &crate::lammps::deck::DeckOptions {
+            strain_steps: Some(1),
+            ..Default::default()
+        },
+    );
+    crate::lammps::deck::write(&dir, &deck)?;
+    let run = lmp
+        .run(&dir, 1, 1)
+        .map_err(|e| crate::error::Error::Analysis(format!("{e:#}")));
+    let _ = std::fs::remove_dir_all(&dir);
+    let run = run?;
+    let ms = run.loop_seconds * 1e3 / run.loop_steps.max(1) as f64;
+    let bonds = net.count(BondState::Intact);
+    Ok(Some(BenchRow {
+        lattice: name.to_string(),
+        atoms: net.present_atoms(),
+        bonds,
+        kernel: "LAMMPS".into(),
+        precision: "f64".into(),
+        threads: 1,
+        steps: run.loop_steps,
+        ms_per_step: ms,
+        ms_per_step_min: ms,
+        ns_per_bond_step: ms * 1e6 / bonds as f64,
+        atom_steps_per_s: net.present_atoms() as f64 / (ms * 1e-3),
+        speedup_vs_lammps: Some(1.0),
+    }))
 }
 
 /// The configuration of a bench lattice: `paper` or `quick`.
@@ -90,6 +182,7 @@ pub fn native(name: &str, steps: Option<u64>, repeats: usize) -> Result<Vec<Benc
             ms_per_step_min: times[0] * 1e3,
             ns_per_bond_step: med * 1e9 / bonds as f64,
             atom_steps_per_s: atoms as f64 / med,
+            speedup_vs_lammps: None,
         });
     }
     Ok(rows)
@@ -98,12 +191,12 @@ pub fn native(name: &str, steps: Option<u64>, repeats: usize) -> Result<Vec<Benc
 /// The rows as an aligned text table.
 pub fn table(rows: &[BenchRow]) -> String {
     let mut s = format!(
-        "{:<8} {:>8} {:>8} {:<10} {:<5} {:>7} {:>10} {:>10} {:>14}\n",
-        "lattice", "atoms", "bonds", "kernel", "prec", "threads", "ms/step", "ns/bond", "atom-steps/s"
+        "{:<8} {:>8} {:>8} {:<10} {:<5} {:>7} {:>10} {:>10} {:>14} {:>9}\n",
+        "lattice", "atoms", "bonds", "kernel", "prec", "threads", "ms/step", "ns/bond", "atom-steps/s", "vs LAMMPS"
     );
     for r in rows {
         s += &format!(
-            "{:<8} {:>8} {:>8} {:<10} {:<5} {:>7} {:>10.3} {:>10.2} {:>14.3e}\n",
+            "{:<8} {:>8} {:>8} {:<10} {:<5} {:>7} {:>10.3} {:>10.2} {:>14.3e} {:>9}\n",
             r.lattice,
             r.atoms,
             r.bonds,
@@ -112,7 +205,8 @@ pub fn table(rows: &[BenchRow]) -> String {
             r.threads,
             r.ms_per_step,
             r.ns_per_bond_step,
-            r.atom_steps_per_s
+            r.atom_steps_per_s,
+            r.speedup_vs_lammps.map_or("-".to_string(), |x| format!("{x:.1}x"))
         );
     }
     s

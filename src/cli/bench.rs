@@ -19,6 +19,9 @@ pub struct BenchArgs {
     /// Print JSON rows instead of a table.
     #[arg(long)]
     pub json: bool,
+    /// Skip the LAMMPS rows even when `lmp` is installed.
+    #[arg(long)]
+    pub no_lammps: bool,
 }
 
 pub fn run(args: BenchArgs) -> Result<ExitCode> {
@@ -32,13 +35,37 @@ pub fn run(args: BenchArgs) -> Result<ExitCode> {
         anyhow::bail!("--repeats must be at least 1");
     }
     let mut rows: Vec<BenchRow> = Vec::new();
+    let mut memory = Vec::new();
     for l in lattices {
-        rows.extend(bench::native(l, args.steps, args.repeats)?);
+        let mut native = bench::native(l, args.steps, args.repeats)?;
+        if !args.no_lammps {
+            let steps = if l == "paper" { 300 } else { 3000 };
+            if let Some(lmp) = bench::lammps(l, steps)? {
+                for r in native.iter_mut() {
+                    r.speedup_vs_lammps = Some(lmp.ms_per_step / r.ms_per_step);
+                }
+                native.push(lmp);
+            }
+        }
+        rows.extend(native);
+        memory.push(bench::bandwidth(l, args.repeats)?);
     }
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&rows)?);
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&serde_json::json!({ "rows": rows, "memory": memory }))?
+        );
     } else {
         print!("{}", bench::table(&rows));
+        for m in &memory {
+            println!(
+                "{}: streaming 4 state arrays runs at {:.1} GB/s; the fused kernel moves {:.1} MB per step, a floor of {:.3} ms/step",
+                m.lattice,
+                m.gb_per_s,
+                m.kernel_bytes_per_step / 1e6,
+                m.floor_ms_per_step
+            );
+        }
     }
     Ok(ExitCode::SUCCESS)
 }

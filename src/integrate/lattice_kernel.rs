@@ -33,8 +33,10 @@ use crate::lattice::{role, BondState, Network, Triangular};
 use rayon::prelude::*;
 use wide::{f32x4, f64x4};
 
-/// Narrowest strip worth a thread, in columns.
+/// Narrowest strip, in columns.
 const MIN_STRIP: usize = 32;
+/// Smallest strip the automatic thread count hands to a thread, in atoms.
+const AUTO_STRIP_ATOMS: usize = 50_000;
 
 /// Fused leap-frog on a triangular lattice.
 pub struct LatticeKernel {
@@ -544,8 +546,12 @@ impl LatticeKernel {
             }
             damped_column[c] = d;
         }
+        // Automatic: a thread per core, but only for strips of at least
+        // AUTO_STRIP_ATOMS atoms (below that, handing work to a pool costs more
+        // than it saves: measured on the 8 000-atom quick lattice).
         let threads = if threads == 0 {
-            std::thread::available_parallelism().map_or(1, |n| n.get())
+            let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+            cores.min((nx * ny / AUTO_STRIP_ATOMS).max(1))
         } else {
             threads
         };

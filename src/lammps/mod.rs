@@ -13,6 +13,7 @@
 
 pub mod data;
 pub mod deck;
+pub mod run;
 
 /// Atom types used in data files.
 pub mod atom_type {

@@ -1,7 +1,5 @@
 //! `validate`: fracnet and LAMMPS on the same lattice, compared with numbers.
 //!
-//! * [`lammps_run`] starts `lmp` (serial or under `mpirun`) on a generated
-//!   deck and reads its output;
 //! * [`cross_check`] runs both engines per seed and compares trajectories,
 //!   stiffness, temperature, failure and speed;
 //! * [`elastic`] checks both engines' elastic constants against their
@@ -10,5 +8,7 @@
 
 pub mod cross_check;
 pub mod elastic;
-pub mod lammps_run;
 pub mod report;
+
+/// Running LAMMPS (it lives in fracnet, which `fracnet bench` shares).
+pub use fracnet::lammps::run as lammps_run;
