@@ -12,7 +12,7 @@
 //!    `v = v(t - dt/2) + dt/2 (F - gamma v(t - dt/2))`, reactions, kinetic
 //!    energy, and whether the clamps are still joined.
 
-use crate::config::{Config, KernelChoice};
+use crate::config::{Config, KernelChoice, Solver};
 use crate::error::{Error, Result};
 use crate::failure::{self, FitRange, Outcome};
 use crate::integrate::{
@@ -205,6 +205,50 @@ impl Simulation {
         (broken, ke_sum, ke_count)
     }
 
+    /// The static limit of a strain step: relax to the energy minimum, break
+    /// the bonds over threshold (by the breaking rule), relax again, until
+    /// none is over threshold. Returns the bonds broken.
+    fn relax_and_break(&mut self) -> usize {
+        let fire = crate::quasistatic::Fire {
+            force_tol: 1e-9,
+            ..Default::default()
+        };
+        let lim2 = self.dynamics.break_length * self.dynamics.break_length;
+        let mut broken = 0;
+        loop {
+            crate::quasistatic::relax(&self.net, &mut self.state, &self.dynamics.spring, &fire);
+            let mut candidates: Vec<crate::breaking::Candidate> = (0..self.net.slots())
+                .filter(|&b| self.net.bond_state[b] == crate::lattice::BondState::Intact)
+                .filter_map(|b| {
+                    let (i, j) = (self.net.bond_i[b] as usize, self.net.bond_j[b] as usize);
+                    let rx = self.net.bond_rest[b][0] + (self.state.ux[j] - self.state.ux[i]);
+                    let ry = self.net.bond_rest[b][1] + (self.state.uy[j] - self.state.uy[i]);
+                    let r2 = rx * rx + ry * ry;
+                    (r2 > lim2).then_some(crate::breaking::Candidate { bond: b as u32, r2 })
+                })
+                .collect();
+            let now = crate::breaking::select(
+                &mut self.net,
+                &mut candidates,
+                self.dynamics.rule,
+                &mut Default::default(),
+            );
+            if now.is_empty() {
+                break;
+            }
+            for &b in &now {
+                self.breaks.push(BreakEvent {
+                    bond: b,
+                    md_step: self.state.step,
+                    strain: self.strain,
+                });
+            }
+            broken += now.len();
+            self.kernel.sync_bonds(&self.net);
+        }
+        broken
+    }
+
     /// The breaking check of the current positions, if the kernel left it to
     /// the next step; returns how many bonds broke.
     fn pending_check(&mut self) -> usize {
@@ -230,6 +274,10 @@ impl Simulation {
             &mut self.fy,
         );
         let (top, bottom) = measure::clamp_reactions(&self.net, &self.fy);
+        if self.config.dynamics.solver == Solver::QuasiStatic {
+            // At rest by construction: the minimiser leaves zero velocities.
+            return (0.0, top, bottom);
+        }
         let (dt, gamma) = (self.dynamics.dt, self.dynamics.gamma);
         let s = &mut self.state;
         for a in 0..self.net.atoms() {
@@ -266,8 +314,13 @@ impl Simulation {
         self.strain = new_strain;
         // Integer steps k = n - w + 1 .. n are averaged; the last one is the measurement.
         let w = ((window * n as f64).ceil() as u64).clamp(1, n);
-        let (mut broken, ke_sum, ke_count) = self.advance(n, true, |k| k + w > n);
-        broken += self.pending_check();
+        let (broken, ke_sum, ke_count) = match self.config.dynamics.solver {
+            Solver::Md => {
+                let (b, s, c) = self.advance(n, true, |k| k + w > n);
+                (b + self.pending_check(), s, c)
+            }
+            Solver::QuasiStatic => (self.relax_and_break(), 0.0, 0),
+        };
         let (ke, top, bottom) = self.measure_now();
         self.connected = connectivity::spans(&self.net);
         self.broken_total += broken;

@@ -149,3 +149,34 @@ fn free_sided_128x48_damped_md_slope_matches_the_linear_solve() {
         row.stress_sum / 1e-4
     );
 }
+
+#[test]
+fn the_quasi_static_solver_matches_slow_damped_md() {
+    // Intact, unnotched 48 x 24 lattice, two strain steps of 1e-3: the
+    // quasi-static solver against MD relaxed by damping on every column.
+    let mut cfg = Config::scene("quick").unwrap();
+    cfg.lattice.nx = 48;
+    cfg.lattice.ny = 24;
+    cfg.lattice.porosity = 0.0;
+    cfg.lattice.notch = 0;
+    cfg.strain.increment = 1e-3;
+    let mut qs = cfg.clone();
+    qs.dynamics.solver = fracnet::config::Solver::QuasiStatic;
+    let mut md = cfg.clone();
+    md.lattice.damped_columns = 24;
+    md.dynamics.gamma = 0.2;
+    md.strain.steps_between = 30_000;
+    let (mut a, mut b) = (Simulation::new(&qs).unwrap(), Simulation::new(&md).unwrap());
+    for _ in 0..2 {
+        let (ra, rb) = (a.strain_step(), b.strain_step());
+        assert_eq!(ra.kinetic_energy, 0.0);
+        // Slowest stretching mode (omega ~ 0.13) under gamma = 0.2 decays over
+        // ~15 time units; 300 leave nothing; the minimiser stops at force 1e-9.
+        assert!(
+            (ra.stress_sum / rb.stress_sum - 1.0).abs() < 1e-3,
+            "{} vs {}",
+            ra.stress_sum,
+            rb.stress_sum
+        );
+    }
+}

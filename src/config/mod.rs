@@ -98,6 +98,19 @@ pub struct DynamicsConfig {
     pub threads: usize,
     /// Force-factor arithmetic of the lattice kernel: "f64" or "mixed" (f32 square root and division). Default "f64".
     pub precision: crate::integrate::Precision,
+    /// "md" (leap-frog, N steps per strain step) or "quasi-static" (energy
+    /// minimisation per strain step: the T* -> 0 limit; N is then unused). Default "md".
+    pub solver: Solver,
+}
+
+/// How a strain step is resolved.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Solver {
+    /// Molecular dynamics.
+    Md,
+    /// Energy minimisation (FIRE) and breaking until no bond is over threshold.
+    QuasiStatic,
 }
 
 /// Which integrator kernel runs the dynamics.
@@ -207,6 +220,7 @@ impl Default for DynamicsConfig {
             kernel: KernelChoice::Auto,
             threads: 0,
             precision: crate::integrate::Precision::F64,
+            solver: Solver::Md,
         }
     }
 }
