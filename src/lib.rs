@@ -36,6 +36,7 @@
 //! assert!(rows.last().unwrap().stress_sum > 0.0);
 //! ```
 
+pub mod accuracy;
 pub mod analysis;
 pub mod bench;
 pub mod bond;

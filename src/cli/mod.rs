@@ -1,6 +1,7 @@
 //! Command-line interface: argument parsing and the subcommands. The work is
 //! done by the library; this is glue.
 
+mod accuracy;
 mod analyze;
 mod bench;
 mod lammps;
@@ -62,6 +63,8 @@ enum Command {
     Show(SceneArgs),
     /// Time MD steps of the native kernels.
     Bench(bench::BenchArgs),
+    /// The speed-against-error report (dt sweep, precisions, kernels, quasi-static).
+    Accuracy(accuracy::AccuracyArgs),
     /// Crack roughness and cavities of a run, or of profile/contour files.
     Analyze(analyze::AnalyzeArgs),
     /// Write the LAMMPS deck and data file of a scene.
@@ -86,5 +89,6 @@ pub fn main() -> Result<ExitCode> {
         Command::Bench(args) => bench::run(args),
         Command::Lammps(args) => lammps::run(args),
         Command::Analyze(args) => analyze::run(args),
+        Command::Accuracy(args) => accuracy::run(args),
     }
 }

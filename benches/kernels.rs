@@ -1,0 +1,42 @@
+//! Criterion benchmarks of one MD step of each kernel, on the quick lattice
+//! (8 000 atoms, cache-resident) and the paper lattice (205 000 atoms,
+//! memory-bound). Setup (lattice, one strain step) stays out of the timing.
+//!
+//!     cargo bench --bench kernels
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use fracnet::config::{Config, KernelChoice};
+use fracnet::integrate::Precision;
+use fracnet::simulation::Simulation;
+
+fn sim(scene: &str, kernel: KernelChoice, precision: Precision, threads: usize) -> Simulation {
+    let mut cfg = Config::scene(scene).expect("built in");
+    cfg.strain.steps_between = 1;
+    cfg.dynamics.kernel = kernel;
+    cfg.dynamics.precision = precision;
+    cfg.dynamics.threads = threads;
+    let mut s = Simulation::new(&cfg).expect("valid");
+    s.strain_step();
+    s.advance_plain(5);
+    s
+}
+
+fn kernels(c: &mut Criterion) {
+    for scene in ["quick", "paper"] {
+        let mut g = c.benchmark_group(format!("md_step/{scene}"));
+        g.sample_size(20);
+        for (name, kernel, precision, threads) in [
+            ("lattice-f64-1t", KernelChoice::Lattice, Precision::F64, 1),
+            ("lattice-mixed-1t", KernelChoice::Lattice, Precision::Mixed, 1),
+            ("lattice-f64-2t", KernelChoice::Lattice, Precision::F64, 2),
+            ("bond-list-f64", KernelChoice::BondList, Precision::F64, 1),
+        ] {
+            let mut s = sim(scene, kernel, precision, threads);
+            g.bench_function(name, |b| b.iter(|| s.advance_plain(1)));
+        }
+        g.finish();
+    }
+}
+
+criterion_group!(benches, kernels);
+criterion_main!(benches);
