@@ -42,7 +42,11 @@ pub struct Case {
     pub dt: f64,
     /// Wall-clock milliseconds per unit of simulated time (quasi-static: per strain step).
     pub ms_per_time_unit: f64,
-    /// Largest |stress_sum - reference| over the common strain steps, / reference sigma_max.
+    /// Largest |stress_sum - reference| over the strain steps before the
+    /// reference's first break, / reference sigma_max: the discretisation error.
+    pub stress_error_before_break: f64,
+    /// Largest |stress_sum - reference| over all common strain steps, / reference
+    /// sigma_max: after the first break it also holds the chaotic divergence.
     pub stress_curve_error: f64,
     /// |eps_max - reference|.
     pub eps_max_error: f64,
@@ -239,6 +243,14 @@ pub fn report() -> Result<Report> {
             .map(|(a, b)| (a.stress_sum - b.stress_sum).abs())
             .fold(0.0, f64::max)
             / ref_sigma;
+        let intact = ref_rows.iter().take_while(|r| r.broken_total == 0).count().min(common);
+        let before = rows
+            .iter()
+            .zip(&ref_rows)
+            .take(intact)
+            .map(|(a, b)| (a.stress_sum - b.stress_sum).abs())
+            .fold(0.0, f64::max)
+            / ref_sigma;
         let t = rows.iter().map(|r| r.t_star_mean).sum::<f64>() / rows.len().max(1) as f64;
         let simulated = rows.len() as f64 * interval;
         cases.push(Case {
@@ -253,6 +265,7 @@ pub fn report() -> Result<Report> {
             },
             dt: if solver == Solver::QuasiStatic { 0.0 } else { dt },
             ms_per_time_unit: wall * 1e3 / simulated,
+            stress_error_before_break: if stable { before } else { f64::INFINITY },
             stress_curve_error: if stable { curve } else { f64::INFINITY },
             eps_max_error: if stable {
                 (rows.last().map_or(f64::NAN, |r| r.strain) - ref_eps).abs()
@@ -275,7 +288,7 @@ pub fn report() -> Result<Report> {
         })
         .collect();
     let mut t_star_vs_n = Vec::new();
-    for n in [1000u64, 4000, 16000] {
+    for n in [4000u64, 16000, 64000] {
         let mut c = Config::scene("quick").expect("built in");
         c.strain.increment = 0.000725;
         c.strain.steps_between = n;
@@ -305,22 +318,24 @@ pub fn write(dir: &Path, r: &Report) -> Result<String> {
     let _ = writeln!(md, "# Speed against error\n");
     let _ = writeln!(md, "Highest lattice frequency omega_max = {:.4} (power iteration): leap-frog is stable for dt < 2/omega_max = {:.4}.\n", r.omega_max, r.dt_stability_limit);
     let _ = writeln!(md, "Strain tests: 64 x 32, c = 0.1, notch 8, de = 0.002, 20 time units per strain step, rule `all`, one thread; errors against dt = 0.0025, f64, lattice kernel.\n");
-    let _ = writeln!(md, "| kernel | precision | solver | dt | ms per time unit | stress curve error | eps_max error | T* error | stable |\n|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(md, "| kernel | precision | solver | dt | ms per time unit | stress error before the first break | stress error, whole curve | eps_max error | T* error | stable |\n|---|---|---|---|---|---|---|---|---|---|");
     for c in &r.cases {
         let _ = writeln!(
             md,
-            "| {} | {} | {} | {:.4} | {:.3} | {:.2e} | {:.4} | {:.3} | {} |",
+            "| {} | {} | {} | {:.4} | {:.3} | {:.2e} | {:.2e} | {:.4} | {:.3} | {} |",
             c.kernel,
             c.precision,
             c.solver,
             c.dt,
             c.ms_per_time_unit,
+            c.stress_error_before_break,
             c.stress_curve_error,
             c.eps_max_error,
             c.t_star_error,
             c.stable
         );
     }
+    let _ = writeln!(md, "\nErrors are relative to the reference sigma_max. Before the first break the error is the integrator's (it scales as dt^2); after it, rounding-level differences are amplified by the chaotic crack dynamics, so the whole-curve error and the failure strain saturate at the spread between two realisations (compare the seed-to-seed spread in validate reports).");
     let _ = writeln!(md, "\nQuasi-static: ms per strain step in the ms column; its T* is 0 by construction.\n\n## Energy drift (no damping, no loading, 200 time units)\n\n| dt | max relative energy error |\n|---|---|");
     for d in &r.drift {
         let _ = writeln!(md, "| {:.4} | {:.2e} |", d.dt, d.relative_drift);
@@ -350,7 +365,7 @@ pub fn write(dir: &Path, r: &Report) -> Result<String> {
                     && c.stable
                     && c.stress_curve_error > 0.0
             })
-            .map(|c| (c.ms_per_time_unit, c.stress_curve_error))
+            .map(|c| (c.ms_per_time_unit, c.stress_error_before_break))
             .collect();
         series.push(Series {
             label: format!("{kernel} {precision}"),
@@ -360,7 +375,7 @@ pub fn write(dir: &Path, r: &Report) -> Result<String> {
     }
     crate::plot::write_png(
         &Figure {
-            title: "cost against error (stress-strain curve vs dt = 0.0025)".into(),
+            title: "cost against error (stress before the first break vs dt = 0.0025)".into(),
             x_label: "ms per time unit".into(),
             y_label: "max stress error / sigma_max".into(),
             log_axes: true,

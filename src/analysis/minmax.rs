@@ -54,7 +54,8 @@ pub fn mean_range(z: &[f64], r: usize) -> f64 {
 
 /// The min-max estimate for a profile sampled every `dx`, fitted over
 /// window widths `r_min..=r_max` points (powers of two, default 16 .. n/4:
-/// the smallest windows read far higher still, +0.2 at r = 4).
+/// the smallest windows read far higher still, +0.2 at r = 4; under 256
+/// points, 4 .. n/2).
 pub fn estimate(z: &[f64], dx: f64, r_min: Option<usize>, r_max: Option<usize>) -> Result<MinMaxResult> {
     let n = z.len();
     if n < 2 * MIN_WINDOW {
@@ -70,8 +71,10 @@ pub fn estimate(z: &[f64], dx: f64, r_min: Option<usize>, r_max: Option<usize>) 
         r *= 2;
     }
     let points: Vec<[f64; 2]> = widths.iter().map(|&r| [r as f64 * dx, mean_range(z, r)]).collect();
-    let lo = r_min.unwrap_or(16.min(n / 8).max(MIN_WINDOW)) as f64 * dx;
-    let hi = r_max.unwrap_or((n / 4).max(2 * MIN_WINDOW)) as f64 * dx;
+    // Short profiles (under 256 points) keep every window up to n/2.
+    let (lo_default, hi_default) = if n >= 256 { (16, n / 4) } else { (MIN_WINDOW, n / 2) };
+    let lo = r_min.unwrap_or(lo_default) as f64 * dx;
+    let hi = r_max.unwrap_or(hi_default) as f64 * dx;
     let fit = PowerLaw::fit(points, lo, hi).ok_or_else(|| {
         Error::Analysis("min-max: fewer than two window widths in the fit range, or a flat profile".into())
     })?;

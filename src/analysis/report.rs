@@ -51,6 +51,8 @@ pub struct RunAnalysis {
     pub zeta_minmax: Option<f64>,
     /// Why there are no profiles, if there are none.
     pub profile_note: Option<String>,
+    /// Columns of the notch left out of the roughness fits.
+    pub notch_columns: usize,
     /// Cavities per stage.
     pub stages: Vec<Stage>,
     /// Mergers of cavities.
@@ -117,6 +119,7 @@ pub fn analyze_run(run: &Path, min_triangles: usize) -> Result<RunAnalysis> {
     std::fs::create_dir_all(&out).map_err(|e| Error::io(&out, e))?;
     let fin = state::read(&final_path)?;
     let (mut top, mut bottom, mut note) = (None, None, None);
+    let mut notch_columns = 0;
     match profile::surfaces(&fin.net, &fin.state) {
         Ok(s) => {
             write_csv(
@@ -137,8 +140,13 @@ pub fn analyze_run(run: &Path, min_triangles: usize) -> Result<RunAnalysis> {
                 s.bottom_contour.iter().map(|p| format!("{},{}", p[0], p[1])),
             )?;
             let dx = crate::units::COLUMN_SPACING;
-            top = Some(roughness(&s.top, dx, &s.top_contour)?);
-            bottom = Some(roughness(&s.bottom, dx, &s.bottom_contour)?);
+            // The notch's straight edges are not crack: leave its columns out.
+            let skip = crate::config::Config::from_file(&run.join("config.toml"))
+                .map_or(0, |c| c.lattice.notch)
+                .min(s.x.len() / 2);
+            top = Some(roughness(&s.top[skip..], dx, &s.top_contour)?);
+            bottom = Some(roughness(&s.bottom[skip..], dx, &s.bottom_contour)?);
+            notch_columns = skip;
             let (t, b) = (top.as_ref().expect("set"), bottom.as_ref().expect("set"));
             let mut series = fit_series("top", &t.awc.fit.clone());
             series.extend(fit_series("bottom", &b.awc.fit));
@@ -269,6 +277,7 @@ pub fn analyze_run(run: &Path, min_triangles: usize) -> Result<RunAnalysis> {
         top,
         bottom,
         profile_note: note,
+        notch_columns,
         stages,
         merges: tracker.merges.clone(),
         dimension_by_distance,
@@ -303,7 +312,7 @@ pub fn accuracy(realisations: usize) -> Vec<AccuracyRow> {
             .collect();
         let methods: [(&str, Box<dyn Fn(&[f64]) -> f64>); 4] = [
             (
-                "AWC db4 |d|",
+                "AWC db4 abs",
                 Box::new(|z| {
                     awc::estimate(z, 1.0, &awc::Awc::default())
                         .map(|r| r.zeta)
@@ -311,7 +320,7 @@ pub fn accuracy(realisations: usize) -> Vec<AccuracyRow> {
                 }),
             ),
             (
-                "AWC db12 |d|",
+                "AWC db12 abs",
                 Box::new(|z| {
                     awc::estimate(
                         z,
@@ -326,7 +335,7 @@ pub fn accuracy(realisations: usize) -> Vec<AccuracyRow> {
                 }),
             ),
             (
-                "AWC db4 |d|^2",
+                "AWC db4 squared",
                 Box::new(|z| {
                     awc::estimate(
                         z,
