@@ -192,6 +192,7 @@ fn analyze_reads_profiles_contours_and_run_directories() {
         );
     }
     // A run directory of a scene that fails: profiles, roughness, cavities.
+    // 128 columns: 120 after the notch, of which AWC takes the centred 64.
     let o = fracnet(
         tmp.path(),
         &[
@@ -202,6 +203,8 @@ fn analyze_reads_profiles_contours_and_run_directories() {
             "--quiet",
             "--set",
             "output.snapshot_every=5",
+            "--set",
+            "lattice.nx=128",
         ],
     );
     assert!(o.status.success(), "{}", stderr(&o));
@@ -211,7 +214,7 @@ fn analyze_reads_profiles_contours_and_run_directories() {
         serde_json::from_str(&std::fs::read_to_string(tmp.path().join("r/analysis/analysis.json")).unwrap()).unwrap();
     assert!(a["zeta_awc"].as_f64().is_some(), "{}", a["profile_note"]);
     let profiles = std::fs::read_to_string(tmp.path().join("r/analysis/profiles.csv")).unwrap();
-    assert_eq!(profiles.lines().count(), 1 + 64, "one row per column");
+    assert_eq!(profiles.lines().count(), 1 + 128, "one row per column");
     assert!(
         a["stages"].as_array().unwrap().len() >= 2,
         "snapshots and the final state"

@@ -122,6 +122,7 @@ pub fn analyze_run(run: &Path, min_triangles: usize) -> Result<RunAnalysis> {
     let mut notch_columns = 0;
     match profile::surfaces(&fin.net, &fin.state) {
         Ok(s) => {
+            let pairs = |v: &[[f64; 2]]| v.iter().map(|p| format!("{},{}", p[0], p[1])).collect::<Vec<_>>();
             write_csv(
                 &out.join("profiles.csv"),
                 "column,x,top,bottom",
@@ -129,79 +130,65 @@ pub fn analyze_run(run: &Path, min_triangles: usize) -> Result<RunAnalysis> {
                     .enumerate()
                     .map(|(c, x)| format!("{c},{x},{},{}", s.top[c], s.bottom[c])),
             )?;
-            write_csv(
-                &out.join("contour_top.csv"),
-                "x,y",
-                s.top_contour.iter().map(|p| format!("{},{}", p[0], p[1])),
-            )?;
+            write_csv(&out.join("contour_top.csv"), "x,y", pairs(&s.top_contour).into_iter())?;
             write_csv(
                 &out.join("contour_bottom.csv"),
                 "x,y",
-                s.bottom_contour.iter().map(|p| format!("{},{}", p[0], p[1])),
+                pairs(&s.bottom_contour).into_iter(),
             )?;
+            let line = |label: &str, z: &[f64]| Series {
+                label: label.into(),
+                points: s.x.iter().zip(z).map(|(a, b)| (*a, *b)).collect(),
+                mark: Mark::Line,
+            };
+            let series = vec![line("upper surface", &s.top), line("lower surface", &s.bottom)];
+            let fig = Figure {
+                title: format!("crack profiles ({})", s.method),
+                x_label: "x".into(),
+                y_label: "y".into(),
+                log_axes: false,
+                series,
+            };
+            plot::write_png(&fig, &out.join("profiles.png"), 1000, 400)?;
             let dx = crate::units::COLUMN_SPACING;
             // The notch's straight edges are not crack: leave its columns out.
             let skip = crate::config::Config::from_file(&run.join("config.toml"))
                 .map_or(0, |c| c.lattice.notch)
                 .min(s.x.len() / 2);
-            top = Some(roughness(&s.top[skip..], dx, &s.top_contour)?);
-            bottom = Some(roughness(&s.bottom[skip..], dx, &s.bottom_contour)?);
             notch_columns = skip;
-            let (t, b) = (top.as_ref().expect("set"), bottom.as_ref().expect("set"));
-            let mut series = fit_series("top", &t.awc.fit.clone());
-            series.extend(fit_series("bottom", &b.awc.fit));
-            plot::write_png(
-                &Figure {
-                    title: "AWC (db4): W(a) ~ a^(zeta + 1/2)".into(),
-                    x_label: "a".into(),
-                    y_label: "W(a)".into(),
-                    log_axes: true,
-                    series,
-                },
-                &out.join("awc.png"),
-                800,
-                560,
-            )?;
-            let mut series = fit_series("top", &t.minmax.fit);
-            series.extend(fit_series("bottom", &b.minmax.fit));
-            plot::write_png(
-                &Figure {
-                    title: "min-max: <max - min> ~ r^zeta".into(),
-                    x_label: "r".into(),
-                    y_label: "<dz(r)>".into(),
-                    log_axes: true,
-                    series,
-                },
-                &out.join("minmax.png"),
-                800,
-                560,
-            )?;
-            let series = vec![
-                Series {
-                    label: "upper surface".into(),
-                    points: s.x.iter().zip(&s.top).map(|(a, b)| (*a, *b)).collect(),
-                    mark: Mark::Line,
-                },
-                Series {
-                    label: "lower surface".into(),
-                    points: s.x.iter().zip(&s.bottom).map(|(a, b)| (*a, *b)).collect(),
-                    mark: Mark::Line,
-                },
-            ];
-            plot::write_png(
-                &Figure {
-                    title: "crack profiles".into(),
-                    x_label: "x".into(),
-                    y_label: "y".into(),
-                    log_axes: false,
-                    series,
-                },
-                &out.join("profiles.png"),
-                1000,
-                400,
-            )?;
+            match (
+                roughness(&s.top[skip..], dx, &s.top_contour),
+                roughness(&s.bottom[skip..], dx, &s.bottom_contour),
+            ) {
+                (Ok(t), Ok(b)) => (top, bottom) = (Some(t), Some(b)),
+                (Err(e), _) | (_, Err(e)) => note = Some(format!("profiles written, but no roughness: {e}")),
+            }
         }
         Err(e) => note = Some(e.to_string()),
+    }
+    if let (Some(t), Some(b)) = (&top, &bottom) {
+        for (name, title, y, pick) in [
+            ("awc.png", "AWC (db4): W(a) ~ a^(zeta + 1/2)", "W(a)", 0),
+            ("minmax.png", "min-max: <max - min> ~ r^zeta", "<dz(r)>", 1),
+        ] {
+            let fit = |r: &Roughness| {
+                if pick == 0 {
+                    r.awc.fit.clone()
+                } else {
+                    r.minmax.fit.clone()
+                }
+            };
+            let mut series = fit_series("top", &fit(t));
+            series.extend(fit_series("bottom", &fit(b)));
+            let fig = Figure {
+                title: title.into(),
+                x_label: "scale".into(),
+                y_label: y.into(),
+                log_axes: true,
+                series,
+            };
+            plot::write_png(&fig, &out.join(name), 800, 560)?;
+        }
     }
     // Cavities over the snapshots, then the final state.
     let mut files: Vec<PathBuf> = std::fs::read_dir(run.join("snapshots"))
