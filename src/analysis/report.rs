@@ -250,6 +250,23 @@ pub fn analyze_run(run: &Path, min_triangles: usize) -> Result<RunAnalysis> {
             }
         }
     }
+    // Figure 10 of the paper: the average mass of the largest cavity (not the crack) of the last stage.
+    if let Some(c) = stages
+        .last()
+        .and_then(|s| s.cavities.iter().find(|c| !c.is_crack && c.dimension.is_some()))
+    {
+        if let Ok(m) = mass::estimate(&c.contour, None, None) {
+            let series = fit_series(&format!("cavity {} ({} triangles)", c.id, c.size), &m.fit);
+            let fig = Figure {
+                title: "average mass: <N(r)> ~ r^D".into(),
+                x_label: "r".into(),
+                y_label: "<N(r)>".into(),
+                log_axes: true,
+                series,
+            };
+            plot::write_png(&fig, &out.join("cavity_mass.png"), 800, 560)?;
+        }
+    }
     let dimension_by_distance = bins
         .into_iter()
         .map(|(b, (s, n))| (b as f64 * 50.0, s / n as f64, n))
