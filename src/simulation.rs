@@ -71,6 +71,7 @@ pub fn dynamics(cfg: &Config, mobile: usize) -> Dynamics {
             damp: cfg.thermostat.damp,
             seed: cfg.seed,
         }),
+        clamp_velocity: [0.0, 0.0],
     }
 }
 
@@ -304,19 +305,31 @@ impl Simulation {
         let (n, de, mode, window) = (cfg.steps_between, cfg.increment, cfg.mode, cfg.ke_window);
         self.strain_step += 1;
         let new_strain = self.strain_step as f64 * de;
-        protocol::apply_strain(
-            &self.net,
-            &mut self.state,
-            mode,
-            new_strain - self.strain,
-            &self.weights,
-        );
+        let ramp = self.config.strain.ramp;
+        if ramp {
+            // The clamps move by dt v each step: the whole increment over the N steps.
+            let dy = (new_strain - self.strain) * self.net.height / (n as f64 * self.dynamics.dt);
+            self.dynamics.clamp_velocity = match mode {
+                protocol::StrainMode::Top => [0.0, dy],
+                _ => [-0.5 * dy, 0.5 * dy],
+            };
+        } else {
+            protocol::apply_strain(
+                &self.net,
+                &mut self.state,
+                mode,
+                new_strain - self.strain,
+                &self.weights,
+            );
+        }
         self.strain = new_strain;
         // Integer steps k = n - w + 1 .. n are averaged; the last one is the measurement.
         let w = ((window * n as f64).ceil() as u64).clamp(1, n);
+        let ramp_done = |s: &mut Self| s.dynamics.clamp_velocity = [0.0, 0.0];
         let (broken, ke_sum, ke_count) = match self.config.dynamics.solver {
             Solver::Md => {
                 let (b, s, c) = self.advance(n, true, |k| k + w > n);
+                ramp_done(self);
                 (b + self.pending_check(), s, c)
             }
             Solver::QuasiStatic => (self.relax_and_break(), 0.0, 0),

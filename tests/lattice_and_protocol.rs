@@ -192,3 +192,41 @@ fn results_are_bit_identical_for_any_thread_count() {
         }
     }
 }
+
+#[test]
+fn a_ramp_moves_the_clamps_by_the_whole_increment_over_the_interval() {
+    let mut cfg = small(3);
+    cfg.strain.ramp = true;
+    cfg.strain.steps_between = 200;
+    let mut sim = Simulation::new(&cfg).unwrap();
+    let h = sim.net.height;
+    for k in 1..=2 {
+        sim.strain_step();
+        let eps = k as f64 * cfg.strain.increment;
+        for a in 0..sim.net.atoms() {
+            let f = sim.net.flags[a];
+            if f & role::CLAMPED == 0 {
+                continue;
+            }
+            let expected = if f & role::CLAMP_TOP != 0 {
+                0.5 * eps * h
+            } else {
+                -0.5 * eps * h
+            };
+            // 400 additions of dt v: rounding ~ 400 ulps of 0.05.
+            assert!(
+                (sim.state.uy[a] - expected).abs() < 1e-12,
+                "atom {a}: {} vs {expected}",
+                sim.state.uy[a]
+            );
+        }
+    }
+    let mut bad = small(3);
+    bad.strain.ramp = true;
+    bad.strain.mode = StrainMode::Affine;
+    assert!(Simulation::new(&bad)
+        .err()
+        .expect("ramp with affine is refused")
+        .to_string()
+        .contains("strain.ramp"));
+}

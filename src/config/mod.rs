@@ -143,6 +143,9 @@ pub struct StrainConfig {
     /// fraction of `sigma_max` or below (a floppy path may still join the
     /// clamps), in [0, 1); 0 leaves only the connectivity test. Default 0.05.
     pub stop_stress_fraction: f64,
+    /// Move the clamps at constant speed over the whole interval instead of
+    /// in one jump at its start (`boundary` and `top` modes, MD only). Default false.
+    pub ramp: bool,
 }
 
 /// Optional Langevin thermostat (LAMMPS `fix langevin`) on the mobile atoms.
@@ -234,6 +237,7 @@ impl Default for StrainConfig {
             max_strain: 0.06,
             ke_window: 0.1,
             stop_stress_fraction: 0.05,
+            ramp: false,
         }
     }
 }
@@ -389,6 +393,20 @@ impl Config {
                 "strain.stop_stress_fraction",
                 s.stop_stress_fraction,
                 "must lie in [0, 1)",
+            ));
+        }
+        if s.ramp && s.mode == StrainMode::Affine {
+            return Err(Error::invalid(
+                "strain.ramp",
+                true,
+                "a ramp moves the clamps only: use strain.mode = \"boundary\" or \"top\"",
+            ));
+        }
+        if s.ramp && self.dynamics.solver == Solver::QuasiStatic {
+            return Err(Error::invalid(
+                "strain.ramp",
+                true,
+                "the quasi-static solver has no time to ramp over",
             ));
         }
         if let Some(t) = self.thermostat.t_star {

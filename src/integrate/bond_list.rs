@@ -36,6 +36,11 @@ impl Kernel for BondListKernel {
         for a in 0..net.atoms() {
             let flags = net.flags[a];
             if flags & role::FROZEN != 0 {
+                if flags & role::CLAMP_BOTTOM != 0 {
+                    s.uy[a] += dt * d.clamp_velocity[0];
+                } else if flags & role::CLAMP_TOP != 0 {
+                    s.uy[a] += dt * d.clamp_velocity[1];
+                }
                 continue;
             }
             let (mut fx, mut fy) = (self.fx[a], self.fy[a]);

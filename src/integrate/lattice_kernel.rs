@@ -451,6 +451,12 @@ impl Worker {
             ux[k] += dt * nvx;
             uy[k] += dt * nvy;
         }
+        // Clamps in a strain ramp (never removed: the notch stays clear of them).
+        let [vb, vt] = d.clamp_velocity;
+        if vb != 0.0 || vt != 0.0 {
+            cols.uy[o] += dt * vb;
+            cols.uy[o + ny - 1] += dt * vt;
+        }
         ke
     }
 

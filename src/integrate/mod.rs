@@ -43,6 +43,9 @@ pub struct Dynamics {
     pub rule: BreakRule,
     /// Langevin thermostat on the mobile atoms, if any.
     pub langevin: Option<Langevin>,
+    /// Velocities along y of the bottom and top clamps (strain ramps); the
+    /// clamps move by dt times them every step, after the drift.
+    pub clamp_velocity: [f64; 2],
 }
 
 /// A Langevin thermostat, as LAMMPS `fix langevin` with its default uniform noise:

@@ -76,27 +76,44 @@ pub fn generate(cfg: &Config, net: &Network, opts: &DeckOptions) -> Deck {
         }
         None => String::new(),
     };
-    let (strain_setup, displace) = match cfg.strain.mode {
-        StrainMode::Boundary => (
-            String::new(),
-            "# boundary mode: the clamp rows move apart by dY/2 each.\n\
+    let ramp_moves = |bottom: &str, top: &str| {
+        format!(
+            "# ramp: the clamps move at constant speed over the N steps (the whole increment).\n\
+             variable        vramp   equal ${{dY}}/(${{N}}*${{dt}})\n\
+             fix             ramp_bottom bottom move linear 0.0 {bottom} 0.0\n\
+             fix             ramp_top top move linear 0.0 {top} 0.0"
+        )
+    };
+    let (strain_setup, displace) = match (cfg.strain.mode, cfg.strain.ramp) {
+        (StrainMode::Boundary, true) => (String::new(), ramp_moves("$(-0.5*v_vramp)", "$(0.5*v_vramp)")),
+        (StrainMode::Top, true) => (String::new(), ramp_moves("0.0", "${vramp}")),
+        (mode, _) => match mode {
+            StrainMode::Boundary => (
+                String::new(),
+                "# boundary mode: the clamp rows move apart by dY/2 each.\n\
              displace_atoms  top move 0.0 $(0.5*v_dY) 0.0 units box\n\
              displace_atoms  bottom move 0.0 $(-0.5*v_dY) 0.0 units box"
-                .to_string(),
-        ),
-        StrainMode::Top => (
-            String::new(),
-            "# top mode: only the top clamps move.\ndisplace_atoms  top move 0.0 ${dY} 0.0 units box".to_string(),
-        ),
-        StrainMode::Affine => (
-            format!(
-                "\n# affine mode: every atom moves by dY (y_ref - y_mid) / H, y_ref its initial height.\n\
+                    .to_string(),
+            ),
+            StrainMode::Top => (
+                String::new(),
+                "# top mode: only the top clamps move.\ndisplace_atoms  top move 0.0 ${dY} 0.0 units box".to_string(),
+            ),
+            StrainMode::Affine => (
+                format!(
+                    "\n# affine mode: every atom moves by dY (y_ref - y_mid) / H, y_ref its initial height.\n\
                  fix             yref all store/state 0 y\n\
                  variable        dyaff atom ${{dY}}*(f_yref-({}))/${{H}}\n",
-                num(crate::protocol::mid_height(net))
+                    num(crate::protocol::mid_height(net))
+                ),
+                "displace_atoms  all move 0.0 v_dyaff 0.0 units box".to_string(),
             ),
-            "displace_atoms  all move 0.0 v_dyaff 0.0 units box".to_string(),
-        ),
+        },
+    };
+    let after_run = if cfg.strain.ramp {
+        "unfix           ramp_bottom\nunfix           ramp_top\n"
+    } else {
+        ""
     };
     let trajectory = match opts.dump_every {
         Some(k) => format!(
@@ -124,7 +141,8 @@ pub fn generate(cfg: &Config, net: &Network, opts: &DeckOptions) -> Deck {
         .replace("{{THERMOSTAT}}", thermostat.trim_end())
         .replace("{{STRAIN_SETUP}}", &strain_setup)
         .replace("{{TRAJECTORY}}", &trajectory)
-        .replace("{{DISPLACE}}", &displace);
+        .replace("{{DISPLACE}}", &displace)
+        .replace("{{AFTER_RUN}}", after_run);
     let input = if opts.minimize {
         input.replace(
             "run             ${N} post no",

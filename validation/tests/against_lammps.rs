@@ -83,3 +83,13 @@ fn validate_reports_a_missing_lammps_in_one_sentence() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("LAMMPS_BIN") && err.trim().lines().count() == 1, "{err}");
 }
+
+#[test]
+fn validate_passes_with_the_clamp_ramp() {
+    if lammps().is_none() {
+        return;
+    }
+    // `fix move linear` on the clamps against the native clamp velocity.
+    let (ok, text) = validate(&["small", "--set", "strain.ramp=true", "--set", "strain.max_strain=0.02"]);
+    assert!(ok, "{text}");
+}
