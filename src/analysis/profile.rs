@@ -119,7 +119,7 @@ pub fn surfaces(net: &Network, state: &State) -> Result<Surfaces> {
 }
 
 /// Labels every atom above the widest gap of its column `top`, below it
-/// `bottom` (removed atoms neither). Fails when a column's widest gap is not
+/// `bottom` (removed atoms, and atoms beyond the column's clamps, neither). Fails when a column's widest gap is not
 /// wider than 1.25 spacings: then there is no open crack.
 fn gap_sides(
     net: &Network,
@@ -130,10 +130,14 @@ fn gap_sides(
 ) -> Result<Vec<usize>> {
     let mut side = vec![usize::MAX; net.atoms()];
     for c in 0..lat.nx {
+        // Atoms that flew off beyond the clamps are debris, not surface.
+        let y_of = |a: usize| net.ref_y[a] + state.uy[a];
+        let (lo, hi) = (y_of(lat.index(c, 0)) - 0.5, y_of(lat.index(c, lat.ny - 1)) + 0.5);
         let mut col: Vec<(f64, usize)> = (0..lat.ny)
             .map(|r| lat.index(c, r))
             .filter(|&a| net.flags[a] & crate::lattice::role::REMOVED == 0)
-            .map(|a| (net.ref_y[a] + state.uy[a], a))
+            .map(|a| (y_of(a), a))
+            .filter(|&(y, _)| y >= lo && y <= hi)
             .collect();
         col.sort_by(|p, q| p.0.total_cmp(&q.0));
         let (k, gap) = col
