@@ -32,6 +32,9 @@ pub enum Error {
     /// An output directory that already holds a run.
     #[error("{0} already exists and is not empty; pass --force to overwrite it or choose another --out")]
     OutputExists(PathBuf),
+    /// LAMMPS missing, failing, or writing less than expected.
+    #[error("{0}")]
+    Lammps(String),
     /// An analysis that cannot be carried out on the data it was given.
     #[error("{0}")]
     Analysis(String),

@@ -1,6 +1,13 @@
 //! Running LAMMPS on a generated deck and reading what it wrote.
 
-use anyhow::{bail, Context, Result};
+use crate::error::{Error, Result};
+
+/// Returns early with an [`Error::Lammps`] built like `format!`.
+macro_rules! bail {
+    ($($arg:tt)*) => {
+        return Err(Error::Lammps(format!($($arg)*)))
+    };
+}
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
@@ -96,7 +103,7 @@ impl Lammps {
         let t = Instant::now();
         let out = cmd
             .output()
-            .with_context(|| format!("cannot start {} in {}", self.bin.display(), dir.display()))?;
+            .map_err(|e| Error::Lammps(format!("cannot start {} in {}: {e}", self.bin.display(), dir.display())))?;
         let wall_seconds = t.elapsed().as_secs_f64();
         let log_path = dir.join("lammps.log");
         let log = std::fs::read_to_string(&log_path).unwrap_or_default();
@@ -153,11 +160,16 @@ impl Lammps {
 
 /// Reads the deck's `steps.txt`.
 pub fn read_steps(path: &Path) -> Result<Vec<LammpsRow>> {
-    let text = std::fs::read_to_string(path).with_context(|| format!("LAMMPS wrote no {}", path.display()))?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| Error::Lammps(format!("LAMMPS wrote no {} ({e})", path.display())))?;
     let mut rows = Vec::new();
     for (k, line) in text.lines().enumerate().skip(1) {
         let w: Vec<&str> = line.split_whitespace().collect();
-        let bad = || anyhow::anyhow!("{}:{}: expected 7 numbers, found `{line}`", path.display(), k + 1);
+        let bad = || Error::Parse {
+            path: path.to_path_buf(),
+            line: k + 1,
+            message: format!("expected 7 numbers, found `{line}`"),
+        };
         if w.len() != 7 {
             return Err(bad());
         }
@@ -177,14 +189,19 @@ pub fn read_steps(path: &Path) -> Result<Vec<LammpsRow>> {
 
 /// Reads a `dump custom ... id x y` file sorted by id.
 pub fn read_dump(path: &Path) -> Result<Vec<Frame>> {
-    let text = std::fs::read_to_string(path).with_context(|| format!("LAMMPS wrote no {}", path.display()))?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| Error::Lammps(format!("LAMMPS wrote no {} ({e})", path.display())))?;
     let mut frames = Vec::new();
     let mut lines = text.lines().enumerate();
     while let Some((_, l)) = lines.next() {
         if !l.starts_with("ITEM: TIMESTEP") {
             continue;
         }
-        let bad = |k: usize| anyhow::anyhow!("{}:{}: malformed dump", path.display(), k + 1);
+        let bad = |k: usize| Error::Parse {
+            path: path.to_path_buf(),
+            line: k + 1,
+            message: "malformed dump".into(),
+        };
         let (k, s) = lines.next().ok_or_else(|| bad(0))?;
         let step: u64 = s.trim().parse().map_err(|_| bad(k))?;
         lines.next();
