@@ -34,6 +34,9 @@ pub fn run(args: BenchArgs) -> Result<ExitCode> {
     if args.repeats == 0 {
         anyhow::bail!("--repeats must be at least 1");
     }
+    if args.steps == Some(0) {
+        anyhow::bail!("--steps must be at least 1");
+    }
     let mut rows: Vec<BenchRow> = Vec::new();
     let mut memory = Vec::new();
     for l in lattices {
