@@ -218,16 +218,8 @@ impl Simulation {
         let mut broken = 0;
         loop {
             crate::quasistatic::relax(&self.net, &mut self.state, &self.dynamics.spring, &fire);
-            let mut candidates: Vec<crate::breaking::Candidate> = (0..self.net.slots())
-                .filter(|&b| self.net.bond_state[b] == crate::lattice::BondState::Intact)
-                .filter_map(|b| {
-                    let (i, j) = (self.net.bond_i[b] as usize, self.net.bond_j[b] as usize);
-                    let rx = self.net.bond_rest[b][0] + (self.state.ux[j] - self.state.ux[i]);
-                    let ry = self.net.bond_rest[b][1] + (self.state.uy[j] - self.state.uy[i]);
-                    let r2 = rx * rx + ry * ry;
-                    (r2 > lim2).then_some(crate::breaking::Candidate { bond: b as u32, r2 })
-                })
-                .collect();
+            let mut candidates = Vec::new();
+            integrate::over_threshold(&self.net, &self.state, lim2, &mut candidates);
             let now = crate::breaking::select(
                 &mut self.net,
                 &mut candidates,

@@ -4,7 +4,7 @@
 
 use super::{damping_of, spring_forces, Dynamics, Kernel, State, StepReport};
 use crate::breaking::{self, Candidate};
-use crate::lattice::{role, BondState, Network};
+use crate::lattice::{role, Network};
 
 /// Leap-frog over a bond list.
 #[derive(Clone, Debug)]
@@ -61,19 +61,7 @@ impl Kernel for BondListKernel {
             s.uy[a] += dt * nvy;
         }
         s.step += 1;
-        let lim2 = d.break_length * d.break_length;
-        for b in 0..net.slots() {
-            if net.bond_state[b] != BondState::Intact {
-                continue;
-            }
-            let (i, j) = (net.bond_i[b] as usize, net.bond_j[b] as usize);
-            let rx = net.bond_rest[b][0] + (s.ux[j] - s.ux[i]);
-            let ry = net.bond_rest[b][1] + (s.uy[j] - s.uy[i]);
-            let r2 = rx * rx + ry * ry;
-            if r2 > lim2 {
-                self.candidates.push(Candidate { bond: b as u32, r2 });
-            }
-        }
+        super::over_threshold(net, s, d.break_length * d.break_length, &mut self.candidates);
         let broken = breaking::select(net, &mut self.candidates, d.rule, &mut self.scratch);
         StepReport {
             broken,

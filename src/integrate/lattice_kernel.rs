@@ -40,13 +40,7 @@ const AUTO_STRIP_ATOMS: usize = 50_000;
 
 /// Fused leap-frog on a triangular lattice.
 pub struct LatticeKernel {
-    lat: Triangular,
-    /// `alive[dir][atom]`: 1 while the bond slot holds an intact bond.
-    alive: [Vec<u8>; 3],
-    /// 1 for atoms the integrator moves (not clamped, not removed).
-    mobile: Vec<u8>,
-    /// Whether each column is damped.
-    damped_column: Vec<bool>,
+    t: Tables,
     /// Strips: first column of each, plus `nx` at the end.
     bounds: Vec<usize>,
     workers: Vec<Worker>,
@@ -54,9 +48,22 @@ pub struct LatticeKernel {
     halos: Vec<[Vec<f64>; 4]>,
     column_ke: Vec<f64>,
     pool: Option<rayon::ThreadPool>,
-    mixed: bool,
     candidates: Vec<Candidate>,
     scratch: breaking::Scratch,
+}
+
+/// What every pass reads about the lattice.
+#[derive(Clone, Debug)]
+struct Tables {
+    lat: Triangular,
+    /// `alive[dir][atom]`: 1 while the bond slot holds an intact bond.
+    alive: [Vec<u8>; 3],
+    /// 1 for atoms the integrator moves (not clamped, not removed).
+    mobile: Vec<u8>,
+    /// Whether each column is damped.
+    damped_column: Vec<bool>,
+    /// Force factor with f32 square root and division.
+    mixed: bool,
 }
 
 /// Work space of one strip.
@@ -100,16 +107,11 @@ impl Cols<'_> {
 
 /// Shared, read-only inputs of a step.
 struct Ctx<'a> {
-    lat: Triangular,
-    alive: &'a [Vec<u8>; 3],
-    mobile: &'a [u8],
-    damped_column: &'a [bool],
+    t: &'a Tables,
     d: &'a Dynamics,
     kick: f64,
     want_ke: bool,
     step: u64,
-    /// Force factor with f32 square root and division.
-    mixed: bool,
     /// Rule `all`: the check of this step's start positions is done inside
     /// the force pass (not on the first step after a measurement: those
     /// positions were checked before it, or just moved by a strain step).
@@ -288,7 +290,7 @@ fn check_column(
     dirs: &[usize],
     out: &mut Vec<Candidate>,
 ) {
-    let ny = ctx.lat.ny;
+    let ny = ctx.t.lat.ny;
     let lim2 = ctx.d.break_length * ctx.d.break_length;
     let base = c * ny;
     for &dir in dirs {
@@ -309,7 +311,7 @@ fn check_column(
             &own[1][oi..oi + n],
             &other[0][oj..oj + n],
             &other[1][oj..oj + n],
-            &ctx.alive[dir][base + oi..base + oi + n],
+            &ctx.t.alive[dir][base + oi..base + oi + n],
             out,
         );
     }
@@ -331,7 +333,7 @@ impl Worker {
     /// Bond forces of `n` bonds of direction `dir` owned by the atoms from
     /// `first_atom` on, into `bx`, `by`.
     fn block(&mut self, ctx: &Ctx, dir: usize, first_atom: usize, own: [&[f64]; 2], other: [&[f64]; 2], n: usize) {
-        let alive = &ctx.alive[dir][first_atom..first_atom + n];
+        let alive = &ctx.t.alive[dir][first_atom..first_atom + n];
         let fuse = ctx.fused_check.then(|| Fuse {
             lim2: ctx.d.break_length * ctx.d.break_length,
             dir,
@@ -339,7 +341,7 @@ impl Worker {
         });
         let (alpha, e) = (ctx.d.spring.alpha, DIRECTIONS[dir]);
         let (bx, by, out) = (&mut self.bx, &mut self.by, &mut self.candidates);
-        if ctx.mixed {
+        if ctx.t.mixed {
             bond_block::<true>(alpha, e, own[0], own[1], other[0], other[1], alive, bx, by, fuse, out);
         } else {
             bond_block::<false>(alpha, e, own[0], own[1], other[0], other[1], alive, bx, by, fuse, out);
@@ -349,7 +351,7 @@ impl Worker {
     /// Adds the forces of the diagonal bonds owned by column `c` (positions
     /// `own`, partner column `next`) to `fi` (column c) and `fj` (next column).
     fn diagonals(&mut self, ctx: &Ctx, c: usize, own: [&[f64]; 2], next: [&[f64]; 2], to_own: bool) {
-        let ny = ctx.lat.ny;
+        let ny = ctx.t.lat.ny;
         let base = c * ny;
         for dir in [1, 2] {
             let (oi, oj, n) = rows(dir, c, ny);
@@ -382,7 +384,7 @@ impl Worker {
 
     /// Adds the forces of column `c`'s forward bonds to `fcur` and `fnext`.
     fn column_forces(&mut self, ctx: &Ctx, cols: &Cols, c: usize) {
-        let ny = ctx.lat.ny;
+        let ny = ctx.t.lat.ny;
         let base = c * ny;
         let own = cols.u(c);
         self.block(ctx, 0, base, own, [&own[0][1..], &own[1][1..]], ny - 1);
@@ -404,7 +406,7 @@ impl Worker {
         for (f, b) in fy[1..ny].iter_mut().zip(by) {
             *f -= b;
         }
-        if let Some(cn) = ctx.lat.next_column(c) {
+        if let Some(cn) = ctx.t.lat.next_column(c) {
             self.diagonals(ctx, c, own, cols.u(cn), true);
         }
     }
@@ -412,9 +414,9 @@ impl Worker {
     /// Kick and drift of column `c` with the force `f`; the column's sum of
     /// full-step v^2 when `want_ke`.
     fn move_column(ctx: &Ctx, cols: &mut Cols, c: usize, f: &mut [Vec<f64>; 2]) -> f64 {
-        let ny = ctx.lat.ny;
+        let ny = ctx.t.lat.ny;
         let d = ctx.d;
-        let g = if ctx.damped_column[c] { d.gamma } else { 0.0 };
+        let g = if ctx.t.damped_column[c] { d.gamma } else { 0.0 };
         let (dt, kick) = (d.dt, ctx.kick);
         let o = (c - cols.c0) * ny;
         let (lo, hi) = (o + 1, o + ny - 1);
@@ -425,7 +427,7 @@ impl Worker {
         if let Some(l) = &d.langevin {
             let amp = l.amplitude(dt);
             let first = c * ny + 1;
-            let mobile = &ctx.mobile[first..first + ny - 2];
+            let mobile = &ctx.t.mobile[first..first + ny - 2];
             for k in 0..ny - 2 {
                 if mobile[k] != 0 {
                     let a = first + k;
@@ -462,8 +464,8 @@ impl Worker {
 
     /// One step of the strip `cols`; per-column kinetic energies into `ke`.
     fn sweep(&mut self, ctx: &Ctx, mut cols: Cols, ke: &mut [f64]) {
-        let nx = ctx.lat.nx;
-        let periodic = ctx.lat.periodic_x;
+        let nx = ctx.t.lat.nx;
+        let periodic = ctx.t.lat.periodic_x;
         let (c0, c1) = (cols.c0, cols.c1);
         for v in self.fnext.iter_mut() {
             v.fill(0.0);
@@ -571,10 +573,13 @@ impl LatticeKernel {
             .then(|| rayon::ThreadPoolBuilder::new().num_threads(strips).build().ok())
             .flatten();
         let mut k = LatticeKernel {
-            lat,
-            alive: [vec![0; nx * ny], vec![0; nx * ny], vec![0; nx * ny]],
-            mobile: net.flags.iter().map(|&f| u8::from(f & role::FROZEN == 0)).collect(),
-            damped_column,
+            t: Tables {
+                lat,
+                alive: [vec![0; nx * ny], vec![0; nx * ny], vec![0; nx * ny]],
+                mobile: net.flags.iter().map(|&f| u8::from(f & role::FROZEN == 0)).collect(),
+                damped_column,
+                mixed: precision == Precision::Mixed,
+            },
             workers: (0..strips).map(|_| Worker::new(ny)).collect(),
             halos: (0..strips)
                 .map(|_| [vec![0.0; ny], vec![0.0; ny], vec![0.0; ny], vec![0.0; ny]])
@@ -582,7 +587,6 @@ impl LatticeKernel {
             bounds,
             column_ke: vec![0.0; nx],
             pool,
-            mixed: precision == Precision::Mixed,
             candidates: Vec::new(),
             scratch: breaking::Scratch::default(),
         };
@@ -596,22 +600,49 @@ impl LatticeKernel {
     }
 }
 
-impl Kernel for LatticeKernel {
-    fn step(&mut self, net: &mut Network, s: &mut State, d: &Dynamics, kick: f64, want_ke: bool) -> StepReport {
-        let ny = self.lat.ny;
-        let ctx = Ctx {
-            lat: self.lat,
-            alive: &self.alive,
-            mobile: &self.mobile,
-            damped_column: &self.damped_column,
+impl Tables {
+    /// The inputs of one pass.
+    fn ctx<'a>(
+        &'a self,
+        d: &'a Dynamics,
+        kick: f64,
+        want_ke: bool,
+        step: u64,
+        fused_check: bool,
+        lagged_check: bool,
+    ) -> Ctx<'a> {
+        Ctx {
+            t: self,
             d,
             kick,
             want_ke,
-            step: s.step,
-            mixed: self.mixed,
-            fused_check: d.rule == BreakRule::All && kick == d.dt,
-            lagged_check: d.rule == BreakRule::Lammps,
-        };
+            step,
+            fused_check,
+            lagged_check,
+        }
+    }
+}
+
+/// Breaks the chosen candidates in `net` and clears their alive masks.
+fn apply_breaks(
+    alive: &mut [Vec<u8>; 3],
+    net: &mut Network,
+    candidates: &mut Vec<Candidate>,
+    d: &Dynamics,
+    scratch: &mut breaking::Scratch,
+) -> Vec<u32> {
+    let broken = breaking::select(net, candidates, d.rule, scratch);
+    for &b in &broken {
+        alive[b as usize % 3][b as usize / 3] = 0;
+    }
+    broken
+}
+
+impl Kernel for LatticeKernel {
+    fn step(&mut self, net: &mut Network, s: &mut State, d: &Dynamics, kick: f64, want_ke: bool) -> StepReport {
+        let ny = self.t.lat.ny;
+        let fused = d.rule == BreakRule::All && kick == d.dt;
+        let ctx = self.t.ctx(d, kick, want_ke, s.step, fused, d.rule == BreakRule::Lammps);
         let strips = self.workers.len();
         // Halos: the positions of each strip's neighbour columns before the step.
         for (k, h) in self.halos.iter_mut().enumerate() {
@@ -620,7 +651,7 @@ impl Kernel for LatticeKernel {
                 h[0].copy_from_slice(&s.ux[(c0 - 1) * ny..c0 * ny]);
                 h[1].copy_from_slice(&s.uy[(c0 - 1) * ny..c0 * ny]);
             }
-            if c1 < self.lat.nx {
+            if c1 < self.t.lat.nx {
                 h[2].copy_from_slice(&s.ux[c1 * ny..(c1 + 1) * ny]);
                 h[3].copy_from_slice(&s.uy[c1 * ny..(c1 + 1) * ny]);
             }
@@ -665,7 +696,7 @@ impl Kernel for LatticeKernel {
                     vx,
                     vy,
                     left: (c0 > 0).then(|| [&h[0][..], &h[1][..]]),
-                    right: (c1 < ctx.lat.nx).then(|| [&h[2][..], &h[3][..]]),
+                    right: (c1 < ctx.t.lat.nx).then(|| [&h[2][..], &h[3][..]]),
                 };
                 w.sweep(&ctx, cols, ke);
             };
@@ -688,10 +719,7 @@ impl Kernel for LatticeKernel {
         }
         let ke = self.column_ke.iter().sum::<f64>();
         s.step += 1;
-        let broken = breaking::select(net, &mut self.candidates, d.rule, &mut self.scratch);
-        for &b in &broken {
-            self.alive[b as usize % 3][b as usize / 3] = 0;
-        }
+        let broken = apply_breaks(&mut self.t.alive, net, &mut self.candidates, d, &mut self.scratch);
         StepReport {
             broken,
             kinetic_energy: want_ke.then_some(0.5 * ke),
@@ -700,7 +728,7 @@ impl Kernel for LatticeKernel {
 
     fn sync_bonds(&mut self, net: &Network) {
         for (b, st) in net.bond_state.iter().enumerate() {
-            self.alive[b % 3][b / 3] = u8::from(*st == BondState::Intact);
+            self.t.alive[b % 3][b / 3] = u8::from(*st == BondState::Intact);
         }
     }
 
@@ -713,7 +741,7 @@ impl Kernel for LatticeKernel {
     }
 
     fn precision(&self) -> Precision {
-        if self.mixed {
+        if self.t.mixed {
             Precision::Mixed
         } else {
             Precision::F64
@@ -724,32 +752,17 @@ impl Kernel for LatticeKernel {
         if d.rule != BreakRule::All {
             return Vec::new(); // the lagged check already covered these positions
         }
-        let ny = self.lat.ny;
-        let ctx = Ctx {
-            lat: self.lat,
-            alive: &self.alive,
-            mobile: &self.mobile,
-            damped_column: &self.damped_column,
-            d,
-            kick: d.dt,
-            want_ke: false,
-            step: s.step,
-            mixed: self.mixed,
-            fused_check: false,
-            lagged_check: true,
-        };
-        for c in 0..self.lat.nx {
+        let ny = self.t.lat.ny;
+        let ctx = self.t.ctx(d, d.dt, false, s.step, false, true);
+        for c in 0..self.t.lat.nx {
             let own = [&s.ux[c * ny..(c + 1) * ny], &s.uy[c * ny..(c + 1) * ny]];
             let next = self
+                .t
                 .lat
                 .next_column(c)
                 .map(|n| [&s.ux[n * ny..(n + 1) * ny], &s.uy[n * ny..(n + 1) * ny]]);
             check_column(&ctx, c, own, next, &[0, 1, 2], &mut self.candidates);
         }
-        let broken = breaking::select(net, &mut self.candidates, d.rule, &mut self.scratch);
-        for &b in &broken {
-            self.alive[b as usize % 3][b as usize / 3] = 0;
-        }
-        broken
+        apply_breaks(&mut self.t.alive, net, &mut self.candidates, d, &mut self.scratch)
     }
 }

@@ -172,6 +172,32 @@ pub trait Kernel: Send {
     }
 }
 
+/// Bond vector `x_j - x_i` of slot `b`: its rest vector plus the difference
+/// of the displacements.
+#[inline]
+pub fn bond_vector(net: &Network, state: &State, b: usize) -> (f64, f64) {
+    let (i, j) = (net.bond_i[b] as usize, net.bond_j[b] as usize);
+    (
+        net.bond_rest[b][0] + (state.ux[j] - state.ux[i]),
+        net.bond_rest[b][1] + (state.uy[j] - state.uy[i]),
+    )
+}
+
+/// The intact bonds longer than sqrt(`lim2`), in slot order: the candidates
+/// of a breaking check over the whole network.
+pub fn over_threshold(net: &Network, state: &State, lim2: f64, out: &mut Vec<crate::breaking::Candidate>) {
+    for b in 0..net.slots() {
+        if net.bond_state[b] != BondState::Intact {
+            continue;
+        }
+        let (rx, ry) = bond_vector(net, state, b);
+        let r2 = rx * rx + ry * ry;
+        if r2 > lim2 {
+            out.push(crate::breaking::Candidate { bond: b as u32, r2 });
+        }
+    }
+}
+
 /// Spring forces on every atom at the current positions (no damping, no
 /// noise), summed bond by bond in id order. Used by the bond-list kernel and
 /// by the measurements.
@@ -183,8 +209,7 @@ pub fn spring_forces(net: &Network, state: &State, spring: &Harmonic, fx: &mut [
             continue;
         }
         let (i, j) = (net.bond_i[b] as usize, net.bond_j[b] as usize);
-        let rx = net.bond_rest[b][0] + (state.ux[j] - state.ux[i]);
-        let ry = net.bond_rest[b][1] + (state.uy[j] - state.uy[i]);
+        let (rx, ry) = bond_vector(net, state, b);
         let (f_x, f_y) = spring.force(rx, ry, net.rest_length[b]);
         fx[i] += f_x;
         fy[i] += f_y;
@@ -200,9 +225,7 @@ pub fn potential_energy(net: &Network, state: &State, spring: &Harmonic) -> f64 
         if net.bond_state[b] != BondState::Intact {
             continue;
         }
-        let (i, j) = (net.bond_i[b] as usize, net.bond_j[b] as usize);
-        let rx = net.bond_rest[b][0] + (state.ux[j] - state.ux[i]);
-        let ry = net.bond_rest[b][1] + (state.uy[j] - state.uy[i]);
+        let (rx, ry) = bond_vector(net, state, b);
         e += spring.energy((rx * rx + ry * ry).sqrt(), net.rest_length[b]);
     }
     e
