@@ -77,50 +77,57 @@ fn the_same_seed_gives_the_same_bits() {
     );
 }
 
-#[test]
-fn clamped_rows_move_only_by_strain_steps() {
-    for mode in [StrainMode::Boundary, StrainMode::Top, StrainMode::Affine] {
-        let mut cfg = small(3);
-        cfg.strain.mode = mode;
-        let mut sim = Simulation::new(&cfg).unwrap();
-        let h = sim.net.height;
-        for k in 1..=4 {
-            sim.strain_step();
-            let eps = k as f64 * cfg.strain.increment;
-            for a in 0..sim.net.atoms() {
-                let f = sim.net.flags[a];
-                if f & role::CLAMPED == 0 {
-                    continue;
-                }
-                assert_eq!(sim.state.ux[a], 0.0, "a clamp moved along x");
-                assert_eq!((sim.state.vx[a], sim.state.vy[a]), (0.0, 0.0));
-                let top = f & role::CLAMP_TOP != 0;
-                let expected = match mode {
-                    StrainMode::Boundary => {
-                        if top {
-                            0.5 * eps * h
-                        } else {
-                            -0.5 * eps * h
-                        }
-                    }
-                    StrainMode::Top => {
-                        if top {
-                            eps * h
-                        } else {
-                            0.0
-                        }
-                    }
-                    StrainMode::Affine => eps * (sim.net.ref_y[a] - 0.5 * h),
-                };
-                // Increments are summed step by step: a few ulps of eps h ~ 0.2.
-                assert!(
-                    (sim.state.uy[a] - expected).abs() < 1e-14,
-                    "{mode:?} atom {a}: {} vs {expected}",
-                    sim.state.uy[a]
-                );
+/// Runs `steps` strain steps and, after each, checks every clamp: no motion
+/// along x, no velocity, and `uy = expected(flags, ref_y, eps, H)` within `tol`.
+fn check_clamps(cfg: &Config, steps: usize, tol: f64, expected: impl Fn(u8, f64, f64, f64) -> f64) {
+    let mut sim = Simulation::new(cfg).unwrap();
+    let h = sim.net.height;
+    for k in 1..=steps {
+        sim.strain_step();
+        let eps = k as f64 * cfg.strain.increment;
+        for a in 0..sim.net.atoms() {
+            let f = sim.net.flags[a];
+            if f & role::CLAMPED == 0 {
+                continue;
             }
+            assert_eq!(sim.state.ux[a], 0.0, "a clamp moved along x");
+            assert_eq!((sim.state.vx[a], sim.state.vy[a]), (0.0, 0.0));
+            let want = expected(f, sim.net.ref_y[a], eps, h);
+            assert!(
+                (sim.state.uy[a] - want).abs() < tol,
+                "{:?} atom {a}: {} vs {want}",
+                cfg.strain.mode,
+                sim.state.uy[a]
+            );
         }
     }
+}
+
+/// Half the clamp displacement, up for the top row and down for the bottom one.
+fn split(f: u8, eps: f64, h: f64) -> f64 {
+    if f & role::CLAMP_TOP != 0 {
+        0.5 * eps * h
+    } else {
+        -0.5 * eps * h
+    }
+}
+
+#[test]
+fn clamped_rows_move_only_by_strain_steps() {
+    // Increments are summed step by step: a few ulps of eps h ~ 0.2.
+    let tol = 1e-14;
+    let mut cfg = small(3);
+    cfg.strain.mode = StrainMode::Boundary;
+    check_clamps(&cfg, 4, tol, |f, _, eps, h| split(f, eps, h));
+    cfg.strain.mode = StrainMode::Top;
+    check_clamps(
+        &cfg,
+        4,
+        tol,
+        |f, _, eps, h| if f & role::CLAMP_TOP != 0 { eps * h } else { 0.0 },
+    );
+    cfg.strain.mode = StrainMode::Affine;
+    check_clamps(&cfg, 4, tol, |_, y, eps, h| eps * (y - 0.5 * h));
 }
 
 #[test]
@@ -198,29 +205,8 @@ fn a_ramp_moves_the_clamps_by_the_whole_increment_over_the_interval() {
     let mut cfg = small(3);
     cfg.strain.ramp = true;
     cfg.strain.steps_between = 200;
-    let mut sim = Simulation::new(&cfg).unwrap();
-    let h = sim.net.height;
-    for k in 1..=2 {
-        sim.strain_step();
-        let eps = k as f64 * cfg.strain.increment;
-        for a in 0..sim.net.atoms() {
-            let f = sim.net.flags[a];
-            if f & role::CLAMPED == 0 {
-                continue;
-            }
-            let expected = if f & role::CLAMP_TOP != 0 {
-                0.5 * eps * h
-            } else {
-                -0.5 * eps * h
-            };
-            // 400 additions of dt v: rounding ~ 400 ulps of 0.05.
-            assert!(
-                (sim.state.uy[a] - expected).abs() < 1e-12,
-                "atom {a}: {} vs {expected}",
-                sim.state.uy[a]
-            );
-        }
-    }
+    // 400 additions of dt v: rounding ~ 400 ulps of 0.05.
+    check_clamps(&cfg, 2, 1e-12, |f, _, eps, h| split(f, eps, h));
     let mut bad = small(3);
     bad.strain.ramp = true;
     bad.strain.mode = StrainMode::Affine;
