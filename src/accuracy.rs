@@ -171,7 +171,7 @@ fn drift(dt: f64) -> f64 {
     let mut d = crate::simulation::dynamics(&cfg, net.atoms());
     d.gamma = 0.0;
     d.break_length = 1e9;
-    let mut k = integrate::best_kernel(&net, 1, Precision::F64);
+    let mut k = integrate::best_kernel(&net, 1, Precision::F64, 1);
     let spring = d.spring;
     let energy = |s: &State, net: &crate::lattice::Network, k: &mut Box<dyn integrate::Kernel>| {
         let mut probe = s.clone();

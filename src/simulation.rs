@@ -112,16 +112,23 @@ impl Simulation {
     pub fn with_network(cfg: &Config, net: Network) -> Result<Self> {
         cfg.validate()?;
         let kernel: Box<dyn Kernel> = match cfg.dynamics.kernel {
-            KernelChoice::Auto => integrate::best_kernel(&net, cfg.dynamics.threads, cfg.dynamics.precision),
+            KernelChoice::Auto => integrate::best_kernel(
+                &net,
+                cfg.dynamics.threads,
+                cfg.dynamics.precision,
+                cfg.dynamics.time_tile,
+            ),
             KernelChoice::BondList => Box::new(BondListKernel::new(&net)),
             KernelChoice::Lattice => Box::new(
-                LatticeKernel::new(&net, cfg.dynamics.threads, cfg.dynamics.precision).ok_or_else(|| {
-                    Error::invalid(
-                        "dynamics.kernel",
-                        "lattice",
-                        "the network is not a plain triangular lattice; use \"auto\" or \"bond-list\"",
-                    )
-                })?,
+                LatticeKernel::new(&net, cfg.dynamics.threads, cfg.dynamics.precision)
+                    .ok_or_else(|| {
+                        Error::invalid(
+                            "dynamics.kernel",
+                            "lattice",
+                            "the network is not a plain triangular lattice; use \"auto\" or \"bond-list\"",
+                        )
+                    })?
+                    .with_depth(cfg.dynamics.time_tile),
             ),
         };
         let mobile = net.flags.iter().filter(|&&f| f & role::FROZEN == 0).count();
@@ -178,32 +185,20 @@ impl Simulation {
     }
 
     /// Runs `n` MD steps; `kick_first` gives the first one a half kick (the
-    /// velocities are then full-step ones). Returns the kinetic energies at
-    /// the integer steps asked for by `want_ke(k)` (k = 0..n, step index).
-    fn advance(&mut self, n: u64, kick_first: bool, mut want_ke: impl FnMut(u64) -> bool) -> (usize, f64, usize) {
-        let dt = self.dynamics.dt;
-        let (mut broken, mut ke_sum, mut ke_count) = (0, 0.0, 0);
-        for k in 0..n {
-            let kick = if kick_first && k == 0 { 0.5 * dt } else { dt };
-            // The first step's velocities are already full-step: its KE comes from the state.
-            let ke_here = want_ke(k) && !(kick_first && k == 0);
-            let report = self
-                .kernel
-                .step(&mut self.net, &mut self.state, &self.dynamics, kick, ke_here);
-            if let Some(e) = report.kinetic_energy {
-                ke_sum += e;
-                ke_count += 1;
-            }
-            for &b in &report.broken {
-                self.breaks.push(BreakEvent {
-                    bond: b,
-                    md_step: self.state.step,
-                    strain: self.strain,
-                });
-            }
-            broken += report.broken.len();
+    /// velocities are then full-step ones). Returns (bonds broken, sum and
+    /// count of the kinetic energies at the integer steps k >= `ke_from`).
+    fn advance(&mut self, n: u64, kick_first: bool, ke_from: u64) -> (usize, f64, usize) {
+        let a = self
+            .kernel
+            .advance(&mut self.net, &mut self.state, &self.dynamics, n, kick_first, ke_from);
+        for &(md_step, bond) in &a.breaks {
+            self.breaks.push(BreakEvent {
+                bond,
+                md_step,
+                strain: self.strain,
+            });
         }
-        (broken, ke_sum, ke_count)
+        (a.breaks.len(), a.ke_sum, a.ke_count)
     }
 
     /// The static limit of a strain step: relax to the energy minimum, break
@@ -320,7 +315,7 @@ impl Simulation {
         let ramp_done = |s: &mut Self| s.dynamics.clamp_velocity = [0.0, 0.0];
         let (broken, ke_sum, ke_count) = match self.config.dynamics.solver {
             Solver::Md => {
-                let (b, s, c) = self.advance(n, true, |k| k + w > n);
+                let (b, s, c) = self.advance(n, true, n - w + 1);
                 ramp_done(self);
                 (b + self.pending_check(), s, c)
             }
@@ -379,6 +374,6 @@ impl Simulation {
     /// timings (a first step right after a measurement takes the full-step
     /// velocities for half-step ones, which a timing does not mind).
     pub fn advance_plain(&mut self, n: u64) {
-        self.advance(n, false, |_| false);
+        self.advance(n, false, n);
     }
 }

@@ -201,6 +201,43 @@ fn results_are_bit_identical_for_any_thread_count() {
 }
 
 #[test]
+fn time_tiles_change_no_bit() {
+    // Hot, breaking, with a ramp (clamps move every step) and the paper's
+    // rule: everything a tile must carry from one step to the next.
+    let mut cfg = small(6);
+    cfg.lattice.nx = 96;
+    cfg.strain.increment = 0.01;
+    cfg.strain.ramp = true;
+    cfg.thermostat.t_star = Some(30.0);
+    cfg.dynamics.threads = 1;
+    let run = |tile| {
+        let mut c = cfg.clone();
+        c.dynamics.time_tile = tile;
+        let mut sim = Simulation::new(&c).unwrap();
+        let rows: Vec<_> = (0..4).map(|_| sim.strain_step()).collect();
+        (sim.state.clone(), sim.net.bond_state.clone(), sim.breaks.clone(), rows)
+    };
+    let (s1, b1, e1, r1) = run(1);
+    assert!(
+        e1.len() > 10,
+        "the comparison should cover breaking ({} breaks)",
+        e1.len()
+    );
+    // 300 steps per strain step: 16 and 7 leave partial tiles, 64 the largest.
+    for tile in [7, 16, 64] {
+        let (s, b, e, r) = run(tile);
+        assert_eq!(s, s1, "time tile {tile}");
+        assert_eq!(b, b1);
+        assert_eq!(e, e1, "the same bonds break at the same steps");
+        for (x, y) in r.iter().zip(&r1) {
+            assert_eq!(x.kinetic_energy.to_bits(), y.kinetic_energy.to_bits());
+            assert_eq!(x.kinetic_energy_mean.to_bits(), y.kinetic_energy_mean.to_bits());
+            assert_eq!(x.stress_sum.to_bits(), y.stress_sum.to_bits());
+        }
+    }
+}
+
+#[test]
 fn a_ramp_moves_the_clamps_by_the_whole_increment_over_the_interval() {
     let mut cfg = small(3);
     cfg.strain.ramp = true;

@@ -78,6 +78,10 @@ pub struct LatticeConfig {
     pub file: Option<PathBuf>,
 }
 
+/// Largest `dynamics.time_tile`: a tile's work space grows with it, and
+/// beyond a few dozen steps it no longer stays in cache.
+pub const MAX_TIME_TILE: usize = 64;
+
 /// Force law, integrator and breaking.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -98,6 +102,8 @@ pub struct DynamicsConfig {
     pub threads: usize,
     /// Force-factor arithmetic of the lattice kernel: "f64" or "mixed" (f32 square root and division). Default "f64".
     pub precision: crate::integrate::Precision,
+    /// Steps the lattice kernel advances per sweep of memory (1 to 64; 1: one at a time); results do not depend on it. Default 16.
+    pub time_tile: usize,
     /// "md" (leap-frog, N steps per strain step) or "quasi-static" (energy
     /// minimisation per strain step: the T* -> 0 limit; N is then unused). Default "md".
     pub solver: Solver,
@@ -222,6 +228,7 @@ impl Default for DynamicsConfig {
             breaking: BreakRule::All,
             kernel: KernelChoice::Auto,
             threads: 0,
+            time_tile: crate::integrate::lattice_kernel::DEFAULT_DEPTH,
             precision: crate::integrate::Precision::F64,
             solver: Solver::Md,
         }
@@ -372,6 +379,13 @@ impl Config {
             return Err(Error::invalid("dynamics.gamma", d.gamma, "must not be negative"));
         }
         positive("dynamics.alpha", d.alpha)?;
+        if !(1..=MAX_TIME_TILE).contains(&d.time_tile) {
+            return Err(Error::invalid(
+                "dynamics.time_tile",
+                d.time_tile,
+                &format!("must lie in 1..={MAX_TIME_TILE}"),
+            ));
+        }
         if finite("dynamics.break_length", d.break_length)? <= 1.0 {
             return Err(Error::invalid(
                 "dynamics.break_length",

@@ -134,6 +134,29 @@ pub struct StepReport {
     pub kinetic_energy: Option<f64>,
 }
 
+/// What a run of several steps did.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Advance {
+    /// Bonds broken, as (integer step after the step that broke them, bond
+    /// id), in step order and by id within a step.
+    pub breaks: Vec<(u64, u32)>,
+    /// Sum of the kinetic energies asked for.
+    pub ke_sum: f64,
+    /// How many kinetic energies that sum holds.
+    pub ke_count: usize,
+}
+
+impl Advance {
+    /// Adds the report of the step that ended at integer time `step`.
+    pub fn add(&mut self, step: u64, report: StepReport) {
+        if let Some(e) = report.kinetic_energy {
+            self.ke_sum += e;
+            self.ke_count += 1;
+        }
+        self.breaks.extend(report.broken.into_iter().map(|b| (step, b)));
+    }
+}
+
 /// An integrator of the network's dynamics.
 pub trait Kernel: Send {
     /// Advances one step. `kick` is `dt` when the velocities are half-step
@@ -147,6 +170,25 @@ pub trait Kernel: Send {
         kick: f64,
         want_ke: bool,
     ) -> StepReport;
+
+    /// Advances `n` steps with no measurement in between. With `kick_first`
+    /// the velocities are full-step ones and the first step kicks by dt/2.
+    /// The kinetic energies at the starting integer times of steps `k >=
+    /// ke_from` (k = 0..n) are summed, except the first step's after a half
+    /// kick (its velocities are in the state already). The default runs
+    /// [`Kernel::step`] `n` times; a kernel may do several steps per sweep of
+    /// memory, with the same results to the bit.
+    fn advance(
+        &mut self,
+        net: &mut Network,
+        state: &mut State,
+        dynamics: &Dynamics,
+        n: u64,
+        kick_first: bool,
+        ke_from: u64,
+    ) -> Advance {
+        step_by_step(self, net, state, dynamics, n, kick_first, ke_from)
+    }
 
     /// Re-reads the bond states of `net` (after they were changed outside the kernel).
     fn sync_bonds(&mut self, net: &Network);
@@ -170,6 +212,26 @@ pub trait Kernel: Send {
     fn check_pending(&mut self, _net: &mut Network, _state: &State, _d: &Dynamics) -> Vec<u32> {
         Vec::new()
     }
+}
+
+/// [`Kernel::advance`] by `n` calls of [`Kernel::step`].
+pub fn step_by_step<K: Kernel + ?Sized>(
+    kernel: &mut K,
+    net: &mut Network,
+    state: &mut State,
+    d: &Dynamics,
+    n: u64,
+    kick_first: bool,
+    ke_from: u64,
+) -> Advance {
+    let mut out = Advance::default();
+    for k in 0..n {
+        let first_half = kick_first && k == 0;
+        let kick = if first_half { 0.5 * d.dt } else { d.dt };
+        let report = kernel.step(net, state, d, kick, k >= ke_from && !first_half);
+        out.add(state.step, report);
+    }
+    out
 }
 
 /// Bond vector `x_j - x_i` of slot `b`: its rest vector plus the difference
@@ -255,10 +317,10 @@ pub enum Precision {
 
 /// Builds the fastest kernel that handles `net`: the fused lattice kernel on
 /// a triangular lattice with unit rest lengths (on `threads` threads, 0: all
-/// cores), the bond-list kernel otherwise.
-pub fn best_kernel(net: &Network, threads: usize, precision: Precision) -> Box<dyn Kernel> {
+/// cores, `time_tile` steps per sweep), the bond-list kernel otherwise.
+pub fn best_kernel(net: &Network, threads: usize, precision: Precision, time_tile: usize) -> Box<dyn Kernel> {
     match lattice_kernel::LatticeKernel::new(net, threads, precision) {
-        Some(k) => Box::new(k),
+        Some(k) => Box::new(k.with_depth(time_tile)),
         None => Box::new(bond_list::BondListKernel::new(net)),
     }
 }

@@ -26,17 +26,22 @@
 //! With periodic x, column 0 waits for the last column and moves at the end
 //! (one strip only).
 
-use super::{Dynamics, Kernel, Precision, State, StepReport};
+use super::{Advance, Dynamics, Kernel, Precision, State, StepReport};
 use crate::breaking::{self, BreakRule, Candidate};
 use crate::lattice::triangular::DIRECTIONS;
 use crate::lattice::{role, BondState, Network, Triangular};
+use bond_forces::{bond_block, Fuse};
 use rayon::prelude::*;
-use wide::{f32x4, f64x4};
+
+mod bond_forces;
+mod time_tiling;
 
 /// Narrowest strip, in columns.
 const MIN_STRIP: usize = 32;
 /// Smallest strip the automatic thread count hands to a thread, in atoms.
 const AUTO_STRIP_ATOMS: usize = 50_000;
+/// Steps per sweep of memory by default.
+pub const DEFAULT_DEPTH: usize = 16;
 
 /// Fused leap-frog on a triangular lattice.
 pub struct LatticeKernel {
@@ -50,6 +55,12 @@ pub struct LatticeKernel {
     pool: Option<rayon::ThreadPool>,
     candidates: Vec<Candidate>,
     scratch: breaking::Scratch,
+    /// Steps per sweep of memory (see [`time_tiling`]); 1: one at a time.
+    depth: usize,
+    /// Work space of each step of a tile.
+    levels: Vec<Worker>,
+    /// Per step of a tile: the per-column sums of v^2.
+    level_ke: Vec<Vec<f64>>,
 }
 
 /// What every pass reads about the lattice.
@@ -118,110 +129,6 @@ struct Ctx<'a> {
     fused_check: bool,
     /// Rule `lammps`: the check of the next step runs lagged in this pass.
     lagged_check: bool,
-}
-
-/// The breaking check done inside the force pass (rule `all`): bonds of
-/// this block longer than sqrt(lim2) exert no force and are reported.
-#[derive(Clone, Copy, Debug)]
-struct Fuse {
-    lim2: f64,
-    dir: usize,
-    first_atom: usize,
-}
-
-/// Forces of one block of bonds of direction `e`: `b = s r` on atom i, with
-/// `s = alpha (len - 1) / len`. With `MIXED`, `s = alpha (r^2 - 1) / (len
-/// (len + 1))` with r^2 - 1 in f64 and the denominator (which needs no more
-/// than its relative precision) in f32: the costly square root and division
-/// run at single precision.
-#[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn bond_block<const MIXED: bool>(
-    alpha: f64,
-    e: [f64; 2],
-    uxi: &[f64],
-    uyi: &[f64],
-    uxj: &[f64],
-    uyj: &[f64],
-    alive: &[u8],
-    bx: &mut [f64],
-    by: &mut [f64],
-    fuse: Option<Fuse>,
-    out: &mut Vec<Candidate>,
-) {
-    let n = alive.len();
-    let (uxi, uyi, uxj, uyj) = (&uxi[..n], &uyi[..n], &uxj[..n], &uyj[..n]);
-    let (bx, by) = (&mut bx[..n], &mut by[..n]);
-    let lim2 = fuse.map_or(f64::INFINITY, |f| f.lim2);
-    // Explicit 4-wide SIMD (stable Rust, `wide`): the same IEEE operations
-    // as the scalar tail, so the results do not depend on the split.
-    const W: usize = 4;
-    let factor = |r2: f64| -> f64 {
-        if MIXED {
-            let l = (r2 as f32).sqrt();
-            alpha * (r2 - 1.0) * (1.0 / (l * (l + 1.0))) as f64
-        } else {
-            let len = r2.sqrt();
-            alpha * (len - 1.0) / len
-        }
-    };
-    let mut over = false;
-    let full = n / W * W;
-    let load = |v: &[f64], k: usize| f64x4::from(<[f64; W]>::try_from(&v[k..k + W]).expect("W values"));
-    let (ex, ey, a, one, zero) = (
-        f64x4::splat(e[0]),
-        f64x4::splat(e[1]),
-        f64x4::splat(alpha),
-        f64x4::splat(1.0),
-        f64x4::splat(0.0),
-    );
-    let (onef, lim) = (f32x4::splat(1.0), f64x4::splat(lim2));
-    for k in (0..full).step_by(W) {
-        let rx = ex + (load(uxj, k) - load(uxi, k));
-        let ry = ey + (load(uyj, k) - load(uyi, k));
-        let r2 = rx * rx + ry * ry;
-        let s = if MIXED {
-            let r = r2.to_array();
-            let l = f32x4::from([r[0] as f32, r[1] as f32, r[2] as f32, r[3] as f32]).sqrt();
-            let d = (onef / (l * (l + onef))).to_array();
-            a * (r2 - one) * f64x4::from([d[0] as f64, d[1] as f64, d[2] as f64, d[3] as f64])
-        } else {
-            let len = r2.sqrt();
-            a * (len - one) / len
-        };
-        let al = &alive[k..k + W];
-        let mask = f64x4::from([al[0] as f64, al[1] as f64, al[2] as f64, al[3] as f64]).simd_ne(zero);
-        over |= (mask & r2.simd_gt(lim)).any();
-        let s = mask.bitselect(s, zero);
-        bx[k..k + W].copy_from_slice(&(s * rx).to_array());
-        by[k..k + W].copy_from_slice(&(s * ry).to_array());
-    }
-    for k in full..n {
-        let rx = e[0] + (uxj[k] - uxi[k]);
-        let ry = e[1] + (uyj[k] - uyi[k]);
-        let r2 = rx * rx + ry * ry;
-        over |= alive[k] != 0 && r2 > lim2;
-        let s = if alive[k] != 0 { factor(r2) } else { 0.0 };
-        bx[k] = s * rx;
-        by[k] = s * ry;
-    }
-    if let (true, Some(f)) = (over, fuse) {
-        // Rare: some bond of the block is over threshold. It breaks before
-        // this step's forces, so it exerts none.
-        for k in 0..n {
-            let rx = e[0] + (uxj[k] - uxi[k]);
-            let ry = e[1] + (uyj[k] - uyi[k]);
-            let r2 = rx * rx + ry * ry;
-            if alive[k] != 0 && r2 > f.lim2 {
-                bx[k] = 0.0;
-                by[k] = 0.0;
-                out.push(Candidate {
-                    bond: (3 * (f.first_atom + k) + f.dir) as u32,
-                    r2,
-                });
-            }
-        }
-    }
 }
 
 /// Pushes the alive bonds of one block longer than sqrt(lim2).
@@ -382,8 +289,14 @@ impl Worker {
         }
     }
 
-    /// Adds the forces of column `c`'s forward bonds to `fcur` and `fnext`.
+    /// Moves to column `c`: the forces its left neighbour's bonds left in
+    /// `fnext` become `fcur`, then the forces of `c`'s forward bonds are
+    /// added to `fcur` and to a cleared `fnext`.
     fn column_forces(&mut self, ctx: &Ctx, cols: &Cols, c: usize) {
+        std::mem::swap(&mut self.fcur, &mut self.fnext);
+        for v in self.fnext.iter_mut() {
+            v.fill(0.0);
+        }
         let ny = ctx.t.lat.ny;
         let base = c * ny;
         let own = cols.u(c);
@@ -462,6 +375,17 @@ impl Worker {
         ke
     }
 
+    /// Forces of column `c` (completing those its left neighbour's bonds
+    /// left in `fnext`), then its kick and drift; returns its sum of v^2 (see
+    /// [`Self::move_column`]).
+    fn column_step(&mut self, ctx: &Ctx, cols: &mut Cols, c: usize) -> f64 {
+        self.column_forces(ctx, cols, c);
+        let mut f = std::mem::take(&mut self.fcur);
+        let ke = Self::move_column(ctx, cols, c, &mut f);
+        self.fcur = f;
+        ke
+    }
+
     /// One step of the strip `cols`; per-column kinetic energies into `ke`.
     fn sweep(&mut self, ctx: &Ctx, mut cols: Cols, ke: &mut [f64]) {
         let nx = ctx.t.lat.nx;
@@ -477,19 +401,13 @@ impl Worker {
             self.diagonals(ctx, c0 - 1, left, own, false);
         }
         for c in c0..c1 {
-            std::mem::swap(&mut self.fcur, &mut self.fnext);
-            for v in self.fnext.iter_mut() {
-                v.fill(0.0);
-            }
-            self.column_forces(ctx, &cols, c);
             if periodic && c == 0 {
                 // Column 0 still waits for the last column's bonds.
+                self.column_forces(ctx, &cols, c);
                 std::mem::swap(&mut self.fsave, &mut self.fcur);
                 continue;
             }
-            let mut f = std::mem::take(&mut self.fcur);
-            ke[c - c0] = Self::move_column(ctx, &mut cols, c, &mut f);
-            self.fcur = f;
+            ke[c - c0] = self.column_step(ctx, &mut cols, c);
             if ctx.lagged_check {
                 let own = cols.u(c);
                 check_column(ctx, c, own, None, &[0], &mut self.candidates);
@@ -589,9 +507,19 @@ impl LatticeKernel {
             pool,
             candidates: Vec::new(),
             scratch: breaking::Scratch::default(),
+            depth: DEFAULT_DEPTH,
+            levels: Vec::new(),
+            level_ke: Vec::new(),
         };
         k.sync_bonds(net);
         Some(k)
+    }
+
+    /// Sets how many steps one sweep of memory advances (see
+    /// [`time_tiling`]; 1 turns the tiling off).
+    pub fn with_depth(mut self, depth: usize) -> Self {
+        self.depth = depth.max(1);
+        self
     }
 
     /// Number of strips (threads) the kernel runs on.
@@ -724,6 +652,39 @@ impl Kernel for LatticeKernel {
             broken,
             kinetic_energy: want_ke.then_some(0.5 * ke),
         }
+    }
+
+    fn advance(
+        &mut self,
+        net: &mut Network,
+        s: &mut State,
+        d: &Dynamics,
+        n: u64,
+        kick_first: bool,
+        ke_from: u64,
+    ) -> Advance {
+        if !self.tiles(d) {
+            return super::step_by_step(self, net, s, d, n, kick_first, ke_from);
+        }
+        let mut out = Advance::default();
+        let mut k = 0;
+        while k < n {
+            let plans: Vec<time_tiling::Plan> = (k..n.min(k + self.depth as u64))
+                .map(|j| {
+                    let first_half = kick_first && j == 0;
+                    time_tiling::Plan {
+                        kick: if first_half { 0.5 * d.dt } else { d.dt },
+                        want_ke: j >= ke_from && !first_half,
+                    }
+                })
+                .collect();
+            let step0 = s.step;
+            for (i, r) in self.tile(net, s, d, &plans).into_iter().enumerate() {
+                out.add(step0 + i as u64 + 1, r);
+            }
+            k += plans.len() as u64;
+        }
+        out
     }
 
     fn sync_bonds(&mut self, net: &Network) {
