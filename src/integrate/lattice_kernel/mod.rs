@@ -61,6 +61,8 @@ pub struct LatticeKernel {
     levels: Vec<Worker>,
     /// Per step of a tile: the per-column sums of v^2.
     level_ke: Vec<Vec<f64>>,
+    /// Copies of the tables for the threads of a tile after the first.
+    group_tables: Vec<Tables>,
 }
 
 /// What every pass reads about the lattice.
@@ -510,6 +512,7 @@ impl LatticeKernel {
             depth: DEFAULT_DEPTH,
             levels: Vec::new(),
             level_ke: Vec::new(),
+            group_tables: Vec::new(),
         };
         k.sync_bonds(net);
         Some(k)

@@ -1,25 +1,36 @@
-//! Time tiling: several leap-frog steps in one sweep of memory.
+//! Time tiling: several leap-frog steps in one sweep of memory, and threads
+//! that share a sweep by steps.
 //!
 //! A step sweeps the columns from left to right, and the update of column c
 //! reads only columns c and c + 1 (its forward bonds) and the forces its
 //! left neighbour's bonds left behind (see the parent module). So step k + 1
-//! may sweep column c as soon as step k has moved column c + 1: `depth`
-//! steps run as a wavefront, step k at column p - k at stage p, and each
-//! column meets all of them while it is in cache. The state streams through
-//! memory once per `depth` steps instead of once per step.
+//! may sweep column c as soon as step k has moved column c + 1: the `depth`
+//! steps of a tile run as a wavefront, step k at column p - k at stage p,
+//! and each column meets all of them while it is in cache. The state
+//! streams through memory once per tile instead of once per step.
+//!
+//! **Threads** take consecutive runs of the tile's steps (a group each): a
+//! group works at column c once the group before it has finished column
+//! c + 1 with its last step (a counter per group, spun on), so the threads
+//! follow each other through the lattice a column or two apart, touching
+//! disjoint columns. Each thread keeps its own copy of the alive masks;
+//! bonds it breaks are passed down to the groups after it, which apply them
+//! before they reach those columns.
 //!
 //! Every step does the same operations in the same order as in a plain
-//! sweep, so the results are the same to the bit (tested). A bond that step
-//! k breaks (rule `all`: found in its force pass) is marked dead at the end
-//! of the stage, before step k + 1 reaches it at the next stage.
+//! sweep, so the results are the same to the bit for any tile depth and
+//! thread count (tested). A bond that step k breaks (rule `all`: found in
+//! its force pass) is dead by the next stage, before step k + 1 reaches it.
 //!
-//! Used for rule `all` on one strip of a lattice that is not periodic in x;
-//! the other cases step one sweep at a time.
+//! Used for rule `all` on lattices that are not periodic in x; the other
+//! cases step one sweep at a time.
 
-use super::{apply_breaks, Cols, LatticeKernel, Worker};
+use super::{apply_breaks, Cols, LatticeKernel, Tables, Worker};
 use crate::breaking::BreakRule;
 use crate::integrate::{Dynamics, State, StepReport};
 use crate::lattice::Network;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
 
 /// One step of a tile.
 #[derive(Clone, Copy, Debug)]
@@ -30,17 +41,151 @@ pub(super) struct Plan {
     pub want_ke: bool,
 }
 
+/// What a group of steps tells the groups after it.
+#[derive(Debug, Default)]
+struct Link {
+    /// Columns its last step has finished (they are 0..done).
+    done: AtomicUsize,
+    /// Bonds broken so far in this tile by it and the groups before it.
+    breaks: Mutex<Vec<u32>>,
+    /// Length of `breaks`, readable without the lock.
+    count: AtomicUsize,
+}
+
+/// The state arrays, shared by the groups of a tile. Each group touches only
+/// the columns the wavefront order gives it (see the module header).
+#[derive(Clone, Copy)]
+struct Shared {
+    ux: *mut f64,
+    uy: *mut f64,
+    vx: *mut f64,
+    vy: *mut f64,
+    nx: usize,
+    ny: usize,
+}
+
+// SAFETY: the pointers stay valid for the whole tile (the state outlives the
+// scoped threads) and the wavefront order keeps the groups on disjoint columns.
+unsafe impl Send for Shared {}
+unsafe impl Sync for Shared {}
+
+impl Shared {
+    /// Columns c and c + 1 (when it exists).
+    ///
+    /// # Safety
+    /// No other live reference may cover these columns.
+    unsafe fn cols(&self, c: usize) -> Cols<'_> {
+        let c1 = (c + 2).min(self.nx);
+        let (o, n) = (c * self.ny, (c1 - c) * self.ny);
+        Cols {
+            c0: c,
+            c1,
+            ny: self.ny,
+            ux: std::slice::from_raw_parts_mut(self.ux.add(o), n),
+            uy: std::slice::from_raw_parts_mut(self.uy.add(o), n),
+            vx: std::slice::from_raw_parts_mut(self.vx.add(o), n),
+            vy: std::slice::from_raw_parts_mut(self.vy.add(o), n),
+            left: None,
+            right: None,
+        }
+    }
+}
+
+/// One group's part of a tile.
+struct Group<'a> {
+    /// Global index of its first step in the tile.
+    first: usize,
+    plans: &'a [Plan],
+    workers: &'a mut [Worker],
+    level_ke: &'a mut [Vec<f64>],
+    t: &'a mut Tables,
+    /// The link of the group before it, and its own.
+    before: Option<&'a Link>,
+    mine: &'a Link,
+}
+
+impl Group<'_> {
+    fn run(self, s: Shared, d: &Dynamics, step0: u64) {
+        let (nx, n) = (s.nx, self.plans.len());
+        let mut seen = 0;
+        let mut found = vec![0; n];
+        for p in 0..nx + n - 1 {
+            if let Some(before) = self.before {
+                // Our first step moves column p: the group before must have
+                // finished p and p + 1 (it reads p + 1 while it moves p).
+                let need = (p + 2).min(nx);
+                let mut spins = 0u32;
+                while before.done.load(Ordering::Acquire) < need {
+                    spins += 1;
+                    if spins < 1 << 12 {
+                        std::hint::spin_loop();
+                    } else {
+                        std::thread::yield_now();
+                    }
+                }
+                if before.count.load(Ordering::Acquire) > seen {
+                    let theirs = before.breaks.lock().expect("no group panics");
+                    let new = &theirs[seen..];
+                    for &b in new {
+                        self.t.alive[b as usize % 3][b as usize / 3] = 0;
+                    }
+                    // Passed on: the groups after ours read only our link.
+                    let mut ours = self.mine.breaks.lock().expect("no group panics");
+                    ours.extend_from_slice(new);
+                    self.mine.count.store(ours.len(), Ordering::Release);
+                    seen = theirs.len();
+                }
+            }
+            for (k, (w, plan)) in self.workers.iter_mut().zip(self.plans).enumerate().take(p + 1) {
+                let c = p - k;
+                if c >= nx {
+                    continue;
+                }
+                let fused = d.rule == BreakRule::All && plan.kick == d.dt;
+                let ctx = self.t.ctx(
+                    d,
+                    plan.kick,
+                    plan.want_ke,
+                    step0 + (self.first + k) as u64,
+                    fused,
+                    false,
+                );
+                // SAFETY: the wavefront keeps every other group off columns c and c + 1 now.
+                let mut cols = unsafe { s.cols(c) };
+                self.level_ke[k][c] = w.column_step(&ctx, &mut cols, c);
+            }
+            // Bonds broken at this stage: dead before the next step meets them.
+            let mut ours = None;
+            for (w, done) in self.workers.iter().zip(found.iter_mut()) {
+                for cand in &w.candidates[*done..] {
+                    self.t.alive[cand.bond as usize % 3][cand.bond as usize / 3] = 0;
+                    ours.get_or_insert_with(|| self.mine.breaks.lock().expect("no group panics"))
+                        .push(cand.bond);
+                }
+                *done = w.candidates.len();
+            }
+            if let Some(list) = ours {
+                self.mine.count.store(list.len(), Ordering::Release);
+            }
+            if p + 1 >= n {
+                self.mine.done.store(p + 2 - n, Ordering::Release);
+            }
+        }
+    }
+}
+
 impl LatticeKernel {
     /// Whether [`Self::tile`] applies to runs under `d`.
     pub(super) fn tiles(&self, d: &Dynamics) -> bool {
-        self.depth > 1 && d.rule == BreakRule::All && !self.t.lat.periodic_x && self.workers.len() == 1
+        self.depth > 1 && d.rule == BreakRule::All && !self.t.lat.periodic_x
     }
 
-    /// Runs the steps `plans` (at most a few dozen) in one wavefront sweep;
-    /// one report per step.
+    /// Runs the steps `plans` (at most a few dozen) in one wavefront sweep,
+    /// on as many threads as the kernel has strips; one report per step.
     pub(super) fn tile(&mut self, net: &mut Network, s: &mut State, d: &Dynamics, plans: &[Plan]) -> Vec<StepReport> {
         let (nx, ny) = (self.t.lat.nx, self.t.lat.ny);
         let depth = plans.len();
+        let groups = self.workers.len().min(depth);
         while self.levels.len() < depth {
             self.levels.push(Worker::new(ny));
         }
@@ -52,35 +197,59 @@ impl LatticeKernel {
             w.candidates.clear();
             ke.resize(nx, 0.0);
         }
-        let mut applied = vec![0; depth];
-        let step0 = s.step;
-        for p in 0..nx + depth - 1 {
-            let mut cols = Cols {
-                c0: 0,
-                c1: nx,
-                ny,
-                ux: &mut s.ux,
-                uy: &mut s.uy,
-                vx: &mut s.vx,
-                vy: &mut s.vy,
-                left: None,
-                right: None,
-            };
-            for (k, (w, plan)) in self.levels.iter_mut().zip(plans).enumerate().take(p + 1) {
-                let c = p - k;
-                if c >= nx {
-                    continue;
-                }
-                let fused = d.rule == BreakRule::All && plan.kick == d.dt;
-                let ctx = self.t.ctx(d, plan.kick, plan.want_ke, step0 + k as u64, fused, false);
-                self.level_ke[k][c] = w.column_step(&ctx, &mut cols, c);
+        self.group_tables.truncate(groups - 1);
+        while self.group_tables.len() < groups - 1 {
+            self.group_tables.push(self.t.clone());
+        }
+        for t in &mut self.group_tables {
+            for (a, b) in t.alive.iter_mut().zip(&self.t.alive) {
+                a.copy_from_slice(b);
             }
-            // Bonds broken at this stage: dead before the next step meets them.
-            for (w, done) in self.levels.iter().zip(applied.iter_mut()) {
-                for cand in &w.candidates[*done..] {
-                    self.t.alive[cand.bond as usize % 3][cand.bond as usize / 3] = 0;
-                }
-                *done = w.candidates.len();
+        }
+        let links: Vec<Link> = (0..groups).map(|_| Link::default()).collect();
+        let shared = Shared {
+            ux: s.ux.as_mut_ptr(),
+            uy: s.uy.as_mut_ptr(),
+            vx: s.vx.as_mut_ptr(),
+            vy: s.vy.as_mut_ptr(),
+            nx,
+            ny,
+        };
+        let step0 = s.step;
+        {
+            // Steps split as evenly as they go, earlier groups taking the extra ones.
+            let mut parts = Vec::with_capacity(groups);
+            let (mut workers, mut kes) = (&mut self.levels[..depth], &mut self.level_ke[..depth]);
+            let mut tables = std::iter::once(&mut self.t).chain(self.group_tables.iter_mut());
+            let mut first = 0;
+            for g in 0..groups {
+                let n = depth / groups + usize::from(g < depth % groups);
+                let (w, rest) = std::mem::take(&mut workers).split_at_mut(n);
+                workers = rest;
+                let (k, rest) = std::mem::take(&mut kes).split_at_mut(n);
+                kes = rest;
+                parts.push(Group {
+                    first,
+                    plans: &plans[first..first + n],
+                    workers: w,
+                    level_ke: k,
+                    t: tables.next().expect("a table per group"),
+                    before: g.checked_sub(1).map(|b| &links[b]),
+                    mine: &links[g],
+                });
+                first += n;
+            }
+            let mut parts = parts.into_iter();
+            let lead = parts.next().expect("at least one group");
+            if groups == 1 {
+                lead.run(shared, d, step0);
+            } else {
+                std::thread::scope(|scope| {
+                    for part in parts {
+                        scope.spawn(move || part.run(shared, d, step0));
+                    }
+                    lead.run(shared, d, step0);
+                });
             }
         }
         let mut reports = Vec::with_capacity(depth);
