@@ -102,7 +102,7 @@ pub struct DynamicsConfig {
     pub threads: usize,
     /// Force-factor arithmetic of the lattice kernel: "f64" or "mixed" (f32 square root and division). Default "f64".
     pub precision: crate::integrate::Precision,
-    /// Steps the lattice kernel advances per sweep of memory (1 to 64; 1: one at a time); results do not depend on it. Default 16.
+    /// Steps the lattice kernel advances per sweep of memory (1 to 64; 1: one at a time); results do not depend on it. Default 32.
     pub time_tile: usize,
     /// "md" (leap-frog, N steps per strain step) or "quasi-static" (energy
     /// minimisation per strain step: the T* -> 0 limit; N is then unused). Default "md".

@@ -30,7 +30,7 @@ use super::{Advance, Dynamics, Kernel, Precision, State, StepReport};
 use crate::breaking::{self, BreakRule, Candidate};
 use crate::lattice::triangular::DIRECTIONS;
 use crate::lattice::{role, BondState, Network, Triangular};
-use bond_forces::{bond_block, Fuse};
+use bond_forces::{chain, cross, Block, Fuse};
 use rayon::prelude::*;
 
 mod bond_forces;
@@ -41,7 +41,7 @@ const MIN_STRIP: usize = 32;
 /// Smallest strip the automatic thread count hands to a thread, in atoms.
 const AUTO_STRIP_ATOMS: usize = 50_000;
 /// Steps per sweep of memory by default.
-pub const DEFAULT_DEPTH: usize = 16;
+pub const DEFAULT_DEPTH: usize = 32;
 
 /// Fused leap-frog on a triangular lattice.
 pub struct LatticeKernel {
@@ -239,32 +239,47 @@ impl Worker {
         }
     }
 
-    /// Bond forces of `n` bonds of direction `dir` owned by the atoms from
-    /// `first_atom` on, into `bx`, `by`.
-    fn block(&mut self, ctx: &Ctx, dir: usize, first_atom: usize, own: [&[f64]; 2], other: [&[f64]; 2], n: usize) {
-        let alive = &ctx.t.alive[dir][first_atom..first_atom + n];
-        let fuse = ctx.fused_check.then(|| Fuse {
-            lim2: ctx.d.break_length * ctx.d.break_length,
-            dir,
-            first_atom,
-        });
-        let (alpha, e) = (ctx.d.spring.alpha, DIRECTIONS[dir]);
-        let (bx, by, out) = (&mut self.bx, &mut self.by, &mut self.candidates);
-        if ctx.t.mixed {
-            bond_block::<true>(alpha, e, own[0], own[1], other[0], other[1], alive, bx, by, fuse, out);
-        } else {
-            bond_block::<false>(alpha, e, own[0], own[1], other[0], other[1], alive, bx, by, fuse, out);
+    /// Block `n` of bonds of direction `dir` owned by the atoms from
+    /// `first_atom` on, with owner and partner positions.
+    fn block<'a>(
+        ctx: &'a Ctx,
+        dir: usize,
+        first_atom: usize,
+        ui: [&'a [f64]; 2],
+        uj: [&'a [f64]; 2],
+        n: usize,
+    ) -> Block<'a> {
+        Block {
+            alpha: ctx.d.spring.alpha,
+            e: DIRECTIONS[dir],
+            ui,
+            uj,
+            alive: &ctx.t.alive[dir][first_atom..first_atom + n],
+            fuse: ctx.fused_check.then(|| Fuse {
+                lim2: ctx.d.break_length * ctx.d.break_length,
+                dir,
+                first_atom,
+            }),
         }
     }
 
     /// Adds the forces of the diagonal bonds owned by column `c` (positions
-    /// `own`, partner column `next`) to `fi` (column c) and `fj` (next column).
+    /// `own`, partner column `next`) to `fcur` (column c, when `to_own`) and
+    /// `fnext` (next column).
     fn diagonals(&mut self, ctx: &Ctx, c: usize, own: [&[f64]; 2], next: [&[f64]; 2], to_own: bool) {
         let ny = ctx.t.lat.ny;
         let base = c * ny;
+        let Worker {
+            fcur: [fx, fy],
+            fnext: [gx, gy],
+            bx,
+            by,
+            candidates,
+            ..
+        } = self;
         for dir in [1, 2] {
             let (oi, oj, n) = rows(dir, c, ny);
-            self.block(
+            let b = Self::block(
                 ctx,
                 dir,
                 base + oi,
@@ -272,21 +287,12 @@ impl Worker {
                 [&next[0][oj..], &next[1][oj..]],
                 n,
             );
-            if to_own {
-                let [fx, fy] = &mut self.fcur;
-                for (f, b) in fx[oi..oi + n].iter_mut().zip(&self.bx[..n]) {
-                    *f += b;
-                }
-                for (f, b) in fy[oi..oi + n].iter_mut().zip(&self.by[..n]) {
-                    *f += b;
-                }
-            }
-            let [fx, fy] = &mut self.fnext;
-            for (f, b) in fx[oj..oj + n].iter_mut().zip(&self.bx[..n]) {
-                *f -= b;
-            }
-            for (f, b) in fy[oj..oj + n].iter_mut().zip(&self.by[..n]) {
-                *f -= b;
+            let fi = to_own.then(|| [&mut fx[oi..], &mut fy[oi..]]);
+            let fj = [&mut gx[oj..], &mut gy[oj..]];
+            if ctx.t.mixed {
+                cross::<true>(b, fi, fj, [&mut *bx, &mut *by], candidates);
+            } else {
+                cross::<false>(b, fi, fj, [&mut *bx, &mut *by], candidates);
             }
         }
     }
@@ -300,26 +306,19 @@ impl Worker {
             v.fill(0.0);
         }
         let ny = ctx.t.lat.ny;
-        let base = c * ny;
         let own = cols.u(c);
-        self.block(ctx, 0, base, own, [&own[0][1..], &own[1][1..]], ny - 1);
-        // Local slices of disjoint fields: the compiler can then keep the
-        // pointers in registers and vectorise.
+        let b = Self::block(ctx, 0, c * ny, own, [&own[0][1..], &own[1][1..]], ny - 1);
         let Worker {
-            fcur: [fx, fy], bx, by, ..
+            fcur: [fx, fy],
+            bx,
+            by,
+            candidates,
+            ..
         } = self;
-        let (bx, by) = (&bx[..ny - 1], &by[..ny - 1]);
-        for (f, b) in fx[..ny - 1].iter_mut().zip(bx) {
-            *f += b;
-        }
-        for (f, b) in fy[..ny - 1].iter_mut().zip(by) {
-            *f += b;
-        }
-        for (f, b) in fx[1..ny].iter_mut().zip(bx) {
-            *f -= b;
-        }
-        for (f, b) in fy[1..ny].iter_mut().zip(by) {
-            *f -= b;
+        if ctx.t.mixed {
+            chain::<true>(b, [&mut *fx, &mut *fy], [&mut *bx, &mut *by], candidates);
+        } else {
+            chain::<false>(b, [&mut *fx, &mut *fy], [&mut *bx, &mut *by], candidates);
         }
         if let Some(cn) = ctx.t.lat.next_column(c) {
             self.diagonals(ctx, c, own, cols.u(cn), true);
