@@ -62,8 +62,9 @@ pub(super) fn chain<const MIXED: bool>(b: Block, f: Forces, scratch: Forces, out
     #[cfg(not(avx512))]
     {
         let n = b.alive.len();
-        forces_into::<MIXED>(b, [&mut *scratch[0], &mut *scratch[1]], out);
-        for (f, s) in f.into_iter().zip(scratch) {
+        let [sx, sy] = scratch;
+        forces_into::<MIXED>(b, [&mut *sx, &mut *sy], out);
+        for (f, s) in f.into_iter().zip([sx, sy]) {
             let s = &s[..n];
             for (f, b) in f[..n].iter_mut().zip(s) {
                 *f += b;
@@ -92,7 +93,9 @@ pub(super) fn cross<const MIXED: bool>(
     #[cfg(not(avx512))]
     {
         let n = b.alive.len();
-        forces_into::<MIXED>(b, [&mut *scratch[0], &mut *scratch[1]], out);
+        let [sx, sy] = scratch;
+        forces_into::<MIXED>(b, [&mut *sx, &mut *sy], out);
+        let scratch = [sx, sy];
         if let Some(fi) = fi {
             for (f, s) in fi.into_iter().zip(&scratch) {
                 for (f, b) in f[..n].iter_mut().zip(&s[..n]) {

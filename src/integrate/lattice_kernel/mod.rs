@@ -34,6 +34,7 @@ use bond_forces::{chain, cross, Block, Fuse};
 use rayon::prelude::*;
 
 mod bond_forces;
+mod leapfrog;
 mod time_tiling;
 
 /// Narrowest strip, in columns.
@@ -358,15 +359,7 @@ impl Worker {
                 ke += wx * wx + wy * wy;
             }
         }
-        for k in 0..ny - 2 {
-            // Removed atoms have no bonds and no velocity: f = v = 0 keeps them still.
-            let nvx = vx[k] + kick * (fx[k] - g * vx[k]);
-            let nvy = vy[k] + kick * (fy[k] - g * vy[k]);
-            vx[k] = nvx;
-            vy[k] = nvy;
-            ux[k] += dt * nvx;
-            uy[k] += dt * nvy;
-        }
+        leapfrog::kick_drift(leapfrog::Rows { ux, uy, vx, vy, fx, fy }, g, kick, dt);
         // Clamps in a strain ramp (never removed: the notch stays clear of them).
         let [vb, vt] = d.clamp_velocity;
         if vb != 0.0 || vt != 0.0 {

@@ -1,0 +1,57 @@
+//! Kick and drift of the mobile rows of a column:
+//! `v += kick (f - gamma v)`, then `u += dt v`, in this order of operations
+//! and without fused multiply-add in both paths (the same bits as the
+//! bond-list kernel's update). Removed atoms have no bonds and no velocity:
+//! f = v = 0 keeps them still.
+
+/// One column's rows (all slices of the same length).
+pub(super) struct Rows<'a> {
+    pub ux: &'a mut [f64],
+    pub uy: &'a mut [f64],
+    pub vx: &'a mut [f64],
+    pub vy: &'a mut [f64],
+    pub fx: &'a [f64],
+    pub fy: &'a [f64],
+}
+
+/// The update of `r` with damping `g`.
+pub(super) fn kick_drift(r: Rows, g: f64, kick: f64, dt: f64) {
+    let n = r.ux.len();
+    assert!([r.uy.len(), r.vx.len(), r.vy.len(), r.fx.len(), r.fy.len()]
+        .iter()
+        .all(|&l| l == n));
+    #[cfg(avx512)]
+    // SAFETY: AVX-512 F is enabled for the whole build (cfg); lanes stay
+    // below n, in bounds of every slice by the assert.
+    unsafe {
+        use std::arch::x86_64::*;
+        let (g, kick, dt) = (_mm512_set1_pd(g), _mm512_set1_pd(kick), _mm512_set1_pd(dt));
+        let mut k = 0;
+        while k < n {
+            let m: __mmask8 = if n - k >= 8 {
+                0xff
+            } else {
+                ((1u32 << (n - k)) - 1) as u8
+            };
+            for (u, v, f) in [(&mut *r.ux, &mut *r.vx, r.fx), (&mut *r.uy, &mut *r.vy, r.fy)] {
+                let (pu, pv) = (u.as_mut_ptr().add(k), v.as_mut_ptr().add(k));
+                let vk = _mm512_maskz_loadu_pd(m, pv);
+                let fk = _mm512_maskz_loadu_pd(m, f.as_ptr().add(k));
+                let nv = _mm512_add_pd(vk, _mm512_mul_pd(kick, _mm512_sub_pd(fk, _mm512_mul_pd(g, vk))));
+                _mm512_mask_storeu_pd(pv, m, nv);
+                let uk = _mm512_maskz_loadu_pd(m, pu);
+                _mm512_mask_storeu_pd(pu, m, _mm512_add_pd(uk, _mm512_mul_pd(dt, nv)));
+            }
+            k += 8;
+        }
+    }
+    #[cfg(not(avx512))]
+    for k in 0..n {
+        let nvx = r.vx[k] + kick * (r.fx[k] - g * r.vx[k]);
+        let nvy = r.vy[k] + kick * (r.fy[k] - g * r.vy[k]);
+        r.vx[k] = nvx;
+        r.vy[k] = nvy;
+        r.ux[k] += dt * nvx;
+        r.uy[k] += dt * nvy;
+    }
+}
