@@ -24,6 +24,8 @@ pub struct BenchRow {
     pub precision: String,
     /// Threads used.
     pub threads: usize,
+    /// Steps per sweep of memory (time tile; 1: one at a time).
+    pub time_tile: usize,
     /// MD steps per repeat.
     pub steps: u64,
     /// Median milliseconds per MD step.
@@ -53,6 +55,34 @@ pub struct Bandwidth {
     pub kernel_bytes_per_step: f64,
     /// The kernel's floor at that bandwidth, ms/step.
     pub floor_ms_per_step: f64,
+    /// Steps per sweep of memory of the default time tile.
+    pub time_tile: usize,
+    /// The memory floor with that tile: the state streams once per tile.
+    pub tiled_floor_ms_per_step: f64,
+    /// Vector floating-point instructions per atom-step of the AVX-512
+    /// path, counted in the source ([`VECTOR_OPS_PER_ATOM`]).
+    pub vector_ops_per_atom: f64,
+    /// Nominal clock of this machine (GHz, from /proc/cpuinfo), when known.
+    pub clock_ghz: Option<f64>,
+    /// The compute floor on one core: the vector instructions at two per
+    /// cycle (two 512-bit FP ports) at the nominal clock, ms/step.
+    pub compute_floor_ms_per_step: Option<f64>,
+}
+
+/// AVX-512 FP instructions per 8 atom-steps, counted in
+/// `integrate/lattice_kernel/{bond_forces,leapfrog}.rs`: a block of eight
+/// bonds costs 19 (r: 4, r^2: 3, 1/len: 1 + 1 + 2 x 3 Newton, factor: 1,
+/// force: 2); the in-column chain adds 6 (two lane shifts, two subtractions,
+/// two additions), each of the two diagonal blocks 4 (two additions, two
+/// subtractions), kick and drift 12. Fused breaking tests add 3 compares.
+pub const VECTOR_OPS_PER_ATOM: f64 = (19.0 + 6.0 + 2.0 * (19.0 + 4.0) + 12.0) / 8.0;
+
+/// Nominal clock from /proc/cpuinfo, GHz.
+fn clock_ghz() -> Option<f64> {
+    let info = std::fs::read_to_string("/proc/cpuinfo").ok()?;
+    let line = info.lines().find(|l| l.starts_with("cpu MHz"))?;
+    let mhz: f64 = line.split(':').nth(1)?.trim().parse().ok()?;
+    (mhz > 0.0).then_some(mhz / 1e3)
 }
 
 /// Streams four arrays of the lattice's atom count (read and write, as the
@@ -77,12 +107,19 @@ pub fn bandwidth(name: &str, repeats: usize) -> Result<Bandwidth> {
     let bytes = 64.0 * n as f64;
     let gbs = bytes / times[times.len() / 2] / 1e9;
     let kernel_bytes = n as f64 * (64.0 + 4.0);
+    let tile = crate::integrate::lattice_kernel::DEFAULT_DEPTH;
+    let clock = clock_ghz();
     Ok(Bandwidth {
         lattice: name.to_string(),
         bytes_per_pass: bytes,
         gb_per_s: gbs,
         kernel_bytes_per_step: kernel_bytes,
         floor_ms_per_step: kernel_bytes / (gbs * 1e9) * 1e3,
+        time_tile: tile,
+        tiled_floor_ms_per_step: kernel_bytes / tile as f64 / (gbs * 1e9) * 1e3,
+        vector_ops_per_atom: VECTOR_OPS_PER_ATOM,
+        clock_ghz: clock,
+        compute_floor_ms_per_step: clock.map(|g| n as f64 * VECTOR_OPS_PER_ATOM / 2.0 / (g * 1e9) * 1e3),
     })
 }
 
@@ -119,6 +156,7 @@ pub fn lammps(name: &str, steps: u64) -> Result<Option<BenchRow>> {
         kernel: "LAMMPS".into(),
         precision: "f64".into(),
         threads: 1,
+        time_tile: 1,
         steps: run.loop_steps,
         ms_per_step: ms,
         ms_per_step_min: ms,
@@ -140,18 +178,22 @@ pub fn native(name: &str, steps: Option<u64>, repeats: usize) -> Result<Vec<Benc
     let mut rows = Vec::new();
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let mut cases = Vec::new();
-    for precision in [Precision::F64, Precision::Mixed] {
-        cases.push((KernelChoice::Lattice, 1, precision));
-        if cores > 1 {
-            cases.push((KernelChoice::Lattice, cores, precision));
-        }
+    let tile = crate::integrate::lattice_kernel::DEFAULT_DEPTH;
+    let threads = if cores > 1 { vec![1, cores] } else { vec![1] };
+    for &t in &threads {
+        cases.push((KernelChoice::Lattice, t, Precision::F64, 1));
+        cases.push((KernelChoice::Lattice, t, Precision::F64, tile));
     }
-    cases.push((KernelChoice::BondList, 1, Precision::F64));
-    for (kernel, threads, precision) in cases {
+    for &t in &threads {
+        cases.push((KernelChoice::Lattice, t, Precision::Mixed, tile));
+    }
+    cases.push((KernelChoice::BondList, 1, Precision::F64, 1));
+    for (kernel, threads, precision, time_tile) in cases {
         let mut cfg = lattice_config(name)?;
         cfg.dynamics.kernel = kernel;
         cfg.dynamics.threads = threads;
         cfg.dynamics.precision = precision;
+        cfg.dynamics.time_tile = time_tile;
         let mut sim = Simulation::new(&cfg)?;
         // One strain step so that the lattice is stressed and moving.
         sim.strain_step();
@@ -177,6 +219,7 @@ pub fn native(name: &str, steps: Option<u64>, repeats: usize) -> Result<Vec<Benc
                 Precision::Mixed => "mixed".into(),
             },
             threads: sim.kernel_threads(),
+            time_tile: sim.kernel_time_tile(),
             steps: n,
             ms_per_step: med * 1e3,
             ms_per_step_min: times[0] * 1e3,
@@ -191,18 +234,29 @@ pub fn native(name: &str, steps: Option<u64>, repeats: usize) -> Result<Vec<Benc
 /// The rows as an aligned text table.
 pub fn table(rows: &[BenchRow]) -> String {
     let mut s = format!(
-        "{:<8} {:>8} {:>8} {:<10} {:<5} {:>7} {:>10} {:>10} {:>14} {:>9}\n",
-        "lattice", "atoms", "bonds", "kernel", "prec", "threads", "ms/step", "ns/bond", "atom-steps/s", "vs LAMMPS"
+        "{:<8} {:>8} {:>8} {:<10} {:<5} {:>7} {:>5} {:>10} {:>10} {:>14} {:>9}\n",
+        "lattice",
+        "atoms",
+        "bonds",
+        "kernel",
+        "prec",
+        "threads",
+        "tile",
+        "ms/step",
+        "ns/bond",
+        "atom-steps/s",
+        "vs LAMMPS"
     );
     for r in rows {
         s += &format!(
-            "{:<8} {:>8} {:>8} {:<10} {:<5} {:>7} {:>10.3} {:>10.2} {:>14.3e} {:>9}\n",
+            "{:<8} {:>8} {:>8} {:<10} {:<5} {:>7} {:>5} {:>10.3} {:>10.2} {:>14.3e} {:>9}\n",
             r.lattice,
             r.atoms,
             r.bonds,
             r.kernel,
             r.precision,
             r.threads,
+            r.time_tile,
             r.ms_per_step,
             r.ns_per_bond_step,
             r.atom_steps_per_s,

@@ -157,6 +157,11 @@ impl Simulation {
         self.kernel.precision()
     }
 
+    /// Steps the kernel advances per sweep of memory.
+    pub fn kernel_time_tile(&self) -> usize {
+        self.kernel.time_tile(&self.dynamics)
+    }
+
     /// Threads the kernel runs on.
     pub fn kernel_threads(&self) -> usize {
         self.kernel.threads()

@@ -62,12 +62,21 @@ pub fn run(args: BenchArgs) -> Result<ExitCode> {
         print!("{}", bench::table(&rows));
         for m in &memory {
             println!(
-                "{}: streaming 4 state arrays runs at {:.1} GB/s; the fused kernel moves {:.1} MB per step, a floor of {:.3} ms/step",
+                "{}: streaming 4 state arrays runs at {:.1} GB/s; one sweep moves {:.1} MB, a floor of {:.3} ms/step, \
+                 {:.3} ms/step with time tiles of {} steps",
                 m.lattice,
                 m.gb_per_s,
                 m.kernel_bytes_per_step / 1e6,
-                m.floor_ms_per_step
+                m.floor_ms_per_step,
+                m.tiled_floor_ms_per_step,
+                m.time_tile
             );
+            if let (Some(ghz), Some(floor)) = (m.clock_ghz, m.compute_floor_ms_per_step) {
+                println!(
+                    "{}: {:.1} AVX-512 FP instructions per atom-step, two per cycle at {:.2} GHz: a compute floor of {:.3} ms/step on one core",
+                    m.lattice, m.vector_ops_per_atom, ghz, floor
+                );
+            }
         }
     }
     Ok(ExitCode::SUCCESS)

@@ -102,7 +102,7 @@ pub struct DynamicsConfig {
     pub threads: usize,
     /// Force-factor arithmetic of the lattice kernel: "f64" or "mixed" (f32 square root and division). Default "f64".
     pub precision: crate::integrate::Precision,
-    /// Steps the lattice kernel advances per sweep of memory (1 to 64; 1: one at a time); results do not depend on it. Default 32.
+    /// Steps the lattice kernel advances per sweep of memory (0: automatic, 32 with two threads or more and 1 with one; 1 to 64: that many); results do not depend on it. Default 0.
     pub time_tile: usize,
     /// "md" (leap-frog, N steps per strain step) or "quasi-static" (energy
     /// minimisation per strain step: the T* -> 0 limit; N is then unused). Default "md".
@@ -228,7 +228,7 @@ impl Default for DynamicsConfig {
             breaking: BreakRule::All,
             kernel: KernelChoice::Auto,
             threads: 0,
-            time_tile: crate::integrate::lattice_kernel::DEFAULT_DEPTH,
+            time_tile: 0,
             precision: crate::integrate::Precision::F64,
             solver: Solver::Md,
         }
@@ -379,11 +379,11 @@ impl Config {
             return Err(Error::invalid("dynamics.gamma", d.gamma, "must not be negative"));
         }
         positive("dynamics.alpha", d.alpha)?;
-        if !(1..=MAX_TIME_TILE).contains(&d.time_tile) {
+        if d.time_tile > MAX_TIME_TILE {
             return Err(Error::invalid(
                 "dynamics.time_tile",
                 d.time_tile,
-                &format!("must lie in 1..={MAX_TIME_TILE}"),
+                &format!("must lie in 0..={MAX_TIME_TILE}"),
             ));
         }
         if finite("dynamics.break_length", d.break_length)? <= 1.0 {

@@ -206,6 +206,11 @@ pub trait Kernel: Send {
         Precision::F64
     }
 
+    /// Steps [`Kernel::advance`] does per sweep of memory under `d`.
+    fn time_tile(&self, _d: &Dynamics) -> usize {
+        1
+    }
+
     /// Runs the breaking check of the current positions if the kernel has
     /// not done it yet (the fused kernel checks at the start of the next
     /// step under rule `all`); call it before measuring. Returns the broken bonds.

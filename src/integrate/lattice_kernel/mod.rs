@@ -41,7 +41,8 @@ mod time_tiling;
 const MIN_STRIP: usize = 32;
 /// Smallest strip the automatic thread count hands to a thread, in atoms.
 const AUTO_STRIP_ATOMS: usize = 50_000;
-/// Steps per sweep of memory by default.
+/// Steps per sweep of memory by default on two threads or more (measured
+/// on the paper lattice: 8 steps gave 0.68 ms/step on two threads, 32 gave 0.56).
 pub const DEFAULT_DEPTH: usize = 32;
 
 /// Fused leap-frog on a triangular lattice.
@@ -501,7 +502,7 @@ impl LatticeKernel {
             pool,
             candidates: Vec::new(),
             scratch: breaking::Scratch::default(),
-            depth: DEFAULT_DEPTH,
+            depth: 1,
             levels: Vec::new(),
             level_ke: Vec::new(),
             group_tables: Vec::new(),
@@ -511,9 +512,15 @@ impl LatticeKernel {
     }
 
     /// Sets how many steps one sweep of memory advances (see
-    /// [`time_tiling`]; 1 turns the tiling off).
+    /// [`time_tiling`]; 1 turns the tiling off, 0 picks [`DEFAULT_DEPTH`]
+    /// on two threads or more and 1 on one: a single core is compute-bound
+    /// either way, and untiled its work space stays in L1).
     pub fn with_depth(mut self, depth: usize) -> Self {
-        self.depth = depth.max(1);
+        self.depth = match depth {
+            0 if self.workers.len() > 1 => DEFAULT_DEPTH,
+            0 => 1,
+            d => d,
+        };
         self
     }
 
@@ -694,6 +701,14 @@ impl Kernel for LatticeKernel {
 
     fn threads(&self) -> usize {
         self.workers.len()
+    }
+
+    fn time_tile(&self, d: &Dynamics) -> usize {
+        if self.tiles(d) {
+            self.depth
+        } else {
+            1
+        }
     }
 
     fn precision(&self) -> Precision {
