@@ -288,7 +288,7 @@ pub fn report() -> Result<Report> {
         })
         .collect();
     let mut t_star_vs_n = Vec::new();
-    for n in [4000u64, 16000, 64000] {
+    for n in [4000u64, 16000, 64000, 256000] {
         let mut c = Config::scene("quick").expect("built in");
         c.strain.increment = 0.000725;
         c.strain.steps_between = n;
