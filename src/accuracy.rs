@@ -61,8 +61,10 @@ pub struct Case {
 pub struct Drift {
     /// Time step.
     pub dt: f64,
-    /// Largest |E(t) - E(0)| / E(0) over 200 time units.
+    /// Largest |E(t) - E(0)| / E(0) over 200 time units (f64 state).
     pub relative_drift: f64,
+    /// The same with the f32 state.
+    pub relative_drift_f32: f64,
 }
 
 /// T* against N.
@@ -150,7 +152,7 @@ fn run(cfg: &Config) -> (Vec<crate::measure::Row>, f64, bool) {
     (sim.rows.clone(), t.elapsed().as_secs_f64(), true)
 }
 
-fn drift(dt: f64) -> f64 {
+fn drift(dt: f64, precision: Precision) -> f64 {
     let mut net = Triangular {
         nx: 64,
         ny: 32,
@@ -171,7 +173,7 @@ fn drift(dt: f64) -> f64 {
     let mut d = crate::simulation::dynamics(&cfg, net.atoms());
     d.gamma = 0.0;
     d.break_length = 1e9;
-    let mut k = integrate::best_kernel(&net, 1, Precision::F64, 1);
+    let mut k = integrate::best_kernel(&net, 1, precision, 1);
     let spring = d.spring;
     let energy = |s: &State, net: &crate::lattice::Network, k: &mut Box<dyn integrate::Kernel>| {
         let mut probe = s.clone();
@@ -227,6 +229,7 @@ pub fn report() -> Result<Report> {
     for &dt in &dts {
         plans.push((dt, KernelChoice::Lattice, Precision::F64, Solver::Md));
         plans.push((dt, KernelChoice::Lattice, Precision::Mixed, Solver::Md));
+        plans.push((dt, KernelChoice::Lattice, Precision::F32, Solver::Md));
         if dt == 0.01 || dt == 0.04 {
             plans.push((dt, KernelChoice::BondList, Precision::F64, Solver::Md));
         }
@@ -258,7 +261,7 @@ pub fn report() -> Result<Report> {
                 KernelChoice::BondList => "bond-list".into(),
                 _ => "lattice".into(),
             },
-            precision: format!("{precision:?}").to_lowercase(),
+            precision: precision.name().to_string(),
             solver: match solver {
                 Solver::Md => "md".into(),
                 Solver::QuasiStatic => "quasi-static".into(),
@@ -284,7 +287,8 @@ pub fn report() -> Result<Report> {
         .iter()
         .map(|&dt| Drift {
             dt,
-            relative_drift: drift(dt),
+            relative_drift: drift(dt, Precision::F64),
+            relative_drift_f32: drift(dt, Precision::F32),
         })
         .collect();
     let mut t_star_vs_n = Vec::new();
@@ -336,9 +340,13 @@ pub fn write(dir: &Path, r: &Report) -> Result<String> {
         );
     }
     let _ = writeln!(md, "\nErrors are relative to the reference sigma_max. Before the first break the error is the integrator's (it scales as dt^2); after it, rounding-level differences are amplified by the chaotic crack dynamics, so the whole-curve error and the failure strain saturate at the spread between two realisations (compare the seed-to-seed spread in validate reports).");
-    let _ = writeln!(md, "\nQuasi-static: ms per strain step in the ms column; its T* is 0 by construction.\n\n## Energy drift (no damping, no loading, 200 time units)\n\n| dt | max relative energy error |\n|---|---|");
+    let _ = writeln!(md, "\nQuasi-static: ms per strain step in the ms column; its T* is 0 by construction.\n\n## Energy drift (no damping, no loading, 200 time units)\n\n| dt | max relative energy error, f64 | f32 |\n|---|---|---|");
     for d in &r.drift {
-        let _ = writeln!(md, "| {:.4} | {:.2e} |", d.dt, d.relative_drift);
+        let _ = writeln!(
+            md,
+            "| {:.4} | {:.2e} | {:.2e} |",
+            d.dt, d.relative_drift, d.relative_drift_f32
+        );
     }
     let _ = writeln!(
         md,
@@ -354,7 +362,12 @@ pub fn write(dir: &Path, r: &Report) -> Result<String> {
     )
     .map_err(|e| crate::Error::io(dir, e))?;
     let mut series = Vec::new();
-    for (kernel, precision) in [("lattice", "f64"), ("lattice", "mixed"), ("bond-list", "f64")] {
+    for (kernel, precision) in [
+        ("lattice", "f64"),
+        ("lattice", "mixed"),
+        ("lattice", "f32"),
+        ("bond-list", "f64"),
+    ] {
         let pts: Vec<(f64, f64)> = r
             .cases
             .iter()

@@ -187,6 +187,9 @@ pub fn native(name: &str, steps: Option<u64>, repeats: usize) -> Result<Vec<Benc
     for &t in &threads {
         cases.push((KernelChoice::Lattice, t, Precision::Mixed, tile));
     }
+    for &t in &threads {
+        cases.push((KernelChoice::Lattice, t, Precision::F32, tile));
+    }
     cases.push((KernelChoice::BondList, 1, Precision::F64, 1));
     for (kernel, threads, precision, time_tile) in cases {
         let mut cfg = lattice_config(name)?;
@@ -214,10 +217,7 @@ pub fn native(name: &str, steps: Option<u64>, repeats: usize) -> Result<Vec<Benc
             atoms,
             bonds,
             kernel: sim.kernel_name().to_string(),
-            precision: match sim.kernel_precision() {
-                Precision::F64 => "f64".into(),
-                Precision::Mixed => "mixed".into(),
-            },
+            precision: sim.kernel_precision().name().into(),
             threads: sim.kernel_threads(),
             time_tile: sim.kernel_time_tile(),
             steps: n,

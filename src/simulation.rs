@@ -15,9 +15,7 @@
 use crate::config::{Config, KernelChoice, Solver};
 use crate::error::{Error, Result};
 use crate::failure::{self, FitRange, Outcome};
-use crate::integrate::{
-    self, bond_list::BondListKernel, lattice_kernel::LatticeKernel, Dynamics, Kernel, Langevin, State,
-};
+use crate::integrate::{self, bond_list::BondListKernel, Dynamics, Kernel, Langevin, State};
 use crate::lattice::{notch, porosity, role, Network, Triangular};
 use crate::measure::{self, Row};
 use crate::{bond::Harmonic, connectivity, protocol, units};
@@ -119,17 +117,19 @@ impl Simulation {
                 cfg.dynamics.time_tile,
             ),
             KernelChoice::BondList => Box::new(BondListKernel::new(&net)),
-            KernelChoice::Lattice => Box::new(
-                LatticeKernel::new(&net, cfg.dynamics.threads, cfg.dynamics.precision)
-                    .ok_or_else(|| {
-                        Error::invalid(
-                            "dynamics.kernel",
-                            "lattice",
-                            "the network is not a plain triangular lattice; use \"auto\" or \"bond-list\"",
-                        )
-                    })?
-                    .with_depth(cfg.dynamics.time_tile),
-            ),
+            KernelChoice::Lattice => crate::integrate::lattice_kernel::build(
+                &net,
+                cfg.dynamics.threads,
+                cfg.dynamics.precision,
+                cfg.dynamics.time_tile,
+            )
+            .ok_or_else(|| {
+                Error::invalid(
+                    "dynamics.kernel",
+                    "lattice",
+                    "the network is not a plain triangular lattice; use \"auto\" or \"bond-list\"",
+                )
+            })?,
         };
         let mobile = net.flags.iter().filter(|&&f| f & role::FROZEN == 0).count();
         let n = net.atoms();

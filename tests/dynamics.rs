@@ -267,3 +267,44 @@ fn mixed_precision_stays_close_to_f64() {
         );
     }
 }
+
+#[test]
+fn f32_state_stays_close_to_f64() {
+    let mut cfg = Config::scene("quick").unwrap();
+    cfg.lattice.nx = 48;
+    cfg.lattice.ny = 30;
+    cfg.lattice.notch = 10;
+    cfg.strain.steps_between = 400;
+    cfg.strain.increment = 0.002;
+    cfg.dynamics.kernel = KernelChoice::Lattice;
+    let run = |p| {
+        let mut c = cfg.clone();
+        c.dynamics.precision = p;
+        let mut sim = Simulation::new(&c).unwrap();
+        let rows: Vec<_> = (0..3).map(|_| sim.strain_step()).collect();
+        (sim, rows)
+    };
+    let (a, ra) = run(fracnet::integrate::Precision::F64);
+    let (b, rb) = run(fracnet::integrate::Precision::F32);
+    assert_eq!(b.kernel_precision(), fracnet::integrate::Precision::F32);
+    assert_eq!(ra.last().unwrap().broken_total, 0, "a comparison of the elastic part");
+    let dev = a
+        .state
+        .uy
+        .iter()
+        .zip(&b.state.uy)
+        .map(|(p, q)| (p - q).abs())
+        .fold(0.0, f64::max);
+    // Displacements reach 0.006 x 29 / 2 = 0.09 at the clamps; f32 rounds
+    // them to ~4e-9 and the rest vectors to 3e-8, which the 1200 steps carry
+    // into the positions (measured: 1.7e-7). 1e-5 bounds that with room;
+    // a wrong force (a missing bond, a wrong sign) moves atoms by 1e-3 or more.
+    assert!(dev < 1e-5 && dev > 0.0, "max |uy_f64 - uy_f32| = {dev}");
+    for (x, y) in ra.iter().zip(&rb) {
+        // Stress: a sum over a clamp row of forces with relative error ~1e-5.
+        assert!(
+            (x.stress_sum - y.stress_sum).abs() < 1e-3 * x.stress_sum.abs().max(1e-3),
+            "{x:?} {y:?}"
+        );
+    }
+}

@@ -3,6 +3,7 @@
 //! reproducibility.
 
 use fracnet::config::Config;
+use fracnet::integrate::Precision;
 use fracnet::lattice::{porosity, role, BondState, Triangular};
 use fracnet::protocol::StrainMode;
 use fracnet::simulation::{build_network, Simulation};
@@ -209,33 +210,40 @@ fn time_tiles_change_no_bit() {
     cfg.strain.increment = 0.01;
     cfg.strain.ramp = true;
     cfg.thermostat.t_star = Some(30.0);
-    let run = |tile, threads| {
+    let run = |precision, tile, threads| {
         let mut c = cfg.clone();
+        c.dynamics.precision = precision;
         c.dynamics.time_tile = tile;
         c.dynamics.threads = threads;
         let mut sim = Simulation::new(&c).unwrap();
+        assert_eq!(sim.kernel_precision(), precision);
         let rows: Vec<_> = (0..4).map(|_| sim.strain_step()).collect();
         (sim.state.clone(), sim.net.bond_state.clone(), sim.breaks.clone(), rows)
     };
-    let (s1, b1, e1, r1) = run(1, 1);
-    assert!(
-        e1.len() > 10,
-        "the comparison should cover breaking ({} breaks)",
-        e1.len()
-    );
     // 300 steps per strain step: 16 and 7 leave partial tiles, 64 is the
     // largest; threads share a tile by steps (3 threads on a tile of 7 give
     // groups of 3, 2, 2; 2 threads on 64 give 32 each).
-    for (tile, threads) in [(7, 1), (16, 1), (64, 1), (7, 3), (16, 2), (64, 2)] {
-        let (s, b, e, r) = run(tile, threads);
-        assert_eq!(e.len(), e1.len(), "time tile {tile}, {threads} threads: as many breaks");
-        assert_eq!(s, s1, "time tile {tile}, {threads} threads");
-        assert_eq!(b, b1);
-        assert_eq!(e, e1, "the same bonds break at the same steps");
-        for (x, y) in r.iter().zip(&r1) {
-            assert_eq!(x.kinetic_energy.to_bits(), y.kinetic_energy.to_bits());
-            assert_eq!(x.kinetic_energy_mean.to_bits(), y.kinetic_energy_mean.to_bits());
-            assert_eq!(x.stress_sum.to_bits(), y.stress_sum.to_bits());
+    let f64_cases = [(7, 1), (16, 1), (64, 1), (7, 3), (16, 2), (64, 2)];
+    let f32_cases = [(16, 1), (7, 3), (64, 2)];
+    for (precision, cases) in [(Precision::F64, &f64_cases[..]), (Precision::F32, &f32_cases[..])] {
+        let (s1, b1, e1, r1) = run(precision, 1, 1);
+        assert!(
+            e1.len() > 10,
+            "the comparison should cover breaking ({} breaks)",
+            e1.len()
+        );
+        for &(tile, threads) in cases {
+            let (s, b, e, r) = run(precision, tile, threads);
+            let what = format!("{precision:?}, time tile {tile}, {threads} threads");
+            assert_eq!(e.len(), e1.len(), "{what}: as many breaks");
+            assert_eq!(s, s1, "{what}");
+            assert_eq!(b, b1);
+            assert_eq!(e, e1, "{what}: the same bonds break at the same steps");
+            for (x, y) in r.iter().zip(&r1) {
+                assert_eq!(x.kinetic_energy.to_bits(), y.kinetic_energy.to_bits());
+                assert_eq!(x.kinetic_energy_mean.to_bits(), y.kinetic_energy_mean.to_bits());
+                assert_eq!(x.stress_sum.to_bits(), y.stress_sum.to_bits());
+            }
         }
     }
 }

@@ -100,7 +100,7 @@ pub struct DynamicsConfig {
     pub kernel: KernelChoice,
     /// Threads of the lattice kernel (0: all cores); results do not depend on it. Default 0.
     pub threads: usize,
-    /// Force-factor arithmetic of the lattice kernel: "f64" or "mixed" (f32 square root and division). Default "f64".
+    /// Arithmetic of the lattice kernel: "f64", "mixed" (f64 state, force factor at f32 precision) or "f32" (state and arithmetic in f32). Default "f64".
     pub precision: crate::integrate::Precision,
     /// Steps the lattice kernel advances per sweep of memory (0: automatic, 32 with two threads or more and 1 with one; 1 to 64: that many); results do not depend on it. Default 0.
     pub time_tile: usize,

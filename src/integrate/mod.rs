@@ -318,14 +318,30 @@ pub enum Precision {
     /// (len + 1))`, with r^2 - 1 and all state in f64: relative force error
     /// ~1e-7 (lattice kernel only; the bond-list kernel ignores it).
     Mixed,
+    /// The lattice kernel's state (displacements, velocities) and all its
+    /// arithmetic in f32: twice the numbers per vector instruction, half the
+    /// bytes; the state is rounded to f32 at each run of steps and widened
+    /// back at each measurement (lattice kernel only).
+    F32,
+}
+
+impl Precision {
+    /// The name used in configurations and reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            Precision::F64 => "f64",
+            Precision::Mixed => "mixed",
+            Precision::F32 => "f32",
+        }
+    }
 }
 
 /// Builds the fastest kernel that handles `net`: the fused lattice kernel on
 /// a triangular lattice with unit rest lengths (on `threads` threads, 0: all
 /// cores, `time_tile` steps per sweep), the bond-list kernel otherwise.
 pub fn best_kernel(net: &Network, threads: usize, precision: Precision, time_tile: usize) -> Box<dyn Kernel> {
-    match lattice_kernel::LatticeKernel::new(net, threads, precision) {
-        Some(k) => Box::new(k.with_depth(time_tile)),
+    match lattice_kernel::build(net, threads, precision, time_tile) {
+        Some(k) => k,
         None => Box::new(bond_list::BondListKernel::new(net)),
     }
 }

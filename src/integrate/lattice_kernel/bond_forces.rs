@@ -39,21 +39,21 @@ pub(super) struct Fuse {
 /// One block of bonds: positions of the owners `ui` and of the partners
 /// `uj` (row k of both for bond k), and the bonds' alive mask.
 #[derive(Clone, Copy)]
-pub(super) struct Block<'a> {
+pub(super) struct Block<'a, T> {
     pub alpha: f64,
     pub e: [f64; 2],
-    pub ui: [&'a [f64]; 2],
-    pub uj: [&'a [f64]; 2],
+    pub ui: [&'a [T]; 2],
+    pub uj: [&'a [T]; 2],
     pub alive: &'a [u8],
     pub fuse: Option<Fuse>,
 }
 
 /// A force accumulator (x and y).
-pub(super) type Forces<'a> = [&'a mut [f64]; 2];
+pub(super) type Forces<'a, T> = [&'a mut [T]; 2];
 
 /// Bonds within a column (`uj` is `ui` one row on): adds `b[k]` to `f[k]`
 /// and `-b[k]` to `f[k + 1]`. `scratch` holds `n` values (portable path).
-pub(super) fn chain<const MIXED: bool>(b: Block, f: Forces, scratch: Forces, out: &mut Vec<Candidate>) {
+pub(super) fn chain<const MIXED: bool>(b: Block<f64>, f: Forces<f64>, scratch: Forces<f64>, out: &mut Vec<Candidate>) {
     #[cfg(avx512)]
     {
         let _ = scratch;
@@ -79,10 +79,10 @@ pub(super) fn chain<const MIXED: bool>(b: Block, f: Forces, scratch: Forces, out
 /// Bonds to the next column: adds `b[k]` to `fi[k]` (when given) and
 /// `-b[k]` to `fj[k]`. `scratch` holds `n` values (portable path).
 pub(super) fn cross<const MIXED: bool>(
-    b: Block,
-    fi: Option<Forces>,
-    fj: Forces,
-    scratch: Forces,
+    b: Block<f64>,
+    fi: Option<Forces<f64>>,
+    fj: Forces<f64>,
+    scratch: Forces<f64>,
     out: &mut Vec<Candidate>,
 ) {
     #[cfg(avx512)]
@@ -113,7 +113,7 @@ pub(super) fn cross<const MIXED: bool>(
 
 /// Portable path: the forces of block `b` into `bf`.
 #[cfg(not(avx512))]
-fn forces_into<const MIXED: bool>(b: Block, bf: Forces, out: &mut Vec<Candidate>) {
+fn forces_into<const MIXED: bool>(b: Block<f64>, bf: Forces<f64>, out: &mut Vec<Candidate>) {
     let [bx, by] = bf;
     let lim2 = b.fuse.map_or(f64::INFINITY, |f| f.lim2);
     let [uxi, uyi] = b.ui;
@@ -257,7 +257,12 @@ mod avx512 {
     /// # Safety
     /// Lanes of `m` must be in bounds of all of `b`'s slices.
     #[inline(always)]
-    unsafe fn bonds8<const MIXED: bool>(b: &Block, k: usize, m: __mmask8, out: &mut Vec<Candidate>) -> [__m512d; 2] {
+    unsafe fn bonds8<const MIXED: bool>(
+        b: &Block<f64>,
+        k: usize,
+        m: __mmask8,
+        out: &mut Vec<Candidate>,
+    ) -> [__m512d; 2] {
         let load = |v: &[f64]| _mm512_maskz_loadu_pd(m, v.as_ptr().add(k));
         let rx = _mm512_add_pd(_mm512_set1_pd(b.e[0]), _mm512_sub_pd(load(b.uj[0]), load(b.ui[0])));
         let ry = _mm512_add_pd(_mm512_set1_pd(b.e[1]), _mm512_sub_pd(load(b.uj[1]), load(b.ui[1])));
@@ -319,7 +324,7 @@ mod avx512 {
         _mm512_mask_storeu_pd(p, m, _mm512_sub_pd(_mm512_maskz_loadu_pd(m, p), d));
     }
 
-    pub(super) fn chain<const MIXED: bool>(b: Block, f: Forces, out: &mut Vec<Candidate>) {
+    pub(super) fn chain<const MIXED: bool>(b: Block<f64>, f: Forces<f64>, out: &mut Vec<Candidate>) {
         let n = b.alive.len();
         assert!(b.ui.iter().chain(&b.uj).all(|u| u.len() >= n) && f.iter().all(|f| f.len() > n));
         let [fx, fy] = f;
@@ -347,7 +352,12 @@ mod avx512 {
         }
     }
 
-    pub(super) fn cross<const MIXED: bool>(b: Block, fi: Option<Forces>, fj: Forces, out: &mut Vec<Candidate>) {
+    pub(super) fn cross<const MIXED: bool>(
+        b: Block<f64>,
+        fi: Option<Forces<f64>>,
+        fj: Forces<f64>,
+        out: &mut Vec<Candidate>,
+    ) {
         let n = b.alive.len();
         assert!(b.ui.iter().chain(&b.uj).all(|u| u.len() >= n) && fj.iter().all(|f| f.len() >= n));
         assert!(fi.as_ref().is_none_or(|fi| fi.iter().all(|f| f.len() >= n)));

@@ -5,17 +5,30 @@
 //! f = v = 0 keeps them still.
 
 /// One column's rows (all slices of the same length).
-pub(super) struct Rows<'a> {
-    pub ux: &'a mut [f64],
-    pub uy: &'a mut [f64],
-    pub vx: &'a mut [f64],
-    pub vy: &'a mut [f64],
-    pub fx: &'a [f64],
-    pub fy: &'a [f64],
+pub(super) struct Rows<'a, T> {
+    pub ux: &'a mut [T],
+    pub uy: &'a mut [T],
+    pub vx: &'a mut [T],
+    pub vy: &'a mut [T],
+    pub fx: &'a [T],
+    pub fy: &'a [T],
+}
+
+/// The update of `r` with damping `g` in any float type, in a plain loop
+/// (the compiler vectorises it).
+pub(super) fn kick_drift_scalar<T: super::real::Real>(r: Rows<T>, g: T, kick: T, dt: T) {
+    for k in 0..r.ux.len() {
+        let nvx = r.vx[k] + kick * (r.fx[k] - g * r.vx[k]);
+        let nvy = r.vy[k] + kick * (r.fy[k] - g * r.vy[k]);
+        r.vx[k] = nvx;
+        r.vy[k] = nvy;
+        r.ux[k] += dt * nvx;
+        r.uy[k] += dt * nvy;
+    }
 }
 
 /// The update of `r` with damping `g`.
-pub(super) fn kick_drift(r: Rows, g: f64, kick: f64, dt: f64) {
+pub(super) fn kick_drift(r: Rows<f64>, g: f64, kick: f64, dt: f64) {
     let n = r.ux.len();
     assert!([r.uy.len(), r.vx.len(), r.vy.len(), r.fx.len(), r.fy.len()]
         .iter()
@@ -46,12 +59,5 @@ pub(super) fn kick_drift(r: Rows, g: f64, kick: f64, dt: f64) {
         }
     }
     #[cfg(not(avx512))]
-    for k in 0..n {
-        let nvx = r.vx[k] + kick * (r.fx[k] - g * r.vx[k]);
-        let nvy = r.vy[k] + kick * (r.fy[k] - g * r.vy[k]);
-        r.vx[k] = nvx;
-        r.vy[k] = nvy;
-        r.ux[k] += dt * nvx;
-        r.uy[k] += dt * nvy;
-    }
+    kick_drift_scalar(r, g, kick, dt);
 }

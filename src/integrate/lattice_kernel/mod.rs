@@ -26,15 +26,22 @@
 //! With periodic x, column 0 waits for the last column and moves at the end
 //! (one strip only).
 
+// `Lattice<T>` is public for T = f64 and f32 only; its bound `Real` stays
+// private to this module (a sealed trait).
+#![allow(private_bounds)]
+
 use super::{Advance, Dynamics, Kernel, Precision, State, StepReport};
 use crate::breaking::{self, BreakRule, Candidate};
 use crate::lattice::triangular::DIRECTIONS;
 use crate::lattice::{role, BondState, Network, Triangular};
-use bond_forces::{chain, cross, Block, Fuse};
+use bond_forces::{Block, Fuse};
 use rayon::prelude::*;
+use real::{Arrays, Real};
 
 mod bond_forces;
+mod bond_forces_f32;
 mod leapfrog;
+mod real;
 mod time_tiling;
 
 /// Narrowest strip, in columns.
@@ -45,14 +52,29 @@ const AUTO_STRIP_ATOMS: usize = 50_000;
 /// on the paper lattice: 8 steps gave 0.68 ms/step on two threads, 32 gave 0.56).
 pub const DEFAULT_DEPTH: usize = 32;
 
-/// Fused leap-frog on a triangular lattice.
-pub struct LatticeKernel {
+/// The lattice kernel for `precision` (f32 state for [`Precision::F32`]),
+/// with `time_tile` steps per sweep (see [`Lattice::with_depth`]), or `None`
+/// if `net` is not a plain triangular lattice.
+pub fn build(net: &Network, threads: usize, precision: Precision, time_tile: usize) -> Option<Box<dyn Kernel>> {
+    Some(match precision {
+        Precision::F32 => Box::new(Lattice::<f32>::new(net, threads, precision)?.with_depth(time_tile)),
+        _ => Box::new(Lattice::<f64>::new(net, threads, precision)?.with_depth(time_tile)),
+    })
+}
+
+/// The fused kernel on an f64 state (precisions `f64` and `mixed`).
+pub type LatticeKernel = Lattice<f64>;
+
+/// Fused leap-frog on a triangular lattice, with state in `T` (see [`real`]).
+pub struct Lattice<T: Real> {
     t: Tables,
     /// Strips: first column of each, plus `nx` at the end.
     bounds: Vec<usize>,
-    workers: Vec<Worker>,
+    workers: Vec<Worker<T>>,
     /// Per strip: x and y of the column left of it, then of the column right of it.
-    halos: Vec<[Vec<f64>; 4]>,
+    halos: Vec<[Vec<T>; 4]>,
+    /// The kernel's own copy of the state when `T` is not f64.
+    buf: [Vec<T>; 4],
     column_ke: Vec<f64>,
     pool: Option<rayon::ThreadPool>,
     candidates: Vec<Candidate>,
@@ -60,7 +82,7 @@ pub struct LatticeKernel {
     /// Steps per sweep of memory (see [`time_tiling`]); 1: one at a time.
     depth: usize,
     /// Work space of each step of a tile.
-    levels: Vec<Worker>,
+    levels: Vec<Worker<T>>,
     /// Per step of a tile: the per-column sums of v^2.
     level_ke: Vec<Vec<f64>>,
     /// Copies of the tables for the threads of a tile after the first.
@@ -83,31 +105,31 @@ struct Tables {
 
 /// Work space of one strip.
 #[derive(Clone, Debug)]
-struct Worker {
-    fcur: [Vec<f64>; 2],
-    fnext: [Vec<f64>; 2],
-    fsave: [Vec<f64>; 2],
-    bx: Vec<f64>,
-    by: Vec<f64>,
+struct Worker<T> {
+    fcur: [Vec<T>; 2],
+    fnext: [Vec<T>; 2],
+    fsave: [Vec<T>; 2],
+    bx: Vec<T>,
+    by: Vec<T>,
     candidates: Vec<Candidate>,
 }
 
 /// What a strip sees: its own columns (mutable) and the halo copies.
-struct Cols<'a> {
+struct Cols<'a, T> {
     c0: usize,
     c1: usize,
     ny: usize,
-    ux: &'a mut [f64],
-    uy: &'a mut [f64],
-    vx: &'a mut [f64],
-    vy: &'a mut [f64],
+    ux: &'a mut [T],
+    uy: &'a mut [T],
+    vx: &'a mut [T],
+    vy: &'a mut [T],
     /// Positions (x, y) of column c0 - 1 and c1 before the step, when they exist.
-    left: Option<[&'a [f64]; 2]>,
-    right: Option<[&'a [f64]; 2]>,
+    left: Option<[&'a [T]; 2]>,
+    right: Option<[&'a [T]; 2]>,
 }
 
-impl Cols<'_> {
-    fn u(&self, c: usize) -> [&[f64]; 2] {
+impl<T> Cols<'_, T> {
+    fn u(&self, c: usize) -> [&[T]; 2] {
         let ny = self.ny;
         if c >= self.c0 && c < self.c1 {
             let o = (c - self.c0) * ny;
@@ -137,37 +159,37 @@ struct Ctx<'a> {
 
 /// Pushes the alive bonds of one block longer than sqrt(lim2).
 #[allow(clippy::too_many_arguments)]
-fn check_block(
+fn check_block<T: Real>(
     lim2: f64,
     e: [f64; 2],
     dir: usize,
     first_atom: usize,
-    uxi: &[f64],
-    uyi: &[f64],
-    uxj: &[f64],
-    uyj: &[f64],
+    uxi: &[T],
+    uyi: &[T],
+    uxj: &[T],
+    uyj: &[T],
     alive: &[u8],
     out: &mut Vec<Candidate>,
 ) {
     let n = alive.len();
     let (uxi, uyi, uxj, uyj) = (&uxi[..n], &uyi[..n], &uxj[..n], &uyj[..n]);
+    let (ex, ey, lim2) = (T::of(e[0]), T::of(e[1]), T::of(lim2));
     let r2_of = |k: usize| {
-        let rx = e[0] + (uxj[k] - uxi[k]);
-        let ry = e[1] + (uyj[k] - uyi[k]);
+        let rx = ex + (uxj[k] - uxi[k]);
+        let ry = ey + (uyj[k] - uyi[k]);
         rx * rx + ry * ry
     };
-    let mut max = 0.0f64;
+    let mut over = false;
     for k in 0..n {
-        let r2 = if alive[k] != 0 { r2_of(k) } else { 0.0 };
-        max = max.max(r2);
+        over |= alive[k] != 0 && r2_of(k) > lim2;
     }
-    if max > lim2 {
+    if over {
         for k in 0..n {
             let r2 = r2_of(k);
             if alive[k] != 0 && r2 > lim2 {
                 out.push(Candidate {
                     bond: (3 * (first_atom + k) + dir) as u32,
-                    r2,
+                    r2: r2.wide(),
                 });
             }
         }
@@ -193,11 +215,11 @@ fn rows(dir: usize, c: usize, ny: usize) -> (usize, usize, usize) {
 
 /// Tests the bonds `dirs` owned by column `c`, with positions `own` (column
 /// c) and `next` (the partner column of the diagonals).
-fn check_column(
+fn check_column<T: Real>(
     ctx: &Ctx,
     c: usize,
-    own: [&[f64]; 2],
-    next: Option<[&[f64]; 2]>,
+    own: [&[T]; 2],
+    next: Option<[&[T]; 2]>,
     dirs: &[usize],
     out: &mut Vec<Candidate>,
 ) {
@@ -228,9 +250,9 @@ fn check_column(
     }
 }
 
-impl Worker {
+impl<T: Real> Worker<T> {
     fn new(ny: usize) -> Self {
-        let z = || vec![0.0; ny];
+        let z = || vec![T::ZERO; ny];
         Worker {
             fcur: [z(), z()],
             fnext: [z(), z()],
@@ -247,10 +269,10 @@ impl Worker {
         ctx: &'a Ctx,
         dir: usize,
         first_atom: usize,
-        ui: [&'a [f64]; 2],
-        uj: [&'a [f64]; 2],
+        ui: [&'a [T]; 2],
+        uj: [&'a [T]; 2],
         n: usize,
-    ) -> Block<'a> {
+    ) -> Block<'a, T> {
         Block {
             alpha: ctx.d.spring.alpha,
             e: DIRECTIONS[dir],
@@ -268,7 +290,7 @@ impl Worker {
     /// Adds the forces of the diagonal bonds owned by column `c` (positions
     /// `own`, partner column `next`) to `fcur` (column c, when `to_own`) and
     /// `fnext` (next column).
-    fn diagonals(&mut self, ctx: &Ctx, c: usize, own: [&[f64]; 2], next: [&[f64]; 2], to_own: bool) {
+    fn diagonals(&mut self, ctx: &Ctx, c: usize, own: [&[T]; 2], next: [&[T]; 2], to_own: bool) {
         let ny = ctx.t.lat.ny;
         let base = c * ny;
         let Worker {
@@ -292,9 +314,9 @@ impl Worker {
             let fi = to_own.then(|| [&mut fx[oi..], &mut fy[oi..]]);
             let fj = [&mut gx[oj..], &mut gy[oj..]];
             if ctx.t.mixed {
-                cross::<true>(b, fi, fj, [&mut *bx, &mut *by], candidates);
+                T::cross::<true>(b, fi, fj, [&mut *bx, &mut *by], candidates);
             } else {
-                cross::<false>(b, fi, fj, [&mut *bx, &mut *by], candidates);
+                T::cross::<false>(b, fi, fj, [&mut *bx, &mut *by], candidates);
             }
         }
     }
@@ -302,10 +324,10 @@ impl Worker {
     /// Moves to column `c`: the forces its left neighbour's bonds left in
     /// `fnext` become `fcur`, then the forces of `c`'s forward bonds are
     /// added to `fcur` and to a cleared `fnext`.
-    fn column_forces(&mut self, ctx: &Ctx, cols: &Cols, c: usize) {
+    fn column_forces(&mut self, ctx: &Ctx, cols: &Cols<T>, c: usize) {
         std::mem::swap(&mut self.fcur, &mut self.fnext);
         for v in self.fnext.iter_mut() {
-            v.fill(0.0);
+            v.fill(T::ZERO);
         }
         let ny = ctx.t.lat.ny;
         let own = cols.u(c);
@@ -318,9 +340,9 @@ impl Worker {
             ..
         } = self;
         if ctx.t.mixed {
-            chain::<true>(b, [&mut *fx, &mut *fy], [&mut *bx, &mut *by], candidates);
+            T::chain::<true>(b, [&mut *fx, &mut *fy], [&mut *bx, &mut *by], candidates);
         } else {
-            chain::<false>(b, [&mut *fx, &mut *fy], [&mut *bx, &mut *by], candidates);
+            T::chain::<false>(b, [&mut *fx, &mut *fy], [&mut *bx, &mut *by], candidates);
         }
         if let Some(cn) = ctx.t.lat.next_column(c) {
             self.diagonals(ctx, c, own, cols.u(cn), true);
@@ -329,7 +351,7 @@ impl Worker {
 
     /// Kick and drift of column `c` with the force `f`; the column's sum of
     /// full-step v^2 when `want_ke`.
-    fn move_column(ctx: &Ctx, cols: &mut Cols, c: usize, f: &mut [Vec<f64>; 2]) -> f64 {
+    fn move_column(ctx: &Ctx, cols: &mut Cols<T>, c: usize, f: &mut [Vec<T>; 2]) -> f64 {
         let ny = ctx.t.lat.ny;
         let d = ctx.d;
         let g = if ctx.t.damped_column[c] { d.gamma } else { 0.0 };
@@ -347,25 +369,26 @@ impl Worker {
             for k in 0..ny - 2 {
                 if mobile[k] != 0 {
                     let a = first + k;
-                    fx[k] += -vx[k] / l.damp + amp * l.noise(ctx.step, a, 0);
-                    fy[k] += -vy[k] / l.damp + amp * l.noise(ctx.step, a, 1);
+                    fx[k] += T::of(-vx[k].wide() / l.damp + amp * l.noise(ctx.step, a, 0));
+                    fy[k] += T::of(-vy[k].wide() / l.damp + amp * l.noise(ctx.step, a, 1));
                 }
             }
         }
         let mut ke = 0.0;
+        let (gt, half_dt) = (T::of(g), T::of(0.5 * dt));
         if ctx.want_ke {
             for k in 0..ny - 2 {
-                let wx = vx[k] + 0.5 * dt * (fx[k] - g * vx[k]);
-                let wy = vy[k] + 0.5 * dt * (fy[k] - g * vy[k]);
-                ke += wx * wx + wy * wy;
+                let wx = vx[k] + half_dt * (fx[k] - gt * vx[k]);
+                let wy = vy[k] + half_dt * (fy[k] - gt * vy[k]);
+                ke += (wx * wx + wy * wy).wide();
             }
         }
-        leapfrog::kick_drift(leapfrog::Rows { ux, uy, vx, vy, fx, fy }, g, kick, dt);
+        T::kick_drift(leapfrog::Rows { ux, uy, vx, vy, fx, fy }, gt, T::of(kick), T::of(dt));
         // Clamps in a strain ramp (never removed: the notch stays clear of them).
         let [vb, vt] = d.clamp_velocity;
         if vb != 0.0 || vt != 0.0 {
-            cols.uy[o] += dt * vb;
-            cols.uy[o + ny - 1] += dt * vt;
+            cols.uy[o] += T::of(dt * vb);
+            cols.uy[o + ny - 1] += T::of(dt * vt);
         }
         ke
     }
@@ -373,7 +396,7 @@ impl Worker {
     /// Forces of column `c` (completing those its left neighbour's bonds
     /// left in `fnext`), then its kick and drift; returns its sum of v^2 (see
     /// [`Self::move_column`]).
-    fn column_step(&mut self, ctx: &Ctx, cols: &mut Cols, c: usize) -> f64 {
+    fn column_step(&mut self, ctx: &Ctx, cols: &mut Cols<T>, c: usize) -> f64 {
         self.column_forces(ctx, cols, c);
         let mut f = std::mem::take(&mut self.fcur);
         let ke = Self::move_column(ctx, cols, c, &mut f);
@@ -382,12 +405,12 @@ impl Worker {
     }
 
     /// One step of the strip `cols`; per-column kinetic energies into `ke`.
-    fn sweep(&mut self, ctx: &Ctx, mut cols: Cols, ke: &mut [f64]) {
+    fn sweep(&mut self, ctx: &Ctx, mut cols: Cols<T>, ke: &mut [f64]) {
         let nx = ctx.t.lat.nx;
         let periodic = ctx.t.lat.periodic_x;
         let (c0, c1) = (cols.c0, cols.c1);
         for v in self.fnext.iter_mut() {
-            v.fill(0.0);
+            v.fill(T::ZERO);
         }
         if c0 > 0 {
             // Column c0 - 1's diagonals into column c0, exactly as its own strip computes them.
@@ -414,7 +437,7 @@ impl Worker {
         if periodic {
             let mut f = std::mem::take(&mut self.fsave);
             for k in 0..2 {
-                for (a, b) in f[k].iter_mut().zip(&self.fnext[k]) {
+                for (a, &b) in f[k].iter_mut().zip(&self.fnext[k]) {
                     *a += b;
                 }
             }
@@ -435,7 +458,7 @@ impl Worker {
     }
 }
 
-impl LatticeKernel {
+impl<T: Real> Lattice<T> {
     /// The kernel for `net` on `threads` threads (0: all cores), or `None` if
     /// `net` is not a plain triangular lattice (unit rest lengths, clamps on
     /// the first and last rows, the same damping on every atom of a column).
@@ -485,17 +508,25 @@ impl LatticeKernel {
         let pool = (strips > 1)
             .then(|| rayon::ThreadPoolBuilder::new().num_threads(strips).build().ok())
             .flatten();
-        let mut k = LatticeKernel {
+        let mut k = Lattice {
             t: Tables {
                 lat,
                 alive: [vec![0; nx * ny], vec![0; nx * ny], vec![0; nx * ny]],
                 mobile: net.flags.iter().map(|&f| u8::from(f & role::FROZEN == 0)).collect(),
                 damped_column,
-                mixed: precision == Precision::Mixed,
+                mixed: precision == Precision::Mixed && T::PRECISION == Precision::F64,
             },
+            buf: Default::default(),
             workers: (0..strips).map(|_| Worker::new(ny)).collect(),
             halos: (0..strips)
-                .map(|_| [vec![0.0; ny], vec![0.0; ny], vec![0.0; ny], vec![0.0; ny]])
+                .map(|_| {
+                    [
+                        vec![T::ZERO; ny],
+                        vec![T::ZERO; ny],
+                        vec![T::ZERO; ny],
+                        vec![T::ZERO; ny],
+                    ]
+                })
                 .collect(),
             bounds,
             column_ke: vec![0.0; nx],
@@ -568,27 +599,37 @@ fn apply_breaks(
     broken
 }
 
-impl Kernel for LatticeKernel {
-    fn step(&mut self, net: &mut Network, s: &mut State, d: &Dynamics, kick: f64, want_ke: bool) -> StepReport {
+impl<T: Real> Lattice<T> {
+    /// One step of the arrays `a` (ux, uy, vx, vy) from integer time `step`.
+    fn step_arrays(
+        &mut self,
+        net: &mut Network,
+        a: Arrays<T>,
+        step: u64,
+        d: &Dynamics,
+        kick: f64,
+        want_ke: bool,
+    ) -> StepReport {
         let ny = self.t.lat.ny;
         let fused = d.rule == BreakRule::All && kick == d.dt;
-        let ctx = self.t.ctx(d, kick, want_ke, s.step, fused, d.rule == BreakRule::Lammps);
+        let ctx = self.t.ctx(d, kick, want_ke, step, fused, d.rule == BreakRule::Lammps);
+        let [sux, suy, svx, svy] = a;
         let strips = self.workers.len();
         // Halos: the positions of each strip's neighbour columns before the step.
         for (k, h) in self.halos.iter_mut().enumerate() {
             let (c0, c1) = (self.bounds[k], self.bounds[k + 1]);
             if c0 > 0 {
-                h[0].copy_from_slice(&s.ux[(c0 - 1) * ny..c0 * ny]);
-                h[1].copy_from_slice(&s.uy[(c0 - 1) * ny..c0 * ny]);
+                h[0].copy_from_slice(&sux[(c0 - 1) * ny..c0 * ny]);
+                h[1].copy_from_slice(&suy[(c0 - 1) * ny..c0 * ny]);
             }
             if c1 < self.t.lat.nx {
-                h[2].copy_from_slice(&s.ux[c1 * ny..(c1 + 1) * ny]);
-                h[3].copy_from_slice(&s.uy[c1 * ny..(c1 + 1) * ny]);
+                h[2].copy_from_slice(&sux[c1 * ny..(c1 + 1) * ny]);
+                h[3].copy_from_slice(&suy[c1 * ny..(c1 + 1) * ny]);
             }
         }
         {
             let mut jobs = Vec::with_capacity(strips);
-            let (mut ux, mut uy, mut vx, mut vy) = (&mut s.ux[..], &mut s.uy[..], &mut s.vx[..], &mut s.vy[..]);
+            let (mut ux, mut uy, mut vx, mut vy) = (&mut sux[..], &mut suy[..], &mut svx[..], &mut svy[..]);
             let mut ke = &mut self.column_ke[..];
             for (k, (w, h)) in self.workers.iter_mut().zip(&self.halos).enumerate() {
                 let (c0, c1) = (self.bounds[k], self.bounds[k + 1]);
@@ -605,18 +646,18 @@ impl Kernel for LatticeKernel {
                 ke = rest;
                 jobs.push((w, c0, c1, a, b, e, f, kk, h));
             }
-            type Job<'a> = (
-                &'a mut Worker,
+            type Job<'a, T> = (
+                &'a mut Worker<T>,
                 usize,
                 usize,
+                &'a mut [T],
+                &'a mut [T],
+                &'a mut [T],
+                &'a mut [T],
                 &'a mut [f64],
-                &'a mut [f64],
-                &'a mut [f64],
-                &'a mut [f64],
-                &'a mut [f64],
-                &'a [Vec<f64>; 4],
+                &'a [Vec<T>; 4],
             );
-            let run = |(w, c0, c1, ux, uy, vx, vy, ke, h): Job| {
+            let run = |(w, c0, c1, ux, uy, vx, vy, ke, h): Job<T>| {
                 let cols = Cols {
                     c0,
                     c1,
@@ -639,8 +680,8 @@ impl Kernel for LatticeKernel {
         for k in (1..strips).filter(|_| ctx.lagged_check) {
             let c = self.bounds[k];
             let (own, next) = (
-                [&s.ux[(c - 1) * ny..c * ny], &s.uy[(c - 1) * ny..c * ny]],
-                [&s.ux[c * ny..(c + 1) * ny], &s.uy[c * ny..(c + 1) * ny]],
+                [&sux[(c - 1) * ny..c * ny], &suy[(c - 1) * ny..c * ny]],
+                [&sux[c * ny..(c + 1) * ny], &suy[c * ny..(c + 1) * ny]],
             );
             check_column(&ctx, c - 1, own, Some(next), &[1, 2], &mut self.candidates);
         }
@@ -648,12 +689,30 @@ impl Kernel for LatticeKernel {
             self.candidates.append(&mut w.candidates);
         }
         let ke = self.column_ke.iter().sum::<f64>();
-        s.step += 1;
         let broken = apply_breaks(&mut self.t.alive, net, &mut self.candidates, d, &mut self.scratch);
         StepReport {
             broken,
             kinetic_energy: want_ke.then_some(0.5 * ke),
         }
+    }
+}
+
+/// The arrays again, for a shorter borrow.
+fn reborrow<'b, T>(a: &'b mut Arrays<'_, T>) -> Arrays<'b, T> {
+    let [u, v, w, x] = a;
+    [&mut **u, &mut **v, &mut **w, &mut **x]
+}
+
+impl<T: Real> Kernel for Lattice<T> {
+    fn step(&mut self, net: &mut Network, s: &mut State, d: &Dynamics, kick: f64, want_ke: bool) -> StepReport {
+        let mut buf = std::mem::take(&mut self.buf);
+        T::load([&s.ux, &s.uy, &s.vx, &s.vy], &mut buf);
+        let a = T::view([&mut s.ux, &mut s.uy, &mut s.vx, &mut s.vy], &mut buf);
+        let report = self.step_arrays(net, a, s.step, d, kick, want_ke);
+        s.step += 1;
+        T::store(&buf, [&mut s.ux, &mut s.uy, &mut s.vx, &mut s.vy]);
+        self.buf = buf;
+        report
     }
 
     fn advance(
@@ -665,27 +724,41 @@ impl Kernel for LatticeKernel {
         kick_first: bool,
         ke_from: u64,
     ) -> Advance {
-        if !self.tiles(d) {
-            return super::step_by_step(self, net, s, d, n, kick_first, ke_from);
-        }
+        let mut buf = std::mem::take(&mut self.buf);
+        T::load([&s.ux, &s.uy, &s.vx, &s.vy], &mut buf);
+        let mut a = T::view([&mut s.ux, &mut s.uy, &mut s.vx, &mut s.vy], &mut buf);
+        let plan = |j: u64| {
+            let first_half = kick_first && j == 0;
+            time_tiling::Plan {
+                kick: if first_half { 0.5 * d.dt } else { d.dt },
+                want_ke: j >= ke_from && !first_half,
+            }
+        };
         let mut out = Advance::default();
         let mut k = 0;
         while k < n {
-            let plans: Vec<time_tiling::Plan> = (k..n.min(k + self.depth as u64))
-                .map(|j| {
-                    let first_half = kick_first && j == 0;
-                    time_tiling::Plan {
-                        kick: if first_half { 0.5 * d.dt } else { d.dt },
-                        want_ke: j >= ke_from && !first_half,
-                    }
-                })
-                .collect();
             let step0 = s.step;
-            for (i, r) in self.tile(net, s, d, &plans).into_iter().enumerate() {
-                out.add(step0 + i as u64 + 1, r);
+            if self.tiles(d) {
+                let plans: Vec<time_tiling::Plan> = (k..n.min(k + self.depth as u64)).map(plan).collect();
+                for (i, r) in self
+                    .tile(net, reborrow(&mut a), step0, d, &plans)
+                    .into_iter()
+                    .enumerate()
+                {
+                    out.add(step0 + i as u64 + 1, r);
+                }
+                s.step += plans.len() as u64;
+                k += plans.len() as u64;
+            } else {
+                let p = plan(k);
+                let r = self.step_arrays(net, reborrow(&mut a), step0, d, p.kick, p.want_ke);
+                s.step += 1;
+                out.add(s.step, r);
+                k += 1;
             }
-            k += plans.len() as u64;
         }
+        T::store(&buf, [&mut s.ux, &mut s.uy, &mut s.vx, &mut s.vy]);
+        self.buf = buf;
         out
     }
 
@@ -712,7 +785,9 @@ impl Kernel for LatticeKernel {
     }
 
     fn precision(&self) -> Precision {
-        if self.t.mixed {
+        if T::PRECISION == Precision::F32 {
+            Precision::F32
+        } else if self.t.mixed {
             Precision::Mixed
         } else {
             Precision::F64

@@ -25,9 +25,10 @@
 //! Used for rule `all` on lattices that are not periodic in x; the other
 //! cases step one sweep at a time.
 
-use super::{apply_breaks, Cols, LatticeKernel, Tables, Worker};
+use super::real::{Arrays, Real};
+use super::{apply_breaks, Cols, Lattice, Tables, Worker};
 use crate::breaking::BreakRule;
-use crate::integrate::{Dynamics, State, StepReport};
+use crate::integrate::{Dynamics, StepReport};
 use crate::lattice::Network;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
@@ -54,27 +55,34 @@ struct Link {
 
 /// The state arrays, shared by the groups of a tile. Each group touches only
 /// the columns the wavefront order gives it (see the module header).
-#[derive(Clone, Copy)]
-struct Shared {
-    ux: *mut f64,
-    uy: *mut f64,
-    vx: *mut f64,
-    vy: *mut f64,
+struct Shared<T> {
+    ux: *mut T,
+    uy: *mut T,
+    vx: *mut T,
+    vy: *mut T,
     nx: usize,
     ny: usize,
 }
 
+impl<T> Clone for Shared<T> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+impl<T> Copy for Shared<T> {}
+
 // SAFETY: the pointers stay valid for the whole tile (the state outlives the
 // scoped threads) and the wavefront order keeps the groups on disjoint columns.
-unsafe impl Send for Shared {}
-unsafe impl Sync for Shared {}
+unsafe impl<T: Send> Send for Shared<T> {}
+unsafe impl<T: Sync> Sync for Shared<T> {}
 
-impl Shared {
+impl<T> Shared<T> {
     /// Columns c and c + 1 (when it exists).
     ///
     /// # Safety
     /// No other live reference may cover these columns.
-    unsafe fn cols(&self, c: usize) -> Cols<'_> {
+    unsafe fn cols(&self, c: usize) -> Cols<'_, T> {
         let c1 = (c + 2).min(self.nx);
         let (o, n) = (c * self.ny, (c1 - c) * self.ny);
         Cols {
@@ -92,11 +100,11 @@ impl Shared {
 }
 
 /// One group's part of a tile.
-struct Group<'a> {
+struct Group<'a, T> {
     /// Global index of its first step in the tile.
     first: usize,
     plans: &'a [Plan],
-    workers: &'a mut [Worker],
+    workers: &'a mut [Worker<T>],
     level_ke: &'a mut [Vec<f64>],
     t: &'a mut Tables,
     /// The link of the group before it, and its own.
@@ -104,8 +112,8 @@ struct Group<'a> {
     mine: &'a Link,
 }
 
-impl Group<'_> {
-    fn run(self, s: Shared, d: &Dynamics, step0: u64) {
+impl<T: Real> Group<'_, T> {
+    fn run(self, s: Shared<T>, d: &Dynamics, step0: u64) {
         let (nx, n) = (s.nx, self.plans.len());
         let mut seen = 0;
         let mut found = vec![0; n];
@@ -174,7 +182,7 @@ impl Group<'_> {
     }
 }
 
-impl LatticeKernel {
+impl<T: Real> Lattice<T> {
     /// Whether [`Self::tile`] applies to runs under `d`.
     pub(super) fn tiles(&self, d: &Dynamics) -> bool {
         self.depth > 1 && d.rule == BreakRule::All && !self.t.lat.periodic_x
@@ -182,7 +190,14 @@ impl LatticeKernel {
 
     /// Runs the steps `plans` (at most a few dozen) in one wavefront sweep,
     /// on as many threads as the kernel has strips; one report per step.
-    pub(super) fn tile(&mut self, net: &mut Network, s: &mut State, d: &Dynamics, plans: &[Plan]) -> Vec<StepReport> {
+    pub(super) fn tile(
+        &mut self,
+        net: &mut Network,
+        a: Arrays<T>,
+        step0: u64,
+        d: &Dynamics,
+        plans: &[Plan],
+    ) -> Vec<StepReport> {
         let (nx, ny) = (self.t.lat.nx, self.t.lat.ny);
         let depth = plans.len();
         let groups = self.workers.len().min(depth);
@@ -192,7 +207,7 @@ impl LatticeKernel {
         self.level_ke.resize(depth, Vec::new());
         for (w, ke) in self.levels.iter_mut().zip(&mut self.level_ke).take(depth) {
             for v in w.fnext.iter_mut() {
-                v.fill(0.0);
+                v.fill(T::ZERO);
             }
             w.candidates.clear();
             ke.resize(nx, 0.0);
@@ -207,15 +222,15 @@ impl LatticeKernel {
             }
         }
         let links: Vec<Link> = (0..groups).map(|_| Link::default()).collect();
+        let [ux, uy, vx, vy] = a;
         let shared = Shared {
-            ux: s.ux.as_mut_ptr(),
-            uy: s.uy.as_mut_ptr(),
-            vx: s.vx.as_mut_ptr(),
-            vy: s.vy.as_mut_ptr(),
+            ux: ux.as_mut_ptr(),
+            uy: uy.as_mut_ptr(),
+            vx: vx.as_mut_ptr(),
+            vy: vy.as_mut_ptr(),
             nx,
             ny,
         };
-        let step0 = s.step;
         {
             // Steps split as evenly as they go, earlier groups taking the extra ones.
             let mut parts = Vec::with_capacity(groups);
@@ -262,7 +277,6 @@ impl LatticeKernel {
                 kinetic_energy: plan.want_ke.then_some(0.5 * ke),
             });
         }
-        s.step += depth as u64;
         reports
     }
 }
