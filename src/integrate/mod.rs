@@ -308,15 +308,16 @@ pub fn damping_of(flags: u8, gamma: f64) -> f64 {
     }
 }
 
-/// Arithmetic of the bond force factor `alpha (len - 1) / len`.
+/// Arithmetic of the lattice kernel (the bond-list kernel is always f64).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Precision {
     /// Everything in f64.
     F64,
-    /// Square root and division in f32 on the form `alpha (r^2 - 1) / (len
-    /// (len + 1))`, with r^2 - 1 and all state in f64: relative force error
-    /// ~1e-7 (lattice kernel only; the bond-list kernel ignores it).
+    /// State in f64, the force factor at f32 precision: with AVX-512 one
+    /// Newton step for 1/len instead of two; elsewhere square root and
+    /// division in f32 on the form `alpha (r^2 - 1) / (len (len + 1))` with
+    /// r^2 - 1 in f64. Relative force error ~1e-7.
     Mixed,
     /// The lattice kernel's state (displacements, velocities) and all its
     /// arithmetic in f32: twice the numbers per vector instruction, half the
