@@ -112,8 +112,21 @@ struct Group<'a, T> {
     mine: &'a Link,
 }
 
+/// Marks a group's link as abandoned if the group unwinds, so that the
+/// groups after it stop waiting for it (and fail too) instead of spinning.
+struct Abandon<'a>(&'a Link);
+
+impl Drop for Abandon<'_> {
+    fn drop(&mut self) {
+        if std::thread::panicking() {
+            self.0.done.store(usize::MAX, Ordering::Release);
+        }
+    }
+}
+
 impl<T: Real> Group<'_, T> {
     fn run(self, s: Shared<T>, d: &Dynamics, step0: u64) {
+        let _abandon = Abandon(self.mine);
         let (nx, n) = (s.nx, self.plans.len());
         let mut seen = 0;
         let mut found = vec![0; n];
@@ -123,7 +136,12 @@ impl<T: Real> Group<'_, T> {
                 // finished p and p + 1 (it reads p + 1 while it moves p).
                 let need = (p + 2).min(nx);
                 let mut spins = 0u32;
-                while before.done.load(Ordering::Acquire) < need {
+                loop {
+                    let done = before.done.load(Ordering::Acquire);
+                    assert!(done != usize::MAX, "the thread before this one in the tile failed");
+                    if done >= need {
+                        break;
+                    }
                     spins += 1;
                     if spins < 1 << 12 {
                         std::hint::spin_loop();
