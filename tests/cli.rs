@@ -104,7 +104,7 @@ fn bad_input_gets_one_clear_line_and_a_non_zero_exit() {
     )
     .unwrap();
     std::fs::write(tmp.path().join("nan.toml"), "[dynamics]\ndt = nan\n").unwrap();
-    let cases: [(&[&str], &str); 8] = [
+    let cases: [(&[&str], &str); 10] = [
         (&["run", "--set", "lattice.porosity=1.0"], "lattice.porosity"),
         (&["run", "--set", "lattice.porosity=-0.1"], "lattice.porosity"),
         (&["run", "--set", "dynamics.dt=0"], "dynamics.dt"),
@@ -113,6 +113,8 @@ fn bad_input_gets_one_clear_line_and_a_non_zero_exit() {
         (&["run", "--config", "nan.toml"], "dynamics.dt"),
         (&["run", "--config", "unknown.toml"], "porsity"),
         (&["run", "--config", "missing.toml"], "missing.toml"),
+        (&["run", "--set", "dynamics.time_tile=1000"], "dynamics.time_tile"),
+        (&["run", "--set", "dynamics.precision=f16"], "f16"),
     ];
     for (args, needle) in cases {
         let o = fracnet(tmp.path(), args);

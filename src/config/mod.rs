@@ -78,9 +78,9 @@ pub struct LatticeConfig {
     pub file: Option<PathBuf>,
 }
 
-/// Largest `dynamics.time_tile`: a tile's work space grows with it, and
-/// beyond a few dozen steps it no longer stays in cache.
-pub const MAX_TIME_TILE: usize = 64;
+/// Largest `dynamics.time_tile`: a tile's work space (two columns of forces
+/// per step) grows with it and leaves L2 beyond a few hundred steps.
+pub const MAX_TIME_TILE: usize = 256;
 
 /// Force law, integrator and breaking.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -102,7 +102,7 @@ pub struct DynamicsConfig {
     pub threads: usize,
     /// Arithmetic of the lattice kernel: "f64", "mixed" (f64 state, force factor at f32 precision) or "f32" (state and arithmetic in f32). Default "f64".
     pub precision: crate::integrate::Precision,
-    /// Steps the lattice kernel advances per sweep of memory (0: automatic, 32 with two threads or more and 1 with one; 1 to 64: that many); results do not depend on it. Default 0.
+    /// Steps the lattice kernel advances per sweep of memory (0: automatic, 64 with two threads or more and 1 with one; 1 to 256: that many); results do not depend on it. Default 0.
     pub time_tile: usize,
     /// "md" (leap-frog, N steps per strain step) or "quasi-static" (energy
     /// minimisation per strain step: the T* -> 0 limit; N is then unused). Default "md".

@@ -48,9 +48,13 @@ mod time_tiling;
 const MIN_STRIP: usize = 32;
 /// Smallest strip the automatic thread count hands to a thread, in atoms.
 const AUTO_STRIP_ATOMS: usize = 50_000;
-/// Steps per sweep of memory by default on two threads or more (measured
-/// on the paper lattice: 8 steps gave 0.68 ms/step on two threads, 32 gave 0.56).
-pub const DEFAULT_DEPTH: usize = 32;
+/// Steps per sweep of memory by default on two threads or more. Measured on
+/// the paper lattice, two threads, ms/step in two runs: f32 0.317 and 0.308
+/// with 32 steps, 0.295 and 0.299 with 64, 0.296 and 0.290 with 128, 0.312
+/// and 0.300 with 256; f64 0.511 and 0.519 (32), 0.505 and 0.515 (64), 0.528
+/// and 0.526 (128). Longer tiles spend less of their time filling and
+/// draining the wavefront, until their work space leaves L2.
+pub const DEFAULT_DEPTH: usize = 64;
 
 /// The lattice kernel for `precision` (f32 state for [`Precision::F32`]),
 /// with `time_tile` steps per sweep (see [`Lattice::with_depth`]), or `None`
