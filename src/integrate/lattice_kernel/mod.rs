@@ -4,22 +4,26 @@
 //! index arithmetic (see [`crate::lattice::triangular`]), with one alive mask
 //! per forward direction. One step streams the lattice once, column by column:
 //!
-//! 1. forces of the column's forward bonds, first into a small per-column
-//!    buffer (so the loops vectorise), then added to the column and to the
-//!    next column's accumulator;
-//! 2. the column's force is then complete: kick and drift it at once (its old
-//!    positions are no longer needed: the next column's bonds only reach
-//!    forward);
-//! 3. with a lag of one column, the squared lengths of the bonds whose two
-//!    atoms have both moved are tested against d*^2: the check of the next
-//!    step, done while the data are in cache.
+//! 1. forces of the column's forward bonds ([`bond_forces`]), added to the
+//!    column and to the next column's accumulator; under rule `all` the
+//!    breaking test of the step's start positions happens in the same loop;
+//! 2. the column's force is then complete: kick and drift it at once
+//!    ([`leapfrog`]; its old positions are no longer needed: the next
+//!    column's bonds only reach forward);
+//! 3. under rule `lammps`, with a lag of one column, the squared lengths of
+//!    the bonds whose two atoms have both moved are tested against d*^2: the
+//!    check of the next step, done while the data are in cache.
 //!
-//! **Threads.** The columns are cut into strips, one per thread. A strip
-//! reads copies of the positions of its two neighbouring columns taken before
-//! the step (halos), recomputes the diagonal bonds from the column on its
-//! left exactly as the serial sweep does (same operations, same order, hence
-//! the same bits), and leaves the check of the bonds that cross its left edge
-//! to a serial pass after the strips are done. Kinetic energies are summed
+//! The state is f64 ([`LatticeKernel`]) or f32 ([`real`]). Runs of steps
+//! without measurements may advance several steps per sweep, with threads
+//! sharing a sweep by steps ([`time_tiling`]).
+//!
+//! **Threads, one step per sweep.** The columns are cut into strips, one per
+//! thread. A strip reads copies of the positions of its two neighbouring
+//! columns taken before the step (halos), recomputes the diagonal bonds from
+//! the column on its left exactly as the serial sweep does (same operations,
+//! same order, hence the same bits), and leaves the check of the bonds that
+//! cross its left edge to a serial pass after the strips are done. Kinetic energies are summed
 //! per column and added in column order, candidates are sorted by bond id:
 //! the results are bit-identical for any thread count.
 //!
