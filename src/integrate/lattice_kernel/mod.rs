@@ -4,19 +4,19 @@
 //! index arithmetic (see [`crate::lattice::triangular`]), with one alive mask
 //! per forward direction. One step streams the lattice once, column by column:
 //!
-//! 1. forces of the column's forward bonds ([`bond_forces`]), added to the
+//! 1. forces of the column's forward bonds (`bond_forces.rs`), added to the
 //!    column and to the next column's accumulator; under rule `all` the
 //!    breaking test of the step's start positions happens in the same loop;
 //! 2. the column's force is then complete: kick and drift it at once
-//!    ([`leapfrog`]; its old positions are no longer needed: the next
+//!    (`leapfrog.rs`; its old positions are no longer needed: the next
 //!    column's bonds only reach forward);
 //! 3. under rule `lammps`, with a lag of one column, the squared lengths of
 //!    the bonds whose two atoms have both moved are tested against d*^2: the
 //!    check of the next step, done while the data are in cache.
 //!
-//! The state is f64 ([`LatticeKernel`]) or f32 ([`real`]). Runs of steps
+//! The state is f64 ([`LatticeKernel`]) or f32 (`real.rs`). Runs of steps
 //! without measurements may advance several steps per sweep, with threads
-//! sharing a sweep by steps ([`time_tiling`]).
+//! sharing a sweep by steps (`time_tiling.rs`).
 //!
 //! **Threads, one step per sweep.** The columns are cut into strips, one per
 //! thread. A strip reads copies of the positions of its two neighbouring
@@ -73,7 +73,7 @@ pub fn build(net: &Network, threads: usize, precision: Precision, time_tile: usi
 /// The fused kernel on an f64 state (precisions `f64` and `mixed`).
 pub type LatticeKernel = Lattice<f64>;
 
-/// Fused leap-frog on a triangular lattice, with state in `T` (see [`real`]).
+/// Fused leap-frog on a triangular lattice, with state in `T` (see `real.rs`).
 pub struct Lattice<T: Real> {
     t: Tables,
     /// Strips: first column of each, plus `nx` at the end.
@@ -87,7 +87,7 @@ pub struct Lattice<T: Real> {
     pool: Option<rayon::ThreadPool>,
     candidates: Vec<Candidate>,
     scratch: breaking::Scratch,
-    /// Steps per sweep of memory (see [`time_tiling`]); 1: one at a time.
+    /// Steps per sweep of memory (see `time_tiling.rs`); 1: one at a time.
     depth: usize,
     /// Work space of each step of a tile.
     levels: Vec<Worker<T>>,
@@ -551,7 +551,7 @@ impl<T: Real> Lattice<T> {
     }
 
     /// Sets how many steps one sweep of memory advances (see
-    /// [`time_tiling`]; 1 turns the tiling off, 0 picks [`DEFAULT_DEPTH`]
+    /// `time_tiling.rs`; 1 turns the tiling off, 0 picks [`DEFAULT_DEPTH`]
     /// on two threads or more and 1 on one: a single core is compute-bound
     /// either way, and untiled its work space stays in L1).
     pub fn with_depth(mut self, depth: usize) -> Self {
