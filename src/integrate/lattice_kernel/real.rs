@@ -114,7 +114,7 @@ impl Real for f32 {
         bond_forces_f32::cross(b, fi, fj, scratch, out);
     }
     fn kick_drift(r: Rows<Self>, g: Self, kick: Self, dt: Self) {
-        leapfrog::kick_drift_scalar(r, g, kick, dt);
+        leapfrog::kick_drift_f32(r, g, kick, dt);
     }
     fn load(s: [&[f64]; 4], buf: &mut [Vec<Self>; 4]) {
         for (b, s) in buf.iter_mut().zip(s) {
