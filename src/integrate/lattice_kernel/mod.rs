@@ -158,8 +158,7 @@ struct Ctx<'a> {
     want_ke: bool,
     step: u64,
     /// Rule `all`: the check of this step's start positions is done inside
-    /// the force pass (not on the first step after a measurement: those
-    /// positions were checked before it, or just moved by a strain step).
+    /// the force pass (see [`fuses_check`]).
     fused_check: bool,
     /// Rule `lammps`: the check of the next step runs lagged in this pass.
     lagged_check: bool,
@@ -592,6 +591,14 @@ impl Tables {
     }
 }
 
+/// Whether a step with `kick` tests its start positions inside its force
+/// pass: rule `all`, and not the first step after a measurement (a half
+/// kick: those positions were checked before it, or just moved by a strain
+/// step).
+fn fuses_check(d: &Dynamics, kick: f64) -> bool {
+    d.rule == BreakRule::All && kick == d.dt
+}
+
 /// Breaks the chosen candidates in `net` and clears their alive masks.
 fn apply_breaks(
     alive: &mut [Vec<u8>; 3],
@@ -619,8 +626,14 @@ impl<T: Real> Lattice<T> {
         want_ke: bool,
     ) -> StepReport {
         let ny = self.t.lat.ny;
-        let fused = d.rule == BreakRule::All && kick == d.dt;
-        let ctx = self.t.ctx(d, kick, want_ke, step, fused, d.rule == BreakRule::Lammps);
+        let ctx = self.t.ctx(
+            d,
+            kick,
+            want_ke,
+            step,
+            fuses_check(d, kick),
+            d.rule == BreakRule::Lammps,
+        );
         let [sux, suy, svx, svy] = a;
         let strips = self.workers.len();
         // Halos: the positions of each strip's neighbour columns before the step.

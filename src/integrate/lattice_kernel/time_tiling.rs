@@ -26,7 +26,7 @@
 //! cases step one sweep at a time.
 
 use super::real::{Arrays, Real};
-use super::{apply_breaks, Cols, Lattice, Tables, Worker};
+use super::{apply_breaks, fuses_check, Cols, Lattice, Tables, Worker};
 use crate::breaking::BreakRule;
 use crate::integrate::{Dynamics, StepReport};
 use crate::lattice::Network;
@@ -167,13 +167,12 @@ impl<T: Real> Group<'_, T> {
                 if c >= nx {
                     continue;
                 }
-                let fused = d.rule == BreakRule::All && plan.kick == d.dt;
                 let ctx = self.t.ctx(
                     d,
                     plan.kick,
                     plan.want_ke,
                     step0 + (self.first + k) as u64,
-                    fused,
+                    fuses_check(d, plan.kick),
                     false,
                 );
                 // SAFETY: the wavefront keeps every other group off columns c and c + 1 now.
