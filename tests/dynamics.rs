@@ -8,6 +8,7 @@ use fracnet::integrate::{
     bond_list::BondListKernel, lattice_kernel::LatticeKernel, potential_energy, spring_forces, Dynamics, Kernel, State,
 };
 use fracnet::lattice::{porosity, role, Network, Triangular};
+use fracnet::measure::Row;
 use fracnet::simulation::{dynamics, Simulation};
 use rand::{RngExt, SeedableRng};
 
@@ -230,8 +231,9 @@ fn lattice_and_bond_list_kernels_agree_to_rounding() {
     kernels_agree(fracnet::breaking::BreakRule::All);
 }
 
-#[test]
-fn mixed_precision_stays_close_to_f64() {
+/// Three strain steps of a 48 x 30 lattice in f64 and in `precision`: the
+/// largest |uy| difference at the end and both runs' rows.
+fn against_f64(precision: fracnet::integrate::Precision) -> (f64, Vec<Row>, Vec<Row>) {
     let mut cfg = Config::scene("quick").unwrap();
     cfg.lattice.nx = 48;
     cfg.lattice.ny = 30;
@@ -243,12 +245,12 @@ fn mixed_precision_stays_close_to_f64() {
         let mut c = cfg.clone();
         c.dynamics.precision = p;
         let mut sim = Simulation::new(&c).unwrap();
+        assert_eq!(sim.kernel_precision(), p);
         let rows: Vec<_> = (0..3).map(|_| sim.strain_step()).collect();
         (sim, rows)
     };
     let (a, ra) = run(fracnet::integrate::Precision::F64);
-    let (b, rb) = run(fracnet::integrate::Precision::Mixed);
-    assert_eq!(b.kernel_precision(), fracnet::integrate::Precision::Mixed);
+    let (b, rb) = run(precision);
     let dev = a
         .state
         .uy
@@ -256,6 +258,12 @@ fn mixed_precision_stays_close_to_f64() {
         .zip(&b.state.uy)
         .map(|(p, q)| (p - q).abs())
         .fold(0.0, f64::max);
+    (dev, ra, rb)
+}
+
+#[test]
+fn mixed_precision_stays_close_to_f64() {
+    let (dev, ra, rb) = against_f64(fracnet::integrate::Precision::Mixed);
     // f32 square root and division: relative force error ~6e-8 per step
     // (half an f32 ulp), on displacements ~0.1 over 1200 steps: ~1e-7 to
     // 1e-6; 1e-5 bounds it with room, and a wrong formula misses by far more.
@@ -270,31 +278,8 @@ fn mixed_precision_stays_close_to_f64() {
 
 #[test]
 fn f32_state_stays_close_to_f64() {
-    let mut cfg = Config::scene("quick").unwrap();
-    cfg.lattice.nx = 48;
-    cfg.lattice.ny = 30;
-    cfg.lattice.notch = 10;
-    cfg.strain.steps_between = 400;
-    cfg.strain.increment = 0.002;
-    cfg.dynamics.kernel = KernelChoice::Lattice;
-    let run = |p| {
-        let mut c = cfg.clone();
-        c.dynamics.precision = p;
-        let mut sim = Simulation::new(&c).unwrap();
-        let rows: Vec<_> = (0..3).map(|_| sim.strain_step()).collect();
-        (sim, rows)
-    };
-    let (a, ra) = run(fracnet::integrate::Precision::F64);
-    let (b, rb) = run(fracnet::integrate::Precision::F32);
-    assert_eq!(b.kernel_precision(), fracnet::integrate::Precision::F32);
+    let (dev, ra, rb) = against_f64(fracnet::integrate::Precision::F32);
     assert_eq!(ra.last().unwrap().broken_total, 0, "a comparison of the elastic part");
-    let dev = a
-        .state
-        .uy
-        .iter()
-        .zip(&b.state.uy)
-        .map(|(p, q)| (p - q).abs())
-        .fold(0.0, f64::max);
     // Displacements reach 0.006 x 29 / 2 = 0.09 at the clamps; f32 rounds
     // them to ~4e-9 and the rest vectors to 3e-8, which the 1200 steps carry
     // into the positions (measured: 1.7e-7). 1e-5 bounds that with room;
