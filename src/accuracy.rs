@@ -180,8 +180,8 @@ fn drift(dt: f64, precision: Precision) -> f64 {
         let mut n2 = net.clone();
         let ke = k
             .step(&mut n2, &mut probe, &d, d.dt, true)
-            .kinetic_energy
-            .unwrap_or(0.0);
+            .sample
+            .map_or(0.0, |m| m.kinetic_energy);
         ke + integrate::potential_energy(net, s, &spring)
     };
     let e0 = energy(&s, &net, &mut k);

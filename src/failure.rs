@@ -62,12 +62,39 @@ pub struct FitRange {
     pub fraction_of_peak: f64,
 }
 
+/// Which rule ended a strain test.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StopReason {
+    /// No intact path of bonds joins the clamps any more.
+    Connectivity,
+    /// Past the peak, with bonds broken, the averaged stress fell to
+    /// `strain.stop_stress_fraction` of sigma_max.
+    StressFallen,
+    /// The strain reached `strain.max_strain` first.
+    MaxStrain,
+    /// Neither: the rows end before any rule ended the test.
+    Unfinished,
+}
+
+impl StopReason {
+    /// The name used in `summary.json`.
+    pub fn name(self) -> &'static str {
+        match self {
+            StopReason::Connectivity => "connectivity",
+            StopReason::StressFallen => "stress_fallen",
+            StopReason::MaxStrain => "max_strain",
+            StopReason::Unfinished => "unfinished",
+        }
+    }
+}
+
 /// The numbers of `summary.json` that come from the rows.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Outcome {
-    /// Strain at the peak of `stress_sum`.
+    /// Strain at the peak of `stress_sum_mean`.
     pub eps_at_sigma_max: f64,
-    /// Peak of `stress_sum`.
+    /// Peak of `stress_sum_mean` (the time-averaged stress).
     pub sigma_max: f64,
     /// Strain at complete failure (first row with no spanning path or with
     /// the stress fallen to zero, see [`failure_row`]), or the last strain
@@ -75,7 +102,9 @@ pub struct Outcome {
     pub eps_max: f64,
     /// Whether the sample failed before the maximum strain.
     pub failed: bool,
-    /// Stiffness: slope of `stress_sum` against strain over `fit_range`.
+    /// The rule that ended the test.
+    pub stop_reason: StopReason,
+    /// Stiffness: slope of `stress_sum_mean` against strain over `fit_range`.
     pub stiffness: f64,
     /// Intercept of that fit (the stress offset).
     pub stiffness_intercept: f64,
@@ -85,8 +114,10 @@ pub struct Outcome {
     pub fit_range: [f64; 2],
     /// Rows used in the fit.
     pub fit_points: usize,
-    /// Secant modulus of the first strain step, stress_sum / strain (the
-    /// infinitesimal modulus, before any stiffening).
+    /// Secant modulus of the first strain step, `stress_sum_mean / strain`:
+    /// the infinitesimal modulus, before any stiffening, as far as the
+    /// window average of the first interval has settled (with the
+    /// quasi-static solver, exactly the static one).
     pub initial_stiffness: f64,
     /// Mean of the instantaneous T* over all rows.
     pub t_star_mean: f64,
@@ -108,33 +139,45 @@ fn mean_std(v: impl Iterator<Item = f64> + Clone) -> (f64, f64) {
     (m, var.sqrt())
 }
 
-/// Index of the first row at which the sample has failed: no intact path
-/// joins the clamps, or, once bonds have broken and past the peak,
-/// `stress_sum <= stop_fraction * peak` (without the breaking condition the
-/// stress oscillations of the first strain steps would pass for a failure).
-pub fn failure_row(rows: &[Row], stop_fraction: f64) -> Option<usize> {
+/// Index of the first row at which the sample has failed, and the rule: no
+/// intact path joins the clamps, or, once bonds have broken and past the
+/// peak, `stress_sum_mean <= stop_fraction * peak` (without the breaking
+/// condition a soft start could pass for a failure).
+pub fn failure_row(rows: &[Row], stop_fraction: f64) -> Option<(usize, StopReason)> {
     let mut peak = f64::NEG_INFINITY;
     for (k, r) in rows.iter().enumerate() {
         if !r.connected {
-            return Some(k);
+            return Some((k, StopReason::Connectivity));
         }
-        let past_peak = peak > 0.0 && r.stress_sum < peak && r.broken_total > 0;
-        if stop_fraction > 0.0 && past_peak && r.stress_sum <= stop_fraction * peak {
-            return Some(k);
+        let s = r.stress_sum_mean;
+        let past_peak = peak > 0.0 && s < peak && r.broken_total > 0;
+        if stop_fraction > 0.0 && past_peak && s <= stop_fraction * peak {
+            return Some((k, StopReason::StressFallen));
         }
-        peak = peak.max(r.stress_sum);
+        peak = peak.max(s);
     }
     None
 }
 
-/// Summarises the rows of a test; `None` without rows.
-pub fn outcome(rows: &[Row], range: FitRange, stop_fraction: f64) -> Option<Outcome> {
+/// Summarises the rows of a test that stops at `max_strain`; `None` without rows.
+pub fn outcome(rows: &[Row], range: FitRange, stop_fraction: f64, max_strain: f64) -> Option<Outcome> {
     let first = rows.first()?;
-    let peak = rows
-        .iter()
-        .fold(first, |best, r| if r.stress_sum > best.stress_sum { r } else { best });
-    let broken = failure_row(rows, stop_fraction).map(|k| &rows[k]);
+    let peak = rows.iter().fold(first, |best, r| {
+        if r.stress_sum_mean > best.stress_sum_mean {
+            r
+        } else {
+            best
+        }
+    });
+    let failure = failure_row(rows, stop_fraction);
+    let broken = failure.map(|(k, _)| &rows[k]);
     let last = rows.last()?;
+    let stop_reason = match failure {
+        Some((_, why)) => why,
+        // The same tolerance as the loop that stops at max_strain.
+        None if last.strain >= max_strain - 1e-12 => StopReason::MaxStrain,
+        None => StopReason::Unfinished,
+    };
     let hi = range.end.unwrap_or(range.fraction_of_peak * peak.strain);
     let pick = |lo: f64, hi: f64| -> Vec<&Row> {
         rows.iter()
@@ -147,15 +190,16 @@ pub fn outcome(rows: &[Row], range: FitRange, stop_fraction: f64) -> Option<Outc
         used = pick(0.0, peak.strain);
     }
     let xs: Vec<f64> = used.iter().map(|r| r.strain).collect();
-    let ys: Vec<f64> = used.iter().map(|r| r.stress_sum).collect();
+    let ys: Vec<f64> = used.iter().map(|r| r.stress_sum_mean).collect();
     let fit = fit_line(&xs, &ys);
     let (t_mean, t_std) = mean_std(rows.iter().map(|r| r.t_star));
     let (tw_mean, _) = mean_std(rows.iter().map(|r| r.t_star_mean));
     Some(Outcome {
         eps_at_sigma_max: peak.strain,
-        sigma_max: peak.stress_sum,
+        sigma_max: peak.stress_sum_mean,
         eps_max: broken.unwrap_or(last).strain,
         failed: broken.is_some(),
+        stop_reason,
         stiffness: fit.map_or(f64::NAN, |f| f.slope),
         stiffness_intercept: fit.map_or(f64::NAN, |f| f.intercept),
         stiffness_stderr: fit.map_or(f64::NAN, |f| f.slope_stderr),
@@ -164,7 +208,7 @@ pub fn outcome(rows: &[Row], range: FitRange, stop_fraction: f64) -> Option<Outc
             xs.last().copied().unwrap_or(f64::NAN),
         ],
         fit_points: xs.len(),
-        initial_stiffness: first.stress_sum / first.strain,
+        initial_stiffness: first.stress_sum_mean / first.strain,
         t_star_mean: t_mean,
         t_star_std: t_std,
         t_star_window_mean: tw_mean,
@@ -185,5 +229,68 @@ mod tests {
         assert!((f.slope - 2.5).abs() < 1e-12 && (f.intercept + 0.25).abs() < 1e-12);
         assert!(f.slope_stderr < 1e-12);
         assert!(fit_line(&[1.0, 1.0], &[0.0, 1.0]).is_none());
+    }
+
+    fn row(k: usize, stress: f64, mean: f64, broken: usize, connected: bool) -> Row {
+        Row {
+            strain_step: k,
+            md_step: 100 * k as u64,
+            strain: 0.001 * k as f64,
+            stress_top: 0.5 * stress,
+            stress_bottom: 0.5 * stress,
+            stress_sum: stress,
+            stress_top_mean: 0.5 * mean,
+            stress_bottom_mean: 0.5 * mean,
+            stress_sum_mean: mean,
+            kinetic_energy: 0.0,
+            t_star: 0.0,
+            kinetic_energy_mean: 0.0,
+            t_star_mean: 0.0,
+            broken_total: broken,
+            broken_step: 0,
+            connected,
+            wall_seconds: 0.0,
+        }
+    }
+
+    #[test]
+    fn the_stop_rules_read_the_averaged_stress_and_say_which_ended_the_test() {
+        let range = FitRange {
+            start: 0.0,
+            end: None,
+            fraction_of_peak: 1.0,
+        };
+        // A ringing sample below 5% of the peak does not end the test: its average is high.
+        let ringing = [
+            row(1, 0.010, 0.010, 0, true),
+            row(2, 0.020, 0.020, 3, true),
+            row(3, 0.0001, 0.015, 9, true),
+        ];
+        assert_eq!(failure_row(&ringing, 0.05), None);
+        let o = outcome(&ringing, range, 0.05, 0.003).unwrap();
+        assert_eq!(
+            (o.stop_reason, o.sigma_max, o.failed),
+            (StopReason::MaxStrain, 0.020, false)
+        );
+        assert_eq!(
+            outcome(&ringing, range, 0.05, 0.01).unwrap().stop_reason,
+            StopReason::Unfinished
+        );
+        // The averaged stress falls back: stress_fallen.
+        let fallen = [
+            row(1, 0.01, 0.01, 0, true),
+            row(2, 0.02, 0.02, 3, true),
+            row(3, 0.03, 0.0005, 9, true),
+        ];
+        assert_eq!(failure_row(&fallen, 0.05), Some((2, StopReason::StressFallen)));
+        // No spanning path: connectivity, whatever the stress.
+        let cut = [row(1, 0.01, 0.01, 0, true), row(2, 0.02, 0.02, 3, false)];
+        let o = outcome(&cut, range, 0.05, 0.06).unwrap();
+        assert_eq!(
+            (o.stop_reason, o.eps_max, o.failed),
+            (StopReason::Connectivity, 0.002, true)
+        );
+        // The initial stiffness is the averaged secant of the first row.
+        assert_eq!(o.initial_stiffness, 0.01 / 0.001);
     }
 }

@@ -41,6 +41,7 @@ pub mod analysis;
 pub mod bench;
 pub mod bond;
 pub mod breaking;
+pub mod calibration;
 pub mod config;
 pub mod connectivity;
 pub mod error;

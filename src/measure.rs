@@ -4,8 +4,13 @@
 //!   bottom clamps. Stresses are per unit sample length `L` (force/length),
 //!   positive in tension: `stress_top = -F_top / L`, `stress_bottom =
 //!   F_bottom / L`, and `stress_sum = stress_top + stress_bottom`, the
-//!   paper's convention (its stiffness 2.5 of the intact lattice is the sum),
-//!   used for `sigma_max` and the stiffness.
+//!   paper's convention (its stiffness 2.5 of the intact lattice is the sum).
+//! * Averaged stresses: `stress_*_mean` are the time averages of the same
+//!   reactions over the window of the kinetic-energy average (the last
+//!   `strain.ke_window` of the interval, its last step included). The lattice
+//!   rings after each strain increase; one sample at the end of the interval
+//!   catches it at an arbitrary phase. `sigma_max`, the stiffness fit and the
+//!   failure rule use `stress_sum_mean`.
 //! * Kinetic energy: `E = sum 0.5 m v^2` from the full-step velocities at the
 //!   integer time step, as LAMMPS `compute ke` reports it.
 //! * Temperature: `T* = E / eps_c`, eps_c = 0.5 alpha (d* - 1)^2.
@@ -28,6 +33,13 @@ pub struct Row {
     pub stress_bottom: f64,
     /// Their sum, the paper's convention.
     pub stress_sum: f64,
+    /// `stress_top` averaged over the window.
+    pub stress_top_mean: f64,
+    /// `stress_bottom` averaged over the window.
+    pub stress_bottom_mean: f64,
+    /// `stress_sum` averaged over the window: the stress of `sigma_max`, the
+    /// stiffness and the failure rule.
+    pub stress_sum_mean: f64,
     /// Kinetic energy at this integer step.
     pub kinetic_energy: f64,
     /// T* = kinetic_energy / eps_c.

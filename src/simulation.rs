@@ -15,7 +15,7 @@
 use crate::config::{Config, KernelChoice, Solver};
 use crate::error::{Error, Result};
 use crate::failure::{self, FitRange, Outcome};
-use crate::integrate::{self, bond_list::BondListKernel, Dynamics, Kernel, Langevin, State};
+use crate::integrate::{self, bond_list::BondListKernel, Dynamics, Kernel, Langevin, Sample, State};
 use crate::lattice::{notch, porosity, role, Network, Triangular};
 use crate::measure::{self, Row};
 use crate::{bond::Harmonic, connectivity, protocol, units};
@@ -44,7 +44,9 @@ pub fn build_network(cfg: &Config) -> Result<Network> {
                 ny: l.ny,
                 periodic_x: l.periodic_x,
             };
-            lat.build(l.damped_columns)
+            let mut net = lat.build(l.damped_columns);
+            lat.damp_rows(&mut net, l.damped_rows);
+            net
         }
     };
     porosity::apply(&mut net, l.porosity, cfg.seed);
@@ -191,11 +193,16 @@ impl Simulation {
 
     /// Runs `n` MD steps; `kick_first` gives the first one a half kick (the
     /// velocities are then full-step ones). Returns (bonds broken, sum and
-    /// count of the kinetic energies at the integer steps k >= `ke_from`).
-    fn advance(&mut self, n: u64, kick_first: bool, ke_from: u64) -> (usize, f64, usize) {
-        let a = self
-            .kernel
-            .advance(&mut self.net, &mut self.state, &self.dynamics, n, kick_first, ke_from);
+    /// count of the samples at the integer steps k >= `sample_from`).
+    fn advance(&mut self, n: u64, kick_first: bool, sample_from: u64) -> (usize, Sample, usize) {
+        let a = self.kernel.advance(
+            &mut self.net,
+            &mut self.state,
+            &self.dynamics,
+            n,
+            kick_first,
+            sample_from,
+        );
         for &(md_step, bond) in &a.breaks {
             self.breaks.push(BreakEvent {
                 bond,
@@ -203,7 +210,7 @@ impl Simulation {
                 strain: self.strain,
             });
         }
-        (a.breaks.len(), a.ke_sum, a.ke_count)
+        (a.breaks.len(), a.sample_sum, a.samples)
     }
 
     /// The static limit of a strain step: relax to the energy minimum, break
@@ -257,8 +264,8 @@ impl Simulation {
     }
 
     /// Forces at the current positions, full-step velocities written into the
-    /// state, and (kinetic energy, top reaction, bottom reaction).
-    fn measure_now(&mut self) -> (f64, f64, f64) {
+    /// state, and the sample of this integer time.
+    fn measure_now(&mut self) -> Sample {
         integrate::spring_forces(
             &self.net,
             &self.state,
@@ -266,10 +273,15 @@ impl Simulation {
             &mut self.fx,
             &mut self.fy,
         );
-        let (top, bottom) = measure::clamp_reactions(&self.net, &self.fy);
+        let (top_force, bottom_force) = measure::clamp_reactions(&self.net, &self.fy);
+        let mut sample = Sample {
+            kinetic_energy: 0.0,
+            top_force,
+            bottom_force,
+        };
         if self.config.dynamics.solver == Solver::QuasiStatic {
             // At rest by construction: the minimiser leaves zero velocities.
-            return (0.0, top, bottom);
+            return sample;
         }
         let (dt, gamma) = (self.dynamics.dt, self.dynamics.gamma);
         let s = &mut self.state;
@@ -288,17 +300,25 @@ impl Simulation {
             s.vx[a] += 0.5 * dt * (fx - g * s.vx[a]);
             s.vy[a] += 0.5 * dt * (fy - g * s.vy[a]);
         }
-        (s.kinetic_energy(), top, bottom)
+        sample.kinetic_energy = s.kinetic_energy();
+        sample
     }
 
     /// One strain step: increase the strain, run N steps, measure. Returns the row.
     pub fn strain_step(&mut self) -> Row {
+        self.strain_step_traced(&[]).0
+    }
+
+    /// [`Self::strain_step`], also returning the kinetic energy at the MD
+    /// steps `trace` (offsets from the strain increase, each in 2..N - window;
+    /// others are skipped) as (offset, kinetic energy) pairs. The trace
+    /// changes no bit of the run: it only splits the N steps into runs.
+    pub fn strain_step_traced(&mut self, trace: &[u64]) -> (Row, Vec<(u64, f64)>) {
         let cfg = &self.config.strain;
         let (n, de, mode, window) = (cfg.steps_between, cfg.increment, cfg.mode, cfg.ke_window);
         self.strain_step += 1;
         let new_strain = self.strain_step as f64 * de;
-        let ramp = self.config.strain.ramp;
-        if ramp {
+        if self.config.strain.ramp {
             // The clamps move by dt v each step: the whole increment over the N steps.
             let dy = (new_strain - self.strain) * self.net.height / (n as f64 * self.dynamics.dt);
             self.dynamics.clamp_velocity = match mode {
@@ -317,21 +337,36 @@ impl Simulation {
         self.strain = new_strain;
         // Integer steps k = n - w + 1 .. n are averaged; the last one is the measurement.
         let w = ((window * n as f64).ceil() as u64).clamp(1, n);
-        let ramp_done = |s: &mut Self| s.dynamics.clamp_velocity = [0.0, 0.0];
-        let (broken, ke_sum, ke_count) = match self.config.dynamics.solver {
+        let mut traced = Vec::new();
+        let (broken, sum, count) = match self.config.dynamics.solver {
             Solver::Md => {
-                let (b, s, c) = self.advance(n, true, n - w + 1);
-                ramp_done(self);
-                (b + self.pending_check(), s, c)
+                let (mut broken, mut at) = (0, 0);
+                for &t in trace.iter().filter(|&&t| t >= 2 && t + w < n) {
+                    if t <= at {
+                        continue;
+                    }
+                    // This run's last step starts at offset t: its sample is the kinetic energy there.
+                    let len = t + 1 - at;
+                    let (b, s, _) = self.advance(len, at == 0, len - 1);
+                    broken += b;
+                    traced.push((t, s.kinetic_energy));
+                    at = t + 1;
+                }
+                let (b, s, c) = self.advance(n - at, at == 0, (n - w + 1) - at);
+                self.dynamics.clamp_velocity = [0.0, 0.0];
+                (broken + b + self.pending_check(), s, c)
             }
-            Solver::QuasiStatic => (self.relax_and_break(), 0.0, 0),
+            Solver::QuasiStatic => (self.relax_and_break(), Sample::default(), 0),
         };
-        let (ke, top, bottom) = self.measure_now();
+        let now = self.measure_now();
         self.connected = connectivity::spans(&self.net);
         self.broken_total += broken;
         let eps_c = self.breaking_energy();
-        let ke_mean = (ke_sum + ke) / (ke_count + 1) as f64;
-        let (st, sb, ss) = measure::stresses(top, bottom, self.net.length);
+        let mut total = sum;
+        total += now;
+        let mean = total.scaled((count + 1) as f64);
+        let (st, sb, ss) = measure::stresses(now.top_force, now.bottom_force, self.net.length);
+        let (st_mean, sb_mean, ss_mean) = measure::stresses(mean.top_force, mean.bottom_force, self.net.length);
         let row = Row {
             strain_step: self.strain_step,
             md_step: self.state.step,
@@ -339,17 +374,20 @@ impl Simulation {
             stress_top: st,
             stress_bottom: sb,
             stress_sum: ss,
-            kinetic_energy: ke,
-            t_star: ke / eps_c,
-            kinetic_energy_mean: ke_mean,
-            t_star_mean: ke_mean / eps_c,
+            stress_top_mean: st_mean,
+            stress_bottom_mean: sb_mean,
+            stress_sum_mean: ss_mean,
+            kinetic_energy: now.kinetic_energy,
+            t_star: now.kinetic_energy / eps_c,
+            kinetic_energy_mean: mean.kinetic_energy,
+            t_star_mean: mean.kinetic_energy / eps_c,
             broken_total: self.broken_total,
             broken_step: broken,
             connected: self.connected,
             wall_seconds: self.started.elapsed().as_secs_f64(),
         };
         self.rows.push(row.clone());
-        row
+        (row, traced)
     }
 
     /// Runs strain steps until [`Self::finished`], calling `on_row` after each.
@@ -372,6 +410,7 @@ impl Simulation {
                 fraction_of_peak: m.fit_fraction,
             },
             self.config.strain.stop_stress_fraction,
+            self.config.strain.max_strain,
         )
     }
 

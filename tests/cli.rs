@@ -47,7 +47,11 @@ fn run_quick_writes_the_run_directory() {
     assert_eq!(summary["failed"], true, "the quick scene must fail: {summary}");
     let steps = std::fs::read_to_string(dir.join("steps.csv")).unwrap();
     let header = steps.lines().next().unwrap();
-    assert!(header.starts_with("strain_step,md_step,strain,stress_top,stress_bottom,stress_sum,kinetic_energy,t_star"));
+    assert!(header.starts_with(
+        "strain_step,md_step,strain,stress_top,stress_bottom,stress_sum,stress_top_mean,stress_bottom_mean,stress_sum_mean,kinetic_energy,t_star"
+    ));
+    let reason = summary["stop_reason"].as_str().unwrap();
+    assert!(reason == "connectivity" || reason == "stress_fallen", "{reason}");
     assert_eq!(
         steps.lines().count() - 1,
         summary["strain_steps"].as_u64().unwrap() as usize

@@ -91,7 +91,11 @@ fn total_energy(net: &Network, s: &State, k: &mut dyn Kernel, d: &Dynamics, net_
     // E at an integer step: potential at x(t) + kinetic from the full-step
     // velocity, which the next step reports.
     let mut probe = s.clone();
-    let ke = k.step(net_mut, &mut probe, d, d.dt, true).kinetic_energy.unwrap();
+    let ke = k
+        .step(net_mut, &mut probe, d, d.dt, true)
+        .sample
+        .unwrap()
+        .kinetic_energy;
     ke + potential_energy(net, s, &SPRING)
 }
 
@@ -182,8 +186,9 @@ fn damping_removes_energy_only_through_the_border_atoms() {
     assert_eq!(s1, s2, "damping acted on an atom outside the border");
 }
 
-fn kernels_agree(rule: fracnet::breaking::BreakRule) {
+fn kernels_agree(rule: fracnet::breaking::BreakRule, damped_rows: usize) {
     let mut cfg = Config::scene("quick").unwrap();
+    cfg.lattice.damped_rows = damped_rows;
     cfg.lattice.nx = 48;
     cfg.lattice.ny = 30;
     cfg.lattice.notch = 10;
@@ -220,6 +225,9 @@ fn kernels_agree(rule: fracnet::breaking::BreakRule) {
         "the test must break bonds (a jump of 0.008 x 29 / 2 = 0.116 at the clamps)"
     );
     assert!((ra.stress_sum - rb.stress_sum).abs() < 1e-10);
+    // The window averages sum the kernels' samples (the same bound).
+    assert!((ra.stress_sum_mean - rb.stress_sum_mean).abs() < 1e-10);
+    assert!((ra.kinetic_energy_mean / rb.kinetic_energy_mean - 1.0).abs() < 1e-10);
     assert_eq!(a.net.bond_state, b.net.bond_state);
 }
 
@@ -227,8 +235,10 @@ fn kernels_agree(rule: fracnet::breaking::BreakRule) {
 fn lattice_and_bond_list_kernels_agree_to_rounding() {
     // The LAMMPS rule (lagged check in the lattice kernel) and the paper's
     // rule (check fused into the force pass): both must match the plain kernel.
-    kernels_agree(fracnet::breaking::BreakRule::Lammps);
-    kernels_agree(fracnet::breaking::BreakRule::All);
+    kernels_agree(fracnet::breaking::BreakRule::Lammps, 0);
+    kernels_agree(fracnet::breaking::BreakRule::All, 0);
+    // Damped rows next to the clamps: bands of one damping per column in the lattice kernel.
+    kernels_agree(fracnet::breaking::BreakRule::All, 2);
 }
 
 /// Three strain steps of a 48 x 30 lattice in f64 and in `precision`: the

@@ -180,3 +180,44 @@ fn the_quasi_static_solver_matches_slow_damped_md() {
         );
     }
 }
+
+/// The stiffness fit of `cfg` (the small scene, intact, notched), with bonds
+/// made unbreakable so that the fit sees the elastic lattice only.
+fn small_stiffness(edit: impl Fn(&mut Config)) -> f64 {
+    let mut cfg = Config::scene("small").unwrap();
+    cfg.dynamics.break_length = 2.0;
+    cfg.strain.max_strain = 0.012;
+    cfg.measure.fit_start = 0.002;
+    cfg.measure.fit_end = Some(0.012);
+    edit(&mut cfg);
+    let mut sim = Simulation::new(&cfg).unwrap();
+    sim.run_to_end(|_| {});
+    sim.outcome().unwrap().stiffness
+}
+
+#[test]
+fn md_stiffness_from_the_averaged_stress_matches_the_quasi_static_one() {
+    let qs = small_stiffness(|c| c.dynamics.solver = fracnet::config::Solver::QuasiStatic);
+    // The static modulus of this notched 64 x 32 lattice (measured 2.327).
+    assert!((qs - 2.33).abs() < 0.02, "quasi-static stiffness {qs}");
+    let modes: [(&str, &dyn Fn(&mut Config)); 4] = [
+        ("boundary", &|_| {}),
+        ("top", &|c| c.strain.mode = StrainMode::Top),
+        ("affine", &|c| c.strain.mode = StrainMode::Affine),
+        ("ramp", &|c| c.strain.ramp = true),
+    ];
+    for (name, edit) in modes {
+        let md = small_stiffness(|c| {
+            // 200 time units per strain step, half of them averaged: about
+            // two periods of the slowest vertical mode (omega ~ pi c_l / H
+            // ~ 0.1), which the side damping hardly touches.
+            c.strain.steps_between = 20_000;
+            c.strain.ke_window = 0.5;
+            edit(c);
+        });
+        // 5%: what the averaged stress is asked to reach (measured 0.6% or
+        // better in every mode; one instantaneous sample at N = 4000 reads
+        // 3.98 in `boundary` mode, 71% off).
+        assert!((md / qs - 1.0).abs() < 0.05, "{name}: MD {md} vs quasi-static {qs}");
+    }
+}

@@ -56,6 +56,10 @@ fn the_deck_carries_the_lammps_conventions() {
         "variable        N       index 4000",
         "displace_atoms  top move 0.0 $(0.5*v_dY) 0.0 units box",
         "displace_atoms  bottom move 0.0 $(-0.5*v_dY) 0.0 units box",
+        // The window averages of steps.csv's *_mean columns.
+        "variable        window  index 0.5",
+        "fix             window all ave/time 1 $(ceil(v_window*v_N):%.0f) ${N} c_ke f_hold_top[2] f_hold_bottom[2]",
+        "# Breaking rule \"lammps\", as in the scene",
     ] {
         assert!(d.input.contains(needle), "deck lacks `{needle}`");
     }
@@ -161,4 +165,17 @@ fn fracnet_run_reads_a_lattice_file() {
     assert!(!o.status.success());
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("bad.data:") && err.trim().lines().count() == 1, "{err}");
+}
+
+#[test]
+fn a_deck_says_when_it_cannot_express_the_scene_breaking_rule() {
+    let cfg = Config::scene("quick").unwrap(); // rule "all"
+    let net = build_network(&cfg).unwrap();
+    let d = deck::generate(&cfg, &net, &deck::DeckOptions::default());
+    assert!(
+        d.input
+            .contains("# NOTE: the scene breaks every bond over d* at once (rule \"all\")"),
+        "{}",
+        d.input
+    );
 }

@@ -47,6 +47,11 @@ pub fn run(args: LammpsArgs) -> Result<ExitCode> {
         minimize: args.minimize,
     };
     let d = deck::generate(&cfg, &net, &opts);
+    if cfg.dynamics.breaking == fracnet::breaking::BreakRule::All {
+        eprintln!(
+            "note: the scene breaks every bond over d* at once (dynamics.breaking = \"all\"); fix bond/break cannot, and the deck uses LAMMPS's rule (at most one bond per atom per step), as dynamics.breaking = \"lammps\" does in fracnet"
+        );
+    }
     deck::write(&args.out, &d)?;
     std::fs::write(args.out.join("config.toml"), cfg.to_toml())?;
     eprintln!(

@@ -4,6 +4,7 @@
 mod accuracy;
 mod analyze;
 mod bench;
+mod calibrate;
 mod lammps;
 mod run;
 
@@ -69,6 +70,8 @@ enum Command {
     Analyze(analyze::AnalyzeArgs),
     /// Write the LAMMPS deck and data file of a scene.
     Lammps(lammps::LammpsArgs),
+    /// The loading-protocol study: which loading gives the paper's temperature (docs/protocol.md).
+    Calibrate(calibrate::CalibrateArgs),
 }
 
 /// Parses the command line and runs it.
@@ -90,5 +93,6 @@ pub fn main() -> Result<ExitCode> {
         Command::Lammps(args) => lammps::run(args),
         Command::Analyze(args) => analyze::run(args),
         Command::Accuracy(args) => accuracy::run(args),
+        Command::Calibrate(args) => calibrate::run(args),
     }
 }

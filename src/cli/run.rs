@@ -88,7 +88,7 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
                 s.outcome.sigma_max,
                 s.outcome.eps_at_sigma_max,
                 s.outcome.eps_max,
-                s.stop_reason,
+                s.outcome.stop_reason.name(),
                 s.outcome.stiffness,
                 s.outcome.t_star_mean,
                 s.outcome.t_star_std,

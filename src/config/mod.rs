@@ -70,6 +70,9 @@ pub struct LatticeConfig {
     pub notch: usize,
     /// Number of damped border columns on each side. Default 1.
     pub damped_columns: usize,
+    /// Number of damped rows next to each clamped row (not in the paper,
+    /// whose damping is on the side borders only; see `docs/protocol.md`). Default 0.
+    pub damped_rows: usize,
     /// Periodic along x (no border, no damping; for elastic checks). Default false.
     pub periodic_x: bool,
     /// A LAMMPS data file holding the network instead of the lattice (atom
@@ -143,7 +146,7 @@ pub struct StrainConfig {
     pub steps_between: u64,
     /// Strain at which the test stops if the sample has not failed. Default 0.06.
     pub max_strain: f64,
-    /// Fraction of each interval, at its end, over which the kinetic energy is averaged, in (0, 1]. Default 0.1.
+    /// Fraction of each interval, at its end, over which the kinetic energy and the stresses are averaged (`*_mean` columns), in (0, 1]. Default 0.5.
     pub ke_window: f64,
     /// The sample has failed when, past the peak, `stress_sum` falls to this
     /// fraction of `sigma_max` or below (a floppy path may still join the
@@ -212,6 +215,7 @@ impl Default for LatticeConfig {
             porosity: 0.3,
             notch: 50,
             damped_columns: 1,
+            damped_rows: 0,
             periodic_x: false,
             file: None,
         }
@@ -242,7 +246,7 @@ impl Default for StrainConfig {
             increment: 0.000725,
             steps_between: 100_000,
             max_strain: 0.06,
-            ke_window: 0.1,
+            ke_window: 0.5,
             stop_stress_fraction: 0.05,
             ramp: false,
         }
@@ -360,6 +364,13 @@ impl Config {
                     "lattice.notch",
                     l.notch,
                     "the notch must be smaller than ny - 2 and nx",
+                ));
+            }
+            if 2 * l.damped_rows > l.ny - 2 {
+                return Err(Error::invalid(
+                    "lattice.damped_rows",
+                    l.damped_rows,
+                    "more damped rows than the lattice has mobile rows",
                 ));
             }
             if 2 * l.damped_columns > l.nx {

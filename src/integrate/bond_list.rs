@@ -2,7 +2,7 @@
 //! from LAMMPS data files). Three plain passes per step: forces, kick and
 //! drift, breaking check.
 
-use super::{damping_of, spring_forces, Dynamics, Kernel, State, StepReport};
+use super::{damping_of, spring_forces, Dynamics, Kernel, Sample, State, StepReport};
 use crate::breaking::{self, Candidate};
 use crate::lattice::{role, Network};
 
@@ -28,7 +28,7 @@ impl BondListKernel {
 }
 
 impl Kernel for BondListKernel {
-    fn step(&mut self, net: &mut Network, s: &mut State, d: &Dynamics, kick: f64, want_ke: bool) -> StepReport {
+    fn step(&mut self, net: &mut Network, s: &mut State, d: &Dynamics, kick: f64, want_sample: bool) -> StepReport {
         spring_forces(net, s, &d.spring, &mut self.fx, &mut self.fy);
         let dt = d.dt;
         let mut ke = 0.0;
@@ -50,7 +50,7 @@ impl Kernel for BondListKernel {
             }
             let g = damping_of(flags, d.gamma);
             let (vx, vy) = (s.vx[a], s.vy[a]);
-            if want_ke {
+            if want_sample {
                 let (wx, wy) = (vx + 0.5 * dt * (fx - g * vx), vy + 0.5 * dt * (fy - g * vy));
                 ke += wx * wx + wy * wy;
             }
@@ -60,13 +60,18 @@ impl Kernel for BondListKernel {
             s.ux[a] += dt * nvx;
             s.uy[a] += dt * nvy;
         }
+        let sample = want_sample.then(|| {
+            let (top_force, bottom_force) = crate::measure::clamp_reactions(net, &self.fy);
+            Sample {
+                kinetic_energy: 0.5 * ke,
+                top_force,
+                bottom_force,
+            }
+        });
         s.step += 1;
         super::over_threshold(net, s, d.break_length * d.break_length, &mut self.candidates);
         let broken = breaking::select(net, &mut self.candidates, d.rule, &mut self.scratch);
-        StepReport {
-            broken,
-            kinetic_energy: want_ke.then_some(0.5 * ke),
-        }
+        StepReport { broken, sample }
     }
 
     fn sync_bonds(&mut self, _net: &Network) {}

@@ -124,14 +124,45 @@ impl State {
     }
 }
 
+/// What is measured at one integer time: the kinetic energy (from the
+/// full-step velocity) and the clamp reactions (the spring forces along y on
+/// the top and on the bottom clamps, see [`crate::measure`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Sample {
+    /// Kinetic energy sum 0.5 m v^2.
+    pub kinetic_energy: f64,
+    /// Sum of the y forces on the top clamps.
+    pub top_force: f64,
+    /// Sum of the y forces on the bottom clamps.
+    pub bottom_force: f64,
+}
+
+impl std::ops::AddAssign for Sample {
+    fn add_assign(&mut self, o: Sample) {
+        self.kinetic_energy += o.kinetic_energy;
+        self.top_force += o.top_force;
+        self.bottom_force += o.bottom_force;
+    }
+}
+
+impl Sample {
+    /// Each quantity divided by `n`.
+    pub fn scaled(self, n: f64) -> Sample {
+        Sample {
+            kinetic_energy: self.kinetic_energy / n,
+            top_force: self.top_force / n,
+            bottom_force: self.bottom_force / n,
+        }
+    }
+}
+
 /// What one step did.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct StepReport {
     /// Bonds broken at this step's check, in id order.
     pub broken: Vec<u32>,
-    /// Kinetic energy at the integer time the step started from (from the
-    /// full-step velocity), when asked for.
-    pub kinetic_energy: Option<f64>,
+    /// The measurements at the integer time the step started from, when asked for.
+    pub sample: Option<Sample>,
 }
 
 /// What a run of several steps did.
@@ -140,18 +171,18 @@ pub struct Advance {
     /// Bonds broken, as (integer step after the step that broke them, bond
     /// id), in step order and by id within a step.
     pub breaks: Vec<(u64, u32)>,
-    /// Sum of the kinetic energies asked for.
-    pub ke_sum: f64,
-    /// How many kinetic energies that sum holds.
-    pub ke_count: usize,
+    /// Sum of the samples asked for.
+    pub sample_sum: Sample,
+    /// How many samples that sum holds.
+    pub samples: usize,
 }
 
 impl Advance {
     /// Adds the report of the step that ended at integer time `step`.
     pub fn add(&mut self, step: u64, report: StepReport) {
-        if let Some(e) = report.kinetic_energy {
-            self.ke_sum += e;
-            self.ke_count += 1;
+        if let Some(e) = report.sample {
+            self.sample_sum += e;
+            self.samples += 1;
         }
         self.breaks.extend(report.broken.into_iter().map(|b| (step, b)));
     }
@@ -160,22 +191,23 @@ impl Advance {
 /// An integrator of the network's dynamics.
 pub trait Kernel: Send {
     /// Advances one step. `kick` is `dt` when the velocities are half-step
-    /// ones and `dt/2` right after a measurement. With `want_ke` the step also
-    /// returns the kinetic energy at its starting integer time.
+    /// ones and `dt/2` right after a measurement. With `want_sample` the step
+    /// also returns the kinetic energy and the clamp reactions at its
+    /// starting integer time.
     fn step(
         &mut self,
         net: &mut Network,
         state: &mut State,
         dynamics: &Dynamics,
         kick: f64,
-        want_ke: bool,
+        want_sample: bool,
     ) -> StepReport;
 
     /// Advances `n` steps with no measurement in between. With `kick_first`
     /// the velocities are full-step ones and the first step kicks by dt/2.
-    /// The kinetic energies at the starting integer times of steps `k >=
-    /// ke_from` (k = 0..n) are summed, except the first step's after a half
-    /// kick (its velocities are in the state already). The default runs
+    /// The samples ([`Sample`]) at the starting integer times of steps `k >=
+    /// sample_from` (k = 0..n) are summed, except the first step's after a
+    /// half kick (it was measured already). The default runs
     /// [`Kernel::step`] `n` times; a kernel may do several steps per sweep of
     /// memory, with the same results to the bit.
     fn advance(
@@ -185,9 +217,9 @@ pub trait Kernel: Send {
         dynamics: &Dynamics,
         n: u64,
         kick_first: bool,
-        ke_from: u64,
+        sample_from: u64,
     ) -> Advance {
-        step_by_step(self, net, state, dynamics, n, kick_first, ke_from)
+        step_by_step(self, net, state, dynamics, n, kick_first, sample_from)
     }
 
     /// Re-reads the bond states of `net` (after they were changed outside the kernel).
@@ -227,13 +259,13 @@ pub fn step_by_step<K: Kernel + ?Sized>(
     d: &Dynamics,
     n: u64,
     kick_first: bool,
-    ke_from: u64,
+    sample_from: u64,
 ) -> Advance {
     let mut out = Advance::default();
     for k in 0..n {
         let first_half = kick_first && k == 0;
         let kick = if first_half { 0.5 * d.dt } else { d.dt };
-        let report = kernel.step(net, state, d, kick, k >= ke_from && !first_half);
+        let report = kernel.step(net, state, d, kick, k >= sample_from && !first_half);
         out.add(state.step, report);
     }
     out

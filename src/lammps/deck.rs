@@ -123,6 +123,32 @@ pub fn generate(cfg: &Config, net: &Network, opts: &DeckOptions) -> Deck {
         ),
         None => String::new(),
     };
+    let averages = if opts.minimize {
+        "# static limit: the state at the end of the minimisation is the average.\n\
+         variable        ke_mean equal c_ke\n\
+         variable        top_mean equal f_hold_top[2]\n\
+         variable        bottom_mean equal f_hold_bottom[2]"
+    } else {
+        "# Averages over the last ceil(window N) steps of each run, as fracnet's\n\
+         # steps.csv (kinetic_energy_mean, stress_*_mean).\n\
+         fix             window all ave/time 1 $(ceil(v_window*v_N):%.0f) ${N} c_ke f_hold_top[2] f_hold_bottom[2]\n\
+         variable        ke_mean equal f_window[1]\n\
+         variable        top_mean equal f_window[2]\n\
+         variable        bottom_mean equal f_window[3]"
+    };
+    let breaking_note = match cfg.dynamics.breaking {
+        crate::breaking::BreakRule::Lammps => {
+            "# Breaking rule \"lammps\", as in the scene: each atom loses at most its longest\n\
+             # bond over Rmax per step, and only if the other atom picked it too.\n"
+                .to_string()
+        }
+        crate::breaking::BreakRule::All => {
+            "# NOTE: the scene breaks every bond over d* at once (rule \"all\"); fix bond/break\n\
+             # cannot: it breaks at most one bond per atom per step (the mutual longest).\n\
+             # This deck runs LAMMPS's rule, which fracnet runs with dynamics.breaking = \"lammps\".\n"
+                .to_string()
+        }
+    };
     let input = TEMPLATE
         .replace("{{VERSION}}", crate::VERSION)
         .replace("{{SCENE}}", &cfg.name)
@@ -133,6 +159,9 @@ pub fn generate(cfg: &Config, net: &Network, opts: &DeckOptions) -> Deck {
         .replace("{{DE}}", &num(cfg.strain.increment))
         .replace("{{NSTEPS}}", &nsteps.to_string())
         .replace("{{GAMMA}}", &num(cfg.dynamics.gamma))
+        .replace("{{WINDOW}}", &num(cfg.strain.ke_window))
+        .replace("{{BREAKING_NOTE}}", &breaking_note)
+        .replace("{{AVERAGES}}", averages)
         .replace("{{RMAX}}", &num(cfg.dynamics.break_length))
         .replace("{{H}}", &num(net.height))
         .replace("{{L}}", &num(net.length))

@@ -36,6 +36,12 @@ pub struct LammpsRow {
     pub kinetic_energy: f64,
     /// Bonds broken so far (`f_breaking[2]`).
     pub broken_total: usize,
+    /// Kinetic energy averaged over the window (`fix ave/time`).
+    pub kinetic_energy_mean: f64,
+    /// Top clamp force averaged over the window.
+    pub top_force_mean: f64,
+    /// Bottom clamp force averaged over the window.
+    pub bottom_force_mean: f64,
 }
 
 /// A finished LAMMPS run.
@@ -168,9 +174,9 @@ pub fn read_steps(path: &Path) -> Result<Vec<LammpsRow>> {
         let bad = || Error::Parse {
             path: path.to_path_buf(),
             line: k + 1,
-            message: format!("expected 7 numbers, found `{line}`"),
+            message: format!("expected 10 numbers, found `{line}`"),
         };
-        if w.len() != 7 {
+        if w.len() != 10 {
             return Err(bad());
         }
         let f = |i: usize| w[i].parse::<f64>().map_err(|_| bad());
@@ -182,6 +188,9 @@ pub fn read_steps(path: &Path) -> Result<Vec<LammpsRow>> {
             bottom_force: f(4)?,
             kinetic_energy: f(5)?,
             broken_total: f(6)? as usize,
+            kinetic_energy_mean: f(7)?,
+            top_force_mean: f(8)?,
+            bottom_force_mean: f(9)?,
         });
     }
     Ok(rows)

@@ -156,6 +156,17 @@ impl Triangular {
         }
         net
     }
+
+    /// Damps the `rows` mobile rows next to each clamped row (rows 1..=rows
+    /// and ny - 1 - rows..=ny - 2 of every column) of a network it built.
+    pub fn damp_rows(&self, net: &mut Network, rows: usize) {
+        let ny = self.ny;
+        for c in 0..self.nx {
+            for r in (1..ny - 1).filter(|&r| r <= rows || r + rows >= ny - 1) {
+                net.flags[self.index(c, r)] |= role::DAMPED;
+            }
+        }
+    }
 }
 
 #[cfg(test)]

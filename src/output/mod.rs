@@ -54,8 +54,6 @@ pub struct Summary {
     pub strain_steps: usize,
     /// Wall-clock seconds of the run.
     pub wall_seconds: f64,
-    /// Why the run stopped: "failure" or "max_strain".
-    pub stop_reason: &'static str,
     /// The measured outcome.
     #[serde(flatten)]
     pub outcome: Outcome,
@@ -79,7 +77,6 @@ impl Summary {
             md_steps: sim.state.step,
             strain_steps: sim.rows.len(),
             wall_seconds,
-            stop_reason: if outcome.failed { "failure" } else { "max_strain" },
             outcome,
         })
     }

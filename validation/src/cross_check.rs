@@ -126,7 +126,7 @@ fn outcome_of(cfg: &Config, rows: &[Row]) -> Outcome {
         end: m.fit_end,
         fraction_of_peak: m.fit_fraction,
     };
-    failure::outcome(rows, range, cfg.strain.stop_stress_fraction).expect("a run has rows")
+    failure::outcome(rows, range, cfg.strain.stop_stress_fraction, cfg.strain.max_strain).expect("a run has rows")
 }
 
 /// Converts LAMMPS totals to rows in fracnet's convention, cut at the stress-rule failure.
@@ -136,6 +136,7 @@ fn lammps_rows(cfg: &Config, length: f64, rows: &[LammpsRow]) -> Vec<Row> {
     let mut prev_broken = 0;
     for r in rows {
         let (st, sb, ss) = fracnet::measure::stresses(r.top_force, r.bottom_force, length);
+        let (stm, sbm, ssm) = fracnet::measure::stresses(r.top_force_mean, r.bottom_force_mean, length);
         out.push(Row {
             strain_step: r.strain_step,
             md_step: r.md_step,
@@ -143,10 +144,13 @@ fn lammps_rows(cfg: &Config, length: f64, rows: &[LammpsRow]) -> Vec<Row> {
             stress_top: st,
             stress_bottom: sb,
             stress_sum: ss,
+            stress_top_mean: stm,
+            stress_bottom_mean: sbm,
+            stress_sum_mean: ssm,
             kinetic_energy: r.kinetic_energy,
             t_star: r.kinetic_energy / eps_c,
-            kinetic_energy_mean: r.kinetic_energy,
-            t_star_mean: r.kinetic_energy / eps_c,
+            kinetic_energy_mean: r.kinetic_energy_mean,
+            t_star_mean: r.kinetic_energy_mean / eps_c,
             broken_total: r.broken_total,
             broken_step: r.broken_total - prev_broken,
             connected: true,
@@ -218,7 +222,7 @@ pub fn run_seed(cfg: &Config, lmp: &Lammps, dir: &Path, mpi: Option<usize>) -> R
     for r in native_rows.iter_mut() {
         r.connected = true; // judged by the stress rule, like LAMMPS
     }
-    if let Some(k) = failure::failure_row(&native_rows, cfg.strain.stop_stress_fraction) {
+    if let Some((k, _)) = failure::failure_row(&native_rows, cfg.strain.stop_stress_fraction) {
         native_rows.truncate(k + 1);
     }
     let native = EngineRun {
@@ -356,6 +360,20 @@ pub fn checks(cfg: &Config, runs: &[SeedRun]) -> Vec<Check> {
             1e-8,
             &format!("largest relative difference over the first {n} strain steps"),
         ));
+        // The window averages (LAMMPS `fix ave/time`) sum the same samples:
+        // the same bound as the samples themselves.
+        out.push(Check::bound(
+            &format!("seed {s}: window-averaged T*, first strain steps"),
+            max_rel(&r.native.rows, &r.lammps.rows, n, |x| x.t_star_mean),
+            1e-8,
+            &format!("largest relative difference over the first {n} strain steps"),
+        ));
+        out.push(Check::bound(
+            &format!("seed {s}: window-averaged stress_sum, first strain steps"),
+            max_rel(&r.native.rows, &r.lammps.rows, n, |x| x.stress_sum_mean),
+            1e-8,
+            &format!("largest relative difference over the first {n} strain steps"),
+        ));
         if let (Some(m), Some(dev), Some(common)) = (&r.mpi, &r.mpi_trajectory_devs, r.mpi_common_rows) {
             let n = common.min(CHECKED_STEPS);
             out.push(Check::bound(
@@ -394,7 +412,7 @@ pub fn checks(cfg: &Config, runs: &[SeedRun]) -> Vec<Check> {
     let mean_t = runs.iter().map(|r| r.native.outcome.t_star_mean).sum::<f64>() / runs.len() as f64;
     let mean_k = runs.iter().map(|r| r.native.outcome.stiffness).sum::<f64>() / runs.len() as f64;
     out.push(stat(
-        "stiffness (slope of stress_sum)",
+        "stiffness (slope of stress_sum_mean)",
         &|e| e.outcome.stiffness,
         0.02 * mean_k.abs(),
         "2% of the stiffness",

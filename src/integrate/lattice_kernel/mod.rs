@@ -34,7 +34,7 @@
 // private to this module (a sealed trait).
 #![allow(private_bounds)]
 
-use super::{Advance, Dynamics, Kernel, Precision, State, StepReport};
+use super::{Advance, Dynamics, Kernel, Precision, Sample, State, StepReport};
 use crate::breaking::{self, BreakRule, Candidate};
 use crate::lattice::triangular::DIRECTIONS;
 use crate::lattice::{role, BondState, Network, Triangular};
@@ -83,7 +83,7 @@ pub struct Lattice<T: Real> {
     halos: Vec<[Vec<T>; 4]>,
     /// The kernel's own copy of the state when `T` is not f64.
     buf: [Vec<T>; 4],
-    column_ke: Vec<f64>,
+    column_sample: Vec<Sample>,
     pool: Option<rayon::ThreadPool>,
     candidates: Vec<Candidate>,
     scratch: breaking::Scratch,
@@ -92,7 +92,7 @@ pub struct Lattice<T: Real> {
     /// Work space of each step of a tile.
     levels: Vec<Worker<T>>,
     /// Per step of a tile: the per-column sums of v^2.
-    level_ke: Vec<Vec<f64>>,
+    level_sample: Vec<Vec<Sample>>,
     /// Copies of the tables for the threads of a tile after the first.
     group_tables: Vec<Tables>,
 }
@@ -107,6 +107,8 @@ struct Tables {
     mobile: Vec<u8>,
     /// Whether each column is damped.
     damped_column: Vec<bool>,
+    /// Damped rows next to each clamp in the other columns.
+    damped_rows: usize,
     /// Force factor with f32 square root and division.
     mixed: bool,
 }
@@ -155,7 +157,7 @@ struct Ctx<'a> {
     t: &'a Tables,
     d: &'a Dynamics,
     kick: f64,
-    want_ke: bool,
+    want_sample: bool,
     step: u64,
     /// Rule `all`: the check of this step's start positions is done inside
     /// the force pass (see [`fuses_check`]).
@@ -357,8 +359,8 @@ impl<T: Real> Worker<T> {
     }
 
     /// Kick and drift of column `c` with the force `f`; the column's sum of
-    /// full-step v^2 when `want_ke`.
-    fn move_column(ctx: &Ctx, cols: &mut Cols<T>, c: usize, f: &mut [Vec<T>; 2]) -> f64 {
+    /// full-step v^2 and its clamp forces when `want_sample` (see [`column_total`]).
+    fn move_column(ctx: &Ctx, cols: &mut Cols<T>, c: usize, f: &mut [Vec<T>; 2]) -> Sample {
         let ny = ctx.t.lat.ny;
         let d = ctx.d;
         let g = if ctx.t.damped_column[c] { d.gamma } else { 0.0 };
@@ -366,6 +368,12 @@ impl<T: Real> Worker<T> {
         let o = (c - cols.c0) * ny;
         let (lo, hi) = (o + 1, o + ny - 1);
         let [fx, fy] = f;
+        let mut sample = Sample::default();
+        if ctx.want_sample {
+            // Rows 0 and ny - 1 are the clamps; their forces are complete here.
+            sample.bottom_force = fy[0].wide();
+            sample.top_force = fy[ny - 1].wide();
+        }
         let (fx, fy) = (&mut fx[1..ny - 1], &mut fy[1..ny - 1]);
         let (ux, uy) = (&mut cols.ux[lo..hi], &mut cols.uy[lo..hi]);
         let (vx, vy) = (&mut cols.vx[lo..hi], &mut cols.vy[lo..hi]);
@@ -381,29 +389,50 @@ impl<T: Real> Worker<T> {
                 }
             }
         }
-        let mut ke = 0.0;
-        let (gt, half_dt) = (T::of(g), T::of(0.5 * dt));
-        if ctx.want_ke {
-            for k in 0..ny - 2 {
-                let wx = vx[k] + half_dt * (fx[k] - gt * vx[k]);
-                let wy = vy[k] + half_dt * (fy[k] - gt * vy[k]);
-                ke += (wx * wx + wy * wy).wide();
+        let half_dt = T::of(0.5 * dt);
+        // Mobile rows [0, m) of the column in bands of one damping each: the
+        // rows next to the clamps and the middle (one band without damped rows).
+        let m = ny - 2;
+        let nb = if g == 0.0 { ctx.t.damped_rows.min(m / 2) } else { 0 };
+        let bands = [(0, nb, d.gamma), (nb, m - nb, g), (m - nb, m, d.gamma)];
+        let mut v2 = 0.0;
+        for &(lo, hi, g) in bands.iter().filter(|b| b.1 > b.0) {
+            let gt = T::of(g);
+            if ctx.want_sample {
+                for k in lo..hi {
+                    let wx = vx[k] + half_dt * (fx[k] - gt * vx[k]);
+                    let wy = vy[k] + half_dt * (fy[k] - gt * vy[k]);
+                    v2 += (wx * wx + wy * wy).wide();
+                }
             }
+            T::kick_drift(
+                leapfrog::Rows {
+                    ux: &mut ux[lo..hi],
+                    uy: &mut uy[lo..hi],
+                    vx: &mut vx[lo..hi],
+                    vy: &mut vy[lo..hi],
+                    fx: &fx[lo..hi],
+                    fy: &fy[lo..hi],
+                },
+                gt,
+                T::of(kick),
+                T::of(dt),
+            );
         }
-        T::kick_drift(leapfrog::Rows { ux, uy, vx, vy, fx, fy }, gt, T::of(kick), T::of(dt));
+        sample.kinetic_energy = v2;
         // Clamps in a strain ramp (never removed: the notch stays clear of them).
         let [vb, vt] = d.clamp_velocity;
         if vb != 0.0 || vt != 0.0 {
             cols.uy[o] += T::of(dt * vb);
             cols.uy[o + ny - 1] += T::of(dt * vt);
         }
-        ke
+        sample
     }
 
     /// Forces of column `c` (completing those its left neighbour's bonds
     /// left in `fnext`), then its kick and drift; returns its sum of v^2 (see
     /// [`Self::move_column`]).
-    fn column_step(&mut self, ctx: &Ctx, cols: &mut Cols<T>, c: usize) -> f64 {
+    fn column_step(&mut self, ctx: &Ctx, cols: &mut Cols<T>, c: usize) -> Sample {
         self.column_forces(ctx, cols, c);
         let mut f = std::mem::take(&mut self.fcur);
         let ke = Self::move_column(ctx, cols, c, &mut f);
@@ -411,8 +440,8 @@ impl<T: Real> Worker<T> {
         ke
     }
 
-    /// One step of the strip `cols`; per-column kinetic energies into `ke`.
-    fn sweep(&mut self, ctx: &Ctx, mut cols: Cols<T>, ke: &mut [f64]) {
+    /// One step of the strip `cols`; per-column samples into `ke`.
+    fn sweep(&mut self, ctx: &Ctx, mut cols: Cols<T>, ke: &mut [Sample]) {
         let nx = ctx.t.lat.nx;
         let periodic = ctx.t.lat.periodic_x;
         let (c0, c1) = (cols.c0, cols.c1);
@@ -476,6 +505,15 @@ impl<T: Real> Lattice<T> {
             return None;
         }
         let mut damped_column = vec![false; nx];
+        // Rows next to the clamps damped in the undamped columns, read off the first such column.
+        let band = (0..nx)
+            .find(|&c| net.flags[lat.index(c, 0)] & role::DAMPED == 0)
+            .map_or(0, |c| {
+                (1..ny - 1)
+                    .take_while(|&r| net.flags[lat.index(c, r)] & role::DAMPED != 0)
+                    .count()
+            });
+        let in_band = |r: usize| r > 0 && r < ny - 1 && (r <= band || r + band >= ny - 1);
         for c in 0..nx {
             let d = net.flags[lat.index(c, 0)] & role::DAMPED != 0;
             for r in 0..ny {
@@ -491,7 +529,7 @@ impl<T: Real> Lattice<T> {
                 } else {
                     0
                 };
-                if (f & role::DAMPED != 0) != d || (f & role::CLAMPED) != clamp {
+                if (f & role::DAMPED != 0) != (d || in_band(r)) || (f & role::CLAMPED) != clamp {
                     return None;
                 }
             }
@@ -521,6 +559,7 @@ impl<T: Real> Lattice<T> {
                 alive: [vec![0; nx * ny], vec![0; nx * ny], vec![0; nx * ny]],
                 mobile: net.flags.iter().map(|&f| u8::from(f & role::FROZEN == 0)).collect(),
                 damped_column,
+                damped_rows: band,
                 mixed: precision == Precision::Mixed && T::PRECISION == Precision::F64,
             },
             buf: Default::default(),
@@ -536,13 +575,13 @@ impl<T: Real> Lattice<T> {
                 })
                 .collect(),
             bounds,
-            column_ke: vec![0.0; nx],
+            column_sample: vec![Sample::default(); nx],
             pool,
             candidates: Vec::new(),
             scratch: breaking::Scratch::default(),
             depth: 1,
             levels: Vec::new(),
-            level_ke: Vec::new(),
+            level_sample: Vec::new(),
             group_tables: Vec::new(),
         };
         k.sync_bonds(net);
@@ -574,7 +613,7 @@ impl Tables {
         &'a self,
         d: &'a Dynamics,
         kick: f64,
-        want_ke: bool,
+        want_sample: bool,
         step: u64,
         fused_check: bool,
         lagged_check: bool,
@@ -583,7 +622,7 @@ impl Tables {
             t: self,
             d,
             kick,
-            want_ke,
+            want_sample,
             step,
             fused_check,
             lagged_check,
@@ -623,13 +662,13 @@ impl<T: Real> Lattice<T> {
         step: u64,
         d: &Dynamics,
         kick: f64,
-        want_ke: bool,
+        want_sample: bool,
     ) -> StepReport {
         let ny = self.t.lat.ny;
         let ctx = self.t.ctx(
             d,
             kick,
-            want_ke,
+            want_sample,
             step,
             fuses_check(d, kick),
             d.rule == BreakRule::Lammps,
@@ -651,7 +690,7 @@ impl<T: Real> Lattice<T> {
         {
             let mut jobs = Vec::with_capacity(strips);
             let (mut ux, mut uy, mut vx, mut vy) = (&mut sux[..], &mut suy[..], &mut svx[..], &mut svy[..]);
-            let mut ke = &mut self.column_ke[..];
+            let mut ke = &mut self.column_sample[..];
             for (k, (w, h)) in self.workers.iter_mut().zip(&self.halos).enumerate() {
                 let (c0, c1) = (self.bounds[k], self.bounds[k + 1]);
                 let len = (c1 - c0) * ny;
@@ -675,7 +714,7 @@ impl<T: Real> Lattice<T> {
                 &'a mut [T],
                 &'a mut [T],
                 &'a mut [T],
-                &'a mut [f64],
+                &'a mut [Sample],
                 &'a [Vec<T>; 4],
             );
             let run = |(w, c0, c1, ux, uy, vx, vy, ke, h): Job<T>| {
@@ -709,13 +748,23 @@ impl<T: Real> Lattice<T> {
         for w in self.workers.iter_mut() {
             self.candidates.append(&mut w.candidates);
         }
-        let ke = self.column_ke.iter().sum::<f64>();
         let broken = apply_breaks(&mut self.t.alive, net, &mut self.candidates, d, &mut self.scratch);
         StepReport {
             broken,
-            kinetic_energy: want_ke.then_some(0.5 * ke),
+            sample: want_sample.then(|| column_total(&self.column_sample)),
         }
     }
+}
+
+/// The sample of a step from its columns' samples (their v^2 and clamp
+/// forces), summed in column order whatever the thread count.
+fn column_total(columns: &[Sample]) -> Sample {
+    let mut total = Sample::default();
+    for &c in columns {
+        total += c;
+    }
+    total.kinetic_energy *= 0.5;
+    total
 }
 
 /// The arrays again, for a shorter borrow.
@@ -725,11 +774,11 @@ fn reborrow<'b, T>(a: &'b mut Arrays<'_, T>) -> Arrays<'b, T> {
 }
 
 impl<T: Real> Kernel for Lattice<T> {
-    fn step(&mut self, net: &mut Network, s: &mut State, d: &Dynamics, kick: f64, want_ke: bool) -> StepReport {
+    fn step(&mut self, net: &mut Network, s: &mut State, d: &Dynamics, kick: f64, want_sample: bool) -> StepReport {
         let mut buf = std::mem::take(&mut self.buf);
         T::load([&s.ux, &s.uy, &s.vx, &s.vy], &mut buf);
         let a = T::view([&mut s.ux, &mut s.uy, &mut s.vx, &mut s.vy], &mut buf);
-        let report = self.step_arrays(net, a, s.step, d, kick, want_ke);
+        let report = self.step_arrays(net, a, s.step, d, kick, want_sample);
         s.step += 1;
         T::store(&buf, [&mut s.ux, &mut s.uy, &mut s.vx, &mut s.vy]);
         self.buf = buf;
@@ -743,7 +792,7 @@ impl<T: Real> Kernel for Lattice<T> {
         d: &Dynamics,
         n: u64,
         kick_first: bool,
-        ke_from: u64,
+        sample_from: u64,
     ) -> Advance {
         let mut buf = std::mem::take(&mut self.buf);
         T::load([&s.ux, &s.uy, &s.vx, &s.vy], &mut buf);
@@ -752,7 +801,7 @@ impl<T: Real> Kernel for Lattice<T> {
             let first_half = kick_first && j == 0;
             time_tiling::Plan {
                 kick: if first_half { 0.5 * d.dt } else { d.dt },
-                want_ke: j >= ke_from && !first_half,
+                want_sample: j >= sample_from && !first_half,
             }
         };
         let mut out = Advance::default();
@@ -772,7 +821,7 @@ impl<T: Real> Kernel for Lattice<T> {
                 k += plans.len() as u64;
             } else {
                 let p = plan(k);
-                let r = self.step_arrays(net, reborrow(&mut a), step0, d, p.kick, p.want_ke);
+                let r = self.step_arrays(net, reborrow(&mut a), step0, d, p.kick, p.want_sample);
                 s.step += 1;
                 out.add(s.step, r);
                 k += 1;

@@ -26,9 +26,9 @@
 //! cases step one sweep at a time.
 
 use super::real::{Arrays, Real};
-use super::{apply_breaks, fuses_check, Cols, Lattice, Tables, Worker};
+use super::{apply_breaks, column_total, fuses_check, Cols, Lattice, Tables, Worker};
 use crate::breaking::BreakRule;
-use crate::integrate::{Dynamics, StepReport};
+use crate::integrate::{Dynamics, Sample, StepReport};
 use crate::lattice::Network;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
@@ -39,7 +39,7 @@ pub(super) struct Plan {
     /// Kick of the step (dt, or dt/2 after a measurement).
     pub kick: f64,
     /// Whether the step reports its kinetic energy.
-    pub want_ke: bool,
+    pub want_sample: bool,
 }
 
 /// What a group of steps tells the groups after it.
@@ -105,7 +105,7 @@ struct Group<'a, T> {
     first: usize,
     plans: &'a [Plan],
     workers: &'a mut [Worker<T>],
-    level_ke: &'a mut [Vec<f64>],
+    level_sample: &'a mut [Vec<Sample>],
     t: &'a mut Tables,
     /// The link of the group before it, and its own.
     before: Option<&'a Link>,
@@ -170,14 +170,14 @@ impl<T: Real> Group<'_, T> {
                 let ctx = self.t.ctx(
                     d,
                     plan.kick,
-                    plan.want_ke,
+                    plan.want_sample,
                     step0 + (self.first + k) as u64,
                     fuses_check(d, plan.kick),
                     false,
                 );
                 // SAFETY: the wavefront keeps every other group off columns c and c + 1 now.
                 let mut cols = unsafe { s.cols(c) };
-                self.level_ke[k][c] = w.column_step(&ctx, &mut cols, c);
+                self.level_sample[k][c] = w.column_step(&ctx, &mut cols, c);
             }
             // Bonds broken at this stage: dead before the next step meets them.
             let mut ours = None;
@@ -221,13 +221,13 @@ impl<T: Real> Lattice<T> {
         while self.levels.len() < depth {
             self.levels.push(Worker::new(ny));
         }
-        self.level_ke.resize(depth, Vec::new());
-        for (w, ke) in self.levels.iter_mut().zip(&mut self.level_ke).take(depth) {
+        self.level_sample.resize(depth, Vec::new());
+        for (w, ke) in self.levels.iter_mut().zip(&mut self.level_sample).take(depth) {
             for v in w.fnext.iter_mut() {
                 v.fill(T::ZERO);
             }
             w.candidates.clear();
-            ke.resize(nx, 0.0);
+            ke.resize(nx, Sample::default());
         }
         self.group_tables.truncate(groups - 1);
         while self.group_tables.len() < groups - 1 {
@@ -251,7 +251,7 @@ impl<T: Real> Lattice<T> {
         {
             // Steps split as evenly as they go, earlier groups taking the extra ones.
             let mut parts = Vec::with_capacity(groups);
-            let (mut workers, mut kes) = (&mut self.levels[..depth], &mut self.level_ke[..depth]);
+            let (mut workers, mut kes) = (&mut self.levels[..depth], &mut self.level_sample[..depth]);
             let mut tables = std::iter::once(&mut self.t).chain(self.group_tables.iter_mut());
             let mut first = 0;
             for g in 0..groups {
@@ -264,7 +264,7 @@ impl<T: Real> Lattice<T> {
                     first,
                     plans: &plans[first..first + n],
                     workers: w,
-                    level_ke: k,
+                    level_sample: k,
                     t: tables.next().expect("a table per group"),
                     before: g.checked_sub(1).map(|b| &links[b]),
                     mine: &links[g],
@@ -288,10 +288,9 @@ impl<T: Real> Lattice<T> {
         for (k, plan) in plans.iter().enumerate() {
             self.candidates.append(&mut self.levels[k].candidates);
             let broken = apply_breaks(&mut self.t.alive, net, &mut self.candidates, d, &mut self.scratch);
-            let ke = self.level_ke[k].iter().sum::<f64>();
             reports.push(StepReport {
                 broken,
-                kinetic_energy: plan.want_ke.then_some(0.5 * ke),
+                sample: plan.want_sample.then(|| column_total(&self.level_sample[k])),
             });
         }
         reports
