@@ -19,7 +19,7 @@ use crate::lattice::{role, Network};
 use serde::{Deserialize, Serialize};
 
 /// One row of `steps.csv`: the state just before a strain increase.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Row {
     /// Strain step number, from 1.
     pub strain_step: usize,

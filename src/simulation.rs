@@ -22,7 +22,7 @@ use crate::{bond::Harmonic, connectivity, protocol, units};
 use std::time::Instant;
 
 /// A bond that broke, when and where.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct BreakEvent {
     /// Bond slot id.
     pub bond: u32,
@@ -75,6 +75,47 @@ pub fn dynamics(cfg: &Config, mobile: usize) -> Dynamics {
     }
 }
 
+/// MD steps between two points where a strain step may be paused (see
+/// [`Simulation::strain_step_paused`]): a few seconds on the paper lattice.
+pub const PIECE: u64 = 10_000;
+
+/// A strain step in progress: MD steps done since the increase, bonds broken
+/// in them, and the window sums so far.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Interval {
+    /// MD steps done since the strain increase.
+    pub done: u64,
+    /// Bonds broken in them.
+    pub broken: usize,
+    /// Sum of the window samples so far.
+    pub sum: Sample,
+    /// How many samples that sum holds.
+    pub count: usize,
+}
+
+/// Where a run stands, besides its bond states and [`State`] (a checkpoint).
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Progress {
+    /// Strain steps begun.
+    pub strain_step: usize,
+    /// Current strain.
+    pub strain: f64,
+    /// Bonds broken so far.
+    pub broken_total: usize,
+    /// Whether the clamps were joined at the last measurement.
+    pub connected: bool,
+    /// The rows so far.
+    pub rows: Vec<Row>,
+    /// The bonds broken so far.
+    pub breaks: Vec<BreakEvent>,
+    /// The strain step in progress, if the run was paused inside one.
+    pub interval: Option<Interval>,
+    /// Velocities of the clamps (a ramp in progress).
+    pub clamp_velocity: [f64; 2],
+    /// Wall-clock seconds the run had taken.
+    pub elapsed_seconds: f64,
+}
+
 /// A strain test in progress.
 pub struct Simulation {
     /// The configuration it runs.
@@ -97,6 +138,8 @@ pub struct Simulation {
     pub breaks: Vec<BreakEvent>,
     /// The measurements so far.
     pub rows: Vec<Row>,
+    /// The strain step in progress, when paused inside one.
+    interval: Option<Interval>,
     started: Instant,
 }
 
@@ -149,6 +192,7 @@ impl Simulation {
             connected: true,
             breaks: Vec::new(),
             rows: Vec::new(),
+            interval: None,
             started: Instant::now(),
             net,
         })
@@ -184,25 +228,35 @@ impl Simulation {
         units::breaking_energy(self.dynamics.spring.alpha, self.dynamics.break_length)
     }
 
-    /// Whether the test is over: the sample has failed (see
-    /// [`failure::failure_row`]), or the maximum strain is reached.
+    /// Whether the test is over: no strain step is in progress, and the
+    /// sample has failed (see [`failure::failure_row`]) or the maximum strain
+    /// is reached.
     pub fn finished(&self) -> bool {
-        failure::failure_row(&self.rows, self.config.strain.stop_stress_fraction).is_some()
-            || self.strain >= self.config.strain.max_strain - 1e-12
+        self.interval.is_none()
+            && (failure::failure_row(&self.rows, self.config.strain.stop_stress_fraction).is_some()
+                || self.strain >= self.config.strain.max_strain - 1e-12)
     }
 
     /// Runs `n` MD steps; `kick_first` gives the first one a half kick (the
-    /// velocities are then full-step ones). Returns (bonds broken, sum and
-    /// count of the samples at the integer steps k >= `sample_from`).
-    fn advance(&mut self, n: u64, kick_first: bool, sample_from: u64) -> (usize, Sample, usize) {
-        let a = self.kernel.advance(
+    /// velocities are then full-step ones). The samples at the integer steps
+    /// k >= `sample_from` are added to (`sum`, `count`) in step order.
+    /// Returns the bonds broken.
+    fn advance(&mut self, n: u64, kick_first: bool, sample_from: u64, sum: &mut Sample, count: &mut usize) -> usize {
+        let mut a = integrate::Advance {
+            breaks: Vec::new(),
+            sample_sum: *sum,
+            samples: *count,
+        };
+        self.kernel.advance(
             &mut self.net,
             &mut self.state,
             &self.dynamics,
             n,
             kick_first,
             sample_from,
+            &mut a,
         );
+        (*sum, *count) = (a.sample_sum, a.samples);
         for &(md_step, bond) in &a.breaks {
             self.breaks.push(BreakEvent {
                 bond,
@@ -210,7 +264,7 @@ impl Simulation {
                 strain: self.strain,
             });
         }
-        (a.breaks.len(), a.sample_sum, a.samples)
+        a.breaks.len()
     }
 
     /// The static limit of a strain step: relax to the energy minimum, break
@@ -314,50 +368,76 @@ impl Simulation {
     /// others are skipped) as (offset, kinetic energy) pairs. The trace
     /// changes no bit of the run: it only splits the N steps into runs.
     pub fn strain_step_traced(&mut self, trace: &[u64]) -> (Row, Vec<(u64, f64)>) {
+        let mut traced = Vec::new();
+        let row = self.strain_step_paused(trace, &mut traced, &mut || false);
+        (row.expect("a strain step that is never paused ends"), traced)
+    }
+
+    /// Runs a strain step, or goes on with the one in progress (see
+    /// [`Progress::interval`]). `pause` is asked every [`PIECE`] MD steps;
+    /// when it says yes the step stops there and `None` comes back: the
+    /// simulation can then be saved ([`Self::progress`]) and the step
+    /// continued by calling this again, to the same bits. Traced kinetic
+    /// energies (see [`Self::strain_step_traced`]) are appended to `traced`.
+    pub fn strain_step_paused(
+        &mut self,
+        trace: &[u64],
+        traced: &mut Vec<(u64, f64)>,
+        pause: &mut dyn FnMut() -> bool,
+    ) -> Option<Row> {
         let cfg = &self.config.strain;
-        let (n, de, mode, window) = (cfg.steps_between, cfg.increment, cfg.mode, cfg.ke_window);
-        self.strain_step += 1;
-        let new_strain = self.strain_step as f64 * de;
-        if self.config.strain.ramp {
-            // The clamps move by dt v each step: the whole increment over the N steps.
-            let dy = (new_strain - self.strain) * self.net.height / (n as f64 * self.dynamics.dt);
-            self.dynamics.clamp_velocity = match mode {
-                protocol::StrainMode::Top => [0.0, dy],
-                _ => [-0.5 * dy, 0.5 * dy],
-            };
-        } else {
-            protocol::apply_strain(
-                &self.net,
-                &mut self.state,
-                mode,
-                new_strain - self.strain,
-                &self.weights,
-            );
-        }
-        self.strain = new_strain;
+        let (n, window) = (cfg.steps_between, cfg.ke_window);
+        let mut iv = match self.interval.take() {
+            Some(iv) => iv,
+            None => self.begin_interval(),
+        };
         // Integer steps k = n - w + 1 .. n are averaged; the last one is the measurement.
         let w = ((window * n as f64).ceil() as u64).clamp(1, n);
-        let mut traced = Vec::new();
-        let (broken, sum, count) = match self.config.dynamics.solver {
-            Solver::Md => {
-                let (mut broken, mut at) = (0, 0);
-                for &t in trace.iter().filter(|&&t| t >= 2 && t + w < n) {
-                    if t <= at {
-                        continue;
-                    }
-                    // This run's last step starts at offset t: its sample is the kinetic energy there.
-                    let len = t + 1 - at;
-                    let (b, s, _) = self.advance(len, at == 0, len - 1);
-                    broken += b;
-                    traced.push((t, s.kinetic_energy));
-                    at = t + 1;
-                }
-                let (b, s, c) = self.advance(n - at, at == 0, (n - w + 1) - at);
-                self.dynamics.clamp_velocity = [0.0, 0.0];
-                (broken + b + self.pending_check(), s, c)
+        let first_sampled = n - w + 1;
+        if self.config.dynamics.solver == Solver::QuasiStatic {
+            iv.broken = self.relax_and_break();
+            iv.done = n;
+        }
+        while iv.done < n {
+            if iv.done > 0 && iv.done % PIECE == 0 && pause() {
+                self.interval = Some(iv);
+                return None;
             }
-            Solver::QuasiStatic => (self.relax_and_break(), Sample::default(), 0),
-        };
+            let a = iv.done;
+            // The run ends at the next piece boundary, at the start of the
+            // window, after a traced step, or at n, whichever comes first.
+            let mut b = ((a / PIECE + 1) * PIECE).min(n);
+            if a < first_sampled {
+                b = b.min(first_sampled);
+            }
+            let traced_at = trace.iter().copied().filter(|&t| t >= 2 && t >= a && t + w < n).min();
+            if let Some(t) = traced_at {
+                b = b.min(t + 1);
+            }
+            // Samples: the whole window, or the traced step alone before it.
+            let sample_from = if a >= first_sampled {
+                0
+            } else if traced_at == Some(b - 1) {
+                b - 1 - a
+            } else {
+                b - a
+            };
+            if a >= first_sampled {
+                iv.broken += self.advance(b - a, a == 0, sample_from, &mut iv.sum, &mut iv.count);
+            } else {
+                let (mut sum, mut count) = (Sample::default(), 0);
+                iv.broken += self.advance(b - a, a == 0, sample_from, &mut sum, &mut count);
+                if count > 0 {
+                    traced.push((b - 1, sum.kinetic_energy));
+                }
+            }
+            iv.done = b;
+        }
+        if self.config.dynamics.solver == Solver::Md {
+            self.dynamics.clamp_velocity = [0.0, 0.0];
+            iv.broken += self.pending_check();
+        }
+        let (broken, sum, count) = (iv.broken, iv.sum, iv.count);
         let now = self.measure_now();
         self.connected = connectivity::spans(&self.net);
         self.broken_total += broken;
@@ -387,7 +467,85 @@ impl Simulation {
             wall_seconds: self.started.elapsed().as_secs_f64(),
         };
         self.rows.push(row.clone());
-        (row, traced)
+        Some(row)
+    }
+
+    /// Increases the strain (or starts the clamp ramp) for the next strain step.
+    fn begin_interval(&mut self) -> Interval {
+        let cfg = &self.config.strain;
+        let (n, de, mode) = (cfg.steps_between, cfg.increment, cfg.mode);
+        self.strain_step += 1;
+        let new_strain = self.strain_step as f64 * de;
+        if self.config.strain.ramp {
+            // The clamps move by dt v each step: the whole increment over the N steps.
+            let dy = (new_strain - self.strain) * self.net.height / (n as f64 * self.dynamics.dt);
+            self.dynamics.clamp_velocity = match mode {
+                protocol::StrainMode::Top => [0.0, dy],
+                _ => [-0.5 * dy, 0.5 * dy],
+            };
+        } else {
+            protocol::apply_strain(
+                &self.net,
+                &mut self.state,
+                mode,
+                new_strain - self.strain,
+                &self.weights,
+            );
+        }
+        self.strain = new_strain;
+        Interval::default()
+    }
+
+    /// Everything besides the network's bond states and the [`State`] that
+    /// a run needs to go on exactly where it is (see [`Self::resume`]).
+    pub fn progress(&self) -> Progress {
+        Progress {
+            strain_step: self.strain_step,
+            strain: self.strain,
+            broken_total: self.broken_total,
+            connected: self.connected,
+            rows: self.rows.clone(),
+            breaks: self.breaks.clone(),
+            interval: self.interval.clone(),
+            clamp_velocity: self.dynamics.clamp_velocity,
+            elapsed_seconds: self.elapsed_seconds(),
+        }
+    }
+
+    /// Wall-clock seconds of the run so far (across resumes).
+    pub fn elapsed_seconds(&self) -> f64 {
+        self.started.elapsed().as_secs_f64()
+    }
+
+    /// Puts a simulation built from the same configuration where a saved
+    /// one was: its bond states (`bond_state`), positions and velocities
+    /// (`state`) and `progress`. What follows is bit for bit what the saved
+    /// run would have done.
+    pub fn resume(&mut self, bond_state: &[crate::lattice::BondState], state: State, progress: Progress) -> Result<()> {
+        if bond_state.len() != self.net.slots() || state.ux.len() != self.net.atoms() {
+            return Err(Error::invalid(
+                "checkpoint",
+                format!("{} atoms, {} bond slots", state.ux.len(), bond_state.len()),
+                &format!(
+                    "does not fit this configuration's network ({} atoms, {} bond slots)",
+                    self.net.atoms(),
+                    self.net.slots()
+                ),
+            ));
+        }
+        self.net.bond_state.copy_from_slice(bond_state);
+        self.kernel.sync_bonds(&self.net);
+        self.state = state;
+        self.strain_step = progress.strain_step;
+        self.strain = progress.strain;
+        self.broken_total = progress.broken_total;
+        self.connected = progress.connected;
+        self.rows = progress.rows;
+        self.breaks = progress.breaks;
+        self.interval = progress.interval;
+        self.dynamics.clamp_velocity = progress.clamp_velocity;
+        self.started = Instant::now() - std::time::Duration::from_secs_f64(progress.elapsed_seconds.max(0.0));
+        Ok(())
     }
 
     /// Runs strain steps until [`Self::finished`], calling `on_row` after each.
@@ -418,6 +576,6 @@ impl Simulation {
     /// timings (a first step right after a measurement takes the full-step
     /// velocities for half-step ones, which a timing does not mind).
     pub fn advance_plain(&mut self, n: u64) {
-        self.advance(n, false, n);
+        self.advance(n, false, n, &mut Sample::default(), &mut 0);
     }
 }

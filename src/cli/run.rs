@@ -2,13 +2,14 @@
 
 use super::SceneArgs;
 use anyhow::{Context, Result};
-use fracnet::output::{self, RunDir, Summary};
+use fracnet::output::{self, checkpoint, RunDir, Summary};
 use fracnet::simulation::Simulation;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
-use std::time::Instant;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
 
 /// Arguments of `fracnet run`.
 #[derive(clap::Args, Debug)]
@@ -21,20 +22,58 @@ pub struct RunArgs {
     /// Overwrite an existing run directory.
     #[arg(long)]
     pub force: bool,
+    /// Go on with the interrupted run in this directory, from its checkpoint.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["out", "force", "scene", "config", "sets", "lattice"])]
+    pub resume: Option<PathBuf>,
     /// No progress bar, no final report.
     #[arg(long, short)]
     pub quiet: bool,
 }
 
+/// Set by SIGINT or SIGTERM.
+static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+
+#[cfg(unix)]
+extern "C" fn on_signal(sig: libc::c_int) {
+    INTERRUPTED.store(true, Ordering::SeqCst);
+    // A second signal ends the process at once.
+    // SAFETY: signal() is async-signal-safe.
+    unsafe {
+        libc::signal(sig, libc::SIG_DFL);
+    }
+}
+
+fn catch_signals() {
+    #[cfg(unix)]
+    // SAFETY: the handler only stores to an atomic and resets its disposition.
+    unsafe {
+        let h = on_signal as extern "C" fn(libc::c_int) as libc::sighandler_t;
+        libc::signal(libc::SIGINT, h);
+        libc::signal(libc::SIGTERM, h);
+    }
+}
+
 pub fn run(args: RunArgs) -> Result<ExitCode> {
-    let cfg = args.scene.resolve()?;
-    let out = match &args.out {
-        Some(p) => p.clone(),
-        None => output::fresh_path(&PathBuf::from("runs").join(&cfg.name)),
+    let (mut sim, mut dir) = match &args.resume {
+        Some(path) => {
+            let sim = checkpoint::resume(path)?;
+            let dir = RunDir::reopen(path, &sim.rows)?;
+            (sim, dir)
+        }
+        None => {
+            let cfg = args.scene.resolve()?;
+            let out = match &args.out {
+                Some(p) => p.clone(),
+                None => output::fresh_path(&PathBuf::from("runs").join(&cfg.name)),
+            };
+            let sim = Simulation::new(&cfg)?;
+            let dir = RunDir::create(&out, args.force, &cfg.to_toml())?;
+            (sim, dir)
+        }
     };
-    let mut sim = Simulation::new(&cfg)?;
-    let mut dir = RunDir::create(&out, args.force, &cfg.to_toml())?;
-    let total = (cfg.strain.max_strain / cfg.strain.increment).ceil() as u64;
+    let cfg = sim.config.clone();
+    catch_signals();
+    let total = fracnet::lammps::deck::strain_steps(&cfg) as u64;
     let bar = if args.quiet || !std::io::stderr().is_terminal() {
         ProgressBar::hidden()
     } else {
@@ -43,15 +82,40 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
             ProgressStyle::with_template("{bar:30} {pos}/{len} strain steps  {msg}  ETA {eta}")
                 .expect("the template is valid"),
         );
+        b.set_position(sim.rows.len() as u64);
         b
     };
-    let started = Instant::now();
     let snap_every = cfg.output.snapshot_every;
+    let ckpt_every = cfg.output.checkpoint_every;
+    let ckpt_after = Duration::from_secs_f64(cfg.output.checkpoint_minutes * 60.0);
     let mut snap_strains = cfg.output.snapshot_strains.clone();
     snap_strains.sort_by(f64::total_cmp);
-    let mut next_strain = 0;
+    let mut next_strain = snap_strains
+        .iter()
+        .take_while(|&&e| sim.rows.last().is_some_and(|r| r.strain >= e - 1e-12))
+        .count();
+    let mut last_ckpt = Instant::now();
+    let interrupted = || INTERRUPTED.load(Ordering::SeqCst);
+    let stop = |sim: &Simulation, dir: &RunDir| -> Result<ExitCode> {
+        checkpoint::write(dir.path(), sim)?;
+        eprintln!(
+            "fracnet: interrupted at MD step {}: checkpoint written; go on with: fracnet run --resume {}",
+            sim.state.step,
+            dir.path().display()
+        );
+        Ok(ExitCode::from(130))
+    };
     while !sim.finished() {
-        let row = sim.strain_step();
+        let mut pause = || interrupted() || (!ckpt_after.is_zero() && last_ckpt.elapsed() >= ckpt_after);
+        let Some(row) = sim.strain_step_paused(&[], &mut Vec::new(), &mut pause) else {
+            if interrupted() {
+                bar.finish_and_clear();
+                return stop(&sim, &dir);
+            }
+            checkpoint::write(dir.path(), &sim)?;
+            last_ckpt = Instant::now();
+            continue;
+        };
         dir.write_row(&row)?;
         let mut snap = snap_every > 0 && row.strain_step % snap_every == 0;
         while next_strain < snap_strains.len() && row.strain >= snap_strains[next_strain] - 1e-12 {
@@ -61,6 +125,14 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
         if snap {
             dir.write_snapshot(&sim)?;
         }
+        if interrupted() {
+            bar.finish_and_clear();
+            return stop(&sim, &dir);
+        }
+        if ckpt_every > 0 && row.strain_step % ckpt_every == 0 {
+            checkpoint::write(dir.path(), &sim)?;
+            last_ckpt = Instant::now();
+        }
         bar.set_position(row.strain_step as u64);
         bar.set_message(format!(
             "eps {:.5}  T* {:.1}  broken {}",
@@ -68,10 +140,15 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
         ));
     }
     bar.finish_and_clear();
-    let wall = started.elapsed().as_secs_f64();
+    let wall = sim.elapsed_seconds();
     let summary = Summary::of(&sim, wall);
     dir.finish(&sim, summary.as_ref())
         .context("cannot write the final files")?;
+    // Finished: nothing left to resume.
+    let ckpt = checkpoint::path(dir.path());
+    if ckpt.exists() {
+        std::fs::remove_file(&ckpt).with_context(|| format!("cannot remove {}", ckpt.display()))?;
+    }
     if !args.quiet {
         if let Some(s) = &summary {
             eprintln!(

@@ -189,6 +189,11 @@ pub struct OutputConfig {
     pub snapshot_every: usize,
     /// Also save snapshots at these strains (the first row at or above each). Default none.
     pub snapshot_strains: Vec<f64>,
+    /// Write `checkpoint.state` every k strain steps (0: not by strain steps). Default 1.
+    pub checkpoint_every: usize,
+    /// Also write it when this many minutes have passed since the last one,
+    /// inside a strain step if need be (0: not by time). Default 10.
+    pub checkpoint_minutes: f64,
 }
 
 impl Default for Config {
@@ -277,6 +282,8 @@ impl Default for OutputConfig {
         OutputConfig {
             snapshot_every: 0,
             snapshot_strains: Vec::new(),
+            checkpoint_every: 1,
+            checkpoint_minutes: 10.0,
         }
     }
 }
@@ -452,6 +459,13 @@ impl Config {
                 "measure.fit_fraction",
                 m.fit_fraction,
                 "must lie in (0, 1]",
+            ));
+        }
+        if finite("output.checkpoint_minutes", self.output.checkpoint_minutes)? < 0.0 {
+            return Err(Error::invalid(
+                "output.checkpoint_minutes",
+                self.output.checkpoint_minutes,
+                "must not be negative",
             ));
         }
         for &e in &self.output.snapshot_strains {

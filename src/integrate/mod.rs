@@ -127,7 +127,7 @@ impl State {
 /// What is measured at one integer time: the kinetic energy (from the
 /// full-step velocity) and the clamp reactions (the spring forces along y on
 /// the top and on the bottom clamps, see [`crate::measure`]).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Sample {
     /// Kinetic energy sum 0.5 m v^2.
     pub kinetic_energy: f64,
@@ -207,7 +207,9 @@ pub trait Kernel: Send {
     /// the velocities are full-step ones and the first step kicks by dt/2.
     /// The samples ([`Sample`]) at the starting integer times of steps `k >=
     /// sample_from` (k = 0..n) are summed, except the first step's after a
-    /// half kick (it was measured already). The default runs
+    /// half kick (it was measured already), into `out`, which may hold
+    /// earlier runs' samples: the sum goes on in step order, so that one run
+    /// of n steps and several shorter ones give the same bits. The default runs
     /// [`Kernel::step`] `n` times; a kernel may do several steps per sweep of
     /// memory, with the same results to the bit.
     fn advance(
@@ -218,8 +220,9 @@ pub trait Kernel: Send {
         n: u64,
         kick_first: bool,
         sample_from: u64,
-    ) -> Advance {
-        step_by_step(self, net, state, dynamics, n, kick_first, sample_from)
+        out: &mut Advance,
+    ) {
+        step_by_step(self, net, state, dynamics, n, kick_first, sample_from, out)
     }
 
     /// Re-reads the bond states of `net` (after they were changed outside the kernel).
@@ -252,6 +255,7 @@ pub trait Kernel: Send {
 }
 
 /// [`Kernel::advance`] by `n` calls of [`Kernel::step`].
+#[allow(clippy::too_many_arguments)]
 pub fn step_by_step<K: Kernel + ?Sized>(
     kernel: &mut K,
     net: &mut Network,
@@ -260,15 +264,14 @@ pub fn step_by_step<K: Kernel + ?Sized>(
     n: u64,
     kick_first: bool,
     sample_from: u64,
-) -> Advance {
-    let mut out = Advance::default();
+    out: &mut Advance,
+) {
     for k in 0..n {
         let first_half = kick_first && k == 0;
         let kick = if first_half { 0.5 * d.dt } else { d.dt };
         let report = kernel.step(net, state, d, kick, k >= sample_from && !first_half);
         out.add(state.step, report);
     }
-    out
 }
 
 /// Bond vector `x_j - x_i` of slot `b`: its rest vector plus the difference

@@ -14,6 +14,7 @@
 //! Rows are written and flushed as they come, so an interrupted run keeps
 //! what it measured.
 
+pub mod checkpoint;
 pub mod state;
 
 use crate::error::{Error, Result};
@@ -130,6 +131,33 @@ impl RunDir {
         })
     }
 
+    /// Opens the directory of an interrupted run to go on writing it:
+    /// `steps.csv` is written anew with `rows` (the rows of its checkpoint;
+    /// a row written after the checkpoint is computed again).
+    pub fn reopen(path: &Path, rows: &[Row]) -> Result<RunDir> {
+        let steps_path = path.join("steps.csv");
+        let mut w = csv::Writer::from_writer(Vec::new());
+        let header_only = [Row::default()];
+        for r in if rows.is_empty() { &header_only[..] } else { rows } {
+            w.serialize(r).map_err(|e| Error::io(&steps_path, e.into()))?;
+        }
+        let mut bytes = w.into_inner().map_err(|e| Error::io(&steps_path, e.into_error()))?;
+        if rows.is_empty() {
+            // The header alone, as a fresh run directory has it.
+            let end = bytes.iter().position(|&b| b == b'\n').map_or(bytes.len(), |k| k + 1);
+            bytes.truncate(end);
+        }
+        state::write_atomic(&steps_path, &bytes)?;
+        let file = std::fs::OpenOptions::new()
+            .append(true)
+            .open(&steps_path)
+            .map_err(|e| Error::io(&steps_path, e))?;
+        Ok(RunDir {
+            path: path.to_path_buf(),
+            steps: csv::WriterBuilder::new().has_headers(false).from_writer(file),
+        })
+    }
+
     /// The directory.
     pub fn path(&self) -> &Path {
         &self.path
@@ -157,7 +185,7 @@ impl RunDir {
         if let Some(s) = summary {
             let p = self.path.join("summary.json");
             let text = serde_json::to_string_pretty(s).expect("a summary always serialises");
-            std::fs::write(&p, text + "\n").map_err(|e| Error::io(&p, e))?;
+            state::write_atomic(&p, (text + "\n").as_bytes())?;
         }
         state::write(&self.path.join("final.state"), &sim.net, &sim.state, sim.strain())
     }

@@ -58,6 +58,9 @@ struct Header {
     periodic_x: Option<f64>,
     lattice: Option<LatticeHeader>,
     arrays: Vec<ArrayHeader>,
+    /// Where the run stood (checkpoints only, see [`super::checkpoint`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    progress: Option<serde_json::Value>,
 }
 
 /// A state read back from a file.
@@ -69,6 +72,8 @@ pub struct Snapshot {
     pub state: State,
     /// Strain at the time of the snapshot.
     pub strain: f64,
+    /// The run's progress, in a checkpoint.
+    pub progress: Option<serde_json::Value>,
 }
 
 fn f64s(v: &[f64], out: &mut Vec<u8>) {
@@ -77,8 +82,19 @@ fn f64s(v: &[f64], out: &mut Vec<u8>) {
     }
 }
 
-/// Writes `net` and `state` at `strain` to `path`.
+/// Writes `net` and `state` at `strain` to `path` (atomically: see [`write_atomic`]).
 pub fn write(path: &Path, net: &Network, state: &State, strain: f64) -> Result<()> {
+    write_with(path, net, state, strain, None)
+}
+
+/// [`write`] with a progress record in the header.
+pub fn write_with(
+    path: &Path,
+    net: &Network,
+    state: &State,
+    strain: f64,
+    progress: Option<serde_json::Value>,
+) -> Result<()> {
     let n = net.atoms();
     let m = net.slots();
     let general = net.lattice.is_none();
@@ -120,6 +136,7 @@ pub fn write(path: &Path, net: &Network, state: &State, strain: f64) -> Result<(
                 count: *c,
             })
             .collect(),
+        progress,
     };
     let mut out = serde_json::to_vec(&header).expect("a header always serialises");
     out.push(b'\n');
@@ -137,8 +154,30 @@ pub fn write(path: &Path, net: &Network, state: &State, strain: f64) -> Result<(
     if general {
         f64s(&net.rest_length, &mut out);
     }
-    let mut f = std::fs::File::create(path).map_err(|e| Error::io(path, e))?;
-    f.write_all(&out).map_err(|e| Error::io(path, e))
+    write_atomic(path, &out)
+}
+
+/// Writes `bytes` to `path` so that a crash leaves either the old file or
+/// the new one whole: a temporary file beside it, flushed to disk, renamed
+/// over it, and the directory flushed.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let tmp = path.with_file_name(format!(".{name}.tmp"));
+    let mut f = std::fs::File::create(&tmp).map_err(|e| Error::io(&tmp, e))?;
+    f.write_all(bytes)
+        .and_then(|_| f.sync_all())
+        .map_err(|e| Error::io(&tmp, e))?;
+    std::fs::rename(&tmp, path).map_err(|e| Error::io(path, e))?;
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        // Best effort: some file systems cannot open a directory to flush it.
+        if let Ok(d) = std::fs::File::open(dir) {
+            let _ = d.sync_all();
+        }
+    }
+    Ok(())
 }
 
 /// Reads a state file.
@@ -242,5 +281,6 @@ pub fn read(path: &Path) -> Result<Snapshot> {
         net,
         state,
         strain: h.strain,
+        progress: h.progress,
     })
 }

@@ -793,7 +793,8 @@ impl<T: Real> Kernel for Lattice<T> {
         n: u64,
         kick_first: bool,
         sample_from: u64,
-    ) -> Advance {
+        out: &mut Advance,
+    ) {
         let mut buf = std::mem::take(&mut self.buf);
         T::load([&s.ux, &s.uy, &s.vx, &s.vy], &mut buf);
         let mut a = T::view([&mut s.ux, &mut s.uy, &mut s.vx, &mut s.vy], &mut buf);
@@ -804,7 +805,6 @@ impl<T: Real> Kernel for Lattice<T> {
                 want_sample: j >= sample_from && !first_half,
             }
         };
-        let mut out = Advance::default();
         let mut k = 0;
         while k < n {
             let step0 = s.step;
@@ -829,7 +829,6 @@ impl<T: Real> Kernel for Lattice<T> {
         }
         T::store(&buf, [&mut s.ux, &mut s.uy, &mut s.vx, &mut s.vy]);
         self.buf = buf;
-        out
     }
 
     fn sync_bonds(&mut self, net: &Network) {

@@ -1,0 +1,192 @@
+//! Checkpoints and resume: a run stopped anywhere, even by SIGKILL, goes on
+//! from its checkpoint to the bits of the run that was never stopped.
+
+use fracnet::config::Config;
+use fracnet::output::checkpoint;
+use fracnet::simulation::Simulation;
+use std::path::Path;
+use std::process::Command;
+
+/// A small porous notched lattice whose strain steps span three pause
+/// points ([`fracnet::simulation::PIECE`] = 10 000 MD steps), with bonds
+/// breaking from the third strain step on.
+fn config(threads: usize) -> Config {
+    let mut c = Config::scene("quick").unwrap();
+    c.lattice.nx = 48;
+    c.lattice.ny = 24;
+    c.lattice.notch = 6;
+    c.strain.steps_between = 25_000;
+    c.strain.increment = 0.006;
+    c.strain.max_strain = 0.03;
+    c.dynamics.threads = threads;
+    c
+}
+
+fn run_through(cfg: &Config) -> Simulation {
+    let mut sim = Simulation::new(cfg).unwrap();
+    sim.run_to_end(|_| {});
+    sim
+}
+
+fn assert_same(a: &Simulation, b: &Simulation) {
+    assert_eq!(a.rows.len(), b.rows.len());
+    for (x, y) in a.rows.iter().zip(&b.rows) {
+        let (mut x, mut y) = (x.clone(), y.clone());
+        (x.wall_seconds, y.wall_seconds) = (0.0, 0.0);
+        assert_eq!(x, y, "rows differ");
+    }
+    assert_eq!(a.breaks, b.breaks);
+    assert_eq!(a.net.bond_state, b.net.bond_state);
+    assert_eq!(a.state, b.state, "positions or velocities differ");
+}
+
+#[test]
+fn a_run_paused_and_resumed_from_its_checkpoint_file_is_bit_identical() {
+    for threads in [1, 2] {
+        let cfg = config(threads);
+        let whole = run_through(&cfg);
+        assert!(whole.rows.last().unwrap().broken_total > 0, "the test must break bonds");
+        // Stop at every fifth pause point, save, and go on in a new simulation read from the file.
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("config.toml"), cfg.to_toml()).unwrap();
+        let mut sim = Simulation::new(&cfg).unwrap();
+        let mut asked = 0;
+        let mut resumes = 0;
+        while !sim.finished() {
+            let mut pause = || {
+                asked += 1;
+                asked % 5 == 0
+            };
+            if sim.strain_step_paused(&[], &mut Vec::new(), &mut pause).is_none() {
+                checkpoint::write(dir.path(), &sim).unwrap();
+                sim = checkpoint::resume(dir.path()).unwrap();
+                resumes += 1;
+            }
+        }
+        assert!(resumes >= 2, "paused {resumes} times");
+        assert_same(&whole, &sim);
+    }
+}
+
+fn read(p: &Path) -> String {
+    std::fs::read_to_string(p).unwrap()
+}
+
+/// steps.csv without its last column (the wall clock).
+fn steps_without_clock(dir: &Path) -> Vec<String> {
+    read(&dir.join("steps.csv"))
+        .lines()
+        .map(|l| l.rsplit_once(',').map_or(l, |(a, _)| a).to_string())
+        .collect()
+}
+
+#[test]
+fn a_run_killed_with_sigkill_resumes_to_the_same_files() {
+    let fracnet = env!("CARGO_BIN_EXE_fracnet");
+    let tmp = tempfile::tempdir().unwrap();
+    let mut cfg = config(2);
+    // A checkpoint at every pause point: the kill lands between two of them.
+    cfg.output.checkpoint_minutes = 1e-6;
+    let toml = tmp.path().join("scene.toml");
+    std::fs::write(&toml, cfg.to_toml()).unwrap();
+    let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
+    let status = Command::new(fracnet)
+        .args(["run", "-q", "--config"])
+        .arg(&toml)
+        .arg("--out")
+        .arg(&a)
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let mut child = Command::new(fracnet)
+        .args(["run", "-q", "--config"])
+        .arg(&toml)
+        .arg("--out")
+        .arg(&b)
+        .spawn()
+        .unwrap();
+    // Kill it once it has written a row and a checkpoint after it.
+    let t = std::time::Instant::now();
+    loop {
+        let rows = std::fs::read_to_string(b.join("steps.csv")).map_or(0, |s| s.lines().count());
+        if rows >= 3 && checkpoint::path(&b).is_file() {
+            break;
+        }
+        assert!(t.elapsed().as_secs() < 120, "the run wrote no checkpoint");
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "the run ended before it was killed"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child.kill().unwrap(); // SIGKILL
+    child.wait().unwrap();
+    assert!(!b.join("summary.json").exists(), "killed before the end");
+    let o = Command::new(fracnet)
+        .args(["run", "-q", "--resume"])
+        .arg(&b)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(steps_without_clock(&a), steps_without_clock(&b));
+    assert_eq!(read(&a.join("breaks.csv")), read(&b.join("breaks.csv")));
+    assert_eq!(
+        std::fs::read(a.join("final.state")).unwrap(),
+        std::fs::read(b.join("final.state")).unwrap()
+    );
+    assert!(!checkpoint::path(&b).exists(), "a finished run keeps no checkpoint");
+    // Nothing left to resume now: one sentence, non-zero exit.
+    let o = Command::new(fracnet)
+        .args(["run", "--resume"])
+        .arg(&b)
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("no checkpoint") && err.trim().lines().count() == 1,
+        "{err}"
+    );
+}
+
+#[test]
+fn sigterm_writes_a_checkpoint_and_names_the_resume_command() {
+    let fracnet = env!("CARGO_BIN_EXE_fracnet");
+    let tmp = tempfile::tempdir().unwrap();
+    let mut cfg = config(1);
+    cfg.output.checkpoint_every = 0;
+    cfg.output.checkpoint_minutes = 0.0;
+    let toml = tmp.path().join("scene.toml");
+    std::fs::write(&toml, cfg.to_toml()).unwrap();
+    let b = tmp.path().join("b");
+    let child = Command::new(fracnet)
+        .args(["run", "-q", "--config"])
+        .arg(&toml)
+        .arg("--out")
+        .arg(&b)
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let t = std::time::Instant::now();
+    while std::fs::read_to_string(b.join("steps.csv")).map_or(0, |s| s.lines().count()) < 2 {
+        assert!(t.elapsed().as_secs() < 120, "no row written");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    assert!(Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap()
+        .success());
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(130));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("fracnet run --resume"), "{err}");
+    assert!(checkpoint::path(&b).is_file());
+    let o = Command::new(fracnet)
+        .args(["run", "-q", "--resume"])
+        .arg(&b)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(b.join("summary.json").is_file());
+}
