@@ -21,7 +21,7 @@ fn sim(scene: &str, kernel: KernelChoice, precision: Precision, threads: usize) 
     cfg.dynamics.precision = precision;
     cfg.dynamics.threads = threads;
     let mut s = Simulation::new(&cfg).expect("valid");
-    s.strain_step();
+    s.strain_step().unwrap();
     s.advance_plain(5);
     s
 }

@@ -93,40 +93,16 @@ pub struct Report {
     pub t_star_vs_n: Vec<TStar>,
 }
 
-/// omega_max of the perfect (unit spring, unit mass) lattice with clamped
-/// rows: power iteration on v -> K v, K the stiffness matrix (F = -K u for
-/// small u, computed exactly by the spring forces at u = h v).
+/// omega_max of the perfect (unit spring, unit mass) 40 x 24 lattice with
+/// clamped rows (see [`crate::quasistatic::omega_max`]).
 pub fn omega_max() -> f64 {
-    let lat = Triangular {
+    let net = Triangular {
         nx: 40,
         ny: 24,
         periodic_x: false,
-    };
-    let net = lat.build(1);
-    let n = net.atoms();
-    let spring = crate::bond::Harmonic { alpha: 1.0 };
-    let mut s = State::at_rest(n);
-    let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(7);
-    let mut v: Vec<f64> = (0..2 * n).map(|_| rng.random::<f64>() - 0.5).collect();
-    let (mut fx, mut fy) = (vec![0.0; n], vec![0.0; n]);
-    let mut lambda = 0.0;
-    let h = 1e-7;
-    for _ in 0..400 {
-        let norm = v.iter().map(|x| x * x).sum::<f64>().sqrt();
-        for a in 0..n {
-            let free = net.flags[a] & role::FROZEN == 0;
-            s.ux[a] = if free { h * v[2 * a] / norm } else { 0.0 };
-            s.uy[a] = if free { h * v[2 * a + 1] / norm } else { 0.0 };
-        }
-        integrate::spring_forces(&net, &s, &spring, &mut fx, &mut fy);
-        for a in 0..n {
-            let free = net.flags[a] & role::FROZEN == 0;
-            v[2 * a] = if free { -fx[a] / h } else { 0.0 };
-            v[2 * a + 1] = if free { -fy[a] / h } else { 0.0 };
-        }
-        lambda = v.iter().map(|x| x * x).sum::<f64>().sqrt();
     }
-    lambda.sqrt()
+    .build(1);
+    crate::quasistatic::omega_max(&net, &crate::bond::Harmonic { alpha: 1.0 })
 }
 
 fn base() -> Config {
@@ -140,13 +116,19 @@ fn base() -> Config {
     c
 }
 
+/// The rows of a strain test, its seconds, and whether it stayed stable: a
+/// dt past the stability limit is refused by [`Simulation::new`], a blow-up
+/// ends it with [`crate::error::Error::BlowUp`], and a kinetic energy above
+/// 1e6 (thousands of times what the loading puts in) counts as one too.
 fn run(cfg: &Config) -> (Vec<crate::measure::Row>, f64, bool) {
-    let mut sim = Simulation::new(cfg).expect("valid configuration");
+    let Ok(mut sim) = Simulation::new(cfg) else {
+        return (Vec::new(), 0.0, false);
+    };
     let t = Instant::now();
     while !sim.finished() {
-        let r = sim.strain_step();
-        if !r.stress_sum.is_finite() || !r.kinetic_energy.is_finite() || r.kinetic_energy > 1e6 {
-            return (sim.rows.clone(), t.elapsed().as_secs_f64(), false);
+        match sim.strain_step() {
+            Ok(r) if r.kinetic_energy <= 1e6 => {}
+            _ => return (sim.rows.clone(), t.elapsed().as_secs_f64(), false),
         }
     }
     (sim.rows.clone(), t.elapsed().as_secs_f64(), true)

@@ -199,7 +199,7 @@ pub fn native(name: &str, steps: Option<u64>, repeats: usize) -> Result<Vec<Benc
         cfg.dynamics.time_tile = time_tile;
         let mut sim = Simulation::new(&cfg)?;
         // One strain step so that the lattice is stressed and moving.
-        sim.strain_step();
+        sim.strain_step()?;
         let atoms = sim.net.present_atoms();
         let bonds = sim.net.count(BondState::Intact);
         let n = steps.unwrap_or_else(|| ((2.5e8 / (bonds.max(1) as f64)) as u64).clamp(10, 100_000));

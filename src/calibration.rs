@@ -204,12 +204,12 @@ pub fn run(cfg: &Config, cand: &Candidate, on_row: &mut dyn FnMut(&Row)) -> Resu
     let started = std::time::Instant::now();
     let mut sim = Simulation::new(cfg)?;
     let n = cfg.strain.steps_between;
-    let (first, decay) = sim.strain_step_traced(&trace_points(n));
+    let (first, decay) = sim.strain_step_traced(&trace_points(n))?;
     on_row(&first);
     let mut decay = decay;
     decay.push((n, first.kinetic_energy));
     while !sim.finished() {
-        let row = sim.strain_step();
+        let row = sim.strain_step()?;
         on_row(&row);
     }
     let e_in = decay.iter().map(|d| d.1).fold(0.0, f64::max);

@@ -22,13 +22,11 @@ pub enum Error {
         line: usize,
         message: String,
     },
-    /// A file or directory that cannot be read or written.
-    #[error("{path}: {source}")]
-    Io {
-        path: PathBuf,
-        #[source]
-        source: std::io::Error,
-    },
+    /// A file or directory that cannot be read or written. (The I/O error
+    /// is part of the message, not a separate cause, so that an error chain
+    /// prints it once.)
+    #[error("{path}: {cause}")]
+    Io { path: PathBuf, cause: std::io::Error },
     /// An output directory that already holds a run.
     #[error("{0} already exists and is not empty; pass --force to overwrite it or choose another --out")]
     OutputExists(PathBuf),
@@ -38,6 +36,9 @@ pub enum Error {
     /// An analysis that cannot be carried out on the data it was given.
     #[error("{0}")]
     Analysis(String),
+    /// The dynamics produced numbers that are not physics (infinite or NaN).
+    #[error("the dynamics blew up by MD step {md_step}: {what}; no result is reported (a smaller dynamics.dt, below 2/omega_max, keeps leap-frog stable)")]
+    BlowUp { md_step: u64, what: String },
 }
 
 impl Error {
@@ -54,7 +55,7 @@ impl Error {
     pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
         Error::Io {
             path: path.into(),
-            source,
+            cause: source,
         }
     }
 }

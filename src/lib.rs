@@ -32,7 +32,7 @@
 //! cfg.strain.steps_between = 50;
 //! cfg.strain.max_strain = 0.002;
 //! let mut sim = Simulation::new(&cfg).unwrap();
-//! let rows = sim.run_to_end(|_| {});
+//! let rows = sim.run_to_end(|_| {}).unwrap();
 //! assert!(rows.last().unwrap().stress_sum > 0.0);
 //! ```
 

@@ -109,3 +109,37 @@ pub fn relax(net: &Network, state: &mut State, spring: &Harmonic, fire: &Fire) -
         converged: false,
     }
 }
+
+/// The highest frequency omega_max of `net` with its frozen atoms held (unit
+/// mass): power iteration on v -> K v, K the stiffness matrix at rest (F =
+/// -K u for small u, from the spring forces at u = h v), 400 iterations from
+/// a seeded random start.
+pub fn omega_max(net: &Network, spring: &Harmonic) -> f64 {
+    use rand::{RngExt, SeedableRng};
+    let n = net.atoms();
+    let mut s = State::at_rest(n);
+    let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(7);
+    let mut v: Vec<f64> = (0..2 * n).map(|_| rng.random::<f64>() - 0.5).collect();
+    let (mut fx, mut fy) = (vec![0.0; n], vec![0.0; n]);
+    let mut lambda: f64 = 0.0;
+    let h = 1e-7;
+    for _ in 0..400 {
+        let norm = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+        if !(norm > 0.0) {
+            return 0.0; // nothing moves: no frequency
+        }
+        for a in 0..n {
+            let free = net.flags[a] & crate::lattice::role::FROZEN == 0;
+            s.ux[a] = if free { h * v[2 * a] / norm } else { 0.0 };
+            s.uy[a] = if free { h * v[2 * a + 1] / norm } else { 0.0 };
+        }
+        crate::integrate::spring_forces(net, &s, spring, &mut fx, &mut fy);
+        for a in 0..n {
+            let free = net.flags[a] & crate::lattice::role::FROZEN == 0;
+            v[2 * a] = if free { -fx[a] / h } else { 0.0 };
+            v[2 * a + 1] = if free { -fy[a] / h } else { 0.0 };
+        }
+        lambda = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    }
+    lambda.sqrt()
+}

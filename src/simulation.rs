@@ -56,6 +56,44 @@ pub fn build_network(cfg: &Config) -> Result<Network> {
     Ok(net)
 }
 
+/// Refuses a time step at which leap-frog diverges on `net`: dt at or above
+/// 2 / omega_max, or a border damping with gamma dt >= 2 (the velocity
+/// factor 1 - gamma dt of a damped atom then grows in size). On a network cut
+/// from the triangular lattice omega_max is at most sqrt(6 alpha), the
+/// highest frequency of the infinite lattice (removing bonds or clamping
+/// atoms only lowers it; the clamped 40 x 24 lattice has 2.444 against
+/// sqrt(6) = 2.449); any other network gets a power iteration.
+pub fn check_stability(cfg: &Config, net: &Network) -> Result<()> {
+    let d = &cfg.dynamics;
+    if d.solver == Solver::QuasiStatic {
+        return Ok(());
+    }
+    let omega = if net.lattice.is_some() {
+        (6.0 * d.alpha).sqrt()
+    } else {
+        crate::quasistatic::omega_max(net, &Harmonic { alpha: d.alpha })
+    };
+    let limit = 2.0 / omega;
+    if d.dt >= limit {
+        return Err(Error::invalid(
+            "dynamics.dt",
+            d.dt,
+            &format!("at or above the stability limit 2/omega_max = {limit:.4} of this network (omega_max = {omega:.4}): leap-frog diverges"),
+        ));
+    }
+    if d.gamma * d.dt >= 2.0 {
+        return Err(Error::invalid(
+            "dynamics.gamma",
+            d.gamma,
+            &format!(
+                "gamma dt = {} >= 2: the damped atoms' velocities grow instead of decaying",
+                d.gamma * d.dt
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// The dynamics a configuration describes, for a network of `mobile` atoms.
 pub fn dynamics(cfg: &Config, mobile: usize) -> Dynamics {
     let d = &cfg.dynamics;
@@ -176,6 +214,7 @@ impl Simulation {
                 )
             })?,
         };
+        check_stability(cfg, &net)?;
         let mobile = net.flags.iter().filter(|&&f| f & role::FROZEN == 0).count();
         let n = net.atoms();
         Ok(Simulation {
@@ -358,19 +397,20 @@ impl Simulation {
         sample
     }
 
-    /// One strain step: increase the strain, run N steps, measure. Returns the row.
-    pub fn strain_step(&mut self) -> Row {
-        self.strain_step_traced(&[]).0
+    /// One strain step: increase the strain, run N steps, measure. Returns
+    /// the row, or [`Error::BlowUp`] when the measurement is not finite.
+    pub fn strain_step(&mut self) -> Result<Row> {
+        Ok(self.strain_step_traced(&[])?.0)
     }
 
     /// [`Self::strain_step`], also returning the kinetic energy at the MD
     /// steps `trace` (offsets from the strain increase, each in 2..N - window;
     /// others are skipped) as (offset, kinetic energy) pairs. The trace
     /// changes no bit of the run: it only splits the N steps into runs.
-    pub fn strain_step_traced(&mut self, trace: &[u64]) -> (Row, Vec<(u64, f64)>) {
+    pub fn strain_step_traced(&mut self, trace: &[u64]) -> Result<(Row, Vec<(u64, f64)>)> {
         let mut traced = Vec::new();
-        let row = self.strain_step_paused(trace, &mut traced, &mut || false);
-        (row.expect("a strain step that is never paused ends"), traced)
+        let row = self.strain_step_paused(trace, &mut traced, &mut || false)?;
+        Ok((row.expect("a strain step that is never paused ends"), traced))
     }
 
     /// Runs a strain step, or goes on with the one in progress (see
@@ -384,7 +424,7 @@ impl Simulation {
         trace: &[u64],
         traced: &mut Vec<(u64, f64)>,
         pause: &mut dyn FnMut() -> bool,
-    ) -> Option<Row> {
+    ) -> Result<Option<Row>> {
         let cfg = &self.config.strain;
         let (n, window) = (cfg.steps_between, cfg.ke_window);
         let mut iv = match self.interval.take() {
@@ -401,7 +441,7 @@ impl Simulation {
         while iv.done < n {
             if iv.done > 0 && iv.done % PIECE == 0 && pause() {
                 self.interval = Some(iv);
-                return None;
+                return Ok(None);
             }
             let a = iv.done;
             // The run ends at the next piece boundary, at the start of the
@@ -466,8 +506,22 @@ impl Simulation {
             connected: self.connected,
             wall_seconds: self.started.elapsed().as_secs_f64(),
         };
+        let bad = [
+            ("the kinetic energy", row.kinetic_energy),
+            ("the window-averaged kinetic energy", row.kinetic_energy_mean),
+            ("the top reaction", row.stress_top),
+            ("the bottom reaction", row.stress_bottom),
+        ]
+        .into_iter()
+        .find(|(_, v)| !v.is_finite());
         self.rows.push(row.clone());
-        Some(row)
+        if let Some((what, v)) = bad {
+            return Err(Error::BlowUp {
+                md_step: self.state.step,
+                what: format!("{what} is {v} at strain step {}", row.strain_step),
+            });
+        }
+        Ok(Some(row))
     }
 
     /// Increases the strain (or starts the clamp ramp) for the next strain step.
@@ -549,12 +603,12 @@ impl Simulation {
     }
 
     /// Runs strain steps until [`Self::finished`], calling `on_row` after each.
-    pub fn run_to_end(&mut self, mut on_row: impl FnMut(&Row)) -> Vec<Row> {
+    pub fn run_to_end(&mut self, mut on_row: impl FnMut(&Row)) -> Result<Vec<Row>> {
         while !self.finished() {
-            let row = self.strain_step();
+            let row = self.strain_step()?;
             on_row(&row);
         }
-        self.rows.clone()
+        Ok(self.rows.clone())
     }
 
     /// The outcome of the rows so far.

@@ -108,7 +108,8 @@ fn bad_input_gets_one_clear_line_and_a_non_zero_exit() {
     )
     .unwrap();
     std::fs::write(tmp.path().join("nan.toml"), "[dynamics]\ndt = nan\n").unwrap();
-    let cases: [(&[&str], &str); 10] = [
+    std::fs::write(tmp.path().join("not-utf8.toml"), [0xff, 0xfe, 0x00]).unwrap();
+    let cases: [(&[&str], &str); 15] = [
         (&["run", "--set", "lattice.porosity=1.0"], "lattice.porosity"),
         (&["run", "--set", "lattice.porosity=-0.1"], "lattice.porosity"),
         (&["run", "--set", "dynamics.dt=0"], "dynamics.dt"),
@@ -119,6 +120,15 @@ fn bad_input_gets_one_clear_line_and_a_non_zero_exit() {
         (&["run", "--config", "missing.toml"], "missing.toml"),
         (&["run", "--set", "dynamics.time_tile=1000"], "dynamics.time_tile"),
         (&["run", "--set", "dynamics.precision=f16"], "f16"),
+        // Past the stability limit 2/sqrt(6) = 0.8165: refused, not run to a "fracture".
+        (
+            &["run", "--set", "dynamics.dt=5"],
+            "stability limit 2/omega_max = 0.8165",
+        ),
+        (&["run", "--set", "dynamics.dt=0.9"], "stability limit"),
+        (&["run", "--set", "dynamics.gamma=250"], "gamma dt = 2.5"),
+        (&["run", "--set", "lattice.damped_rows=40"], "lattice.damped_rows"),
+        (&["run", "--config", "not-utf8.toml"], "not-utf8.toml"),
     ];
     for (args, needle) in cases {
         let o = fracnet(tmp.path(), args);
@@ -127,6 +137,12 @@ fn bad_input_gets_one_clear_line_and_a_non_zero_exit() {
         assert!(err.contains(needle), "{args:?}: {err}");
         assert_eq!(err.trim().lines().count(), 1, "{args:?}: not one line: {err}");
         assert!(!err.contains("panicked"), "{args:?}: {err}");
+        // Each cause once: no "X: X" chains.
+        let halves: Vec<&str> = err.trim().splitn(3, ": ").collect();
+        assert!(
+            halves.len() < 3 || halves[1] != halves[2],
+            "{args:?}: repeated cause: {err}"
+        );
     }
     let o = fracnet(tmp.path(), &["run", "no-such-scene"]);
     assert!(!o.status.success() && stderr(&o).contains("fracnet scenes"));

@@ -199,7 +199,7 @@ fn kernels_agree(rule: fracnet::breaking::BreakRule, damped_rows: usize) {
         let mut c = cfg.clone();
         c.dynamics.kernel = kernel;
         let mut sim = Simulation::new(&c).unwrap();
-        let row = sim.strain_step();
+        let row = sim.strain_step().unwrap();
         (sim, row)
     };
     let (a, ra) = run(KernelChoice::Lattice);
@@ -256,7 +256,7 @@ fn against_f64(precision: fracnet::integrate::Precision) -> (f64, Vec<Row>, Vec<
         c.dynamics.precision = p;
         let mut sim = Simulation::new(&c).unwrap();
         assert_eq!(sim.kernel_precision(), p);
-        let rows: Vec<_> = (0..3).map(|_| sim.strain_step()).collect();
+        let rows: Vec<_> = (0..3).map(|_| sim.strain_step().unwrap()).collect();
         (sim, rows)
     };
     let (a, ra) = run(fracnet::integrate::Precision::F64);

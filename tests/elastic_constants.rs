@@ -88,7 +88,7 @@ fn periodic_lattice_relaxes_to_c22_from_a_boundary_step() {
     cfg.strain.increment = 1e-4;
     cfg.strain.steps_between = 20_000;
     let mut sim = Simulation::with_network(&cfg, net).unwrap();
-    let row = sim.strain_step();
+    let row = sim.strain_step().unwrap();
     // The slowest mode (wavelength 40, omega ~ 0.17) decays in ~20 time units
     // under gamma = 0.3; 200 time units leave e^-10 of it, far below 1e-4.
     let md = row.stress_top / 1e-4 / C22;
@@ -137,7 +137,7 @@ fn free_sided_128x48_damped_md_slope_matches_the_linear_solve() {
     cfg.strain.increment = 1e-4;
     cfg.strain.steps_between = 40_000;
     let mut sim = Simulation::new(&cfg).unwrap();
-    let row = sim.strain_step();
+    let row = sim.strain_step().unwrap();
     // gamma = 0.15 is near critical for the slowest stretching mode
     // (omega ~ 0.07); 400 time units leave its amplitude below 1e-3.
     let slope = row.stress_top / 1e-4;
@@ -168,7 +168,7 @@ fn the_quasi_static_solver_matches_slow_damped_md() {
     md.strain.steps_between = 30_000;
     let (mut a, mut b) = (Simulation::new(&qs).unwrap(), Simulation::new(&md).unwrap());
     for _ in 0..2 {
-        let (ra, rb) = (a.strain_step(), b.strain_step());
+        let (ra, rb) = (a.strain_step().unwrap(), b.strain_step().unwrap());
         assert_eq!(ra.kinetic_energy, 0.0);
         // Slowest stretching mode (omega ~ 0.13) under gamma = 0.2 decays over
         // ~15 time units; 300 leave nothing; the minimiser stops at force 1e-9.
@@ -191,7 +191,7 @@ fn small_stiffness(edit: impl Fn(&mut Config)) -> f64 {
     cfg.measure.fit_end = Some(0.012);
     edit(&mut cfg);
     let mut sim = Simulation::new(&cfg).unwrap();
-    sim.run_to_end(|_| {});
+    sim.run_to_end(|_| {}).unwrap();
     sim.outcome().unwrap().stiffness
 }
 

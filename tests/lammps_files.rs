@@ -93,7 +93,7 @@ fn a_data_file_runs_on_the_native_engine_as_the_lattice_does() {
     let mut b = Simulation::with_network(&file_cfg, read).unwrap();
     assert_eq!(b.kernel_name(), "bond-list");
     for _ in 0..4 {
-        let (ra, rb) = (a.strain_step(), b.strain_step());
+        let (ra, rb) = (a.strain_step().unwrap(), b.strain_step().unwrap());
         // Same network, same arithmetic up to the order of force sums and the
         // 17-digit round trip of the coordinates (~1e-16 relative).
         assert!(

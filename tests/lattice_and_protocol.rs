@@ -60,7 +60,7 @@ fn the_same_seed_gives_the_same_bits() {
     cfg.strain.increment = 0.005;
     let run = || {
         let mut sim = Simulation::new(&cfg).unwrap();
-        let rows: Vec<_> = (0..6).map(|_| sim.strain_step()).collect();
+        let rows: Vec<_> = (0..6).map(|_| sim.strain_step().unwrap()).collect();
         (sim.state.clone(), sim.net.bond_state.clone(), rows)
     };
     let (s1, b1, r1) = run();
@@ -84,7 +84,7 @@ fn check_clamps(cfg: &Config, steps: usize, tol: f64, expected: impl Fn(u8, f64,
     let mut sim = Simulation::new(cfg).unwrap();
     let h = sim.net.height;
     for k in 1..=steps {
-        sim.strain_step();
+        sim.strain_step().unwrap();
         let eps = k as f64 * cfg.strain.increment;
         for a in 0..sim.net.atoms() {
             let f = sim.net.flags[a];
@@ -139,7 +139,7 @@ fn the_lammps_rule_and_langevin_runs_are_reproducible_too() {
     let run = || {
         let mut sim = Simulation::new(&cfg).unwrap();
         (0..3)
-            .map(|_| sim.strain_step().kinetic_energy.to_bits())
+            .map(|_| sim.strain_step().unwrap().kinetic_energy.to_bits())
             .collect::<Vec<_>>()
     };
     assert_eq!(run(), run());
@@ -155,8 +155,8 @@ fn the_langevin_thermostat_holds_the_asked_temperature() {
     cfg.thermostat.t_star = Some(40.0);
     cfg.thermostat.damp = 0.5;
     let mut sim = Simulation::new(&cfg).unwrap();
-    sim.strain_step(); // equilibrate (20 time units = 40 damping times)
-    let t: Vec<f64> = (0..10).map(|_| sim.strain_step().t_star_mean).collect();
+    sim.strain_step().unwrap(); // equilibrate (20 time units = 40 damping times)
+    let t: Vec<f64> = (0..10).map(|_| sim.strain_step().unwrap().t_star_mean).collect();
     let mean = t.iter().sum::<f64>() / t.len() as f64;
     // E = n kT in 2D. The window means fluctuate by ~ 1/sqrt(n_atoms x
     // correlated samples) ~ 2%; leap-frog at dt = 0.01 shifts T by O(dt/damp) = 2%,
@@ -175,7 +175,7 @@ fn results_are_bit_identical_for_any_thread_count() {
         let mut c = cfg.clone();
         c.dynamics.threads = threads;
         let mut sim = Simulation::new(&c).unwrap();
-        let rows: Vec<_> = (0..4).map(|_| sim.strain_step()).collect();
+        let rows: Vec<_> = (0..4).map(|_| sim.strain_step().unwrap()).collect();
         (
             sim.kernel_threads(),
             sim.state.clone(),
@@ -217,7 +217,7 @@ fn time_tiles_change_no_bit() {
         c.dynamics.threads = threads;
         let mut sim = Simulation::new(&c).unwrap();
         assert_eq!(sim.kernel_precision(), precision);
-        let rows: Vec<_> = (0..4).map(|_| sim.strain_step()).collect();
+        let rows: Vec<_> = (0..4).map(|_| sim.strain_step().unwrap()).collect();
         (sim.state.clone(), sim.net.bond_state.clone(), sim.breaks.clone(), rows)
     };
     // 300 steps per strain step: 16 and 7 leave partial tiles, 64 is the

@@ -24,7 +24,7 @@ fn config(threads: usize) -> Config {
 
 fn run_through(cfg: &Config) -> Simulation {
     let mut sim = Simulation::new(cfg).unwrap();
-    sim.run_to_end(|_| {});
+    sim.run_to_end(|_| {}).unwrap();
     sim
 }
 
@@ -57,7 +57,11 @@ fn a_run_paused_and_resumed_from_its_checkpoint_file_is_bit_identical() {
                 asked += 1;
                 asked % 5 == 0
             };
-            if sim.strain_step_paused(&[], &mut Vec::new(), &mut pause).is_none() {
+            if sim
+                .strain_step_paused(&[], &mut Vec::new(), &mut pause)
+                .unwrap()
+                .is_none()
+            {
                 checkpoint::write(dir.path(), &sim).unwrap();
                 sim = checkpoint::resume(dir.path()).unwrap();
                 resumes += 1;

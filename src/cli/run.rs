@@ -107,7 +107,7 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
     };
     while !sim.finished() {
         let mut pause = || interrupted() || (!ckpt_after.is_zero() && last_ckpt.elapsed() >= ckpt_after);
-        let Some(row) = sim.strain_step_paused(&[], &mut Vec::new(), &mut pause) else {
+        let Some(row) = sim.strain_step_paused(&[], &mut Vec::new(), &mut pause)? else {
             if interrupted() {
                 bar.finish_and_clear();
                 return stop(&sim, &dir);

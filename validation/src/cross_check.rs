@@ -210,7 +210,7 @@ pub fn run_seed(cfg: &Config, lmp: &Lammps, dir: &Path, mpi: Option<usize>) -> R
     let mut md_seconds = 0.0;
     while !sim.finished() {
         let t = Instant::now();
-        let row = sim.strain_step();
+        let row = sim.strain_step()?;
         md_seconds += t.elapsed().as_secs_f64();
         if frames.len() < MAX_FRAMES {
             let x = present.iter().map(|&a| sim.net.ref_x[a] + sim.state.ux[a]).collect();
