@@ -93,3 +93,20 @@ fn validate_passes_with_the_clamp_ramp() {
     let (ok, text) = validate(&["small", "--set", "strain.ramp=true", "--set", "strain.max_strain=0.02"]);
     assert!(ok, "{text}");
 }
+
+#[test]
+fn validate_passes_with_the_rows_next_to_the_clamps_damped() {
+    if lammps().is_none() {
+        return;
+    }
+    // The paper scenes' protocol (docs/protocol.md): damped rows are atoms of
+    // type 2 in the data file, under the deck's `fix viscous`.
+    let (ok, text) = validate(&[
+        "small",
+        "--set",
+        "lattice.damped_rows=1",
+        "--set",
+        "strain.max_strain=0.03",
+    ]);
+    assert!(ok, "{text}");
+}
