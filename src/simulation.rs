@@ -94,6 +94,38 @@ pub fn check_stability(cfg: &Config, net: &Network) -> Result<()> {
     Ok(())
 }
 
+/// Refuses a test that cannot measure anything: a network whose clamps no
+/// path of intact bonds joins before loading (porosity past the connectivity
+/// threshold c_p = 0.653, a notch across the sample), or a strain step whose
+/// jump of the clamps stretches their bonds past the breaking length at once.
+pub fn check_loading(cfg: &Config, net: &Network) -> Result<()> {
+    if !connectivity::spans(net) {
+        return Err(Error::invalid(
+            "lattice",
+            format!("c = {}, notch {}", cfg.lattice.porosity, cfg.lattice.notch),
+            "no path of intact bonds joins the clamped rows before any strain (past the connectivity threshold c_p = 0.653, or a notch across the sample)",
+        ));
+    }
+    let s = &cfg.strain;
+    let jump = match s.mode {
+        protocol::StrainMode::Boundary => 0.5 * s.increment * net.height,
+        protocol::StrainMode::Top => s.increment * net.height,
+        // Every bond stretches by at most de times its length.
+        protocol::StrainMode::Affine => s.increment,
+    };
+    let room = cfg.dynamics.break_length - 1.0;
+    if !s.ramp && cfg.dynamics.solver == Solver::Md && jump >= room {
+        return Err(Error::invalid(
+            "strain.increment",
+            s.increment,
+            &format!(
+                "each strain step moves the clamps by {jump:.4} at once, at or past the breaking stretch d* - d = {room:.4}: their bonds would break outright"
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// The dynamics a configuration describes, for a network of `mobile` atoms.
 pub fn dynamics(cfg: &Config, mobile: usize) -> Dynamics {
     let d = &cfg.dynamics;
@@ -215,6 +247,7 @@ impl Simulation {
             })?,
         };
         check_stability(cfg, &net)?;
+        check_loading(cfg, &net)?;
         let mobile = net.flags.iter().filter(|&&f| f & role::FROZEN == 0).count();
         let n = net.atoms();
         Ok(Simulation {

@@ -109,7 +109,7 @@ fn bad_input_gets_one_clear_line_and_a_non_zero_exit() {
     .unwrap();
     std::fs::write(tmp.path().join("nan.toml"), "[dynamics]\ndt = nan\n").unwrap();
     std::fs::write(tmp.path().join("not-utf8.toml"), [0xff, 0xfe, 0x00]).unwrap();
-    let cases: [(&[&str], &str); 15] = [
+    let cases: [(&[&str], &str); 17] = [
         (&["run", "--set", "lattice.porosity=1.0"], "lattice.porosity"),
         (&["run", "--set", "lattice.porosity=-0.1"], "lattice.porosity"),
         (&["run", "--set", "dynamics.dt=0"], "dynamics.dt"),
@@ -129,6 +129,9 @@ fn bad_input_gets_one_clear_line_and_a_non_zero_exit() {
         (&["run", "--set", "dynamics.gamma=250"], "gamma dt = 2.5"),
         (&["run", "--set", "lattice.damped_rows=40"], "lattice.damped_rows"),
         (&["run", "--config", "not-utf8.toml"], "not-utf8.toml"),
+        // A jump of 0.2 x 63 / 2 at the clamps, past d* - d = 0.1.
+        (&["run", "--set", "strain.increment=0.2"], "break outright"),
+        (&["run", "--set", "lattice.porosity=0.8"], "no path of intact bonds"),
     ];
     for (args, needle) in cases {
         let o = fracnet(tmp.path(), args);

@@ -193,13 +193,15 @@ fn kernels_agree(rule: fracnet::breaking::BreakRule, damped_rows: usize) {
     cfg.lattice.ny = 30;
     cfg.lattice.notch = 10;
     cfg.strain.steps_between = 400;
-    cfg.strain.increment = 0.008;
+    // Jumps of 0.0068 x 29 / 2 = 0.0986 at the clamps, just below d* - d:
+    // bonds break within the four strain steps.
+    cfg.strain.increment = 0.0068;
     cfg.dynamics.breaking = rule;
     let run = |kernel| {
         let mut c = cfg.clone();
         c.dynamics.kernel = kernel;
         let mut sim = Simulation::new(&c).unwrap();
-        let row = sim.strain_step().unwrap();
+        let row = (0..4).map(|_| sim.strain_step().unwrap()).last().unwrap();
         (sim, row)
     };
     let (a, ra) = run(KernelChoice::Lattice);
@@ -215,15 +217,12 @@ fn kernels_agree(rule: fracnet::breaking::BreakRule, damped_rows: usize) {
         .map(|(p, q)| (p - q).abs())
         .fold(0.0, f64::max);
     // Same arithmetic per bond, different summation order of the forces on an
-    // atom: differences start at 1 ulp (~1e-16) and grow over 400 steps of
+    // atom: differences start at 1 ulp (~1e-16) and grow over 1600 steps of
     // mildly chaotic dynamics; 1e-10 is far above rounding growth and far
     // below any real discrepancy (a missing bond moves atoms by ~1e-3).
     assert!(dev < 1e-10, "max position difference {dev}");
     assert_eq!(ra.broken_total, rb.broken_total);
-    assert!(
-        ra.broken_total > 0,
-        "the test must break bonds (a jump of 0.008 x 29 / 2 = 0.116 at the clamps)"
-    );
+    assert!(ra.broken_total > 0, "the test must break bonds");
     assert!((ra.stress_sum - rb.stress_sum).abs() < 1e-10);
     // The window averages sum the kernels' samples (the same bound).
     assert!((ra.stress_sum_mean - rb.stress_sum_mean).abs() < 1e-10);
@@ -302,4 +301,22 @@ fn f32_state_stays_close_to_f64() {
             "{x:?} {y:?}"
         );
     }
+}
+
+#[test]
+#[should_panic(expected = "handed to the kernel")]
+fn a_time_tiled_kernel_refuses_a_state_of_the_wrong_size() {
+    let net = Triangular {
+        nx: 40,
+        ny: 12,
+        periodic_x: false,
+    }
+    .build(1);
+    let cfg = Config::scene("quick").unwrap();
+    let d = dynamics(&cfg, net.atoms());
+    let mut k = fracnet::integrate::lattice_kernel::build(&net, 2, fracnet::integrate::Precision::F64, 16).unwrap();
+    // Half the atoms: the tile's raw pointers would run past the end.
+    let mut s = State::at_rest(net.atoms() / 2);
+    let mut n2 = net.clone();
+    k.advance(&mut n2, &mut s, &d, 32, false, 32, &mut Default::default());
 }

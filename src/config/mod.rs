@@ -352,7 +352,7 @@ impl Config {
                     "needs at least 3 rows (two are clamped)",
                 ));
             }
-            if l.nx * l.ny > u32::MAX as usize / 3 {
+            if l.nx.checked_mul(l.ny).is_none_or(|n| n > u32::MAX as usize / 3) {
                 return Err(Error::invalid(
                     "lattice.nx",
                     l.nx,

@@ -153,9 +153,22 @@ pub fn parse(text: &str, path: &Path) -> Result<Network> {
             w.parse::<f64>()
                 .map_err(|_| err(path, k + 1, format!("`{w}` is not a number")))
         };
+        // Counts are integers, and no larger than the file could hold (one line each).
+        let count = |w: &str| {
+            w.parse::<usize>().ok().filter(|&n| n <= lines.len()).ok_or_else(|| {
+                err(
+                    path,
+                    k + 1,
+                    format!(
+                        "`{w}` is not a count of lines this file could hold ({} lines)",
+                        lines.len()
+                    ),
+                )
+            })
+        };
         match &words[1..] {
-            ["atoms"] => n_atoms = Some(num(words[0])? as usize),
-            ["bonds"] => n_bonds = Some(num(words[0])? as usize),
+            ["atoms"] => n_atoms = Some(count(words[0])?),
+            ["bonds"] => n_bonds = Some(count(words[0])?),
             [_, "xlo", "xhi"] => {
                 xlo = num(words[0])?;
                 xhi = num(words[1])?;

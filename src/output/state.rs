@@ -206,6 +206,22 @@ pub fn read(path: &Path) -> Result<Snapshot> {
         Ok(s)
     };
     let (n, m) = (h.atoms, h.slots);
+    // The arrays the header announces must be what the file holds: no count
+    // is trusted before it is checked against the bytes there.
+    let general = h.lattice.is_none();
+    let need = n.checked_mul(6 * 8 + 1).and_then(|a| {
+        m.checked_mul(4 + 4 + 1 + if general { 8 } else { 0 })
+            .and_then(|b| a.checked_add(b))
+    });
+    if need != Some(body.len()) {
+        return Err(bad(
+            2,
+            &format!(
+                "the header announces {n} atoms and {m} bond slots, which do not fit the {} bytes that follow it",
+                body.len()
+            ),
+        ));
+    }
     let mut f = |count: usize| -> Result<Vec<f64>> {
         Ok(take(8 * count)?
             .chunks_exact(8)
@@ -225,7 +241,6 @@ pub fn read(path: &Path) -> Result<Snapshot> {
         .iter()
         .map(|&c| BondState::from_code(c).ok_or_else(|| bad(2, &format!("bond state code {c} is not 0-4"))))
         .collect::<Result<Vec<_>>>()?;
-    let general = h.lattice.is_none();
     let rest_length = if general {
         take(8 * m)?
             .chunks_exact(8)

@@ -240,6 +240,13 @@ impl<T: Real> Lattice<T> {
         }
         let links: Vec<Link> = (0..groups).map(|_| Link::default()).collect();
         let [ux, uy, vx, vy] = a;
+        // The groups build slices of nx * ny values from these pointers: a
+        // state of another size must stop here, not be read out of bounds.
+        assert!(
+            [ux.len(), uy.len(), vx.len(), vy.len()].iter().all(|&l| l == nx * ny),
+            "a state of {} atoms handed to the kernel of a {nx} x {ny} lattice",
+            ux.len()
+        );
         let shared = Shared {
             ux: ux.as_mut_ptr(),
             uy: uy.as_mut_ptr(),
