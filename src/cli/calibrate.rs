@@ -31,6 +31,9 @@ pub struct CalibrateArgs {
     /// List the candidates and exit.
     #[arg(long)]
     pub list: bool,
+    /// Run nothing: write the report from the runs already in the directory.
+    #[arg(long)]
+    pub reuse_only: bool,
 }
 
 pub fn run(mut a: CalibrateArgs) -> Result<ExitCode> {
@@ -78,6 +81,9 @@ pub fn run(mut a: CalibrateArgs) -> Result<ExitCode> {
                     runs.push(done);
                     continue;
                 }
+                if a.reuse_only {
+                    continue;
+                }
                 eprintln!("{}: {} strain steps of {n} MD steps", cfg.name, a.strain_steps);
                 let (run, ke) = calibration::run(&cfg, cand, &mut |r| {
                     eprintln!(
@@ -100,11 +106,13 @@ pub fn run(mut a: CalibrateArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// A finished run stored at `file` for the same configuration.
+/// A finished run stored at `file` for the same configuration (keys the
+/// stored one lacks take their defaults).
 fn reuse(file: &Path, cfg: &fracnet::config::Config) -> Option<StudyRun> {
     let text = std::fs::read_to_string(file).ok()?;
     let (toml, run): (String, StudyRun) = serde_json::from_str(&text).ok()?;
-    (toml == cfg.to_toml()).then_some(run)
+    let stored = fracnet::config::Config::from_toml(&toml, &file.display().to_string()).ok()?;
+    (stored == *cfg).then_some(run)
 }
 
 fn write_atomic(path: &Path, text: &str) -> Result<()> {
