@@ -216,8 +216,29 @@ fn analyze_reads_profiles_contours_and_run_directories() {
             stderr(&o)
         );
     }
-    // A run directory of a scene that fails: profiles, roughness, cavities.
-    // 128 columns: 120 after the notch, of which AWC takes the centred 64.
+    // A run directory of a scene that fails, 128 columns: 120 after the
+    // notch, of which AWC takes the centred 64; its levels 2..4 are too few
+    // scales for an exponent, and the analysis says so.
+    let o = fracnet(
+        tmp.path(),
+        &["run", "small", "--out", "short", "--quiet", "--set", "lattice.nx=128"],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = fracnet(tmp.path(), &["analyze", "short"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let a: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(tmp.path().join("short/analysis/analysis.json")).unwrap())
+            .unwrap();
+    assert!(a["zeta_awc"].is_null(), "{a}");
+    assert!(
+        a["profile_note"]
+            .as_str()
+            .unwrap()
+            .contains("too short for an exponent"),
+        "{a}"
+    );
+    // 520 columns: 512 after the notch, AWC levels 2..6 and min-max windows
+    // 16..128, enough scales: profiles, roughness, cavities.
     let o = fracnet(
         tmp.path(),
         &[
@@ -229,7 +250,7 @@ fn analyze_reads_profiles_contours_and_run_directories() {
             "--set",
             "output.snapshot_every=5",
             "--set",
-            "lattice.nx=128",
+            "lattice.nx=520",
         ],
     );
     assert!(o.status.success(), "{}", stderr(&o));
@@ -239,7 +260,7 @@ fn analyze_reads_profiles_contours_and_run_directories() {
         serde_json::from_str(&std::fs::read_to_string(tmp.path().join("r/analysis/analysis.json")).unwrap()).unwrap();
     assert!(a["zeta_awc"].as_f64().is_some(), "{}", a["profile_note"]);
     let profiles = std::fs::read_to_string(tmp.path().join("r/analysis/profiles.csv")).unwrap();
-    assert_eq!(profiles.lines().count(), 1 + 128, "one row per column");
+    assert_eq!(profiles.lines().count(), 1 + 520, "one row per column");
     assert!(
         a["stages"].as_array().unwrap().len() >= 2,
         "snapshots and the final state"

@@ -113,7 +113,9 @@ pub fn estimate(z: &[f64], dx: f64, opts: &Awc) -> Result<AwcResult> {
         .collect();
     let lo = (1u64 << opts.j_min) as f64 * dx;
     let hi = (1u64 << j_max) as f64 * dx;
-    let fit = PowerLaw::fit(points, lo, hi).ok_or_else(|| Error::Analysis("AWC: the profile is flat".into()))?;
+    let fit = PowerLaw::fit(points, lo, hi)
+        .ok_or_else(|| Error::Analysis("AWC: the profile is flat".into()))?
+        .exponent("AWC")?;
     let (zeta, zeta_stderr) = match opts.form {
         Form::Abs => (fit.slope - 0.5, fit.slope_stderr),
         Form::Squared => ((fit.slope - 1.0) / 2.0, fit.slope_stderr / 2.0),

@@ -49,4 +49,24 @@ impl PowerLaw {
             used,
         })
     }
+
+    /// The fit as an exponent of `what`, or an error saying why it is not
+    /// one: fewer than [`MIN_SCALES`] scales, or scales spanning less than a
+    /// factor [`MIN_SPAN`].
+    pub fn exponent(self, what: &str) -> crate::error::Result<PowerLaw> {
+        let scales = self.used.iter().filter(|&&u| u).count();
+        let span = self.range[1] / self.range[0];
+        if scales < MIN_SCALES || !(span >= MIN_SPAN * (1.0 - 1e-12)) {
+            return Err(crate::error::Error::Analysis(format!(
+                "{what}: the profile is too short for an exponent ({scales} scales over a factor {span:.1}; at least {MIN_SCALES} over a factor {MIN_SPAN} are needed)"
+            )));
+        }
+        Ok(self)
+    }
 }
+
+/// Fewest scales a fit needs before its slope is called an exponent.
+pub const MIN_SCALES: usize = 4;
+/// Smallest ratio of the largest to the smallest scale of such a fit (four
+/// dyadic scales: 2^3, close to a decade).
+pub const MIN_SPAN: f64 = 8.0;

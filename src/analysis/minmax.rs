@@ -75,9 +75,11 @@ pub fn estimate(z: &[f64], dx: f64, r_min: Option<usize>, r_max: Option<usize>) 
     let (lo_default, hi_default) = if n >= 256 { (16, n / 4) } else { (MIN_WINDOW, n / 2) };
     let lo = r_min.unwrap_or(lo_default) as f64 * dx;
     let hi = r_max.unwrap_or(hi_default) as f64 * dx;
-    let fit = PowerLaw::fit(points, lo, hi).ok_or_else(|| {
-        Error::Analysis("min-max: fewer than two window widths in the fit range, or a flat profile".into())
-    })?;
+    let fit = PowerLaw::fit(points, lo, hi)
+        .ok_or_else(|| {
+            Error::Analysis("min-max: fewer than two window widths in the fit range, or a flat profile".into())
+        })?
+        .exponent("min-max")?;
     Ok(MinMaxResult {
         zeta: fit.slope,
         zeta_stderr: fit.slope_stderr,
