@@ -183,10 +183,12 @@ pub fn trace_points(n: u64) -> Vec<u64> {
     out
 }
 
-/// The configuration of one run: `base` with the candidate's changes, the
-/// porosity and N.
+/// The configuration of one run: `base` without damped rows (the paper's
+/// text), then the candidate's changes, the porosity and N.
 pub fn configure(base: &Config, cand: &Candidate, porosity: f64, n: u64, strain_steps: usize) -> Config {
     let mut cfg = base.clone();
+    // Every candidate starts from the paper's text: damping on the side borders only.
+    cfg.lattice.damped_rows = 0;
     (cand.apply)(&mut cfg);
     cfg.name = format!("{}-c{porosity}-N{n}", cand.name);
     cfg.lattice.porosity = porosity;

@@ -159,7 +159,7 @@ fn scenes_lists_every_built_in_scene() {
     let o = fracnet(tmp.path(), &["scenes"]);
     assert!(o.status.success());
     let out = String::from_utf8_lossy(&o.stdout);
-    for name in ["quick", "paper", "paper-cold", "paper-intact"] {
+    for name in ["quick", "paper", "paper-cold", "paper-intact", "paper-intact-cold"] {
         assert!(out.lines().any(|l| l.starts_with(name)), "{name} missing from:\n{out}");
     }
 }

@@ -167,6 +167,13 @@ fn write_report(out: &Path, runs: &[StudyRun], cands: &[&calibration::Candidate]
                     points: r.rows.iter().map(|x| (x.strain_step as f64, x.t_star)).collect(),
                     mark: Mark::Line,
                 })
+                .chain(std::iter::once(Series {
+                    label: "the paper".into(),
+                    points: (1..=group.iter().map(|r| r.rows.len()).max().unwrap_or(1))
+                        .map(|k| (k as f64, calibration::paper_t_star(*n)))
+                        .collect(),
+                    mark: Mark::Points,
+                }))
                 .collect(),
         };
         plot::write_png(&t_fig, &out.join(format!("t_star-{tag}.png")), 900, 600)?;

@@ -3,8 +3,13 @@
 use super::Config;
 use crate::error::{Error, Result};
 
-/// Name and one-line description of each built-in scene.
-pub const SCENES: [(&str, &str); 6] = [
+/// Name and one-line description of each built-in scene. The `paper*`
+/// scenes are the four cells of the paper's Table 1 on its 1024 x 201
+/// lattice (notch 50), with the loading chosen in `docs/protocol.md`: the
+/// clamps jump apart at each increase, the side columns and the row next to
+/// each clamp are damped (gamma = 1). The T* quoted is what that loading gave
+/// over its first strain steps (`fracnet calibrate`), not the paper's.
+pub const SCENES: [(&str, &str); 7] = [
     (
         "quick",
         "128 x 64 porous (c = 0.1) notched lattice, de = 0.0015, N = 8000: fails in about 20 s (default)",
@@ -16,10 +21,20 @@ pub const SCENES: [(&str, &str); 6] = [
     ("small-porous", "as small with c = 0.2: the cross-check over seeds"),
     (
         "paper",
-        "1024 x 201, c = 0.3, notch 50, N = 1e5: the paper's T* ~ 80 test",
+        "Table 1, c = 0.3, N = 1e5 (paper: T* = 80); measured T* 25, 44, 59, 75 over the first strain steps, still rising (docs/protocol.md)",
     ),
-    ("paper-cold", "as paper with N = 1e6: the paper's T* ~ 8 test"),
-    ("paper-intact", "as paper with c = 0: the intact lattice"),
+    (
+        "paper-cold",
+        "Table 1, c = 0.3, N = 1e6 (paper: T* = 8); measured T* PENDING_COLD over the first strain steps (docs/protocol.md)",
+    ),
+    (
+        "paper-intact",
+        "Table 1, c = 0, N = 1e5 (paper: T* = 80); measured T* 72, 108, 144, 198 over the first strain steps, still rising (docs/protocol.md)",
+    ),
+    (
+        "paper-intact-cold",
+        "Table 1, c = 0, N = 1e6 (paper: T* = 8); measured T* PENDING_INTACT_COLD over the first strain steps (docs/protocol.md)",
+    ),
 ];
 
 /// The names of the built-in scenes.
@@ -53,9 +68,15 @@ pub(super) fn build(name: &str) -> Result<Config> {
             c.strain.max_strain = 0.08;
             c.measure.fit_start = 0.004;
         }
-        "paper" => {}
-        "paper-cold" => c.strain.steps_between = 1_000_000,
-        "paper-intact" => c.lattice.porosity = 0.0,
+        "paper" | "paper-cold" | "paper-intact" | "paper-intact-cold" => {
+            c.lattice.damped_rows = 1;
+            if name.ends_with("cold") {
+                c.strain.steps_between = 1_000_000;
+            }
+            if name.starts_with("paper-intact") {
+                c.lattice.porosity = 0.0;
+            }
+        }
         _ => return Err(Error::UnknownScene(name.to_string())),
     }
     Ok(c)

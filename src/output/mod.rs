@@ -37,8 +37,16 @@ pub struct Summary {
     pub seed: u64,
     /// Kernel that ran the dynamics.
     pub kernel: String,
-    /// Strain mode ("boundary" or "affine").
+    /// Strain mode ("boundary", "top" or "affine").
     pub strain_mode: crate::protocol::StrainMode,
+    /// Whether the clamps were ramped over each interval instead of jumping.
+    pub strain_ramp: bool,
+    /// Damped columns on each side.
+    pub damped_columns: usize,
+    /// Damped rows next to each clamp.
+    pub damped_rows: usize,
+    /// Their damping gamma.
+    pub gamma: f64,
     /// Breaking rule ("all" or "lammps").
     pub breaking: crate::breaking::BreakRule,
     /// Stress convention of sigma_max and stiffness.
@@ -70,6 +78,10 @@ impl Summary {
             seed: sim.config.seed,
             kernel: sim.kernel_name().to_string(),
             strain_mode: sim.config.strain.mode,
+            strain_ramp: sim.config.strain.ramp,
+            damped_columns: sim.config.lattice.damped_columns,
+            damped_rows: sim.config.lattice.damped_rows,
+            gamma: sim.config.dynamics.gamma,
             breaking: sim.config.dynamics.breaking,
             stress_convention: "sum of top and bottom reactions per unit length",
             atoms: sim.net.present_atoms(),
