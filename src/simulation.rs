@@ -184,6 +184,9 @@ pub struct Progress {
     pub clamp_velocity: [f64; 2],
     /// Wall-clock seconds the run had taken.
     pub elapsed_seconds: f64,
+    /// Unconverged energy minimisations so far.
+    #[serde(default)]
+    pub unconverged: usize,
 }
 
 /// A strain test in progress.
@@ -210,6 +213,8 @@ pub struct Simulation {
     pub rows: Vec<Row>,
     /// The strain step in progress, when paused inside one.
     interval: Option<Interval>,
+    /// Energy minimisations (quasi-static solver) that stopped before the force tolerance.
+    pub unconverged: usize,
     started: Instant,
 }
 
@@ -265,6 +270,7 @@ impl Simulation {
             breaks: Vec::new(),
             rows: Vec::new(),
             interval: None,
+            unconverged: 0,
             started: Instant::now(),
             net,
         })
@@ -350,7 +356,10 @@ impl Simulation {
         let lim2 = self.dynamics.break_length * self.dynamics.break_length;
         let mut broken = 0;
         loop {
-            crate::quasistatic::relax(&self.net, &mut self.state, &self.dynamics.spring, &fire);
+            let r = crate::quasistatic::relax(&self.net, &mut self.state, &self.dynamics.spring, &fire);
+            if !r.converged {
+                self.unconverged += 1;
+            }
             let mut candidates = Vec::new();
             integrate::over_threshold(&self.net, &self.state, lim2, &mut candidates);
             let now = crate::breaking::select(
@@ -596,6 +605,7 @@ impl Simulation {
             interval: self.interval.clone(),
             clamp_velocity: self.dynamics.clamp_velocity,
             elapsed_seconds: self.elapsed_seconds(),
+            unconverged: self.unconverged,
         }
     }
 
@@ -631,6 +641,7 @@ impl Simulation {
         self.breaks = progress.breaks;
         self.interval = progress.interval;
         self.dynamics.clamp_velocity = progress.clamp_velocity;
+        self.unconverged = progress.unconverged;
         self.started = Instant::now() - std::time::Duration::from_secs_f64(progress.elapsed_seconds.max(0.0));
         Ok(())
     }

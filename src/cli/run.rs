@@ -149,6 +149,12 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
     if ckpt.exists() {
         std::fs::remove_file(&ckpt).with_context(|| format!("cannot remove {}", ckpt.display()))?;
     }
+    if sim.unconverged > 0 {
+        eprintln!(
+            "fracnet: note: {} energy minimisations stopped before their force tolerance (a floppy network?); see unconverged_minimisations in summary.json",
+            sim.unconverged
+        );
+    }
     if !args.quiet {
         if let Some(s) = &summary {
             eprintln!(

@@ -47,6 +47,9 @@ pub struct Summary {
     pub damped_rows: usize,
     /// Their damping gamma.
     pub gamma: f64,
+    /// Energy minimisations of the quasi-static solver that ended before
+    /// their force tolerance (a floppy network); 0 with MD.
+    pub unconverged_minimisations: usize,
     /// Breaking rule ("all" or "lammps").
     pub breaking: crate::breaking::BreakRule,
     /// Stress convention of sigma_max and stiffness.
@@ -82,6 +85,7 @@ impl Summary {
             damped_columns: sim.config.lattice.damped_columns,
             damped_rows: sim.config.lattice.damped_rows,
             gamma: sim.config.dynamics.gamma,
+            unconverged_minimisations: sim.unconverged,
             breaking: sim.config.dynamics.breaking,
             stress_convention: "sum of top and bottom reactions per unit length",
             atoms: sim.net.present_atoms(),
