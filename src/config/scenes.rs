@@ -25,7 +25,7 @@ pub const SCENES: [(&str, &str); 7] = [
     ),
     (
         "paper-cold",
-        "Table 1, c = 0.3, N = 1e6 (paper: T* = 8); measured T* PENDING_COLD over the first strain steps (docs/protocol.md)",
+        "Table 1, c = 0.3, N = 1e6 (paper: T* = 8); measured T* 8.6, 12.9 over the first strain steps, rising (docs/protocol.md)",
     ),
     (
         "paper-intact",
@@ -33,7 +33,7 @@ pub const SCENES: [(&str, &str); 7] = [
     ),
     (
         "paper-intact-cold",
-        "Table 1, c = 0, N = 1e6 (paper: T* = 8); measured T* PENDING_INTACT_COLD over the first strain steps (docs/protocol.md)",
+        "Table 1, c = 0, N = 1e6 (paper: T* = 8); measured T* 8.96 after the first strain step (docs/protocol.md)",
     ),
 ];
 
