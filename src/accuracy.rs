@@ -279,6 +279,9 @@ pub fn report() -> Result<Report> {
         c.strain.increment = 0.000725;
         c.strain.steps_between = n;
         c.strain.max_strain = 10.0 * 0.000725;
+        // T* averaged over the last tenth of each interval, as this table was
+        // first measured (the default window is half the interval now).
+        c.strain.ke_window = 0.1;
         c.dynamics.threads = 1;
         let (rows, _, _) = run(&c);
         let t = rows.iter().skip(2).map(|r| r.t_star_mean).sum::<f64>() / (rows.len() - 2) as f64;
