@@ -157,11 +157,12 @@ impl StudyRun {
         (m, var.sqrt() / m)
     }
 
-    /// Ratio of the last T* to the second: 1 when flat, above when it grows.
+    /// Ratio of the last T* to the second: 1 when flat, above when it grows;
+    /// NaN with fewer than three strain steps (nothing to compare).
     pub fn growth(&self) -> f64 {
         let t = self.t_star();
         match (t.get(1), t.last()) {
-            (Some(a), Some(b)) => b / a,
+            (Some(a), Some(b)) if t.len() >= 3 => b / a,
             _ => f64::NAN,
         }
     }
@@ -302,13 +303,7 @@ pub fn write_energy_map(sim_net: &crate::lattice::Network, ke: &[f64], path: &Pa
             buf[px..px + 3].copy_from_slice(&rgb);
         }
     }
-    let file = std::fs::File::create(path).map_err(|e| Error::io(path, e))?;
-    let mut enc = png::Encoder::new(std::io::BufWriter::new(file), w, h);
-    enc.set_color(png::ColorType::Rgb);
-    enc.set_depth(png::BitDepth::Eight);
-    let bad = |e: png::EncodingError| Error::io(path, std::io::Error::other(e.to_string()));
-    enc.write_header().map_err(bad)?.write_image_data(&buf).map_err(bad)?;
-    Ok(())
+    crate::plot::write_rgb(path, w, h, &buf)
 }
 
 /// A dark-blue to yellow scale for t in [0, 1].

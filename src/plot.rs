@@ -140,11 +140,16 @@ pub fn write_png(fig: &Figure, path: &Path, width: u32, height: u32) -> Result<(
             .map_err(|e| draw_err(path, e))?;
         root.present().map_err(|e| draw_err(path, e))?;
     }
+    write_rgb(path, width, height, &buf)
+}
+
+/// Writes `rgb` (8-bit RGB, row by row from the top) as a `width` x `height` PNG.
+pub fn write_rgb(path: &Path, width: u32, height: u32, rgb: &[u8]) -> Result<()> {
     let file = std::fs::File::create(path).map_err(|e| Error::io(path, e))?;
     let mut enc = png::Encoder::new(std::io::BufWriter::new(file), width, height);
     enc.set_color(png::ColorType::Rgb);
     enc.set_depth(png::BitDepth::Eight);
     let mut w = enc.write_header().map_err(|e| draw_err(path, e))?;
-    w.write_image_data(&buf).map_err(|e| draw_err(path, e))?;
+    w.write_image_data(rgb).map_err(|e| draw_err(path, e))?;
     Ok(())
 }

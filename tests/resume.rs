@@ -72,6 +72,23 @@ fn a_run_paused_and_resumed_from_its_checkpoint_file_is_bit_identical() {
     }
 }
 
+/// `fracnet run -q --config TOML --out OUT`, to be started.
+fn run_config(toml: &Path, out: &Path) -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_fracnet"));
+    c.args(["run", "-q", "--config"]).arg(toml).arg("--out").arg(out);
+    c
+}
+
+/// `fracnet run -q --resume DIR`, run to its end; asserts that it succeeded.
+fn resume_to_end(dir: &Path) {
+    let o = Command::new(env!("CARGO_BIN_EXE_fracnet"))
+        .args(["run", "-q", "--resume"])
+        .arg(dir)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
 fn read(p: &Path) -> String {
     std::fs::read_to_string(p).unwrap()
 }
@@ -94,21 +111,9 @@ fn a_run_killed_with_sigkill_resumes_to_the_same_files() {
     let toml = tmp.path().join("scene.toml");
     std::fs::write(&toml, cfg.to_toml()).unwrap();
     let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
-    let status = Command::new(fracnet)
-        .args(["run", "-q", "--config"])
-        .arg(&toml)
-        .arg("--out")
-        .arg(&a)
-        .status()
-        .unwrap();
+    let status = run_config(&toml, &a).status().unwrap();
     assert!(status.success());
-    let mut child = Command::new(fracnet)
-        .args(["run", "-q", "--config"])
-        .arg(&toml)
-        .arg("--out")
-        .arg(&b)
-        .spawn()
-        .unwrap();
+    let mut child = run_config(&toml, &b).spawn().unwrap();
     // Kill it once it has written a row and a checkpoint after it.
     let t = std::time::Instant::now();
     loop {
@@ -126,12 +131,7 @@ fn a_run_killed_with_sigkill_resumes_to_the_same_files() {
     child.kill().unwrap(); // SIGKILL
     child.wait().unwrap();
     assert!(!b.join("summary.json").exists(), "killed before the end");
-    let o = Command::new(fracnet)
-        .args(["run", "-q", "--resume"])
-        .arg(&b)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    resume_to_end(&b);
     assert_eq!(steps_without_clock(&a), steps_without_clock(&b));
     assert_eq!(read(&a.join("breaks.csv")), read(&b.join("breaks.csv")));
     assert_eq!(
@@ -155,7 +155,6 @@ fn a_run_killed_with_sigkill_resumes_to_the_same_files() {
 
 #[test]
 fn sigterm_writes_a_checkpoint_and_names_the_resume_command() {
-    let fracnet = env!("CARGO_BIN_EXE_fracnet");
     let tmp = tempfile::tempdir().unwrap();
     let mut cfg = config(1);
     cfg.output.checkpoint_every = 0;
@@ -163,11 +162,7 @@ fn sigterm_writes_a_checkpoint_and_names_the_resume_command() {
     let toml = tmp.path().join("scene.toml");
     std::fs::write(&toml, cfg.to_toml()).unwrap();
     let b = tmp.path().join("b");
-    let child = Command::new(fracnet)
-        .args(["run", "-q", "--config"])
-        .arg(&toml)
-        .arg("--out")
-        .arg(&b)
+    let child = run_config(&toml, &b)
         .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
@@ -186,11 +181,6 @@ fn sigterm_writes_a_checkpoint_and_names_the_resume_command() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("fracnet run --resume"), "{err}");
     assert!(checkpoint::path(&b).is_file());
-    let o = Command::new(fracnet)
-        .args(["run", "-q", "--resume"])
-        .arg(&b)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    resume_to_end(&b);
     assert!(b.join("summary.json").is_file());
 }

@@ -93,10 +93,8 @@ pub fn run(mut a: CalibrateArgs) -> Result<ExitCode> {
                 })?;
                 let net = fracnet::simulation::build_network(&cfg)?;
                 calibration::write_energy_map(&net, &ke, &runs_dir.join(format!("{}-energy.png", cfg.name)))?;
-                write_atomic(
-                    &file,
-                    &serde_json::to_string_pretty(&(cfg.to_toml(), &run)).expect("a run serialises"),
-                )?;
+                let text = serde_json::to_string_pretty(&(cfg.to_toml(), &run)).expect("a run serialises");
+                fracnet::output::state::write_atomic(&file, text.as_bytes())?;
                 runs.push(run);
             }
         }
@@ -113,13 +111,6 @@ fn reuse(file: &Path, cfg: &fracnet::config::Config) -> Option<StudyRun> {
     let (toml, run): (String, StudyRun) = serde_json::from_str(&text).ok()?;
     let stored = fracnet::config::Config::from_toml(&toml, &file.display().to_string()).ok()?;
     (stored == *cfg).then_some(run)
-}
-
-fn write_atomic(path: &Path, text: &str) -> Result<()> {
-    let tmp = path.with_extension("tmp");
-    std::fs::write(&tmp, text).with_context(|| format!("cannot write {}", tmp.display()))?;
-    std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))?;
-    Ok(())
 }
 
 fn write_report(out: &Path, runs: &[StudyRun], cands: &[&calibration::Candidate]) -> Result<()> {
