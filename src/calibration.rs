@@ -357,8 +357,10 @@ pub fn table(runs: &[StudyRun]) -> String {
 }
 
 /// How far a run is from the paper: |ln(steady T* / paper T*)| plus
-/// |ln(growth)| (0 for the paper's flat T* at its value).
+/// |ln(growth)| (0 for the paper's flat T* at its value); runs too short for
+/// a growth are judged on the level alone.
 pub fn distance_from_paper(r: &StudyRun) -> f64 {
     let (m, _) = r.steady_t_star();
-    (m / paper_t_star(r.steps_between)).ln().abs() + r.growth().ln().abs()
+    let g = r.growth();
+    (m / paper_t_star(r.steps_between)).ln().abs() + if g.is_nan() { 0.0 } else { g.ln().abs() }
 }
