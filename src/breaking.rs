@@ -12,6 +12,7 @@
 //!
 //! Breaking is irreversible: a broken bond is never a candidate again.
 
+use crate::bond::Harmonic;
 use crate::lattice::{BondState, Network};
 use serde::{Deserialize, Serialize};
 
@@ -42,19 +43,24 @@ pub struct Scratch {
 }
 
 /// Chooses which candidates break under `rule`, marks them
-/// [`BondState::Broken`] in `net` and returns their ids in increasing order.
+/// [`BondState::Broken`] in `net` and returns them in increasing id order.
 ///
 /// `candidates` may come in any order; they are sorted by bond id first, so
 /// the result does not depend on how the kernel found them.
-pub fn select(net: &mut Network, candidates: &mut Vec<Candidate>, rule: BreakRule, scratch: &mut Scratch) -> Vec<u32> {
+pub fn select(
+    net: &mut Network,
+    candidates: &mut Vec<Candidate>,
+    rule: BreakRule,
+    scratch: &mut Scratch,
+) -> Vec<Candidate> {
     if candidates.is_empty() {
         return Vec::new();
     }
     candidates.sort_unstable_by_key(|c| c.bond);
     // A kernel may find a bond twice (threads recompute the bonds at strip edges).
     candidates.dedup_by_key(|c| c.bond);
-    let broken: Vec<u32> = match rule {
-        BreakRule::All => candidates.iter().map(|c| c.bond).collect(),
+    let broken: Vec<Candidate> = match rule {
+        BreakRule::All => candidates.clone(),
         BreakRule::Lammps => {
             let n = net.atoms();
             if scratch.best_r2.len() != n {
@@ -73,8 +79,9 @@ pub fn select(net: &mut Network, candidates: &mut Vec<Candidate>, rule: BreakRul
             }
             let chosen = candidates
                 .iter()
-                .map(|c| c.bond)
-                .filter(|&b| {
+                .copied()
+                .filter(|c| {
+                    let b = c.bond;
                     let (i, j) = (net.bond_i[b as usize] as usize, net.bond_j[b as usize] as usize);
                     scratch.best_bond[i] == b && scratch.best_bond[j] == b
                 })
@@ -88,9 +95,19 @@ pub fn select(net: &mut Network, candidates: &mut Vec<Candidate>, rule: BreakRul
             chosen
         }
     };
-    for &b in &broken {
-        net.bond_state[b as usize] = BondState::Broken;
+    for c in &broken {
+        net.bond_state[c.bond as usize] = BondState::Broken;
     }
     candidates.clear();
     broken
+}
+
+/// Ids of the `broken` bonds and the elastic energy they held at their
+/// check (the energy a break takes out of the network).
+pub fn ids_and_energy(net: &Network, broken: &[Candidate], spring: &Harmonic) -> (Vec<u32>, f64) {
+    let energy = broken
+        .iter()
+        .map(|c| spring.energy(c.r2.sqrt(), net.rest_length[c.bond as usize]))
+        .sum();
+    (broken.iter().map(|c| c.bond).collect(), energy)
 }

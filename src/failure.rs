@@ -94,8 +94,10 @@ impl StopReason {
 pub struct Outcome {
     /// Strain at the peak of `stress_sum_mean`.
     pub eps_at_sigma_max: f64,
-    /// Peak of `stress_sum_mean` (the time-averaged stress).
-    pub sigma_max: f64,
+    /// Peak of `stress_sum_mean` (the time-averaged stress): the strength;
+    /// `None` (JSON `null`) when no row has a positive stress, which is no
+    /// strength to report.
+    pub sigma_max: Option<f64>,
     /// Strain at complete failure (first row with no spanning path or with
     /// the stress fallen to zero, see [`failure_row`]), or the last strain
     /// reached if the sample never failed.
@@ -127,6 +129,13 @@ pub struct Outcome {
     pub t_star_window_mean: f64,
     /// Bonds broken at the end.
     pub broken_bonds: usize,
+    /// The network carries (almost) no load: its initial stiffness is not
+    /// positive, or the fitted stiffness is within two standard errors of
+    /// zero (a porosity past rigidity percolation, c_r = 0.3398, on a large
+    /// lattice). Its sigma_max is the residue of a finite sample, not a
+    /// strength.
+    #[serde(default)]
+    pub floppy: bool,
 }
 
 fn mean_std(v: impl Iterator<Item = f64> + Clone) -> (f64, f64) {
@@ -194,9 +203,11 @@ pub fn outcome(rows: &[Row], range: FitRange, stop_fraction: f64, max_strain: f6
     let fit = fit_line(&xs, &ys);
     let (t_mean, t_std) = mean_std(rows.iter().map(|r| r.t_star));
     let (tw_mean, _) = mean_std(rows.iter().map(|r| r.t_star_mean));
+    let initial_stiffness = first.stress_sum_mean / first.strain;
+    let floppy = !(initial_stiffness > 0.0) || fit.is_some_and(|f| !(f.slope > 2.0 * f.slope_stderr));
     Some(Outcome {
         eps_at_sigma_max: peak.strain,
-        sigma_max: peak.stress_sum_mean,
+        sigma_max: (peak.stress_sum_mean > 0.0).then_some(peak.stress_sum_mean),
         eps_max: broken.unwrap_or(last).strain,
         failed: broken.is_some(),
         stop_reason,
@@ -208,11 +219,12 @@ pub fn outcome(rows: &[Row], range: FitRange, stop_fraction: f64, max_strain: f6
             xs.last().copied().unwrap_or(f64::NAN),
         ],
         fit_points: xs.len(),
-        initial_stiffness: first.stress_sum_mean / first.strain,
+        initial_stiffness,
         t_star_mean: t_mean,
         t_star_std: t_std,
         t_star_window_mean: tw_mean,
         broken_bonds: last.broken_total,
+        floppy,
     })
 }
 
@@ -249,7 +261,7 @@ mod tests {
             broken_total: broken,
             broken_step: 0,
             connected,
-            wall_seconds: 0.0,
+            ..Default::default()
         }
     }
 
@@ -270,7 +282,7 @@ mod tests {
         let o = outcome(&ringing, range, 0.05, 0.003).unwrap();
         assert_eq!(
             (o.stop_reason, o.sigma_max, o.failed),
-            (StopReason::MaxStrain, 0.020, false)
+            (StopReason::MaxStrain, Some(0.020), false)
         );
         assert_eq!(
             outcome(&ringing, range, 0.05, 0.01).unwrap().stop_reason,
@@ -292,5 +304,32 @@ mod tests {
         );
         // The initial stiffness is the averaged secant of the first row.
         assert_eq!(o.initial_stiffness, 0.01 / 0.001);
+        assert!(!o.floppy);
+    }
+
+    #[test]
+    fn a_network_that_carries_no_load_is_floppy_and_has_no_strength() {
+        let range = FitRange {
+            start: 0.0,
+            end: None,
+            fraction_of_peak: 1.0,
+        };
+        // Stress noise about zero, all of it negative: no sigma_max.
+        let slack = [
+            row(1, -0.001, -0.0010, 0, true),
+            row(2, -0.002, -0.0005, 0, true),
+            row(3, -0.001, -0.0020, 0, true),
+        ];
+        let o = outcome(&slack, range, 0.05, 0.003).unwrap();
+        assert_eq!((o.sigma_max, o.floppy), (None, true));
+        // Positive but flat within its scatter: floppy, the peak kept as the residue.
+        let flat = [
+            row(1, 0.001, 0.0010, 0, true),
+            row(2, 0.001, 0.0002, 0, true),
+            row(3, 0.001, 0.0011, 0, true),
+            row(4, 0.001, 0.0003, 0, true),
+        ];
+        let o = outcome(&flat, range, 0.05, 0.004).unwrap();
+        assert_eq!((o.sigma_max, o.floppy), (Some(0.0011), true));
     }
 }

@@ -14,6 +14,16 @@
 //! * Kinetic energy: `E = sum 0.5 m v^2` from the full-step velocities at the
 //!   integer time step, as LAMMPS `compute ke` reports it.
 //! * Temperature: `T* = E / eps_c`, eps_c = 0.5 alpha (d* - 1)^2.
+//! * Energy ledger, from the start of the run: the clamps' work
+//!   (`work_clamps`) goes into elastic and kinetic energy or is taken out by
+//!   the damping, the thermostat and the bonds that break (their elastic
+//!   energy at the check that broke them): `energy_balance = E_0 +
+//!   work_clamps - lost_damping - lost_thermostat - lost_breaking -
+//!   energy_elastic - energy_kinetic` is zero up to the leap-frog's energy
+//!   error, O(dt^2) (`tests/energy_ledger.rs` states the bounds measured).
+//!   A jump of the clamps does the work of the elastic energy it adds; a ramp
+//!   `-f . dx` each step (`f` the spring force on a clamp atom). Under the
+//!   quasi-static solver the balance is what the minimiser took out.
 
 use crate::lattice::{role, Network};
 use serde::{Deserialize, Serialize};
@@ -54,6 +64,28 @@ pub struct Row {
     pub broken_step: usize,
     /// Whether an intact path still joins the clamps.
     pub connected: bool,
+    // The energy ledger (see the module doc), from the start of the run.
+    /// Work done on the network by the clamps.
+    #[serde(default)]
+    pub work_clamps: f64,
+    /// Elastic energy of the intact bonds now.
+    #[serde(default)]
+    pub energy_elastic: f64,
+    /// Kinetic energy now (as `kinetic_energy`).
+    #[serde(default)]
+    pub energy_kinetic: f64,
+    /// Energy removed by the damping of the border atoms.
+    #[serde(default)]
+    pub lost_damping: f64,
+    /// Energy removed by the thermostat (negative when it heated).
+    #[serde(default)]
+    pub lost_thermostat: f64,
+    /// Elastic energy the broken bonds held.
+    #[serde(default)]
+    pub lost_breaking: f64,
+    /// What the other terms leave unexplained.
+    #[serde(default)]
+    pub energy_balance: f64,
     /// Wall-clock seconds since the start of the run.
     pub wall_seconds: f64,
 }

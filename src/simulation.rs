@@ -15,7 +15,7 @@
 use crate::config::{Config, KernelChoice, Solver};
 use crate::error::{Error, Result};
 use crate::failure::{self, FitRange, Outcome};
-use crate::integrate::{self, bond_list::BondListKernel, Dynamics, Kernel, Langevin, Sample, State};
+use crate::integrate::{self, bond_list::BondListKernel, Dynamics, EnergyFlows, Kernel, Langevin, Sample, State};
 use crate::lattice::{notch, porosity, role, Network, Triangular};
 use crate::measure::{self, Row};
 use crate::{bond::Harmonic, connectivity, protocol, units};
@@ -161,6 +161,9 @@ pub struct Interval {
     pub sum: Sample,
     /// How many samples that sum holds.
     pub count: usize,
+    /// Energy exchanged since the strain increase (its jump included).
+    #[serde(default)]
+    pub flows: EnergyFlows,
 }
 
 /// Where a run stands, besides its bond states and [`State`] (a checkpoint).
@@ -187,6 +190,9 @@ pub struct Progress {
     /// Unconverged energy minimisations so far.
     #[serde(default)]
     pub unconverged: usize,
+    /// Energy exchanged up to the last measurement.
+    #[serde(default)]
+    pub flows: EnergyFlows,
 }
 
 /// A strain test in progress.
@@ -215,6 +221,10 @@ pub struct Simulation {
     interval: Option<Interval>,
     /// Energy minimisations (quasi-static solver) that stopped before the force tolerance.
     pub unconverged: usize,
+    /// Energy exchanged up to the last measurement (the ledger's terms).
+    flows: EnergyFlows,
+    /// Elastic plus kinetic energy at the start.
+    energy_start: f64,
     started: Instant,
 }
 
@@ -255,10 +265,18 @@ impl Simulation {
         check_loading(cfg, &net)?;
         let mobile = net.flags.iter().filter(|&&f| f & role::FROZEN == 0).count();
         let n = net.atoms();
+        let state = State::at_rest(n);
+        let energy_start = integrate::potential_energy(
+            &net,
+            &state,
+            &Harmonic {
+                alpha: cfg.dynamics.alpha,
+            },
+        );
         Ok(Simulation {
             dynamics: dynamics(cfg, mobile),
             config: cfg.clone(),
-            state: State::at_rest(n),
+            state,
             weights: protocol::strain_weights(&net),
             kernel,
             fx: vec![0.0; n],
@@ -271,6 +289,8 @@ impl Simulation {
             rows: Vec::new(),
             interval: None,
             unconverged: 0,
+            flows: EnergyFlows::default(),
+            energy_start,
             started: Instant::now(),
             net,
         })
@@ -317,13 +337,21 @@ impl Simulation {
 
     /// Runs `n` MD steps; `kick_first` gives the first one a half kick (the
     /// velocities are then full-step ones). The samples at the integer steps
-    /// k >= `sample_from` are added to (`sum`, `count`) in step order.
-    /// Returns the bonds broken.
-    fn advance(&mut self, n: u64, kick_first: bool, sample_from: u64, sum: &mut Sample, count: &mut usize) -> usize {
+    /// k >= `sample_from` are added to (`sum`, `count`) in step order, the
+    /// energy exchanged to `flows`. Returns the bonds broken.
+    fn advance(
+        &mut self,
+        n: u64,
+        kick_first: bool,
+        sample_from: u64,
+        (sum, count): (&mut Sample, &mut usize),
+        flows: &mut EnergyFlows,
+    ) -> usize {
         let mut a = integrate::Advance {
             breaks: Vec::new(),
             sample_sum: *sum,
             samples: *count,
+            flows: *flows,
         };
         self.kernel.advance(
             &mut self.net,
@@ -334,7 +362,7 @@ impl Simulation {
             sample_from,
             &mut a,
         );
-        (*sum, *count) = (a.sample_sum, a.samples);
+        (*sum, *count, *flows) = (a.sample_sum, a.samples, a.flows);
         for &(md_step, bond) in &a.breaks {
             self.breaks.push(BreakEvent {
                 bond,
@@ -347,14 +375,14 @@ impl Simulation {
 
     /// The static limit of a strain step: relax to the energy minimum, break
     /// the bonds over threshold (by the breaking rule), relax again, until
-    /// none is over threshold. Returns the bonds broken.
-    fn relax_and_break(&mut self) -> usize {
+    /// none is over threshold. Returns the bonds broken and the energy they held.
+    fn relax_and_break(&mut self) -> (usize, f64) {
         let fire = crate::quasistatic::Fire {
             force_tol: 1e-9,
             ..Default::default()
         };
         let lim2 = self.dynamics.break_length * self.dynamics.break_length;
-        let mut broken = 0;
+        let (mut broken, mut energy) = (0, 0.0);
         loop {
             let r = crate::quasistatic::relax(&self.net, &mut self.state, &self.dynamics.spring, &fire);
             if !r.converged {
@@ -371,6 +399,8 @@ impl Simulation {
             if now.is_empty() {
                 break;
             }
+            let (now, e) = crate::breaking::ids_and_energy(&self.net, &now, &self.dynamics.spring);
+            energy += e;
             for &b in &now {
                 self.breaks.push(BreakEvent {
                     bond: b,
@@ -381,26 +411,27 @@ impl Simulation {
             broken += now.len();
             self.kernel.sync_bonds(&self.net);
         }
-        broken
+        (broken, energy)
     }
 
     /// The breaking check of the current positions, if the kernel left it to
-    /// the next step; returns how many bonds broke.
-    fn pending_check(&mut self) -> usize {
-        let broken = self.kernel.check_pending(&mut self.net, &self.state, &self.dynamics);
-        for &b in &broken {
+    /// the next step; returns how many bonds broke and the energy they held.
+    fn pending_check(&mut self) -> (usize, f64) {
+        let report = self.kernel.check_pending(&mut self.net, &self.state, &self.dynamics);
+        for &b in &report.broken {
             self.breaks.push(BreakEvent {
                 bond: b,
                 md_step: self.state.step,
                 strain: self.strain,
             });
         }
-        broken.len()
+        (report.broken.len(), report.flows.breaking)
     }
 
     /// Forces at the current positions, full-step velocities written into the
-    /// state, and the sample of this integer time.
-    fn measure_now(&mut self) -> Sample {
+    /// state, and the sample of this integer time; the half kick's exchanged
+    /// energy is added to `flows`.
+    fn measure_now(&mut self, flows: &mut EnergyFlows) -> Sample {
         integrate::spring_forces(
             &self.net,
             &self.state,
@@ -426,14 +457,22 @@ impl Simulation {
                 continue;
             }
             let (mut fx, mut fy) = (self.fx[a], self.fy[a]);
+            let (mut lx, mut ly) = (0.0, 0.0);
             if let Some(l) = &self.dynamics.langevin {
                 let amp = l.amplitude(dt);
-                fx += -s.vx[a] / l.damp + amp * l.noise(s.step, a, 2);
-                fy += -s.vy[a] / l.damp + amp * l.noise(s.step, a, 3);
+                lx = -s.vx[a] / l.damp + amp * l.noise(s.step, a, 2);
+                ly = -s.vy[a] / l.damp + amp * l.noise(s.step, a, 3);
+                fx += lx;
+                fy += ly;
             }
             let g = integrate::damping_of(f, gamma);
+            let (ox, oy) = (s.vx[a], s.vy[a]);
             s.vx[a] += 0.5 * dt * (fx - g * s.vx[a]);
             s.vy[a] += 0.5 * dt * (fy - g * s.vy[a]);
+            // As in the kernels (see `EnergyFlows`), over this half kick.
+            let (mx, my) = (0.5 * (ox + s.vx[a]), 0.5 * (oy + s.vy[a]));
+            flows.damping += 0.5 * dt * g * (ox * mx + oy * my);
+            flows.thermostat -= 0.5 * dt * (lx * mx + ly * my);
         }
         sample.kinetic_energy = s.kinetic_energy();
         sample
@@ -477,7 +516,8 @@ impl Simulation {
         let w = ((window * n as f64).ceil() as u64).clamp(1, n);
         let first_sampled = n - w + 1;
         if self.config.dynamics.solver == Solver::QuasiStatic {
-            iv.broken = self.relax_and_break();
+            let (broken, energy) = self.relax_and_break();
+            (iv.broken, iv.flows.breaking) = (broken, iv.flows.breaking + energy);
             iv.done = n;
         }
         while iv.done < n {
@@ -505,22 +545,29 @@ impl Simulation {
                 b - a
             };
             if a >= first_sampled {
-                iv.broken += self.advance(b - a, a == 0, sample_from, &mut iv.sum, &mut iv.count);
+                iv.broken += self.advance(b - a, a == 0, sample_from, (&mut iv.sum, &mut iv.count), &mut iv.flows);
             } else {
                 let (mut sum, mut count) = (Sample::default(), 0);
-                iv.broken += self.advance(b - a, a == 0, sample_from, &mut sum, &mut count);
+                iv.broken += self.advance(b - a, a == 0, sample_from, (&mut sum, &mut count), &mut iv.flows);
                 if count > 0 {
                     traced.push((b - 1, sum.kinetic_energy));
                 }
             }
             iv.done = b;
         }
+        let [vb, vt] = self.dynamics.clamp_velocity;
         if self.config.dynamics.solver == Solver::Md {
             self.dynamics.clamp_velocity = [0.0, 0.0];
-            iv.broken += self.pending_check();
+            let (broken, energy) = self.pending_check();
+            iv.broken += broken;
+            iv.flows.breaking += energy;
         }
         let (broken, sum, count) = (iv.broken, iv.sum, iv.count);
-        let now = self.measure_now();
+        let now = self.measure_now(&mut iv.flows);
+        // The ramp's last half step of the trapezoid rule (see `EnergyFlows::clamp_work`).
+        iv.flows.clamp_work -= (now.bottom_force * vb + now.top_force * vt) * 0.5 * self.dynamics.dt;
+        self.flows += iv.flows;
+
         self.connected = connectivity::spans(&self.net);
         self.broken_total += broken;
         let eps_c = self.breaking_energy();
@@ -547,7 +594,9 @@ impl Simulation {
             broken_step: broken,
             connected: self.connected,
             wall_seconds: self.started.elapsed().as_secs_f64(),
+            ..Default::default()
         };
+        let row = self.with_ledger(row);
         let bad = [
             ("the kinetic energy", row.kinetic_energy),
             ("the window-averaged kinetic energy", row.kinetic_energy_mean),
@@ -566,6 +615,28 @@ impl Simulation {
         Ok(Some(row))
     }
 
+    /// `row` with the energy ledger now (its kinetic energy just measured).
+    fn with_ledger(&self, row: Row) -> Row {
+        let f = &self.flows;
+        let elastic = integrate::potential_energy(&self.net, &self.state, &self.dynamics.spring);
+        let kinetic = row.kinetic_energy;
+        Row {
+            work_clamps: f.clamp_work,
+            energy_elastic: elastic,
+            energy_kinetic: kinetic,
+            lost_damping: f.damping,
+            lost_thermostat: f.thermostat,
+            lost_breaking: f.breaking,
+            energy_balance: self.energy_start + f.clamp_work
+                - f.damping
+                - f.thermostat
+                - f.breaking
+                - elastic
+                - kinetic,
+            ..row
+        }
+    }
+
     /// Increases the strain (or starts the clamp ramp) for the next strain step.
     fn begin_interval(&mut self) -> Interval {
         let cfg = &self.config.strain;
@@ -579,7 +650,12 @@ impl Simulation {
                 protocol::StrainMode::Top => [0.0, dy],
                 _ => [-0.5 * dy, 0.5 * dy],
             };
-        } else {
+        }
+        let mut iv = Interval::default();
+        if !self.config.strain.ramp {
+            // The jump's work: the elastic energy it adds (the velocities stay).
+            let spring = &self.dynamics.spring;
+            let before = integrate::potential_energy(&self.net, &self.state, spring);
             protocol::apply_strain(
                 &self.net,
                 &mut self.state,
@@ -587,9 +663,10 @@ impl Simulation {
                 new_strain - self.strain,
                 &self.weights,
             );
+            iv.flows.clamp_work = integrate::potential_energy(&self.net, &self.state, spring) - before;
         }
         self.strain = new_strain;
-        Interval::default()
+        iv
     }
 
     /// Everything besides the network's bond states and the [`State`] that
@@ -606,6 +683,7 @@ impl Simulation {
             clamp_velocity: self.dynamics.clamp_velocity,
             elapsed_seconds: self.elapsed_seconds(),
             unconverged: self.unconverged,
+            flows: self.flows,
         }
     }
 
@@ -642,6 +720,7 @@ impl Simulation {
         self.interval = progress.interval;
         self.dynamics.clamp_velocity = progress.clamp_velocity;
         self.unconverged = progress.unconverged;
+        self.flows = progress.flows;
         self.started = Instant::now() - std::time::Duration::from_secs_f64(progress.elapsed_seconds.max(0.0));
         Ok(())
     }
@@ -674,6 +753,12 @@ impl Simulation {
     /// timings (a first step right after a measurement takes the full-step
     /// velocities for half-step ones, which a timing does not mind).
     pub fn advance_plain(&mut self, n: u64) {
-        self.advance(n, false, n, &mut Sample::default(), &mut 0);
+        self.advance(
+            n,
+            false,
+            n,
+            (&mut Sample::default(), &mut 0),
+            &mut EnergyFlows::default(),
+        );
     }
 }

@@ -141,7 +141,10 @@ fn lammps_rule_prefers_the_longest_candidate() {
         Candidate { bond: 1, r2: 1.5 },
         Candidate { bond: 2, r2: 1.4 },
     ];
-    let broken = select(&mut net, &mut c, BreakRule::Lammps, &mut Scratch::default());
+    let broken: Vec<u32> = select(&mut net, &mut c, BreakRule::Lammps, &mut Scratch::default())
+        .iter()
+        .map(|c| c.bond)
+        .collect();
     // Atom 1 and atom 2 both pick bond 1 (longest); atom 3's only bond 2 is
     // not picked by atom 2, atom 0's bond 0 not by atom 1.
     assert_eq!(broken, vec![1]);

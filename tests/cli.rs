@@ -275,3 +275,58 @@ fn analyze_reads_profiles_contours_and_run_directories() {
         assert!(tmp.path().join("r/analysis").join(f).is_file(), "{f}");
     }
 }
+
+/// A small run that fails in a few seconds.
+const TINY: [&str; 10] = [
+    "--set",
+    "lattice.nx=32",
+    "--set",
+    "lattice.ny=16",
+    "--set",
+    "lattice.notch=4",
+    "--set",
+    "strain.steps_between=500",
+    "--set",
+    "strain.max_strain=0.006",
+];
+
+#[cfg(target_os = "linux")]
+#[test]
+fn a_full_disk_is_a_clear_error_that_keeps_what_was_written() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("r");
+    std::fs::create_dir(&dir).unwrap();
+    // The summary's temporary file lands on /dev/full: every write to it
+    // fails with "no space left on device", as on a full disk.
+    std::os::unix::fs::symlink("/dev/full", dir.join(".summary.json.tmp")).unwrap();
+    let mut args = vec!["run", "quick", "--out", "r", "--force", "--quiet"];
+    args.extend(TINY);
+    let o = fracnet(tmp.path(), &args);
+    let err = stderr(&o);
+    assert!(!o.status.success());
+    assert_eq!(err.trim().lines().count(), 1, "one line: {err}");
+    assert!(
+        err.contains(".summary.json.tmp") && err.to_lowercase().contains("no space"),
+        "{err}"
+    );
+    // What was written stays: every strain step's row, and the checkpoint
+    // to go on from.
+    let steps = std::fs::read_to_string(dir.join("steps.csv")).unwrap();
+    assert_eq!(steps.lines().count(), 1 + 4, "{steps}");
+    assert!(dir.join("checkpoint.state").is_file());
+    assert!(!dir.join("summary.json").exists());
+}
+
+#[cfg(target_os = "linux")]
+#[test]
+fn an_unwritable_directory_is_a_clear_error() {
+    let tmp = tempfile::tempdir().unwrap();
+    // Not even root creates directories in /proc.
+    let mut args = vec!["run", "quick", "--out", "/proc/fracnet-run", "--quiet"];
+    args.extend(TINY);
+    let o = fracnet(tmp.path(), &args);
+    let err = stderr(&o);
+    assert!(!o.status.success());
+    assert_eq!(err.trim().lines().count(), 1, "one line: {err}");
+    assert!(err.contains("/proc/fracnet-run"), "{err}");
+}

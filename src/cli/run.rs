@@ -67,6 +67,13 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
                 None => output::fresh_path(&PathBuf::from("runs").join(&cfg.name)),
             };
             let sim = Simulation::new(&cfg)?;
+            let c_r = fracnet::lattice::porosity::RIGIDITY_THRESHOLD;
+            if sim.net.lattice.is_some() && cfg.lattice.porosity >= c_r {
+                eprintln!(
+                    "fracnet: note: porosity {} is past rigidity percolation (c_r = {c_r}): a large network is floppy, and this one's stiffness and strength are finite-size residues",
+                    cfg.lattice.porosity
+                );
+            }
             let dir = RunDir::create(&out, args.force, &cfg.to_toml())?;
             (sim, dir)
         }
@@ -166,16 +173,34 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
                 wall,
                 s.kernel
             );
+            let strength = match s.outcome.sigma_max {
+                Some(v) => format!("sigma_max {v:.5} at eps {:.5}", s.outcome.eps_at_sigma_max),
+                None => "no positive stress: no strength".to_string(),
+            };
             eprintln!(
-                "sigma_max {:.5} at eps {:.5}; eps_max {:.5} ({}); stiffness {:.4}; T* {:.2} +- {:.2}; broken bonds {}",
-                s.outcome.sigma_max,
-                s.outcome.eps_at_sigma_max,
+                "{strength}; eps_max {:.5} ({}); stiffness {:.4}; T* {:.2} +- {:.2}; broken bonds {}",
                 s.outcome.eps_max,
                 s.outcome.stop_reason.name(),
                 s.outcome.stiffness,
                 s.outcome.t_star_mean,
                 s.outcome.t_star_std,
                 s.outcome.broken_bonds
+            );
+            if s.outcome.floppy {
+                eprintln!("fracnet: note: the network is floppy (stiffness within two standard errors of zero, or an initial stiffness <= 0): sigma_max is no strength");
+            }
+        }
+        if let Some(r) = sim.rows.last().filter(|r| r.work_clamps > 0.0) {
+            let pc = |x: f64| 100.0 * x / r.work_clamps;
+            eprintln!(
+                "energy: the clamps did {:.4e}; now elastic {:.1}%, kinetic {:.1}%; taken out by damping {:.1}%, thermostat {:.1}%, broken bonds {:.1}%; unbalanced {:.1e}%",
+                r.work_clamps,
+                pc(r.energy_elastic),
+                pc(r.energy_kinetic),
+                pc(r.lost_damping),
+                pc(r.lost_thermostat),
+                pc(r.lost_breaking),
+                pc(r.energy_balance)
             );
         }
     }

@@ -2,7 +2,7 @@
 //! from LAMMPS data files). Three plain passes per step: forces, kick and
 //! drift, breaking check.
 
-use super::{damping_of, spring_forces, Dynamics, Kernel, Sample, State, StepReport};
+use super::{damping_of, spring_forces, Dynamics, EnergyFlows, Kernel, Sample, State, StepReport};
 use crate::breaking::{self, Candidate};
 use crate::lattice::{role, Network};
 
@@ -32,24 +32,45 @@ impl Kernel for BondListKernel {
         spring_forces(net, s, &d.spring, &mut self.fx, &mut self.fy);
         let dt = d.dt;
         let mut ke = 0.0;
+        let mut flows = EnergyFlows::default();
         let amp = d.langevin.map(|l| l.amplitude(dt)).unwrap_or(0.0);
         for a in 0..net.atoms() {
             let flags = net.flags[a];
             if flags & role::FROZEN != 0 {
-                if flags & role::CLAMP_BOTTOM != 0 {
-                    s.uy[a] += dt * d.clamp_velocity[0];
+                let v = if flags & role::CLAMP_BOTTOM != 0 {
+                    d.clamp_velocity[0]
                 } else if flags & role::CLAMP_TOP != 0 {
-                    s.uy[a] += dt * d.clamp_velocity[1];
+                    d.clamp_velocity[1]
+                } else {
+                    0.0
+                };
+                if v != 0.0 {
+                    // The trapezoid rule over the ramp: the first step (a half kick) weighs half.
+                    flows.clamp_work -= self.fy[a] * v * kick;
+                    s.uy[a] += dt * v;
                 }
                 continue;
             }
             let (mut fx, mut fy) = (self.fx[a], self.fy[a]);
-            if let Some(l) = &d.langevin {
-                fx += -s.vx[a] / l.damp + amp * l.noise(s.step, a, 0);
-                fy += -s.vy[a] / l.damp + amp * l.noise(s.step, a, 1);
-            }
-            let g = damping_of(flags, d.gamma);
             let (vx, vy) = (s.vx[a], s.vy[a]);
+            let g = damping_of(flags, d.gamma);
+            // The mean of the old and new half-step velocities, for the
+            // exchanged energies (see `EnergyFlows`).
+            let mean = |fx: f64, fy: f64| (vx + 0.5 * kick * (fx - g * vx), vy + 0.5 * kick * (fy - g * vy));
+            if let Some(l) = &d.langevin {
+                let (lx, ly) = (
+                    -vx / l.damp + amp * l.noise(s.step, a, 0),
+                    -vy / l.damp + amp * l.noise(s.step, a, 1),
+                );
+                fx += lx;
+                fy += ly;
+                let (mx, my) = mean(fx, fy);
+                flows.thermostat -= kick * (lx * mx + ly * my);
+            }
+            if g != 0.0 {
+                let (mx, my) = mean(fx, fy);
+                flows.damping += kick * g * (vx * mx + vy * my);
+            }
             if want_sample {
                 let (wx, wy) = (vx + 0.5 * dt * (fx - g * vx), vy + 0.5 * dt * (fy - g * vy));
                 ke += wx * wx + wy * wy;
@@ -71,7 +92,9 @@ impl Kernel for BondListKernel {
         s.step += 1;
         super::over_threshold(net, s, d.break_length * d.break_length, &mut self.candidates);
         let broken = breaking::select(net, &mut self.candidates, d.rule, &mut self.scratch);
-        StepReport { broken, sample }
+        let (broken, energy) = breaking::ids_and_energy(net, &broken, &d.spring);
+        flows.breaking = energy;
+        StepReport { broken, sample, flows }
     }
 
     fn sync_bonds(&mut self, _net: &Network) {}

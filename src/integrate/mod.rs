@@ -156,6 +156,36 @@ impl Sample {
     }
 }
 
+/// Energy that crossed the network's boundary, summed over steps (the terms
+/// of the energy ledger besides the elastic and kinetic energies, see
+/// [`crate::measure::Row`]). Over one step from `v(t - dt/2)` to `v(t + dt/2)`
+/// a force `f` on a mobile atom changes its kinetic energy by exactly
+/// `kick f . (v(t - dt/2) + v(t + dt/2))/2`: the damping and the thermostat
+/// terms are that, for their forces; the clamps' work is `-f . dx` with the
+/// spring force `f` on a clamp atom and its displacement `dx` in the step.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct EnergyFlows {
+    /// Work done on the network by the moving clamps (a ramp: `-f . v kick`
+    /// per step, the last term of the trapezoid rule being the measurement's;
+    /// the jumps of the clamps are accounted by the strain step that makes them).
+    pub clamp_work: f64,
+    /// Energy removed by the damping of the border atoms.
+    pub damping: f64,
+    /// Energy removed by the Langevin thermostat (negative when it heats).
+    pub thermostat: f64,
+    /// Elastic energy the broken bonds held when they broke.
+    pub breaking: f64,
+}
+
+impl std::ops::AddAssign for EnergyFlows {
+    fn add_assign(&mut self, o: EnergyFlows) {
+        self.clamp_work += o.clamp_work;
+        self.damping += o.damping;
+        self.thermostat += o.thermostat;
+        self.breaking += o.breaking;
+    }
+}
+
 /// What one step did.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct StepReport {
@@ -163,6 +193,9 @@ pub struct StepReport {
     pub broken: Vec<u32>,
     /// The measurements at the integer time the step started from, when asked for.
     pub sample: Option<Sample>,
+    /// The energy the step exchanged (always computed: its cost is the
+    /// border atoms' and, with a thermostat, one product per atom).
+    pub flows: EnergyFlows,
 }
 
 /// What a run of several steps did.
@@ -175,6 +208,8 @@ pub struct Advance {
     pub sample_sum: Sample,
     /// How many samples that sum holds.
     pub samples: usize,
+    /// The energy exchanged, summed in step order.
+    pub flows: EnergyFlows,
 }
 
 impl Advance {
@@ -184,6 +219,7 @@ impl Advance {
             self.sample_sum += e;
             self.samples += 1;
         }
+        self.flows += report.flows;
         self.breaks.extend(report.broken.into_iter().map(|b| (step, b)));
     }
 }
@@ -248,9 +284,10 @@ pub trait Kernel: Send {
 
     /// Runs the breaking check of the current positions if the kernel has
     /// not done it yet (the fused kernel checks at the start of the next
-    /// step under rule `all`); call it before measuring. Returns the broken bonds.
-    fn check_pending(&mut self, _net: &mut Network, _state: &State, _d: &Dynamics) -> Vec<u32> {
-        Vec::new()
+    /// step under rule `all`); call it before measuring. Returns the broken
+    /// bonds (and the energy they held in `flows.breaking`).
+    fn check_pending(&mut self, _net: &mut Network, _state: &State, _d: &Dynamics) -> StepReport {
+        StepReport::default()
     }
 }
 

@@ -11,6 +11,10 @@
 //! triangular lattices at c_p = 0.653, rigidity percolation at c_r = 0.3398.
 
 use super::{BondState, Network};
+
+/// Rigidity percolation of the bond-diluted triangular lattice of central
+/// springs: past this porosity a large network carries no load.
+pub const RIGIDITY_THRESHOLD: f64 = 0.3398;
 use rand::{RngExt, SeedableRng};
 
 /// Stream offset so that porosity and other random draws of a run never share numbers.

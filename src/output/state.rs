@@ -252,6 +252,17 @@ pub fn read(path: &Path) -> Result<Snapshot> {
     if bond_i.iter().chain(&bond_j).any(|&a| a as usize >= n) {
         return Err(bad(2, "a bond names an atom beyond the atom count"));
     }
+    if let Some(l) = &h.lattice {
+        if l.nx.checked_mul(l.ny) != Some(n) || n.checked_mul(3) != Some(m) {
+            return Err(bad(
+                1,
+                &format!(
+                    "a {} x {} lattice does not have {n} atoms and {m} bond slots",
+                    l.nx, l.ny
+                ),
+            ));
+        }
+    }
     let lattice = h.lattice.map(|l| Triangular {
         nx: l.nx,
         ny: l.ny,

@@ -154,6 +154,14 @@ fn lammps_rows(cfg: &Config, length: f64, rows: &[LammpsRow]) -> Vec<Row> {
             broken_total: r.broken_total,
             broken_step: r.broken_total - prev_broken,
             connected: true,
+            // The deck keeps no energy ledger (`fix viscous` tallies no energy).
+            work_clamps: f64::NAN,
+            energy_elastic: f64::NAN,
+            energy_kinetic: f64::NAN,
+            lost_damping: f64::NAN,
+            lost_thermostat: f64::NAN,
+            lost_breaking: f64::NAN,
+            energy_balance: f64::NAN,
             wall_seconds: 0.0,
         });
         prev_broken = r.broken_total;
@@ -407,7 +415,8 @@ pub fn checks(cfg: &Config, runs: &[SeedRun]) -> Vec<Check> {
         let tol = floor + 2.0 * (sa * sa + sb * sb).sqrt();
         Check::bound(name, (ma - mb).abs(), tol, &format!("|mean fracnet - mean LAMMPS| over {} seeds: {ma:.6} vs {mb:.6}; tolerance {what} + 2 combined standard errors", runs.len()))
     };
-    let mean_sigma = runs.iter().map(|r| r.native.outcome.sigma_max).sum::<f64>() / runs.len() as f64;
+    let sigma = |e: &EngineRun| e.outcome.sigma_max.unwrap_or(f64::NAN);
+    let mean_sigma = runs.iter().map(|r| sigma(&r.native)).sum::<f64>() / runs.len() as f64;
     let mean_broken = runs.iter().map(|r| r.native.outcome.broken_bonds as f64).sum::<f64>() / runs.len() as f64;
     let mean_t = runs.iter().map(|r| r.native.outcome.t_star_mean).sum::<f64>() / runs.len() as f64;
     let mean_k = runs.iter().map(|r| r.native.outcome.stiffness).sum::<f64>() / runs.len() as f64;
@@ -424,12 +433,7 @@ pub fn checks(cfg: &Config, runs: &[SeedRun]) -> Vec<Check> {
         "one strain step",
     ));
     out.push(stat("eps_max", &|e| e.outcome.eps_max, de + 1e-12, "one strain step"));
-    out.push(stat(
-        "sigma_max",
-        &|e| e.outcome.sigma_max,
-        0.05 * mean_sigma,
-        "5% of sigma_max",
-    ));
+    out.push(stat("sigma_max", &sigma, 0.05 * mean_sigma, "5% of sigma_max"));
     out.push(stat(
         "broken bonds",
         &|e| e.outcome.broken_bonds as f64,

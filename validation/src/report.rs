@@ -87,7 +87,7 @@ pub fn write(dir: &Path, cfg: &Config, checks: &[Check], runs: &[SeedRun], lammp
                 e.engine,
                 o.stiffness,
                 o.eps_at_sigma_max,
-                o.sigma_max,
+                o.sigma_max.unwrap_or(f64::NAN),
                 o.eps_max,
                 o.broken_bonds,
                 o.t_star_mean,

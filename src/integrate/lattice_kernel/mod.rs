@@ -34,7 +34,7 @@
 // private to this module (a sealed trait).
 #![allow(private_bounds)]
 
-use super::{Advance, Dynamics, Kernel, Precision, Sample, State, StepReport};
+use super::{Advance, Dynamics, EnergyFlows, Kernel, Precision, Sample, State, StepReport};
 use crate::breaking::{self, BreakRule, Candidate};
 use crate::lattice::triangular::DIRECTIONS;
 use crate::lattice::{role, BondState, Network, Triangular};
@@ -83,7 +83,7 @@ pub struct Lattice<T: Real> {
     halos: Vec<[Vec<T>; 4]>,
     /// The kernel's own copy of the state when `T` is not f64.
     buf: [Vec<T>; 4],
-    column_sample: Vec<Sample>,
+    column_sample: Vec<ColumnStep>,
     pool: Option<rayon::ThreadPool>,
     candidates: Vec<Candidate>,
     scratch: breaking::Scratch,
@@ -91,10 +91,18 @@ pub struct Lattice<T: Real> {
     depth: usize,
     /// Work space of each step of a tile.
     levels: Vec<Worker<T>>,
-    /// Per step of a tile: the per-column sums of v^2.
-    level_sample: Vec<Vec<Sample>>,
+    /// Per step of a tile: what each column measured.
+    level_sample: Vec<Vec<ColumnStep>>,
     /// Copies of the tables for the threads of a tile after the first.
     group_tables: Vec<Tables>,
+}
+
+/// What one column's step measured: its sample (when asked for) and the
+/// energy it exchanged (every step).
+#[derive(Clone, Copy, Debug, Default)]
+struct ColumnStep {
+    sample: Sample,
+    flows: EnergyFlows,
 }
 
 /// What every pass reads about the lattice.
@@ -359,8 +367,9 @@ impl<T: Real> Worker<T> {
     }
 
     /// Kick and drift of column `c` with the force `f`; the column's sum of
-    /// full-step v^2 and its clamp forces when `want_sample` (see [`column_total`]).
-    fn move_column(ctx: &Ctx, cols: &mut Cols<T>, c: usize, f: &mut [Vec<T>; 2]) -> Sample {
+    /// full-step v^2 and its clamp forces when `want_sample` (see
+    /// [`column_total`]), and the energy it exchanged (see [`EnergyFlows`]).
+    fn move_column(ctx: &Ctx, cols: &mut Cols<T>, c: usize, f: &mut [Vec<T>; 2]) -> ColumnStep {
         let ny = ctx.t.lat.ny;
         let d = ctx.d;
         let g = if ctx.t.damped_column[c] { d.gamma } else { 0.0 };
@@ -369,11 +378,20 @@ impl<T: Real> Worker<T> {
         let (lo, hi) = (o + 1, o + ny - 1);
         let [fx, fy] = f;
         let mut sample = Sample::default();
+        let mut flows = EnergyFlows::default();
         if ctx.want_sample {
             // Rows 0 and ny - 1 are the clamps; their forces are complete here.
             sample.bottom_force = fy[0].wide();
             sample.top_force = fy[ny - 1].wide();
         }
+        let [vb, vt] = d.clamp_velocity;
+        if vb != 0.0 || vt != 0.0 {
+            // The trapezoid rule over the ramp: the first step (a half kick) weighs half.
+            flows.clamp_work = -(fy[0].wide() * vb + fy[ny - 1].wide() * vt) * kick;
+        }
+        let m = ny - 2;
+        // Damped rows next to each clamp in an undamped column (none in a damped one).
+        let nb = if g == 0.0 { ctx.t.damped_rows.min(m / 2) } else { 0 };
         let (fx, fy) = (&mut fx[1..ny - 1], &mut fy[1..ny - 1]);
         let (ux, uy) = (&mut cols.ux[lo..hi], &mut cols.uy[lo..hi]);
         let (vx, vy) = (&mut cols.vx[lo..hi], &mut cols.vy[lo..hi]);
@@ -381,19 +399,31 @@ impl<T: Real> Worker<T> {
             let amp = l.amplitude(dt);
             let first = c * ny + 1;
             let mobile = &ctx.t.mobile[first..first + ny - 2];
+            let mut work = 0.0;
             for k in 0..ny - 2 {
                 if mobile[k] != 0 {
                     let a = first + k;
-                    fx[k] += T::of(-vx[k].wide() / l.damp + amp * l.noise(ctx.step, a, 0));
-                    fy[k] += T::of(-vy[k].wide() / l.damp + amp * l.noise(ctx.step, a, 1));
+                    let (lx, ly) = (
+                        -vx[k].wide() / l.damp + amp * l.noise(ctx.step, a, 0),
+                        -vy[k].wide() / l.damp + amp * l.noise(ctx.step, a, 1),
+                    );
+                    fx[k] += T::of(lx);
+                    fy[k] += T::of(ly);
+                    // The mean of the old and new half-step velocities.
+                    let gk = if k < nb || k >= m - nb { d.gamma } else { g };
+                    let h = 0.5 * kick;
+                    let (mx, my) = (
+                        vx[k].wide() + h * (fx[k].wide() - gk * vx[k].wide()),
+                        vy[k].wide() + h * (fy[k].wide() - gk * vy[k].wide()),
+                    );
+                    work += kick * (lx * mx + ly * my);
                 }
             }
+            flows.thermostat = -work;
         }
         let half_dt = T::of(0.5 * dt);
         // Mobile rows [0, m) of the column in bands of one damping each: the
         // rows next to the clamps and the middle (one band without damped rows).
-        let m = ny - 2;
-        let nb = if g == 0.0 { ctx.t.damped_rows.min(m / 2) } else { 0 };
         let bands = [(0, nb, d.gamma), (nb, m - nb, g), (m - nb, m, d.gamma)];
         let mut v2 = 0.0;
         for &(lo, hi, g) in bands.iter().filter(|b| b.1 > b.0) {
@@ -403,6 +433,16 @@ impl<T: Real> Worker<T> {
                     let wx = vx[k] + half_dt * (fx[k] - gt * vx[k]);
                     let wy = vy[k] + half_dt * (fy[k] - gt * vy[k]);
                     v2 += (wx * wx + wy * wy).wide();
+                }
+            }
+            if g != 0.0 {
+                // Power of the damping force -g v(t - dt/2) on the mean velocity.
+                let h = 0.5 * kick;
+                for k in lo..hi {
+                    let (ox, oy) = (vx[k].wide(), vy[k].wide());
+                    let mx = ox + h * (fx[k].wide() - g * ox);
+                    let my = oy + h * (fy[k].wide() - g * oy);
+                    flows.damping += kick * g * (ox * mx + oy * my);
                 }
             }
             T::kick_drift(
@@ -421,18 +461,17 @@ impl<T: Real> Worker<T> {
         }
         sample.kinetic_energy = v2;
         // Clamps in a strain ramp (never removed: the notch stays clear of them).
-        let [vb, vt] = d.clamp_velocity;
         if vb != 0.0 || vt != 0.0 {
             cols.uy[o] += T::of(dt * vb);
             cols.uy[o + ny - 1] += T::of(dt * vt);
         }
-        sample
+        ColumnStep { sample, flows }
     }
 
     /// Forces of column `c` (completing those its left neighbour's bonds
     /// left in `fnext`), then its kick and drift; returns its sum of v^2 (see
     /// [`Self::move_column`]).
-    fn column_step(&mut self, ctx: &Ctx, cols: &mut Cols<T>, c: usize) -> Sample {
+    fn column_step(&mut self, ctx: &Ctx, cols: &mut Cols<T>, c: usize) -> ColumnStep {
         self.column_forces(ctx, cols, c);
         let mut f = std::mem::take(&mut self.fcur);
         let ke = Self::move_column(ctx, cols, c, &mut f);
@@ -441,7 +480,7 @@ impl<T: Real> Worker<T> {
     }
 
     /// One step of the strip `cols`; per-column samples into `ke`.
-    fn sweep(&mut self, ctx: &Ctx, mut cols: Cols<T>, ke: &mut [Sample]) {
+    fn sweep(&mut self, ctx: &Ctx, mut cols: Cols<T>, ke: &mut [ColumnStep]) {
         let nx = ctx.t.lat.nx;
         let periodic = ctx.t.lat.periodic_x;
         let (c0, c1) = (cols.c0, cols.c1);
@@ -575,7 +614,7 @@ impl<T: Real> Lattice<T> {
                 })
                 .collect(),
             bounds,
-            column_sample: vec![Sample::default(); nx],
+            column_sample: vec![ColumnStep::default(); nx],
             pool,
             candidates: Vec::new(),
             scratch: breaking::Scratch::default(),
@@ -638,19 +677,21 @@ fn fuses_check(d: &Dynamics, kick: f64) -> bool {
     d.rule == BreakRule::All && kick == d.dt
 }
 
-/// Breaks the chosen candidates in `net` and clears their alive masks.
+/// Breaks the chosen candidates in `net` and clears their alive masks;
+/// returns their ids and the energy they held.
 fn apply_breaks(
     alive: &mut [Vec<u8>; 3],
     net: &mut Network,
     candidates: &mut Vec<Candidate>,
     d: &Dynamics,
     scratch: &mut breaking::Scratch,
-) -> Vec<u32> {
+) -> (Vec<u32>, f64) {
     let broken = breaking::select(net, candidates, d.rule, scratch);
-    for &b in &broken {
+    let (ids, energy) = breaking::ids_and_energy(net, &broken, &d.spring);
+    for &b in &ids {
         alive[b as usize % 3][b as usize / 3] = 0;
     }
-    broken
+    (ids, energy)
 }
 
 impl<T: Real> Lattice<T> {
@@ -714,7 +755,7 @@ impl<T: Real> Lattice<T> {
                 &'a mut [T],
                 &'a mut [T],
                 &'a mut [T],
-                &'a mut [Sample],
+                &'a mut [ColumnStep],
                 &'a [Vec<T>; 4],
             );
             let run = |(w, c0, c1, ux, uy, vx, vy, ke, h): Job<T>| {
@@ -748,23 +789,26 @@ impl<T: Real> Lattice<T> {
         for w in self.workers.iter_mut() {
             self.candidates.append(&mut w.candidates);
         }
-        let broken = apply_breaks(&mut self.t.alive, net, &mut self.candidates, d, &mut self.scratch);
-        StepReport {
-            broken,
-            sample: want_sample.then(|| column_total(&self.column_sample)),
-        }
+        let (broken, energy) = apply_breaks(&mut self.t.alive, net, &mut self.candidates, d, &mut self.scratch);
+        report(broken, energy, want_sample, &self.column_sample)
     }
 }
 
-/// The sample of a step from its columns' samples (their v^2 and clamp
-/// forces), summed in column order whatever the thread count.
-fn column_total(columns: &[Sample]) -> Sample {
-    let mut total = Sample::default();
-    for &c in columns {
-        total += c;
+/// The report of a step from its bonds broken (and their `energy`) and its
+/// columns' measurements, summed in column order whatever the thread count.
+fn report(broken: Vec<u32>, energy: f64, want_sample: bool, columns: &[ColumnStep]) -> StepReport {
+    let (mut sample, mut flows) = (Sample::default(), EnergyFlows::default());
+    for c in columns {
+        sample += c.sample;
+        flows += c.flows;
     }
-    total.kinetic_energy *= 0.5;
-    total
+    sample.kinetic_energy *= 0.5;
+    flows.breaking = energy;
+    StepReport {
+        broken,
+        sample: want_sample.then_some(sample),
+        flows,
+    }
 }
 
 /// The arrays again, for a shorter borrow.
@@ -863,9 +907,9 @@ impl<T: Real> Kernel for Lattice<T> {
         }
     }
 
-    fn check_pending(&mut self, net: &mut Network, s: &State, d: &Dynamics) -> Vec<u32> {
+    fn check_pending(&mut self, net: &mut Network, s: &State, d: &Dynamics) -> StepReport {
         if d.rule != BreakRule::All {
-            return Vec::new(); // the lagged check already covered these positions
+            return StepReport::default(); // the lagged check already covered these positions
         }
         let ny = self.t.lat.ny;
         let ctx = self.t.ctx(d, d.dt, false, s.step, false, true);
@@ -878,6 +922,7 @@ impl<T: Real> Kernel for Lattice<T> {
                 .map(|n| [&s.ux[n * ny..(n + 1) * ny], &s.uy[n * ny..(n + 1) * ny]]);
             check_column(&ctx, c, own, next, &[0, 1, 2], &mut self.candidates);
         }
-        apply_breaks(&mut self.t.alive, net, &mut self.candidates, d, &mut self.scratch)
+        let (broken, energy) = apply_breaks(&mut self.t.alive, net, &mut self.candidates, d, &mut self.scratch);
+        report(broken, energy, false, &[])
     }
 }

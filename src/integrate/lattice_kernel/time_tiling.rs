@@ -26,9 +26,9 @@
 //! cases step one sweep at a time.
 
 use super::real::{Arrays, Real};
-use super::{apply_breaks, column_total, fuses_check, Cols, Lattice, Tables, Worker};
+use super::{apply_breaks, fuses_check, report, Cols, ColumnStep, Lattice, Tables, Worker};
 use crate::breaking::BreakRule;
-use crate::integrate::{Dynamics, Sample, StepReport};
+use crate::integrate::{Dynamics, StepReport};
 use crate::lattice::Network;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
@@ -105,7 +105,7 @@ struct Group<'a, T> {
     first: usize,
     plans: &'a [Plan],
     workers: &'a mut [Worker<T>],
-    level_sample: &'a mut [Vec<Sample>],
+    level_sample: &'a mut [Vec<ColumnStep>],
     t: &'a mut Tables,
     /// The link of the group before it, and its own.
     before: Option<&'a Link>,
@@ -227,7 +227,7 @@ impl<T: Real> Lattice<T> {
                 v.fill(T::ZERO);
             }
             w.candidates.clear();
-            ke.resize(nx, Sample::default());
+            ke.resize(nx, ColumnStep::default());
         }
         self.group_tables.truncate(groups - 1);
         while self.group_tables.len() < groups - 1 {
@@ -294,11 +294,8 @@ impl<T: Real> Lattice<T> {
         let mut reports = Vec::with_capacity(depth);
         for (k, plan) in plans.iter().enumerate() {
             self.candidates.append(&mut self.levels[k].candidates);
-            let broken = apply_breaks(&mut self.t.alive, net, &mut self.candidates, d, &mut self.scratch);
-            reports.push(StepReport {
-                broken,
-                sample: plan.want_sample.then(|| column_total(&self.level_sample[k])),
-            });
+            let (broken, energy) = apply_breaks(&mut self.t.alive, net, &mut self.candidates, d, &mut self.scratch);
+            reports.push(report(broken, energy, plan.want_sample, &self.level_sample[k]));
         }
         reports
     }
