@@ -43,7 +43,7 @@ extern "C" fn on_signal(sig: libc::c_int) {
     }
 }
 
-fn catch_signals() {
+pub(super) fn catch_signals() {
     #[cfg(unix)]
     // SAFETY: the handler only stores to an atomic and resets its disposition.
     unsafe {
@@ -78,9 +78,8 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
             (sim, dir)
         }
     };
-    let cfg = sim.config.clone();
     catch_signals();
-    let total = fracnet::lammps::deck::strain_steps(&cfg) as u64;
+    let total = fracnet::lammps::deck::strain_steps(&sim.config) as u64;
     let bar = if args.quiet || !std::io::stderr().is_terminal() {
         ProgressBar::hidden()
     } else {
@@ -92,70 +91,24 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
         b.set_position(sim.rows.len() as u64);
         b
     };
-    let snap_every = cfg.output.snapshot_every;
-    let ckpt_every = cfg.output.checkpoint_every;
-    let ckpt_after = Duration::from_secs_f64(cfg.output.checkpoint_minutes * 60.0);
-    let mut snap_strains = cfg.output.snapshot_strains.clone();
-    snap_strains.sort_by(f64::total_cmp);
-    let mut next_strain = snap_strains
-        .iter()
-        .take_while(|&&e| sim.rows.last().is_some_and(|r| r.strain >= e - 1e-12))
-        .count();
-    let mut last_ckpt = Instant::now();
-    let interrupted = || INTERRUPTED.load(Ordering::SeqCst);
-    let stop = |sim: &Simulation, dir: &RunDir| -> Result<ExitCode> {
-        checkpoint::write(dir.path(), sim)?;
-        eprintln!(
-            "fracnet: interrupted at MD step {}: checkpoint written; go on with: fracnet run --resume {}",
-            sim.state.step,
-            dir.path().display()
-        );
-        Ok(ExitCode::from(130))
-    };
-    while !sim.finished() {
-        let mut pause = || interrupted() || (!ckpt_after.is_zero() && last_ckpt.elapsed() >= ckpt_after);
-        let Some(row) = sim.strain_step_paused(&[], &mut Vec::new(), &mut pause)? else {
-            if interrupted() {
-                bar.finish_and_clear();
-                return stop(&sim, &dir);
-            }
-            checkpoint::write(dir.path(), &sim)?;
-            last_ckpt = Instant::now();
-            continue;
-        };
-        dir.write_row(&row)?;
-        let mut snap = snap_every > 0 && row.strain_step % snap_every == 0;
-        while next_strain < snap_strains.len() && row.strain >= snap_strains[next_strain] - 1e-12 {
-            snap = true;
-            next_strain += 1;
-        }
-        if snap {
-            dir.write_snapshot(&sim)?;
-        }
-        if interrupted() {
-            bar.finish_and_clear();
-            return stop(&sim, &dir);
-        }
-        if ckpt_every > 0 && row.strain_step % ckpt_every == 0 {
-            checkpoint::write(dir.path(), &sim)?;
-            last_ckpt = Instant::now();
-        }
+    let ended = drive(&mut sim, &mut dir, |row| {
         bar.set_position(row.strain_step as u64);
         bar.set_message(format!(
             "eps {:.5}  T* {:.1}  broken {}",
             row.strain, row.t_star, row.broken_total
         ));
-    }
+    })?;
     bar.finish_and_clear();
-    let wall = sim.elapsed_seconds();
-    let summary = Summary::of(&sim, wall);
-    dir.finish(&sim, summary.as_ref())
-        .context("cannot write the final files")?;
-    // Finished: nothing left to resume.
-    let ckpt = checkpoint::path(dir.path());
-    if ckpt.exists() {
-        std::fs::remove_file(&ckpt).with_context(|| format!("cannot remove {}", ckpt.display()))?;
+    if ended == Ended::Interrupted {
+        eprintln!(
+            "fracnet: interrupted at MD step {}: checkpoint written; go on with: fracnet run --resume {}",
+            sim.state.step,
+            dir.path().display()
+        );
+        return Ok(ExitCode::from(130));
     }
+    let summary = finish(&sim, &dir)?;
+    let wall = sim.elapsed_seconds();
     if sim.unconverged > 0 {
         eprintln!(
             "fracnet: note: {} energy minimisations stopped before their force tolerance (a floppy network?); see unconverged_minimisations in summary.json",
@@ -190,6 +143,10 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
                 eprintln!("fracnet: note: the network is floppy (stiffness within two standard errors of zero, or an initial stiffness <= 0): sigma_max is no strength");
             }
         }
+        eprintln!(
+            "files: {0}/steps.csv, {0}/summary.json, {0}/stress_strain.png, {0}/breaks.csv, {0}/final.state",
+            dir.path().display()
+        );
         if let Some(r) = sim.rows.last().filter(|r| r.work_clamps > 0.0) {
             let pc = |x: f64| 100.0 * x / r.work_clamps;
             eprintln!(
@@ -205,4 +162,84 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
         }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// How [`drive`] ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Ended {
+    /// The test is over.
+    Finished,
+    /// SIGINT or SIGTERM: a checkpoint was written.
+    Interrupted,
+}
+
+/// Whether SIGINT or SIGTERM came (see [`catch_signals`]).
+pub(super) fn interrupted() -> bool {
+    INTERRUPTED.load(Ordering::SeqCst)
+}
+
+/// Runs `sim` to the end of its test in `dir`: a row of `steps.csv` per
+/// strain step (and `on_row`), the snapshots and checkpoints its
+/// configuration asks for, and a checkpoint and [`Ended::Interrupted`] on
+/// SIGINT or SIGTERM.
+pub(super) fn drive(
+    sim: &mut Simulation,
+    dir: &mut RunDir,
+    mut on_row: impl FnMut(&fracnet::measure::Row),
+) -> Result<Ended> {
+    let out = sim.config.output.clone();
+    let snap_every = out.snapshot_every;
+    let ckpt_every = out.checkpoint_every;
+    let ckpt_after = Duration::from_secs_f64(out.checkpoint_minutes * 60.0);
+    let mut snap_strains = out.snapshot_strains.clone();
+    snap_strains.sort_by(f64::total_cmp);
+    let mut next_strain = snap_strains
+        .iter()
+        .take_while(|&&e| sim.rows.last().is_some_and(|r| r.strain >= e - 1e-12))
+        .count();
+    let mut last_ckpt = Instant::now();
+    while !sim.finished() {
+        let mut pause = || interrupted() || (!ckpt_after.is_zero() && last_ckpt.elapsed() >= ckpt_after);
+        let Some(row) = sim.strain_step_paused(&[], &mut Vec::new(), &mut pause)? else {
+            checkpoint::write(dir.path(), sim)?;
+            if interrupted() {
+                return Ok(Ended::Interrupted);
+            }
+            last_ckpt = Instant::now();
+            continue;
+        };
+        dir.write_row(&row)?;
+        let mut snap = snap_every > 0 && row.strain_step % snap_every == 0;
+        while next_strain < snap_strains.len() && row.strain >= snap_strains[next_strain] - 1e-12 {
+            snap = true;
+            next_strain += 1;
+        }
+        if snap {
+            dir.write_snapshot(sim)?;
+        }
+        if interrupted() {
+            checkpoint::write(dir.path(), sim)?;
+            return Ok(Ended::Interrupted);
+        }
+        if ckpt_every > 0 && row.strain_step % ckpt_every == 0 {
+            checkpoint::write(dir.path(), sim)?;
+            last_ckpt = Instant::now();
+        }
+        on_row(&row);
+    }
+    Ok(Ended::Finished)
+}
+
+/// Writes the final files of a finished run (`summary.json`, `breaks.csv`,
+/// `final.state`, `stress_strain.png`) and removes its checkpoint.
+pub(super) fn finish(sim: &Simulation, dir: &RunDir) -> Result<Option<Summary>> {
+    let summary = Summary::of(sim, sim.elapsed_seconds());
+    dir.finish(sim, summary.as_ref())
+        .context("cannot write the final files")?;
+    // Finished: nothing left to resume.
+    let ckpt = checkpoint::path(dir.path());
+    if ckpt.exists() {
+        std::fs::remove_file(&ckpt).with_context(|| format!("cannot remove {}", ckpt.display()))?;
+    }
+    Ok(summary)
 }

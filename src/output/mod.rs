@@ -195,15 +195,46 @@ impl RunDir {
         Ok(p)
     }
 
-    /// Writes `breaks.csv`, `summary.json` and `final.state`.
+    /// Writes `breaks.csv`, `summary.json`, `final.state` and `stress_strain.png`.
     pub fn finish(&self, sim: &Simulation, summary: Option<&Summary>) -> Result<()> {
         write_breaks(&self.path.join("breaks.csv"), sim, &sim.breaks)?;
+        crate::plot::write_png(
+            &stress_strain_figure(&sim.config.name, &sim.rows),
+            &self.path.join("stress_strain.png"),
+            900,
+            600,
+        )?;
         if let Some(s) = summary {
             let p = self.path.join("summary.json");
             let text = serde_json::to_string_pretty(s).expect("a summary always serialises");
             state::write_atomic(&p, (text + "\n").as_bytes())?;
         }
         state::write(&self.path.join("final.state"), &sim.net, &sim.state, sim.strain())
+    }
+}
+
+/// The stress-strain curve of a run: the window-averaged stress (the one
+/// sigma_max reads) and the stress at the end of each interval.
+pub fn stress_strain_figure(name: &str, rows: &[Row]) -> crate::plot::Figure {
+    use crate::plot::{Figure, Mark, Series};
+    let curve = |f: fn(&Row) -> f64| rows.iter().map(|r| (r.strain, f(r))).collect();
+    Figure {
+        title: format!("{name}: stress against strain"),
+        x_label: "strain".into(),
+        y_label: "stress (top + bottom reaction / length, alpha units)".into(),
+        log_axes: false,
+        series: vec![
+            Series {
+                label: "window average (stress_sum_mean)".into(),
+                points: curve(|r| r.stress_sum_mean),
+                mark: Mark::Line,
+            },
+            Series {
+                label: "end of each interval (stress_sum)".into(),
+                points: curve(|r| r.stress_sum),
+                mark: Mark::Points,
+            },
+        ],
     }
 }
 
