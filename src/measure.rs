@@ -66,28 +66,38 @@ pub struct Row {
     pub connected: bool,
     // The energy ledger (see the module doc), from the start of the run.
     /// Work done on the network by the clamps.
-    #[serde(default)]
+    #[serde(default = "unknown", deserialize_with = "unknown_if_null")]
     pub work_clamps: f64,
     /// Elastic energy of the intact bonds now.
-    #[serde(default)]
+    #[serde(default = "unknown", deserialize_with = "unknown_if_null")]
     pub energy_elastic: f64,
     /// Kinetic energy now (as `kinetic_energy`).
-    #[serde(default)]
+    #[serde(default = "unknown", deserialize_with = "unknown_if_null")]
     pub energy_kinetic: f64,
     /// Energy removed by the damping of the border atoms.
-    #[serde(default)]
+    #[serde(default = "unknown", deserialize_with = "unknown_if_null")]
     pub lost_damping: f64,
     /// Energy removed by the thermostat (negative when it heated).
-    #[serde(default)]
+    #[serde(default = "unknown", deserialize_with = "unknown_if_null")]
     pub lost_thermostat: f64,
     /// Elastic energy the broken bonds held.
-    #[serde(default)]
+    #[serde(default = "unknown", deserialize_with = "unknown_if_null")]
     pub lost_breaking: f64,
     /// What the other terms leave unexplained.
-    #[serde(default)]
+    #[serde(default = "unknown", deserialize_with = "unknown_if_null")]
     pub energy_balance: f64,
     /// Wall-clock seconds since the start of the run.
     pub wall_seconds: f64,
+}
+
+/// A ledger term a row does not have (written before the ledger existed, or
+/// resumed from such a checkpoint): NaN, which JSON writes as `null`.
+fn unknown() -> f64 {
+    f64::NAN
+}
+
+fn unknown_if_null<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
 }
 
 /// Sums of the y forces on the top and bottom clamps.

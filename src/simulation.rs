@@ -190,9 +190,10 @@ pub struct Progress {
     /// Unconverged energy minimisations so far.
     #[serde(default)]
     pub unconverged: usize,
-    /// Energy exchanged up to the last measurement.
+    /// Energy exchanged up to the last measurement; `None` in a checkpoint
+    /// written before the ledger existed (its rows then have no ledger).
     #[serde(default)]
-    pub flows: EnergyFlows,
+    pub flows: Option<EnergyFlows>,
 }
 
 /// A strain test in progress.
@@ -225,6 +226,9 @@ pub struct Simulation {
     flows: EnergyFlows,
     /// Elastic plus kinetic energy at the start.
     energy_start: f64,
+    /// Whether `flows` holds the whole run (not after a resume from a
+    /// checkpoint that did not keep them).
+    ledger_known: bool,
     started: Instant,
 }
 
@@ -291,6 +295,7 @@ impl Simulation {
             unconverged: 0,
             flows: EnergyFlows::default(),
             energy_start,
+            ledger_known: true,
             started: Instant::now(),
             net,
         })
@@ -620,6 +625,19 @@ impl Simulation {
         let f = &self.flows;
         let elastic = integrate::potential_energy(&self.net, &self.state, &self.dynamics.spring);
         let kinetic = row.kinetic_energy;
+        if !self.ledger_known {
+            let nan = f64::NAN;
+            return Row {
+                work_clamps: nan,
+                energy_elastic: elastic,
+                energy_kinetic: kinetic,
+                lost_damping: nan,
+                lost_thermostat: nan,
+                lost_breaking: nan,
+                energy_balance: nan,
+                ..row
+            };
+        }
         Row {
             work_clamps: f.clamp_work,
             energy_elastic: elastic,
@@ -683,7 +701,7 @@ impl Simulation {
             clamp_velocity: self.dynamics.clamp_velocity,
             elapsed_seconds: self.elapsed_seconds(),
             unconverged: self.unconverged,
-            flows: self.flows,
+            flows: self.ledger_known.then_some(self.flows),
         }
     }
 
@@ -720,7 +738,8 @@ impl Simulation {
         self.interval = progress.interval;
         self.dynamics.clamp_velocity = progress.clamp_velocity;
         self.unconverged = progress.unconverged;
-        self.flows = progress.flows;
+        self.ledger_known = progress.flows.is_some();
+        self.flows = progress.flows.unwrap_or_default();
         self.started = Instant::now() - std::time::Duration::from_secs_f64(progress.elapsed_seconds.max(0.0));
         Ok(())
     }

@@ -6,6 +6,7 @@ mod analyze;
 mod bench;
 mod calibrate;
 mod lammps;
+mod reproduce;
 mod run;
 
 use anyhow::Result;
@@ -72,6 +73,8 @@ enum Command {
     Lammps(lammps::LammpsArgs),
     /// The loading-protocol study: which loading gives the paper's temperature (docs/protocol.md).
     Calibrate(calibrate::CalibrateArgs),
+    /// Table 1 and the figures of the paper: the four cells over seeds, resumable, and the report.
+    Reproduce(reproduce::ReproduceArgs),
 }
 
 /// Parses the command line and runs it.
@@ -94,5 +97,6 @@ pub fn main() -> Result<ExitCode> {
         Command::Analyze(args) => analyze::run(args),
         Command::Accuracy(args) => accuracy::run(args),
         Command::Calibrate(args) => calibrate::run(args),
+        Command::Reproduce(args) => reproduce::run(args),
     }
 }

@@ -1,0 +1,285 @@
+//! `fracnet reproduce`: the runs of Table 1 side by side, resumable, then the report.
+
+use super::run::{catch_signals, drive, finish, interrupted, Ended};
+use anyhow::{bail, Context, Result};
+use fracnet::config::Config;
+use fracnet::integrate::Precision;
+use fracnet::output::{checkpoint, RunDir};
+use fracnet::reproduce::{self, CellReport, Options, Planned, Scale, CELLS};
+use fracnet::simulation::Simulation;
+use std::collections::VecDeque;
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::Mutex;
+use std::time::Instant;
+
+/// Arguments of `fracnet reproduce`.
+#[derive(clap::Args, Debug)]
+pub struct ReproduceArgs {
+    /// `reduced` (256 x 41, N / 5: minutes), `full` (the paper's lattice and N: hours) or `tiny` (64 x 21, N / 200: seconds, a test of the pipeline).
+    #[arg(long, value_enum, default_value = "reduced")]
+    pub scale: ScaleArg,
+    /// Seeds per cell (default 5 reduced, 3 full).
+    #[arg(long)]
+    pub seeds: Option<u64>,
+    /// Runs side by side (default: one per core).
+    #[arg(long)]
+    pub jobs: Option<usize>,
+    /// Kernel threads of each run (default: the cores over the jobs).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Kernel arithmetic.
+    #[arg(long, value_enum, default_value = "f32")]
+    pub precision: PrecisionArg,
+    /// Time step, N scaled to keep the physical time of a strain step (default: the scenes' 0.01).
+    #[arg(long)]
+    pub dt: Option<f64>,
+    /// Directory of the runs and the report (default `runs/reproduce`).
+    #[arg(long, default_value = "runs/reproduce")]
+    pub out: PathBuf,
+    /// Write the report from the finished runs there are; run nothing.
+    #[arg(long)]
+    pub report_only: bool,
+}
+
+/// `--scale`.
+#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+pub enum ScaleArg {
+    Tiny,
+    Reduced,
+    Full,
+}
+
+/// `--precision`.
+#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+pub enum PrecisionArg {
+    F32,
+    F64,
+}
+
+/// What a planned run needs.
+#[derive(Debug, PartialEq)]
+enum Status {
+    Finished,
+    Resume,
+    Start,
+}
+
+fn status(dir: &Path, cfg: &Config) -> Result<Status> {
+    if !dir.exists() {
+        return Ok(Status::Start);
+    }
+    let existing = Config::from_file(&dir.join("config.toml"))
+        .with_context(|| format!("{} is not a run directory of this reproduction", dir.display()))?;
+    if !reproduce::same_run(&existing, cfg) {
+        bail!(
+            "{} holds a run of another configuration (an older fracnet or other options): move it away or choose another --out",
+            dir.display()
+        );
+    }
+    Ok(if checkpoint::path(dir).is_file() {
+        Status::Resume
+    } else if dir.join("summary.json").is_file() {
+        Status::Finished
+    } else {
+        Status::Start
+    })
+}
+
+/// The shared progress of the runs.
+struct Board {
+    /// Work of each run (N times its strain steps so far) and an estimate of its total.
+    done: Vec<f64>,
+    total: Vec<f64>,
+    finished: usize,
+    started: Instant,
+    /// Work done in this invocation (not reused or resumed), for the ETA.
+    fresh: f64,
+}
+
+impl Board {
+    /// Redraws the progress line (on a terminal; elsewhere a line per finished run).
+    fn show(&self, runs: usize, run_finished: bool) {
+        let tty = std::io::stderr().is_terminal();
+        if !tty && !run_finished {
+            return;
+        }
+        let done: f64 = self.done.iter().sum();
+        // An unfinished run past its guess is taken to be a tenth from its end.
+        let total: f64 = self.done.iter().zip(&self.total).map(|(d, t)| t.max(1.1 * d)).sum();
+        let secs = self.started.elapsed().as_secs_f64();
+        let eta = if self.fresh > 0.0 {
+            format!("{:.0} min", secs / self.fresh * (total - done) / 60.0)
+        } else {
+            "-".into()
+        };
+        let line = format!(
+            "reproduce: {}/{runs} runs done, {:.0}% of the MD steps, {:.0} min so far, ETA {eta}",
+            self.finished,
+            100.0 * done / total.max(1.0),
+            secs / 60.0
+        );
+        if tty {
+            eprint!("\r{line}   ");
+        } else {
+            eprintln!("{line}");
+        }
+        let _ = std::io::stderr().flush();
+    }
+}
+
+/// Runs one planned run to its end (or to an interruption) in `root`.
+fn run_one(root: &Path, p: &Planned, threads: usize, board: &Mutex<Board>, k: usize, runs: usize) -> Result<Ended> {
+    let dir = root.join(&p.dir);
+    let (mut sim, mut run_dir) = match status(&dir, &p.config)? {
+        Status::Finished => return Ok(Ended::Finished),
+        Status::Resume => {
+            let sim = checkpoint::resume(&dir)?;
+            let run_dir = RunDir::reopen(&dir, &sim.rows)?;
+            (sim, run_dir)
+        }
+        Status::Start => {
+            let mut cfg = p.config.clone();
+            cfg.dynamics.threads = threads;
+            let sim = Simulation::new(&cfg)?;
+            let run_dir = RunDir::create(&dir, true, &cfg.to_toml())?;
+            (sim, run_dir)
+        }
+    };
+    let n = p.config.strain.steps_between as f64;
+    let ended = drive(&mut sim, &mut run_dir, |row| {
+        let mut b = board.lock().expect("no thread panics holding the board");
+        b.done[k] = n * row.strain_step as f64;
+        b.fresh += n;
+        b.show(runs, false);
+    })?;
+    if ended == Ended::Finished {
+        finish(&sim, &run_dir)?;
+        let mut b = board.lock().expect("no thread panics holding the board");
+        b.finished += 1;
+        b.total[k] = b.done[k];
+        b.show(runs, true);
+    }
+    Ok(ended)
+}
+
+pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
+    let scale = match args.scale {
+        ScaleArg::Tiny => Scale::Tiny,
+        ScaleArg::Reduced => Scale::Reduced,
+        ScaleArg::Full => Scale::Full,
+    };
+    let opts = Options {
+        scale,
+        seeds: args.seeds.unwrap_or(if scale == Scale::Full { 3 } else { 5 }),
+        precision: match args.precision {
+            PrecisionArg::F32 => Precision::F32,
+            PrecisionArg::F64 => Precision::F64,
+        },
+        dt: args.dt,
+    };
+    let plan = reproduce::plan(&opts)?;
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let jobs = args.jobs.unwrap_or(cores).max(1).min(plan.len());
+    let threads = args.threads.unwrap_or(cores / jobs).max(1);
+    std::fs::create_dir_all(&args.out).with_context(|| format!("cannot create {}", args.out.display()))?;
+    if !args.report_only {
+        for p in &plan {
+            status(&args.out.join(&p.dir), &p.config)?;
+        }
+        catch_signals();
+        // Strain steps to failure guessed from the paper's eps_max (the ETA only).
+        let guess = |p: &Planned| {
+            let eps = CELLS[p.cell].eps_max.map_or(0.03, |v| v.value) * 1.2;
+            p.config.strain.steps_between as f64 * (eps / p.config.strain.increment).ceil()
+        };
+        let board = Mutex::new(Board {
+            done: vec![0.0; plan.len()],
+            total: plan.iter().map(guess).collect(),
+            finished: 0,
+            started: Instant::now(),
+            fresh: 0.0,
+        });
+        let queue = Mutex::new((0..plan.len()).collect::<VecDeque<usize>>());
+        let failures = Mutex::new(Vec::new());
+        eprintln!(
+            "reproduce: {} runs ({} cells, {} seeds each with porosity, one intact) at {} scale in {}, {jobs} side by side on {threads} thread(s) each",
+            plan.len(),
+            CELLS.len(),
+            opts.seeds,
+            scale.name(),
+            args.out.display()
+        );
+        std::thread::scope(|s| {
+            for _ in 0..jobs {
+                s.spawn(|| loop {
+                    if interrupted() {
+                        break;
+                    }
+                    let Some(k) = queue.lock().expect("no thread panics holding the queue").pop_front() else {
+                        break;
+                    };
+                    if let Err(e) = run_one(&args.out, &plan[k], threads, &board, k, plan.len()) {
+                        failures
+                            .lock()
+                            .expect("no thread panics holding the failures")
+                            .push(format!("{}: {e:#}", plan[k].dir.display()));
+                    }
+                });
+            }
+        });
+        eprintln!();
+        let failures = failures.into_inner().expect("no thread panicked");
+        if let Some(first) = failures.first() {
+            bail!("{} run(s) failed; the first: {first}", failures.len());
+        }
+        if interrupted() {
+            eprintln!(
+                "fracnet: reproduce interrupted; every unfinished run has a checkpoint. Go on with the same command."
+            );
+            return Ok(ExitCode::from(130));
+        }
+    }
+    let report = report(&args.out, &opts, &plan)?;
+    eprintln!("reproduce: report in {}", report.display());
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Analyses the finished runs of `plan` and writes the report of `opts` into its directory.
+fn report(root: &Path, opts: &Options, plan: &[Planned]) -> Result<PathBuf> {
+    let out = root.join(reproduce::variant_dir(opts));
+    std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
+    let mut cells = Vec::new();
+    for (k, cell) in CELLS.iter().enumerate() {
+        let mut runs = Vec::new();
+        let mut mine: Vec<&Planned> = plan.iter().filter(|p| p.cell == k).collect();
+        mine.sort_by_key(|p| p.seed);
+        for p in mine {
+            let dir = root.join(&p.dir);
+            if status(&dir, &p.config).ok() != Some(Status::Finished) {
+                continue;
+            }
+            // Cavities of 20 triangles and more, as `fracnet analyze` by default.
+            let analysis = fracnet::analysis::report::analyze_run(&dir, 20).ok();
+            runs.push(reproduce::read_run(&dir, p.seed, analysis.as_ref())?);
+        }
+        cells.push(CellReport::of(cell, runs));
+    }
+    let wall: f64 = cells.iter().map(|c| c.wall_seconds).sum();
+    let md = reproduce::markdown(opts.scale, &cells, wall);
+    let p = out.join("report.md");
+    std::fs::write(&p, md).with_context(|| format!("cannot write {}", p.display()))?;
+    let json = serde_json::json!({
+        "scale": opts.scale,
+        "seeds": opts.seeds,
+        "precision": opts.precision.name(),
+        "dt": opts.dt.unwrap_or(0.01),
+        "wall_seconds": wall,
+        "cells": cells,
+    });
+    let p = out.join("report.json");
+    fracnet::output::state::write_atomic(&p, (serde_json::to_string_pretty(&json)? + "\n").as_bytes())?;
+    reproduce::write_figures(&out, &cells)?;
+    Ok(out.join("report.md"))
+}

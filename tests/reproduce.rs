@@ -1,0 +1,121 @@
+//! `fracnet reproduce` end to end at the tiny scale: every Table 1 row of
+//! every cell in `report.md`, every number in `report.json`, figures that
+//! decode, and a second invocation that reuses the finished runs.
+
+use std::path::Path;
+use std::process::Command;
+
+fn reproduce(dir: &Path) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_fracnet"))
+        .args([
+            "reproduce",
+            "--scale",
+            "tiny",
+            "--seeds",
+            "2",
+            "--jobs",
+            "2",
+            "--out",
+            "r",
+        ])
+        .current_dir(dir)
+        .output()
+        .expect("the fracnet binary runs")
+}
+
+fn png_size(path: &Path) -> (u32, u32) {
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
+    let reader = decoder.read_info().unwrap();
+    let info = reader.info();
+    (info.width, info.height)
+}
+
+#[test]
+fn a_tiny_reproduction_writes_every_row_number_and_figure() {
+    let tmp = tempfile::tempdir().unwrap();
+    let o = reproduce(tmp.path());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let out = tmp.path().join("r/tiny");
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    let scenes = ["paper-intact", "paper-intact-cold", "paper", "paper-cold"];
+    for scene in scenes {
+        assert!(md.contains(&format!("## {scene} (c = ")), "no section for {scene}");
+    }
+    for row in [
+        "T* (paper lattice)",
+        "eps at sigma_max",
+        "sigma_max",
+        "eps_max",
+        "stiffness",
+        "stress offset",
+        "broken bonds",
+        "zeta AWC",
+        "zeta min-max",
+    ] {
+        assert_eq!(md.matches(&format!("| {row} |")).count(), 4, "row {row}");
+    }
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    let cells = json["cells"].as_array().unwrap();
+    assert_eq!(cells.len(), 4);
+    for cell in cells {
+        for key in [
+            "t_star",
+            "eps_at_sigma_max",
+            "sigma_max",
+            "eps_max",
+            "stiffness",
+            "stress_offset",
+            "broken_bonds",
+            "zeta_awc",
+            "zeta_minmax",
+        ] {
+            let s = &cell[key];
+            for field in ["mean", "stderr", "n_seeds", "paper"] {
+                assert!(s.get(field).is_some(), "{} {key} lacks {field}", cell["scene"]);
+            }
+        }
+        // Seeds: two with porosity, one for the intact lattice (nothing random in it).
+        let n = cell["sigma_max"]["n_seeds"].as_u64().unwrap();
+        assert_eq!(
+            n,
+            if cell["c"].as_f64().unwrap() == 0.0 { 1 } else { 2 },
+            "{}",
+            cell["scene"]
+        );
+        assert!(cell["sigma_max"]["mean"].as_f64().unwrap() > 0.0);
+    }
+    for fig in ["fig2_stress_strain.png", "fig5_broken_bonds.png"] {
+        let (w, h) = png_size(&out.join(fig));
+        assert!(w >= 800 && h >= 500, "{fig}: {w} x {h}");
+    }
+    // Every run drew its stress-strain curve.
+    for scene in scenes {
+        assert!(out.join(scene).join("seed1/stress_strain.png").is_file());
+    }
+    // Again: the finished runs are reused (same bits), only the report is rewritten.
+    let before = std::fs::read(out.join("paper/seed2/steps.csv")).unwrap();
+    let o = reproduce(tmp.path());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(std::fs::read(out.join("paper/seed2/steps.csv")).unwrap(), before);
+    assert_eq!(
+        std::fs::read_to_string(out.join("report.md")).unwrap().lines().count(),
+        md.lines().count()
+    );
+}
+
+#[test]
+fn a_directory_of_another_configuration_is_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = tmp.path().join("r/tiny/paper/seed1");
+    std::fs::create_dir_all(&run).unwrap();
+    std::fs::write(
+        run.join("config.toml"),
+        fracnet::config::Config::scene("quick").unwrap().to_toml(),
+    )
+    .unwrap();
+    let o = reproduce(tmp.path());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success());
+    assert!(err.contains("holds a run of another configuration"), "{err}");
+}
