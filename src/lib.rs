@@ -54,6 +54,7 @@ pub mod output;
 pub mod plot;
 pub mod protocol;
 pub mod quasistatic;
+pub mod render;
 pub mod reproduce;
 pub mod simulation;
 pub mod units;

@@ -587,7 +587,8 @@ pub fn markdown(scale: Scale, cells: &[CellReport], wall_seconds: f64) -> String
 }
 
 /// The figures a report writes, with what each shows.
-pub const FIGURES: [(&str, &str); 5] = [
+pub const FIGURES: [(&str, &str); 6] = [
+    ("fig3_damage-CELL.png", "damage maps of seed 1 where a quarter, a half and three quarters of its bonds had broken: intact bonds grey, broken red, porosity white (Figs. 3-4)"),
     (
         "fig2_stress_strain.png",
         "window-averaged stress against strain, seed 1 of each cell, with the paper's peaks (Fig. 2)",
@@ -616,6 +617,34 @@ pub fn read_steps(dir: &Path) -> Result<Vec<crate::measure::Row>> {
         .map_err(|e| Error::Analysis(format!("{}: {e}", p.display())))
 }
 
+/// Three damage maps of a run, stacked: at the strain steps where the broken
+/// bonds first reach a quarter, a half and three quarters of their final
+/// count (the crack growing); `None` without breaks or snapshots.
+pub fn damage_panels(run: &Path, rows: &[crate::measure::Row]) -> Result<Option<crate::render::Image>> {
+    let Some(last) = rows.last().filter(|r| r.broken_total > 0) else {
+        return Ok(None);
+    };
+    let mut img: Option<crate::render::Image> = None;
+    for q in [0.25, 0.5, 0.75] {
+        let target = (q * last.broken_total as f64).ceil() as usize;
+        let Some(r) = rows.iter().find(|r| r.broken_total >= target) else {
+            continue;
+        };
+        let p = run
+            .join("snapshots")
+            .join(format!("strain-step-{:05}.state", r.strain_step));
+        if !p.is_file() {
+            return Ok(None);
+        }
+        let panel = crate::render::damage_map(&crate::output::state::read(&p)?, 1600);
+        img = Some(match img {
+            None => panel,
+            Some(above) => above.stacked(&panel, 12),
+        });
+    }
+    Ok(img)
+}
+
 /// Writes the figures of [`FIGURES`] into `out` from the first run of each cell.
 pub fn write_figures(out: &Path, cells: &[CellReport]) -> Result<()> {
     use crate::plot::{write_png, Figure, Mark, Series};
@@ -638,6 +667,10 @@ pub fn write_figures(out: &Path, cells: &[CellReport]) -> Result<()> {
         });
         if let (Some(e), Some(s)) = (c.eps_at_sigma_max.paper, c.sigma_max.paper) {
             peaks.push((e, s));
+        }
+        if let Some(img) = damage_panels(&run.dir, &rows)? {
+            let p = out.join(format!("fig3_damage-{}.png", c.scene));
+            img.write_png(&p)?;
         }
         for (from, to) in [
             ("profiles.png", "fig6_profiles"),

@@ -6,6 +6,7 @@ mod analyze;
 mod bench;
 mod calibrate;
 mod lammps;
+mod render;
 mod reproduce;
 mod run;
 
@@ -75,6 +76,8 @@ enum Command {
     Calibrate(calibrate::CalibrateArgs),
     /// Table 1 and the figures of the paper: the four cells over seeds, resumable, and the report.
     Reproduce(reproduce::ReproduceArgs),
+    /// Draw a saved state (a run's final state or a snapshot) as a damage map PNG.
+    Render(render::RenderArgs),
 }
 
 /// Parses the command line and runs it.
@@ -98,5 +101,6 @@ pub fn main() -> Result<ExitCode> {
         Command::Accuracy(args) => accuracy::run(args),
         Command::Calibrate(args) => calibrate::run(args),
         Command::Reproduce(args) => reproduce::run(args),
+        Command::Render(args) => render::run(args),
     }
 }

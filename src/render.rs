@@ -1,0 +1,173 @@
+//! Damage maps: a state drawn as its deformed network, intact bonds in
+//! grey, bonds broken during the test in red, bonds the porosity removed
+//! left out (the cavities show white), clamp rows in blue.
+
+use crate::error::Result;
+use crate::lattice::{role, BondState, Network};
+use crate::output::state::Snapshot;
+use std::path::Path;
+
+/// An RGB image, row by row from the top.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Image {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// 3 bytes per pixel.
+    pub rgb: Vec<u8>,
+}
+
+impl Image {
+    fn blank(width: u32, height: u32) -> Image {
+        Image {
+            width,
+            height,
+            rgb: vec![255; (width * height * 3) as usize],
+        }
+    }
+
+    fn put(&mut self, x: i64, y: i64, c: [u8; 3]) {
+        if x >= 0 && y >= 0 && (x as u32) < self.width && (y as u32) < self.height {
+            let k = 3 * (y as usize * self.width as usize + x as usize);
+            self.rgb[k..k + 3].copy_from_slice(&c);
+        }
+    }
+
+    /// A line from (x0, y0) to (x1, y1) in pixels (Bresenham).
+    fn line(&mut self, (x0, y0): (i64, i64), (x1, y1): (i64, i64), c: [u8; 3]) {
+        let (dx, dy) = ((x1 - x0).abs(), -(y1 - y0).abs());
+        let (sx, sy) = (if x0 < x1 { 1 } else { -1 }, if y0 < y1 { 1 } else { -1 });
+        let (mut x, mut y, mut err) = (x0, y0, dx + dy);
+        loop {
+            self.put(x, y, c);
+            if x == x1 && y == y1 {
+                break;
+            }
+            let e2 = 2 * err;
+            if e2 >= dy {
+                err += dy;
+                x += sx;
+            }
+            if e2 <= dx {
+                err += dx;
+                y += sy;
+            }
+        }
+    }
+
+    /// This image above `below`, with a white gap of `gap` rows (same widths).
+    pub fn stacked(mut self, below: &Image, gap: u32) -> Image {
+        assert_eq!(self.width, below.width, "stacked images have one width");
+        self.rgb
+            .extend(std::iter::repeat_n(255, (gap * self.width * 3) as usize));
+        self.rgb.extend_from_slice(&below.rgb);
+        self.height += gap + below.height;
+        self
+    }
+
+    /// Writes the image as a PNG.
+    pub fn write_png(&self, path: &Path) -> Result<()> {
+        crate::plot::write_rgb(path, self.width, self.height, &self.rgb)
+    }
+}
+
+const INTACT: [u8; 3] = [150, 150, 150];
+const BROKEN: [u8; 3] = [220, 30, 30];
+const CLAMP: [u8; 3] = [40, 70, 200];
+
+/// The damage map of `snap`, `width` pixels wide (the height follows the
+/// sample's aspect ratio; positions are drawn as they are, not magnified).
+pub fn damage_map(snap: &Snapshot, width: u32) -> Image {
+    let net: &Network = &snap.net;
+    let s = &snap.state;
+    let (x0, x1, y0, y1) = (0..net.atoms()).fold(
+        (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY),
+        |(a, b, c, d), i| {
+            let (x, y) = (net.ref_x[i] + s.ux[i], net.ref_y[i] + s.uy[i]);
+            if x.is_finite() && y.is_finite() {
+                (a.min(x), b.max(x), c.min(y), d.max(y))
+            } else {
+                (a, b, c, d)
+            }
+        },
+    );
+    let margin = 1.0;
+    let span = (x1 - x0 + 2.0 * margin).max(1.0);
+    let scale = f64::from(width.max(16)) / span;
+    let height = (((y1 - y0 + 2.0 * margin).max(1.0) * scale).ceil() as u32).max(8);
+    let mut img = Image::blank(width.max(16), height);
+    let px = |i: usize| {
+        let (x, y) = (net.ref_x[i] + s.ux[i], net.ref_y[i] + s.uy[i]);
+        (
+            ((x - x0 + margin) * scale).round() as i64,
+            // y up, rows down.
+            (f64::from(height) - (y - y0 + margin) * scale).round() as i64,
+        )
+    };
+    // Intact bonds first, broken ones on top of them.
+    for pass in [BondState::Intact, BondState::Broken] {
+        for b in 0..net.slots() {
+            if net.bond_state[b] != pass {
+                continue;
+            }
+            let (i, j) = (net.bond_i[b] as usize, net.bond_j[b] as usize);
+            // A bond across a periodic boundary would cross the picture.
+            if (net.ref_x[j] - net.ref_x[i]).abs() > 0.5 * net.length {
+                continue;
+            }
+            let clamp = net.flags[i] & net.flags[j] & role::FROZEN != 0;
+            let c = match pass {
+                BondState::Broken => BROKEN,
+                _ if clamp => CLAMP,
+                _ => INTACT,
+            };
+            img.line(px(i), px(j), c);
+        }
+    }
+    img
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::integrate::State;
+    use crate::lattice::Triangular;
+
+    #[test]
+    fn broken_bonds_are_red_and_removed_ones_absent() {
+        let mut net = Triangular {
+            nx: 8,
+            ny: 6,
+            periodic_x: false,
+        }
+        .build(1);
+        let s = State::at_rest(net.atoms());
+        let snap = |net: &Network| Snapshot {
+            net: net.clone(),
+            state: s.clone(),
+            strain: 0.0,
+            progress: None,
+        };
+        let count = |img: &Image, c: [u8; 3]| img.rgb.chunks(3).filter(|p| *p == c).count();
+        let whole = damage_map(&snap(&net), 200);
+        assert_eq!(count(&whole, BROKEN), 0);
+        let grey = count(&whole, INTACT);
+        assert!(grey > 500, "{grey} grey pixels");
+        // Break every bond of one atom, remove those of another: red
+        // appears, and grey goes for both.
+        let (a, b) = (2 * 6 + 3, 5 * 6 + 2);
+        for k in 0..net.slots() {
+            let ends = [net.bond_i[k] as usize, net.bond_j[k] as usize];
+            if net.bond_state[k] == BondState::Intact && ends.contains(&a) {
+                net.bond_state[k] = BondState::Broken;
+            } else if net.bond_state[k] == BondState::Intact && ends.contains(&b) {
+                net.bond_state[k] = BondState::Porous;
+            }
+        }
+        let hurt = damage_map(&snap(&net), 200);
+        assert!(count(&hurt, BROKEN) > 50);
+        assert!(count(&hurt, INTACT) < grey - 50);
+        assert_eq!((hurt.width, hurt.height), (whole.width, whole.height));
+    }
+}
