@@ -70,7 +70,8 @@ pub fn write_png(fig: &Figure, path: &Path, width: u32, height: u32) -> Result<(
         let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
     });
     let tr = |v: f64| if fig.log_axes { v.log10() } else { v };
-    let series: Vec<(usize, &Series, Vec<(f64, f64)>)> = fig
+    type Drawn<'a> = (usize, &'a Series, Vec<(f64, f64)>);
+    let series: Vec<Drawn> = fig
         .series
         .iter()
         .enumerate()

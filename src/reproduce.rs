@@ -6,7 +6,7 @@
 //! The runs themselves are driven by the `fracnet reproduce` command (one
 //! run directory per cell and seed, resumable); this module plans them
 //! ([`plan`]) and turns finished run directories into the report
-//! ([`Report`]).
+//! ([`CellReport`], [`markdown`], [`write_figures`]).
 //!
 //! **Reduced scale.** The lattice is 256 x 41 (a quarter of the width, a
 //! fifth of the height, a power of two for the wavelets), the notch 10 (a

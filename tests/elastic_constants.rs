@@ -200,7 +200,8 @@ fn md_stiffness_from_the_averaged_stress_matches_the_quasi_static_one() {
     let qs = small_stiffness(|c| c.dynamics.solver = fracnet::config::Solver::QuasiStatic);
     // The static modulus of this notched 64 x 32 lattice (measured 2.327).
     assert!((qs - 2.33).abs() < 0.02, "quasi-static stiffness {qs}");
-    let modes: [(&str, &dyn Fn(&mut Config)); 4] = [
+    type Edit = dyn Fn(&mut Config);
+    let modes: [(&str, &Edit); 4] = [
         ("boundary", &|_| {}),
         ("top", &|c| c.strain.mode = StrainMode::Top),
         ("affine", &|c| c.strain.mode = StrainMode::Affine),

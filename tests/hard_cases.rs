@@ -127,10 +127,8 @@ fn an_atom_that_loses_every_bond_flies_at_constant_speed() {
     let a = lat.index(16, 8);
     let mut bond_state = sim.net.bond_state.clone();
     for b in 0..sim.net.slots() {
-        if sim.net.bond_i[b] as usize == a || sim.net.bond_j[b] as usize == a {
-            if bond_state[b] == BondState::Intact {
-                bond_state[b] = BondState::Broken;
-            }
+        if (sim.net.bond_i[b] as usize == a || sim.net.bond_j[b] as usize == a) && bond_state[b] == BondState::Intact {
+            bond_state[b] = BondState::Broken;
         }
     }
     let mut state = sim.state.clone();

@@ -314,7 +314,8 @@ pub fn accuracy(realisations: usize) -> Vec<AccuracyRow> {
         let profiles: Vec<Vec<f64>> = (0..realisations)
             .map(|k| synthetic::fbm(1024, h, 1000 + k as u64))
             .collect();
-        let methods: [(&str, Box<dyn Fn(&[f64]) -> f64>); 4] = [
+        type Estimator = Box<dyn Fn(&[f64]) -> f64>;
+        let methods: [(&str, Estimator); 4] = [
             (
                 "AWC db4 abs",
                 Box::new(|z| {

@@ -49,7 +49,7 @@ pub struct AnalyzeArgs {
     pub json: bool,
 }
 
-fn fit_plot(path: &PathBuf, title: &str, f: &fracnet::analysis::fit::PowerLaw) -> Result<()> {
+fn fit_plot(path: &std::path::Path, title: &str, f: &fracnet::analysis::fit::PowerLaw) -> Result<()> {
     let line: Vec<(f64, f64)> = f
         .range
         .iter()

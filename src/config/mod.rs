@@ -359,7 +359,7 @@ impl Config {
                     "the lattice is too large for 32-bit bond ids",
                 ));
             }
-            if l.periodic_x && (l.nx % 2 != 0 || l.nx < 4) {
+            if l.periodic_x && (!l.nx.is_multiple_of(2) || l.nx < 4) {
                 return Err(Error::invalid(
                     "lattice.nx",
                     l.nx,

@@ -120,7 +120,7 @@ impl Triangular {
             lattice: Some(*self),
             length: self.length(),
             height: (ny - 1) as f64,
-            periodic_x: self.periodic_x.then(|| nx as f64 * COLUMN_SPACING),
+            periodic_x: self.periodic_x.then_some(nx as f64 * COLUMN_SPACING),
         };
         for c in 0..nx {
             let is_damped = !self.periodic_x && (c < damped || c + damped >= nx);

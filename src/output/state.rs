@@ -87,7 +87,7 @@ pub fn write(path: &Path, net: &Network, state: &State, strain: f64) -> Result<(
     write_with(path, net, state, strain, None)
 }
 
-/// [`write`] with a progress record in the header.
+/// [`write()`] with a progress record in the header.
 pub fn write_with(
     path: &Path,
     net: &Network,

@@ -253,7 +253,8 @@ pub fn run_seed(cfg: &Config, lmp: &Lammps, dir: &Path, mpi: Option<usize>) -> R
             minimize: false,
         },
     );
-    let run_lammps = |sub: &str, ranks: usize| -> Result<(EngineRun, Vec<(u64, Vec<f64>, Vec<f64>)>)> {
+    type Frames = Vec<(u64, Vec<f64>, Vec<f64>)>;
+    let run_lammps = |sub: &str, ranks: usize| -> Result<(EngineRun, Frames)> {
         let d_dir = dir.join(sub);
         deck::write(&d_dir, &d)?;
         let run = lmp.run(&d_dir, ranks, nsteps)?;

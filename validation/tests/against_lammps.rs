@@ -1,26 +1,21 @@
 //! The CI regression against real LAMMPS: the elastic constants of both
 //! engines against their analytic values, and `validate` on the small scenes.
 //!
-//! Without `lmp` these tests say that they were skipped; with
-//! `FRACNET_REQUIRE_LAMMPS` set (as `.ci/run` does) a missing LAMMPS fails them.
+//! The tests that need `lmp` are marked ignored, so that `cargo test` says
+//! so in its summary where LAMMPS is missing; `.ci/run` runs them with
+//! `--include-ignored`, and there a missing LAMMPS fails them.
 
 use std::process::Command;
 use validate::lammps_run::Lammps;
 
-fn lammps() -> Option<Lammps> {
-    match Lammps::find() {
-        Ok(l) => Some(l),
-        Err(e) if std::env::var_os("FRACNET_REQUIRE_LAMMPS").is_some() => panic!("FRACNET_REQUIRE_LAMMPS is set: {e}"),
-        Err(e) => {
-            eprintln!("SKIPPED (no LAMMPS): {e}");
-            None
-        }
-    }
+fn lammps() -> Lammps {
+    Lammps::find().unwrap_or_else(|e| panic!("this test needs LAMMPS: {e}"))
 }
 
 #[test]
+#[ignore = "needs lmp: run with --include-ignored, as .ci/run does"]
 fn elastic_constants_of_both_engines_match_the_analytic_values() {
-    let Some(lmp) = lammps() else { return };
+    let lmp = lammps();
     let tmp = tempfile::tempdir().unwrap();
     let checks = validate::elastic::checks(&lmp, tmp.path()).unwrap();
     assert_eq!(checks.len(), 4);
@@ -51,10 +46,9 @@ fn validate(args: &[&str]) -> (bool, String) {
 }
 
 #[test]
+#[ignore = "needs lmp: run with --include-ignored, as .ci/run does"]
 fn validate_passes_on_the_deterministic_small_scene_serial_and_mpi() {
-    if lammps().is_none() {
-        return;
-    }
+    lammps();
     let (ok, text) = validate(&["small", "--mpi", "2"]);
     assert!(ok, "{text}");
     assert!(
@@ -64,10 +58,9 @@ fn validate_passes_on_the_deterministic_small_scene_serial_and_mpi() {
 }
 
 #[test]
+#[ignore = "needs lmp: run with --include-ignored, as .ci/run does"]
 fn validate_passes_over_seeds_on_the_porous_scene() {
-    if lammps().is_none() {
-        return;
-    }
+    lammps();
     let (ok, text) = validate(&["small-porous", "--seeds", "2", "--set", "strain.max_strain=0.05"]);
     assert!(ok, "{text}");
 }
@@ -85,20 +78,18 @@ fn validate_reports_a_missing_lammps_in_one_sentence() {
 }
 
 #[test]
+#[ignore = "needs lmp: run with --include-ignored, as .ci/run does"]
 fn validate_passes_with_the_clamp_ramp() {
-    if lammps().is_none() {
-        return;
-    }
+    lammps();
     // `fix move linear` on the clamps against the native clamp velocity.
     let (ok, text) = validate(&["small", "--set", "strain.ramp=true", "--set", "strain.max_strain=0.02"]);
     assert!(ok, "{text}");
 }
 
 #[test]
+#[ignore = "needs lmp: run with --include-ignored, as .ci/run does"]
 fn validate_passes_with_the_rows_next_to_the_clamps_damped() {
-    if lammps().is_none() {
-        return;
-    }
+    lammps();
     // The paper scenes' protocol (docs/protocol.md): damped rows are atoms of
     // type 2 in the data file, under the deck's `fix viscous`.
     let (ok, text) = validate(&[

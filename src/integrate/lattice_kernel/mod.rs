@@ -296,7 +296,7 @@ impl<T: Real> Worker<T> {
             ui,
             uj,
             alive: &ctx.t.alive[dir][first_atom..first_atom + n],
-            fuse: ctx.fused_check.then(|| Fuse {
+            fuse: ctx.fused_check.then_some(Fuse {
                 lim2: ctx.d.break_length * ctx.d.break_length,
                 dir,
                 first_atom,
