@@ -45,6 +45,7 @@ pub mod calibration;
 pub mod config;
 pub mod connectivity;
 pub mod error;
+pub mod export;
 pub mod failure;
 pub mod integrate;
 pub mod lammps;

@@ -5,6 +5,7 @@ mod accuracy;
 mod analyze;
 mod bench;
 mod calibrate;
+mod export;
 mod lammps;
 mod render;
 mod reproduce;
@@ -78,6 +79,8 @@ enum Command {
     Reproduce(reproduce::ReproduceArgs),
     /// Draw a saved state (a run's final state or a snapshot) as a damage map PNG.
     Render(render::RenderArgs),
+    /// Write a run's snapshots as a trajectory (LAMMPS dump + bonds, or extended XYZ) for OVITO.
+    Export(export::ExportArgs),
 }
 
 /// Parses the command line and runs it.
@@ -102,5 +105,6 @@ pub fn main() -> Result<ExitCode> {
         Command::Calibrate(args) => calibrate::run(args),
         Command::Reproduce(args) => reproduce::run(args),
         Command::Render(args) => render::run(args),
+        Command::Export(args) => export::run(args),
     }
 }
