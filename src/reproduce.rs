@@ -395,10 +395,29 @@ pub struct CellReport {
     pub zeta_awc: Stat,
     /// Min-max exponent over seeds and both surfaces.
     pub zeta_minmax: Stat,
+    /// Cavity dimension D (average mass) against distance to the crack tip,
+    /// pooled over the runs' stages: (bin start in spacings, mean D, cavities).
+    pub cavity_dimension: Vec<(f64, f64, usize)>,
     /// Wall-clock seconds of its runs, summed.
     pub wall_seconds: f64,
     /// The runs.
     pub runs: Vec<RunResult>,
+}
+
+/// The runs' D-by-distance bins pooled: each bin's mean weighted by its cavities.
+fn pooled_dimension(runs: &[RunResult]) -> Vec<(f64, f64, usize)> {
+    let mut bins: std::collections::BTreeMap<i64, (f64, usize)> = Default::default();
+    for r in runs {
+        for &(lo, d, n) in &r.dimension_by_distance {
+            let e = bins.entry(lo.round() as i64).or_default();
+            e.0 += d * n as f64;
+            e.1 += n;
+        }
+    }
+    bins.into_iter()
+        .filter(|(_, (_, n))| *n > 0)
+        .map(|(lo, (s, n))| (lo as f64, s / n as f64, n))
+        .collect()
 }
 
 /// Atoms of the paper lattice (1024 x 201).
@@ -434,6 +453,7 @@ impl CellReport {
             zeta_awc: Stat::of(&flat(|r| &r.zeta_awc), cell.zeta_awc),
             zeta_minmax: Stat::of(&flat(|r| &r.zeta_minmax), cell.zeta_minmax),
             wall_seconds: col("wall_seconds").iter().filter(|x| x.is_finite()).sum(),
+            cavity_dimension: pooled_dimension(&runs),
             runs,
         }
     }
@@ -548,6 +568,18 @@ pub fn markdown(scale: Scale, cells: &[CellReport], wall_seconds: f64) -> String
                 s.n_seeds
             );
         }
+        if !c.cavity_dimension.is_empty() {
+            let bins: Vec<String> = c
+                .cavity_dimension
+                .iter()
+                .map(|(lo, d, n)| format!("{lo:.0}-{:.0}: {d:.2} ({n})", lo + 50.0))
+                .collect();
+            let _ = writeln!(
+                md,
+                "\nCavity dimension D against distance to the tip (spacings: D (cavities)), all stages of all seeds: {} (paper: 1.5 far, 1.35 closer, 1.0 just before coalescence).",
+                bins.join(", ")
+            );
+        }
         let _ = writeln!(md);
     }
     let _ = writeln!(md, "\n## Where fracnet differs from the paper\n");
@@ -587,7 +619,8 @@ pub fn markdown(scale: Scale, cells: &[CellReport], wall_seconds: f64) -> String
 }
 
 /// The figures a report writes, with what each shows.
-pub const FIGURES: [(&str, &str); 6] = [
+pub const FIGURES: [(&str, &str); 7] = [
+    ("fig10_cavity_dimension.png", "cavity dimension D against distance to the crack tip, all stages of all seeds, with the paper's 1.5 and 1.35 (Fig. 10)"),
     ("fig3_damage-CELL.png", "damage maps of seed 1 where a quarter, a half and three quarters of its bonds had broken: intact bonds grey, broken red, porosity white (Figs. 3-4)"),
     (
         "fig2_stress_strain.png",
@@ -703,6 +736,38 @@ pub fn write_figures(out: &Path, cells: &[CellReport]) -> Result<()> {
             stress,
         ),
         &out.join("fig2_stress_strain.png"),
+        1000,
+        640,
+    )?;
+    let mut dims: Vec<Series> = cells
+        .iter()
+        .filter(|c| !c.cavity_dimension.is_empty())
+        .map(|c| Series {
+            label: format!("{} (all seeds)", c.scene),
+            points: c.cavity_dimension.iter().map(|&(lo, d, _)| (lo + 25.0, d)).collect(),
+            mark: Mark::Line,
+        })
+        .collect();
+    let far = cells
+        .iter()
+        .flat_map(|c| c.cavity_dimension.iter().map(|b| b.0 + 50.0))
+        .fold(100.0, f64::max);
+    for (d, what) in [(1.5, "paper: 1.5 far from the tip"), (1.35, "paper: 1.35 closer")] {
+        dims.push(Series {
+            label: what.into(),
+            points: vec![(0.0, d), (far, d)],
+            mark: Mark::Points,
+        });
+    }
+    write_png(
+        &Figure {
+            title: "cavity dimension against distance to the crack tip".into(),
+            x_label: "distance to the tip (spacings, bin centres)".into(),
+            y_label: "D (average mass)".into(),
+            log_axes: false,
+            series: dims,
+        },
+        &out.join("fig10_cavity_dimension.png"),
         1000,
         640,
     )?;

@@ -85,7 +85,11 @@ fn a_tiny_reproduction_writes_every_row_number_and_figure() {
         );
         assert!(cell["sigma_max"]["mean"].as_f64().unwrap() > 0.0);
     }
-    for fig in ["fig2_stress_strain.png", "fig5_broken_bonds.png"] {
+    for fig in [
+        "fig2_stress_strain.png",
+        "fig5_broken_bonds.png",
+        "fig10_cavity_dimension.png",
+    ] {
         let (w, h) = png_size(&out.join(fig));
         assert!(w >= 800 && h >= 500, "{fig}: {w} x {h}");
     }
