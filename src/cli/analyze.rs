@@ -7,6 +7,38 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 /// Arguments of `fracnet analyze`.
+/// `--method`.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Method {
+    Awc,
+    Minmax,
+    Mass,
+}
+
+impl Method {
+    fn name(self) -> &'static str {
+        match self {
+            Method::Awc => "awc",
+            Method::Minmax => "minmax",
+            Method::Mass => "mass",
+        }
+    }
+}
+
+/// `--wavelet`.
+#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+pub enum WaveletArg {
+    Db4,
+    Db12,
+}
+
+/// `--form`.
+#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+pub enum FormArg {
+    Abs,
+    Squared,
+}
+
 #[derive(clap::Args, Debug)]
 pub struct AnalyzeArgs {
     /// A finished run directory: profiles, roughness and cavities into RUN/analysis/.
@@ -17,15 +49,15 @@ pub struct AnalyzeArgs {
     /// A contour file (CSV x,y), for --method mass.
     #[arg(long, conflicts_with_all = ["run", "profile"])]
     pub contour: Option<PathBuf>,
-    /// awc, minmax or mass.
-    #[arg(long)]
-    pub method: Option<String>,
-    /// AWC wavelet: db4 or db12.
-    #[arg(long, default_value = "db4")]
-    pub wavelet: String,
+    /// awc or minmax (with --profile), mass (with --contour); default by the file given.
+    #[arg(long, value_enum)]
+    pub method: Option<Method>,
+    /// AWC wavelet.
+    #[arg(long, value_enum, default_value = "db4")]
+    pub wavelet: WaveletArg,
     /// AWC average: abs (<|d|>) or squared (<|d|^2>).
-    #[arg(long, default_value = "abs")]
-    pub form: String,
+    #[arg(long, value_enum, default_value = "abs")]
+    pub form: FormArg,
     /// Lower end of the fit range (AWC: level; min-max: window points; mass: radius).
     #[arg(long)]
     pub fit_min: Option<f64>,
@@ -123,53 +155,52 @@ pub fn run(a: AnalyzeArgs) -> Result<ExitCode> {
     }
     let method = a
         .method
-        .as_deref()
-        .unwrap_or(if a.contour.is_some() { "mass" } else { "awc" });
+        .unwrap_or(if a.contour.is_some() { Method::Mass } else { Method::Awc });
+    for (name, v) in [("--fit-min", a.fit_min), ("--fit-max", a.fit_max)] {
+        if let Some(v) = v.filter(|v| !(*v >= 0.0) || (method != Method::Mass && v.fract() != 0.0)) {
+            bail!("{name} {v} is not a whole number >= 0 (a level or a window of points; a radius for mass)");
+        }
+    }
+    let whole = |v: Option<f64>| v.map(|v| v as usize);
     let (value, key, fit) = match (method, &a.profile, &a.contour) {
-        ("awc", Some(p), None) => {
+        (Method::Awc, Some(p), None) => {
             let pairs = input::read_pairs(p)?;
             let z = input::profile(&pairs, p, 16)?;
-            let wavelet = match a.wavelet.as_str() {
-                "db4" => Daubechies::Db4,
-                "db12" => Daubechies::Db12,
-                w => bail!("unknown wavelet `{w}`: use db4 or db12"),
-            };
-            let form = match a.form.as_str() {
-                "abs" => awc::Form::Abs,
-                "squared" => awc::Form::Squared,
-                f => bail!("unknown AWC form `{f}`: use abs or squared"),
-            };
             let opts = awc::Awc {
-                wavelet,
-                form,
-                j_min: a.fit_min.map_or(2, |v| v as usize),
-                j_max: a.fit_max.map(|v| v as usize),
+                wavelet: match a.wavelet {
+                    WaveletArg::Db4 => Daubechies::Db4,
+                    WaveletArg::Db12 => Daubechies::Db12,
+                },
+                form: match a.form {
+                    FormArg::Abs => awc::Form::Abs,
+                    FormArg::Squared => awc::Form::Squared,
+                },
+                j_min: whole(a.fit_min).unwrap_or(2),
+                j_max: whole(a.fit_max),
             };
             let r = awc::estimate(&z, input::spacing(&pairs), &opts)?;
             (serde_json::to_value(&r)?, "zeta", r.fit)
         }
-        ("minmax", Some(p), None) => {
+        (Method::Minmax, Some(p), None) => {
             let pairs = input::read_pairs(p)?;
             let z = input::profile(&pairs, p, 2 * minmax::MIN_WINDOW)?;
-            let r = minmax::estimate(
-                &z,
-                input::spacing(&pairs),
-                a.fit_min.map(|v| v as usize),
-                a.fit_max.map(|v| v as usize),
-            )?;
+            let r = minmax::estimate(&z, input::spacing(&pairs), whole(a.fit_min), whole(a.fit_max))?;
             (serde_json::to_value(&r)?, "zeta", r.fit)
         }
-        ("mass", None, Some(p)) => {
+        (Method::Mass, None, Some(p)) => {
             let pts = input::read_pairs(p)?;
             let r = mass::estimate(&pts, a.fit_min, a.fit_max)?;
             (serde_json::to_value(&r)?, "dimension", r.fit)
         }
-        ("awc" | "minmax", None, _) => bail!("--method {method} needs --profile FILE (CSV x,z)"),
-        ("mass", _, None) => bail!("--method mass needs --contour FILE (CSV x,y)"),
-        (m, _, _) => bail!("unknown method `{m}`: use awc or minmax with --profile, mass with --contour"),
+        (Method::Awc | Method::Minmax, None, _) => bail!("--method {} needs --profile FILE (CSV x,z)", method.name()),
+        (Method::Mass, _, None) => bail!("--method mass needs --contour FILE (CSV x,y)"),
+        (m, _, _) => bail!(
+            "--method {} does not go with that file: awc or minmax with --profile, mass with --contour",
+            m.name()
+        ),
     };
     if let Some(p) = &a.plot {
-        fit_plot(p, &format!("{method}: {key} from the slope"), &fit)?;
+        fit_plot(p, &format!("{}: {key} from the slope", method.name()), &fit)?;
     }
     if a.json {
         println!("{}", serde_json::to_string_pretty(&value)?);

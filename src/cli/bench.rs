@@ -4,12 +4,20 @@ use anyhow::Result;
 use fracnet::bench::{self, BenchRow};
 use std::process::ExitCode;
 
+/// `--lattice`.
+#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+pub enum LatticeArg {
+    Paper,
+    Quick,
+    Both,
+}
+
 /// Arguments of `fracnet bench`.
 #[derive(clap::Args, Debug)]
 pub struct BenchArgs {
     /// Lattices to time: `paper` (1024 x 201, c = 0.3), `quick` (128 x 64), or both.
-    #[arg(long, default_value = "both")]
-    pub lattice: String,
+    #[arg(long, value_enum, default_value = "both")]
+    pub lattice: LatticeArg,
     /// MD steps per timed repeat (default: about 0.5 s of work each).
     #[arg(long)]
     pub steps: Option<u64>,
@@ -25,11 +33,10 @@ pub struct BenchArgs {
 }
 
 pub fn run(args: BenchArgs) -> Result<ExitCode> {
-    let lattices: Vec<&str> = match args.lattice.as_str() {
-        "both" => vec!["paper", "quick"],
-        "paper" => vec!["paper"],
-        "quick" => vec!["quick"],
-        other => anyhow::bail!("unknown bench lattice `{other}`: use paper, quick or both"),
+    let lattices: Vec<&str> = match args.lattice {
+        LatticeArg::Both => vec!["paper", "quick"],
+        LatticeArg::Paper => vec!["paper"],
+        LatticeArg::Quick => vec!["quick"],
     };
     if args.repeats == 0 {
         anyhow::bail!("--repeats must be at least 1");

@@ -23,7 +23,6 @@ use crate::measure::Row;
 use crate::simulation::{BreakEvent, Simulation};
 use serde::Serialize;
 use std::fs::File;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// `summary.json`.
@@ -239,16 +238,31 @@ pub fn stress_strain_figure(name: &str, rows: &[Row]) -> crate::plot::Figure {
 }
 
 fn write_breaks(path: &Path, sim: &Simulation, breaks: &[BreakEvent]) -> Result<()> {
-    let mut f = std::io::BufWriter::new(File::create(path).map_err(|e| Error::io(path, e))?);
-    let mut text = String::from("bond,atom_i,atom_j,md_step,strain\n");
+    /// One row of `breaks.csv`.
+    #[derive(Serialize)]
+    struct BreakRow {
+        bond: u32,
+        atom_i: u32,
+        atom_j: u32,
+        md_step: u64,
+        strain: f64,
+    }
+    let bad = |e: csv::Error| Error::io(path, e.into());
+    let mut w = csv::Writer::from_path(path).map_err(bad)?;
     for e in breaks {
         let b = e.bond as usize;
-        text.push_str(&format!(
-            "{},{},{},{},{}\n",
-            e.bond, sim.net.bond_i[b], sim.net.bond_j[b], e.md_step, e.strain
-        ));
+        w.serialize(BreakRow {
+            bond: e.bond,
+            atom_i: sim.net.bond_i[b],
+            atom_j: sim.net.bond_j[b],
+            md_step: e.md_step,
+            strain: e.strain,
+        })
+        .map_err(bad)?;
     }
-    f.write_all(text.as_bytes())
-        .and_then(|_| f.flush())
-        .map_err(|e| Error::io(path, e))
+    if breaks.is_empty() {
+        w.write_record(["bond", "atom_i", "atom_j", "md_step", "strain"])
+            .map_err(bad)?;
+    }
+    w.flush().map_err(|e| Error::io(path, e))
 }
