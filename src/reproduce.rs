@@ -354,6 +354,8 @@ pub struct RunResult {
     pub zeta_minmax: Vec<f64>,
     /// Mean cavity dimension by distance to the tip: (bin start, D, count).
     pub dimension_by_distance: Vec<(f64, f64, usize)>,
+    /// Why the analysis gave no roughness, if it gave none.
+    pub analysis_note: Option<String>,
 }
 
 impl RunResult {
@@ -424,8 +426,8 @@ fn pooled_dimension(runs: &[RunResult]) -> Vec<(f64, f64, usize)> {
 pub const PAPER_ATOMS: f64 = 1024.0 * 201.0;
 
 impl CellReport {
-    /// The statistics of `cell` over its finished `runs`.
-    pub fn of(cell: &Cell, runs: Vec<RunResult>) -> CellReport {
+    /// The statistics of `cell` over its finished `runs`, planned with `n` MD steps per strain step.
+    pub fn of(cell: &Cell, n: u64, runs: Vec<RunResult>) -> CellReport {
         let col = |key: &str| runs.iter().map(|r| r.number(key)).collect::<Vec<f64>>();
         let atoms = runs.first().map_or(f64::NAN, |r| r.number("atoms"));
         let t = col("t_star_mean");
@@ -435,11 +437,7 @@ impl CellReport {
         CellReport {
             scene: cell.scene,
             c: cell.c,
-            n: runs
-                .first()
-                .and_then(|r| r.summary.get("steps_between"))
-                .and_then(|v| v.as_u64())
-                .unwrap_or(cell.n),
+            n,
             atoms: atoms as usize,
             paper_t_star: cell.t_star,
             t_star: Stat::of(&t, None),
@@ -497,6 +495,10 @@ pub fn read_run(dir: &Path, seed: u64, analysis: Option<&crate::analysis::report
         zeta_awc: zetas(|r| r.awc.zeta),
         zeta_minmax: zetas(|r| r.minmax.zeta),
         dimension_by_distance: analysis.map(|a| a.dimension_by_distance.clone()).unwrap_or_default(),
+        analysis_note: match analysis {
+            Some(a) => a.profile_note.clone(),
+            None => Some("the analysis of the run failed".into()),
+        },
     })
 }
 
@@ -567,6 +569,11 @@ pub fn markdown(scale: Scale, cells: &[CellReport], wall_seconds: f64) -> String
                 fmt(s.mean, d),
                 s.n_seeds
             );
+        }
+        for r in &c.runs {
+            if let Some(note) = &r.analysis_note {
+                let _ = writeln!(md, "\nSeed {}: {note}.", r.seed);
+            }
         }
         if !c.cavity_dimension.is_empty() {
             let bins: Vec<String> = c

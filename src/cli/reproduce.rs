@@ -253,6 +253,7 @@ fn report(root: &Path, opts: &Options, plan: &[Planned]) -> Result<PathBuf> {
     let mut cells = Vec::new();
     for (k, cell) in CELLS.iter().enumerate() {
         let mut runs = Vec::new();
+        let n = reproduce::config_for(cell, 1, opts)?.strain.steps_between;
         let mut mine: Vec<&Planned> = plan.iter().filter(|p| p.cell == k).collect();
         mine.sort_by_key(|p| p.seed);
         for p in mine {
@@ -261,10 +262,14 @@ fn report(root: &Path, opts: &Options, plan: &[Planned]) -> Result<PathBuf> {
                 continue;
             }
             // Cavities of 20 triangles and more, as `fracnet analyze` by default.
-            let analysis = fracnet::analysis::report::analyze_run(&dir, 20).ok();
-            runs.push(reproduce::read_run(&dir, p.seed, analysis.as_ref())?);
+            let analysis = fracnet::analysis::report::analyze_run(&dir, 20);
+            let mut run = reproduce::read_run(&dir, p.seed, analysis.as_ref().ok())?;
+            if let Err(e) = analysis {
+                run.analysis_note = Some(format!("the analysis failed: {e}"));
+            }
+            runs.push(run);
         }
-        cells.push(CellReport::of(cell, runs));
+        cells.push(CellReport::of(cell, n, runs));
     }
     let wall: f64 = cells.iter().map(|c| c.wall_seconds).sum();
     let md = reproduce::markdown(opts.scale, &cells, wall);
