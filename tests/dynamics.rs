@@ -320,3 +320,65 @@ fn a_time_tiled_kernel_refuses_a_state_of_the_wrong_size() {
     let mut n2 = net.clone();
     k.advance(&mut n2, &mut s, &d, 32, false, 32, &mut Default::default());
 }
+
+#[test]
+fn the_vector_kernel_matches_the_plain_one_for_every_column_length() {
+    // Columns of 3 to 20 atoms: 1 to 18 mobile rows and 2 to 19 bonds per
+    // column chain, so every tail of the 8-lane (f64) and 16-lane (f32)
+    // loops and the one-vector columns are met, damped side columns and a
+    // damped row next to each clamp included.
+    for ny in 3..=20 {
+        let (net, s0) = jiggled(6, ny, 0.05, ny as u64);
+        let mut cfg = Config::scene("quick").unwrap();
+        cfg.lattice.damped_rows = 1;
+        let mut d = dynamics(&cfg, net.atoms());
+        d.break_length = 1e9; // nothing breaks: the same network throughout
+        let mut net = net;
+        if ny >= 4 {
+            // The rows next to the clamps damped, as `damp_rows` marks them.
+            fracnet::lattice::Triangular {
+                nx: 6,
+                ny,
+                periodic_x: false,
+            }
+            .damp_rows(&mut net, 1);
+        }
+        let run = |k: &mut dyn Kernel, net: &mut Network| {
+            let mut s = s0.clone();
+            k.step(net, &mut s, &d, 0.5 * d.dt, false);
+            for _ in 0..200 {
+                k.step(net, &mut s, &d, d.dt, false);
+            }
+            s
+        };
+        let (mut n1, mut n2, mut n3) = (net.clone(), net.clone(), net.clone());
+        let plain = run(&mut BondListKernel::new(&net), &mut n1);
+        let vector = run(
+            &mut LatticeKernel::new(&net, 1, fracnet::integrate::Precision::F64).unwrap(),
+            &mut n2,
+        );
+        let f32 = run(
+            &mut *fracnet::integrate::lattice_kernel::build(&net, 1, fracnet::integrate::Precision::F32, 1).unwrap(),
+            &mut n3,
+        );
+        let dev = |a: &State| {
+            a.ux.iter()
+                .zip(&plain.ux)
+                .chain(a.uy.iter().zip(&plain.uy))
+                .map(|(p, q)| (p - q).abs())
+                .fold(0.0, f64::max)
+        };
+        // f64: the same arithmetic per bond, another summation order (a few
+        // ulps per step over 200 steps of displacements ~0.05: < 1e-13).
+        assert!(
+            dev(&vector) < 1e-13,
+            "ny = {ny}: f64 lattice kernel off by {}",
+            dev(&vector)
+        );
+        // f32: rounding of the state at 6e-8 relative (positions ~ 20), 1e-5 bounds its growth.
+        assert!(dev(&f32) < 1e-5, "ny = {ny}: f32 lattice kernel off by {}", dev(&f32));
+        assert!(dev(&f32) > 0.0, "ny = {ny}: the f32 kernel ran in f64?");
+        // A wrong tail would leave an atom unmoved: the atoms did move.
+        assert!(plain.ux.iter().zip(&s0.ux).any(|(a, b)| a != b));
+    }
+}
