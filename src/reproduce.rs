@@ -478,11 +478,8 @@ impl CellReport {
 pub fn read_run(dir: &Path, seed: u64, analysis: Option<&crate::analysis::report::RunAnalysis>) -> Result<RunResult> {
     let p = dir.join("summary.json");
     let text = std::fs::read_to_string(&p).map_err(|e| Error::io(&p, e))?;
-    let mut summary: serde_json::Value =
+    let summary: serde_json::Value =
         serde_json::from_str(&text).map_err(|e| Error::Analysis(format!("{}: {e}", p.display())))?;
-    // N is not in the summary: take it from the run's configuration.
-    let cfg = Config::from_file(&dir.join("config.toml"))?;
-    summary["steps_between"] = cfg.strain.steps_between.into();
     let zetas = |f: fn(&crate::analysis::report::Roughness) -> f64| {
         analysis
             .map(|a| [&a.top, &a.bottom].iter().filter_map(|r| r.as_ref().map(f)).collect())
@@ -495,10 +492,7 @@ pub fn read_run(dir: &Path, seed: u64, analysis: Option<&crate::analysis::report
         zeta_awc: zetas(|r| r.awc.zeta),
         zeta_minmax: zetas(|r| r.minmax.zeta),
         dimension_by_distance: analysis.map(|a| a.dimension_by_distance.clone()).unwrap_or_default(),
-        analysis_note: match analysis {
-            Some(a) => a.profile_note.clone(),
-            None => Some("the analysis of the run failed".into()),
-        },
+        analysis_note: analysis.and_then(|a| a.profile_note.clone()),
     })
 }
 

@@ -671,9 +671,10 @@ impl Simulation {
         }
         let mut iv = Interval::default();
         if !self.config.strain.ramp {
-            // The jump's work: the elastic energy it adds (the velocities stay).
+            // The jump's work: the elastic energy it adds (the velocities
+            // stay). Before it, the positions are those of the last row's.
             let spring = &self.dynamics.spring;
-            let before = integrate::potential_energy(&self.net, &self.state, spring);
+            let before = self.rows.last().map_or(self.energy_start, |r| r.energy_elastic);
             protocol::apply_strain(
                 &self.net,
                 &mut self.state,

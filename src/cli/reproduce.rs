@@ -253,9 +253,10 @@ fn report(root: &Path, opts: &Options, plan: &[Planned]) -> Result<PathBuf> {
     let mut cells = Vec::new();
     for (k, cell) in CELLS.iter().enumerate() {
         let mut runs = Vec::new();
-        let n = reproduce::config_for(cell, 1, opts)?.strain.steps_between;
         let mut mine: Vec<&Planned> = plan.iter().filter(|p| p.cell == k).collect();
         mine.sort_by_key(|p| p.seed);
+        // Every cell has seed 1 in the plan.
+        let n = mine[0].config.strain.steps_between;
         for p in mine {
             let dir = root.join(&p.dir);
             if status(&dir, &p.config).ok() != Some(Status::Finished) {

@@ -2,7 +2,7 @@
 //! from LAMMPS data files). Three plain passes per step: forces, kick and
 //! drift, breaking check.
 
-use super::{damping_of, spring_forces, Dynamics, EnergyFlows, Kernel, Sample, State, StepReport};
+use super::{damping_of, mean_velocity, spring_forces, Dynamics, EnergyFlows, Kernel, Sample, State, StepReport};
 use crate::breaking::{self, Candidate};
 use crate::lattice::{role, Network};
 
@@ -54,9 +54,7 @@ impl Kernel for BondListKernel {
             let (mut fx, mut fy) = (self.fx[a], self.fy[a]);
             let (vx, vy) = (s.vx[a], s.vy[a]);
             let g = damping_of(flags, d.gamma);
-            // The mean of the old and new half-step velocities, for the
-            // exchanged energies (see `EnergyFlows`).
-            let mean = |fx: f64, fy: f64| (vx + 0.5 * kick * (fx - g * vx), vy + 0.5 * kick * (fy - g * vy));
+            let mean = |fx: f64, fy: f64| (mean_velocity(vx, fx, g, kick), mean_velocity(vy, fy, g, kick));
             if let Some(l) = &d.langevin {
                 let (lx, ly) = (
                     -vx / l.damp + amp * l.noise(s.step, a, 0),

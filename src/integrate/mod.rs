@@ -370,6 +370,15 @@ pub fn potential_energy(net: &Network, state: &State, spring: &Harmonic) -> f64 
     e
 }
 
+/// The mean of the half-step velocities before and after a kick of
+/// `kick` by the force `f` with damping `g` from the velocity `v`:
+/// `v + kick/2 (f - g v)`. A force `p` of that kick exchanges the energy
+/// `kick p mean` (see [`EnergyFlows`]).
+#[inline(always)]
+pub fn mean_velocity(v: f64, f: f64, g: f64, kick: f64) -> f64 {
+    v + 0.5 * kick * (f - g * v)
+}
+
 /// Damping coefficient of atom `a`: `gamma` on damped atoms, 0 elsewhere.
 #[inline]
 pub fn damping_of(flags: u8, gamma: f64) -> f64 {

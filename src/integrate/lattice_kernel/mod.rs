@@ -34,7 +34,7 @@
 // private to this module (a sealed trait).
 #![allow(private_bounds)]
 
-use super::{Advance, Dynamics, EnergyFlows, Kernel, Precision, Sample, State, StepReport};
+use super::{mean_velocity, Advance, Dynamics, EnergyFlows, Kernel, Precision, Sample, State, StepReport};
 use crate::breaking::{self, BreakRule, Candidate};
 use crate::lattice::triangular::DIRECTIONS;
 use crate::lattice::{role, BondState, Network, Triangular};
@@ -368,7 +368,7 @@ impl<T: Real> Worker<T> {
 
     /// Kick and drift of column `c` with the force `f`; the column's sum of
     /// full-step v^2 and its clamp forces when `want_sample` (see
-    /// [`column_total`]), and the energy it exchanged (see [`EnergyFlows`]).
+    /// [`report`]), and the energy it exchanged (see [`EnergyFlows`]).
     fn move_column(ctx: &Ctx, cols: &mut Cols<T>, c: usize, f: &mut [Vec<T>; 2]) -> ColumnStep {
         let ny = ctx.t.lat.ny;
         let d = ctx.d;
@@ -409,12 +409,10 @@ impl<T: Real> Worker<T> {
                     );
                     fx[k] += T::of(lx);
                     fy[k] += T::of(ly);
-                    // The mean of the old and new half-step velocities.
                     let gk = if k < nb || k >= m - nb { d.gamma } else { g };
-                    let h = 0.5 * kick;
                     let (mx, my) = (
-                        vx[k].wide() + h * (fx[k].wide() - gk * vx[k].wide()),
-                        vy[k].wide() + h * (fy[k].wide() - gk * vy[k].wide()),
+                        mean_velocity(vx[k].wide(), fx[k].wide(), gk, kick),
+                        mean_velocity(vy[k].wide(), fy[k].wide(), gk, kick),
                     );
                     work += kick * (lx * mx + ly * my);
                 }
@@ -437,11 +435,12 @@ impl<T: Real> Worker<T> {
             }
             if g != 0.0 {
                 // Power of the damping force -g v(t - dt/2) on the mean velocity.
-                let h = 0.5 * kick;
                 for k in lo..hi {
                     let (ox, oy) = (vx[k].wide(), vy[k].wide());
-                    let mx = ox + h * (fx[k].wide() - g * ox);
-                    let my = oy + h * (fy[k].wide() - g * oy);
+                    let (mx, my) = (
+                        mean_velocity(ox, fx[k].wide(), g, kick),
+                        mean_velocity(oy, fy[k].wide(), g, kick),
+                    );
                     flows.damping += kick * g * (ox * mx + oy * my);
                 }
             }
@@ -469,7 +468,7 @@ impl<T: Real> Worker<T> {
     }
 
     /// Forces of column `c` (completing those its left neighbour's bonds
-    /// left in `fnext`), then its kick and drift; returns its sum of v^2 (see
+    /// left in `fnext`), then its kick and drift; returns what it measured (see
     /// [`Self::move_column`]).
     fn column_step(&mut self, ctx: &Ctx, cols: &mut Cols<T>, c: usize) -> ColumnStep {
         self.column_forces(ctx, cols, c);
