@@ -155,7 +155,9 @@ fn drift(dt: f64, precision: Precision) -> f64 {
     let mut d = crate::simulation::dynamics(&cfg, net.atoms());
     d.gamma = 0.0;
     d.break_length = 1e9;
-    let mut k = integrate::best_kernel(&net, 1, precision, 1);
+    // The path of a default run (a bad FRACNET_SIMD fails the run's own check first).
+    let simd = cfg.dynamics.simd.resolve().unwrap_or(integrate::SimdPath::PORTABLE);
+    let mut k = integrate::best_kernel(&net, 1, precision, 1, simd);
     let spring = d.spring;
     let energy = |s: &State, net: &crate::lattice::Network, k: &mut Box<dyn integrate::Kernel>| {
         let mut probe = s.clone();

@@ -3,7 +3,7 @@
 
 use crate::config::{Config, KernelChoice};
 use crate::error::Result;
-use crate::integrate::Precision;
+use crate::integrate::{Precision, Simd};
 use crate::lattice::BondState;
 use crate::simulation::Simulation;
 use serde::Serialize;
@@ -22,6 +22,8 @@ pub struct BenchRow {
     pub kernel: String,
     /// Floating-point precision.
     pub precision: String,
+    /// Vector instructions: "avx512" or "portable".
+    pub simd: String,
     /// Threads used.
     pub threads: usize,
     /// Steps per sweep of memory (time tile; 1: one at a time).
@@ -155,6 +157,7 @@ pub fn lammps(name: &str, steps: u64) -> Result<Option<BenchRow>> {
         bonds,
         kernel: "LAMMPS".into(),
         precision: "f64".into(),
+        simd: "-".into(),
         threads: 1,
         time_tile: 1,
         steps: run.loop_steps,
@@ -181,18 +184,24 @@ pub fn native(name: &str, steps: Option<u64>, repeats: usize) -> Result<Vec<Benc
     let tile = crate::integrate::lattice_kernel::DEFAULT_DEPTH;
     let threads = if cores > 1 { vec![1, cores] } else { vec![1] };
     for &t in &threads {
-        cases.push((KernelChoice::Lattice, t, Precision::F64, 1));
-        cases.push((KernelChoice::Lattice, t, Precision::F64, tile));
+        cases.push((KernelChoice::Lattice, t, Precision::F64, 1, Simd::Auto));
+        cases.push((KernelChoice::Lattice, t, Precision::F64, tile, Simd::Auto));
     }
     for &t in &threads {
-        cases.push((KernelChoice::Lattice, t, Precision::Mixed, tile));
+        cases.push((KernelChoice::Lattice, t, Precision::Mixed, tile, Simd::Auto));
     }
     for &t in &threads {
-        cases.push((KernelChoice::Lattice, t, Precision::F32, tile));
+        cases.push((KernelChoice::Lattice, t, Precision::F32, tile, Simd::Auto));
     }
-    cases.push((KernelChoice::BondList, 1, Precision::F64, 1));
-    for (kernel, threads, precision, time_tile) in cases {
+    if Simd::Auto.resolve()?.avx512() {
+        // What a CPU without AVX-512 runs, on one thread.
+        cases.push((KernelChoice::Lattice, 1, Precision::F64, tile, Simd::Portable));
+        cases.push((KernelChoice::Lattice, 1, Precision::F32, tile, Simd::Portable));
+    }
+    cases.push((KernelChoice::BondList, 1, Precision::F64, 1, Simd::Auto));
+    for (kernel, threads, precision, time_tile, simd) in cases {
         let mut cfg = lattice_config(name)?;
+        cfg.dynamics.simd = simd;
         cfg.dynamics.kernel = kernel;
         cfg.dynamics.threads = threads;
         cfg.dynamics.precision = precision;
@@ -218,6 +227,7 @@ pub fn native(name: &str, steps: Option<u64>, repeats: usize) -> Result<Vec<Benc
             bonds,
             kernel: sim.kernel_name().to_string(),
             precision: sim.kernel_precision().name().into(),
+            simd: sim.kernel_simd().name().into(),
             threads: sim.kernel_threads(),
             time_tile: sim.kernel_time_tile(),
             steps: n,
@@ -234,12 +244,13 @@ pub fn native(name: &str, steps: Option<u64>, repeats: usize) -> Result<Vec<Benc
 /// The rows as an aligned text table.
 pub fn table(rows: &[BenchRow]) -> String {
     let mut s = format!(
-        "{:<8} {:>8} {:>8} {:<10} {:<5} {:>7} {:>5} {:>10} {:>10} {:>14} {:>9}\n",
+        "{:<8} {:>8} {:>8} {:<10} {:<5} {:<8} {:>7} {:>5} {:>10} {:>10} {:>14} {:>9}\n",
         "lattice",
         "atoms",
         "bonds",
         "kernel",
         "prec",
+        "simd",
         "threads",
         "tile",
         "ms/step",
@@ -249,12 +260,13 @@ pub fn table(rows: &[BenchRow]) -> String {
     );
     for r in rows {
         s += &format!(
-            "{:<8} {:>8} {:>8} {:<10} {:<5} {:>7} {:>5} {:>10.3} {:>10.2} {:>14.3e} {:>9}\n",
+            "{:<8} {:>8} {:>8} {:<10} {:<5} {:<8} {:>7} {:>5} {:>10.3} {:>10.2} {:>14.3e} {:>9}\n",
             r.lattice,
             r.atoms,
             r.bonds,
             r.kernel,
             r.precision,
+            r.simd,
             r.threads,
             r.time_tile,
             r.ms_per_step,

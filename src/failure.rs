@@ -168,8 +168,9 @@ pub fn failure_row(rows: &[Row], stop_fraction: f64) -> Option<(usize, StopReaso
     None
 }
 
-/// Summarises the rows of a test that stops at `max_strain`; `None` without rows.
-pub fn outcome(rows: &[Row], range: FitRange, stop_fraction: f64, max_strain: f64) -> Option<Outcome> {
+/// Summarises the rows of a test of `strain_steps` strain steps (see
+/// [`StrainConfig::steps`](crate::config::StrainConfig::steps)); `None` without rows.
+pub fn outcome(rows: &[Row], range: FitRange, stop_fraction: f64, strain_steps: usize) -> Option<Outcome> {
     let first = rows.first()?;
     let peak = rows.iter().fold(first, |best, r| {
         if r.stress_sum_mean > best.stress_sum_mean {
@@ -183,8 +184,7 @@ pub fn outcome(rows: &[Row], range: FitRange, stop_fraction: f64, max_strain: f6
     let last = rows.last()?;
     let stop_reason = match failure {
         Some((_, why)) => why,
-        // The same tolerance as the loop that stops at max_strain.
-        None if last.strain >= max_strain - 1e-12 => StopReason::MaxStrain,
+        None if last.strain_step >= strain_steps => StopReason::MaxStrain,
         None => StopReason::Unfinished,
     };
     let hi = range.end.unwrap_or(range.fraction_of_peak * peak.strain);
@@ -231,6 +231,7 @@ pub fn outcome(rows: &[Row], range: FitRange, stop_fraction: f64, max_strain: f6
 #[cfg(test)]
 mod tests {
     use super::*;
+    use approx::assert_relative_eq;
 
     #[test]
     fn line_fit_recovers_slope_and_intercept() {
@@ -279,13 +280,13 @@ mod tests {
             row(3, 0.0001, 0.015, 9, true),
         ];
         assert_eq!(failure_row(&ringing, 0.05), None);
-        let o = outcome(&ringing, range, 0.05, 0.003).unwrap();
+        let o = outcome(&ringing, range, 0.05, 3).unwrap();
         assert_eq!(
             (o.stop_reason, o.sigma_max, o.failed),
             (StopReason::MaxStrain, Some(0.020), false)
         );
         assert_eq!(
-            outcome(&ringing, range, 0.05, 0.01).unwrap().stop_reason,
+            outcome(&ringing, range, 0.05, 10).unwrap().stop_reason,
             StopReason::Unfinished
         );
         // The averaged stress falls back: stress_fallen.
@@ -297,7 +298,7 @@ mod tests {
         assert_eq!(failure_row(&fallen, 0.05), Some((2, StopReason::StressFallen)));
         // No spanning path: connectivity, whatever the stress.
         let cut = [row(1, 0.01, 0.01, 0, true), row(2, 0.02, 0.02, 3, false)];
-        let o = outcome(&cut, range, 0.05, 0.06).unwrap();
+        let o = outcome(&cut, range, 0.05, 60).unwrap();
         assert_eq!(
             (o.stop_reason, o.eps_max, o.failed),
             (StopReason::Connectivity, 0.002, true)
@@ -320,7 +321,7 @@ mod tests {
             row(2, -0.002, -0.0005, 0, true),
             row(3, -0.001, -0.0020, 0, true),
         ];
-        let o = outcome(&slack, range, 0.05, 0.003).unwrap();
+        let o = outcome(&slack, range, 0.05, 3).unwrap();
         assert_eq!((o.sigma_max, o.floppy), (None, true));
         // Positive but flat within its scatter: floppy, the peak kept as the residue.
         let flat = [
@@ -329,7 +330,85 @@ mod tests {
             row(3, 0.001, 0.0011, 0, true),
             row(4, 0.001, 0.0003, 0, true),
         ];
-        let o = outcome(&flat, range, 0.05, 0.004).unwrap();
+        let o = outcome(&flat, range, 0.05, 4).unwrap();
         assert_eq!((o.sigma_max, o.floppy), (Some(0.0011), true));
+    }
+
+    /// A hand-made Table 1 curve: rows every 0.001 of strain; linear with
+    /// slope 2.5 and offset -0.01 from 0.004 on (a soft start before),
+    /// the peak at 0.010, the averaged stress down to 4% of it at 0.013.
+    fn table1_curve() -> Vec<Row> {
+        let stress = |k: usize| match k {
+            1..=3 => 0.0005 * k as f64,
+            4..=10 => 2.5 * (0.001 * k as f64) - 0.01,
+            11 => 0.010,
+            12 => 0.004,
+            _ => 0.0006,
+        };
+        let broken = |k: usize| if k < 9 { 0 } else { 10 * (k - 8) };
+        (1..=14)
+            .map(|k| row(k, stress(k), stress(k), broken(k), true))
+            .collect()
+    }
+
+    #[test]
+    fn the_table1_numbers_of_a_hand_made_curve() {
+        let rows = table1_curve();
+        let range = FitRange {
+            start: 0.004,
+            end: None,
+            fraction_of_peak: 0.8,
+        };
+        let o = outcome(&rows, range, 0.05, 60).unwrap();
+        // The peak: row 10, 2.5 x 0.010 - 0.01.
+        assert_eq!(o.eps_at_sigma_max, rows[9].strain);
+        assert_relative_eq!(o.sigma_max.unwrap(), 0.015, max_relative = 1e-12);
+        // Failure: the first row past the peak with the average <= 5% of it
+        // (row 13: 0.0006 <= 0.00075), not row 12 (0.004).
+        assert_eq!((o.stop_reason, o.failed), (StopReason::StressFallen, true));
+        assert_eq!(o.eps_max, rows[12].strain);
+        assert_eq!(o.broken_bonds, 60);
+        // The fit: rows with 0.004 <= strain <= 0.8 x 0.010, the line exactly
+        // (tolerances: rounding of sums of seven values near 0.01).
+        assert_eq!((o.fit_points, o.fit_range), (5, [rows[3].strain, rows[7].strain]));
+        assert_relative_eq!(o.stiffness, 2.5, max_relative = 1e-10);
+        assert_relative_eq!(o.stiffness_intercept, -0.01, max_relative = 1e-9);
+        assert!(
+            o.stiffness_stderr < 1e-10,
+            "exact data has no scatter: {}",
+            o.stiffness_stderr
+        );
+        assert_relative_eq!(o.initial_stiffness, 0.0005 / 0.001, max_relative = 1e-12);
+        assert!(!o.floppy);
+    }
+
+    #[test]
+    fn the_fit_range_follows_its_settings_and_falls_back_to_the_whole_rise() {
+        let rows = table1_curve();
+        // A fixed end: rows 0.004..=0.006.
+        let fixed = FitRange {
+            start: 0.004,
+            end: Some(0.006),
+            fraction_of_peak: 0.8,
+        };
+        let o = outcome(&rows, fixed, 0.05, 60).unwrap();
+        assert_eq!((o.fit_points, o.fit_range), (3, [rows[3].strain, rows[5].strain]));
+        assert_relative_eq!(o.stiffness, 2.5, max_relative = 1e-10);
+        // Fewer than three rows in range: every row up to the peak (ten of
+        // them, soft start included, so the slope is no longer 2.5).
+        let narrow = FitRange {
+            start: 0.004,
+            end: Some(0.005),
+            fraction_of_peak: 0.8,
+        };
+        let o = outcome(&rows, narrow, 0.05, 60).unwrap();
+        assert_eq!((o.fit_points, o.fit_range), (10, [rows[0].strain, rows[9].strain]));
+        assert!(o.stiffness < 2.5);
+        // No stop rule: the last strain is eps_max, and not a failure.
+        let o = outcome(&rows, narrow, 0.0, 14).unwrap();
+        assert_eq!(
+            (o.stop_reason, o.failed, o.eps_max),
+            (StopReason::MaxStrain, false, rows[13].strain)
+        );
     }
 }

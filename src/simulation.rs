@@ -243,12 +243,14 @@ impl Simulation {
     /// A simulation of a given network (the lattice part of `cfg` is ignored).
     pub fn with_network(cfg: &Config, net: Network) -> Result<Self> {
         cfg.validate()?;
+        let simd = cfg.dynamics.simd.resolve()?;
         let kernel: Box<dyn Kernel> = match cfg.dynamics.kernel {
             KernelChoice::Auto => integrate::best_kernel(
                 &net,
                 cfg.dynamics.threads,
                 cfg.dynamics.precision,
                 cfg.dynamics.time_tile,
+                simd,
             ),
             KernelChoice::BondList => Box::new(BondListKernel::new(&net)),
             KernelChoice::Lattice => crate::integrate::lattice_kernel::build(
@@ -256,6 +258,7 @@ impl Simulation {
                 cfg.dynamics.threads,
                 cfg.dynamics.precision,
                 cfg.dynamics.time_tile,
+                simd,
             )
             .ok_or_else(|| {
                 Error::invalid(
@@ -321,6 +324,11 @@ impl Simulation {
         self.kernel.name()
     }
 
+    /// The vector instructions the kernel runs on.
+    pub fn kernel_simd(&self) -> crate::integrate::SimdPath {
+        self.kernel.simd()
+    }
+
     /// Current strain.
     pub fn strain(&self) -> f64 {
         self.strain
@@ -337,7 +345,7 @@ impl Simulation {
     pub fn finished(&self) -> bool {
         self.interval.is_none()
             && (failure::failure_row(&self.rows, self.config.strain.stop_stress_fraction).is_some()
-                || self.strain >= self.config.strain.max_strain - 1e-12)
+                || self.strain_step >= self.config.strain.steps())
     }
 
     /// Runs `n` MD steps; `kick_first` gives the first one a half kick (the
@@ -465,15 +473,14 @@ impl Simulation {
             let (mut lx, mut ly) = (0.0, 0.0);
             if let Some(l) = &self.dynamics.langevin {
                 let amp = l.amplitude(dt);
-                lx = -s.vx[a] / l.damp + amp * l.noise(s.step, a, 2);
-                ly = -s.vy[a] / l.damp + amp * l.noise(s.step, a, 3);
+                [lx, ly] = l.force(amp, [s.vx[a], s.vy[a]], s.step, a, 2);
                 fx += lx;
                 fy += ly;
             }
             let g = integrate::damping_of(f, gamma);
             let (ox, oy) = (s.vx[a], s.vy[a]);
-            s.vx[a] += 0.5 * dt * (fx - g * s.vx[a]);
-            s.vy[a] += 0.5 * dt * (fy - g * s.vy[a]);
+            s.vx[a] = integrate::kicked(ox, fx, g, 0.5 * dt);
+            s.vy[a] = integrate::kicked(oy, fy, g, 0.5 * dt);
             // As in the kernels (see `EnergyFlows`), over this half kick.
             let (mx, my) = (0.5 * (ox + s.vx[a]), 0.5 * (oy + s.vy[a]));
             flows.damping += 0.5 * dt * g * (ox * mx + oy * my);
@@ -765,7 +772,7 @@ impl Simulation {
                 fraction_of_peak: m.fit_fraction,
             },
             self.config.strain.stop_stress_fraction,
-            self.config.strain.max_strain,
+            self.config.strain.steps(),
         )
     }
 

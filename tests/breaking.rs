@@ -70,7 +70,7 @@ fn broken_bonds_never_reform_and_exert_no_force() {
     let a = lat.index(3, 2);
     s.uy[a] = 0.2; // the vertical bond (3,2)-(3,3) is 0.8, (3,1)-(3,2) is 1.2
     let d = dyn_with(BreakRule::All);
-    let mut k = LatticeKernel::new(&net, 1, fracnet::integrate::Precision::F64).unwrap();
+    let mut k = LatticeKernel::new(&net, 1, fracnet::integrate::Precision::F64, simd()).unwrap();
     let r = k.step(&mut net, &mut s, &d, d.dt, false);
     assert!(r.broken.contains(&((3 * lat.index(3, 1)) as u32)), "{:?}", r.broken);
     // Bring the atom back: the bond stays broken, and the dynamics is
@@ -78,7 +78,7 @@ fn broken_bonds_never_reform_and_exert_no_force() {
     let b = 3 * lat.index(3, 1);
     let mut never = net.clone();
     never.bond_state[b] = BondState::Porous;
-    let mut k_never = LatticeKernel::new(&never, 1, fracnet::integrate::Precision::F64).unwrap();
+    let mut k_never = LatticeKernel::new(&never, 1, fracnet::integrate::Precision::F64, simd()).unwrap();
     s = State::at_rest(net.atoms());
     s.uy[a] = 0.05;
     let mut s_never = s.clone();
@@ -148,4 +148,11 @@ fn lammps_rule_prefers_the_longest_candidate() {
     // Atom 1 and atom 2 both pick bond 1 (longest); atom 3's only bond 2 is
     // not picked by atom 2, atom 0's bond 0 not by atom 1.
     assert_eq!(broken, vec![1]);
+}
+
+/// The kernels' vector path: this CPU's fastest, or `FRACNET_SIMD`'s.
+fn simd() -> fracnet::integrate::SimdPath {
+    fracnet::integrate::Simd::Auto
+        .resolve()
+        .expect("FRACNET_SIMD is auto, portable or avx512")
 }

@@ -107,19 +107,22 @@ fn bad_input_gets_one_clear_line_and_a_non_zero_exit() {
         "version = 1\n[lattice]\nnx = 64\nporsity = 0.2\n",
     )
     .unwrap();
-    std::fs::write(tmp.path().join("nan.toml"), "[dynamics]\ndt = nan\n").unwrap();
+    std::fs::write(tmp.path().join("nan.toml"), "version = 1\n[dynamics]\ndt = nan\n").unwrap();
+    std::fs::write(tmp.path().join("no-version.toml"), "[lattice]\nnx = 64\n").unwrap();
     std::fs::write(tmp.path().join("not-utf8.toml"), [0xff, 0xfe, 0x00]).unwrap();
-    let cases: [(&[&str], &str); 17] = [
+    let cases: [(&[&str], &str); 19] = [
         (&["run", "--set", "lattice.porosity=1.0"], "lattice.porosity"),
         (&["run", "--set", "lattice.porosity=-0.1"], "lattice.porosity"),
         (&["run", "--set", "dynamics.dt=0"], "dynamics.dt"),
         (&["run", "--set", "dynamics.dt=-0.01"], "dynamics.dt"),
         (&["run", "--set", "dynamics.dt=nan"], "dynamics.dt"),
         (&["run", "--config", "nan.toml"], "dynamics.dt"),
+        (&["run", "--config", "no-version.toml"], "version"),
         (&["run", "--config", "unknown.toml"], "porsity"),
         (&["run", "--config", "missing.toml"], "missing.toml"),
         (&["run", "--set", "dynamics.time_tile=1000"], "dynamics.time_tile"),
         (&["run", "--set", "dynamics.precision=f16"], "f16"),
+        (&["run", "--set", "dynamics.simd=sse9"], "sse9"),
         // Past the stability limit 2/sqrt(6) = 0.8165: refused, not run to a "fracture".
         (
             &["run", "--set", "dynamics.dt=5"],

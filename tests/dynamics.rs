@@ -4,6 +4,7 @@
 
 use fracnet::bond::Harmonic;
 use fracnet::config::{Config, KernelChoice};
+use fracnet::integrate::Simd;
 use fracnet::integrate::{
     bond_list::BondListKernel, lattice_kernel::LatticeKernel, potential_energy, spring_forces, Dynamics, Kernel, State,
 };
@@ -105,7 +106,7 @@ fn energy_is_conserved_without_damping_or_loading() {
     let cfg = Config::scene("quick").unwrap();
     let mut d = dynamics(&cfg, net.atoms());
     undamped(&mut d);
-    let mut k = LatticeKernel::new(&net, 1, fracnet::integrate::Precision::F64).unwrap();
+    let mut k = LatticeKernel::new(&net, 1, fracnet::integrate::Precision::F64, simd()).unwrap();
     let mut net2 = net.clone();
     let e0 = total_energy(&net, &s, &mut k, &d, &mut net2);
     let mut worst: f64 = 0.0;
@@ -314,7 +315,8 @@ fn a_time_tiled_kernel_refuses_a_state_of_the_wrong_size() {
     .build(1);
     let cfg = Config::scene("quick").unwrap();
     let d = dynamics(&cfg, net.atoms());
-    let mut k = fracnet::integrate::lattice_kernel::build(&net, 2, fracnet::integrate::Precision::F64, 16).unwrap();
+    let mut k =
+        fracnet::integrate::lattice_kernel::build(&net, 2, fracnet::integrate::Precision::F64, 16, simd()).unwrap();
     // Half the atoms: the tile's raw pointers would run past the end.
     let mut s = State::at_rest(net.atoms() / 2);
     let mut n2 = net.clone();
@@ -323,6 +325,12 @@ fn a_time_tiled_kernel_refuses_a_state_of_the_wrong_size() {
 
 #[test]
 fn the_vector_kernel_matches_the_plain_one_for_every_column_length() {
+    // Without AVX-512 only the portable path runs; asking for the other is
+    // then the one clear error, not a crash.
+    if !fracnet::integrate::simd::avx512_available() {
+        let e = Simd::Avx512.resolve().unwrap_err().to_string();
+        assert!(e.contains("dynamics.simd"), "{e}");
+    }
     // Columns of 3 to 20 atoms: 1 to 18 mobile rows and 2 to 19 bonds per
     // column chain, so every tail of the 8-lane (f64) and 16-lane (f32)
     // loops and the one-vector columns are met, damped side columns and a
@@ -351,16 +359,8 @@ fn the_vector_kernel_matches_the_plain_one_for_every_column_length() {
             }
             s
         };
-        let (mut n1, mut n2, mut n3) = (net.clone(), net.clone(), net.clone());
+        let mut n1 = net.clone();
         let plain = run(&mut BondListKernel::new(&net), &mut n1);
-        let vector = run(
-            &mut LatticeKernel::new(&net, 1, fracnet::integrate::Precision::F64).unwrap(),
-            &mut n2,
-        );
-        let f32 = run(
-            &mut *fracnet::integrate::lattice_kernel::build(&net, 1, fracnet::integrate::Precision::F32, 1).unwrap(),
-            &mut n3,
-        );
         let dev = |a: &State| {
             a.ux.iter()
                 .zip(&plain.ux)
@@ -368,17 +368,47 @@ fn the_vector_kernel_matches_the_plain_one_for_every_column_length() {
                 .map(|(p, q)| (p - q).abs())
                 .fold(0.0, f64::max)
         };
-        // f64: the same arithmetic per bond, another summation order (a few
-        // ulps per step over 200 steps of displacements ~0.05: < 1e-13).
-        assert!(
-            dev(&vector) < 1e-13,
-            "ny = {ny}: f64 lattice kernel off by {}",
-            dev(&vector)
-        );
-        // f32: rounding of the state at 6e-8 relative (positions ~ 20), 1e-5 bounds its growth.
-        assert!(dev(&f32) < 1e-5, "ny = {ny}: f32 lattice kernel off by {}", dev(&f32));
-        assert!(dev(&f32) > 0.0, "ny = {ny}: the f32 kernel ran in f64?");
+        // Both paths this CPU runs, whatever FRACNET_SIMD says.
+        for path in [Simd::Portable, Simd::Avx512]
+            .into_iter()
+            .filter_map(|c| c.resolve().ok())
+        {
+            let (mut n2, mut n3) = (net.clone(), net.clone());
+            let name = path.name();
+            let vector = run(
+                &mut LatticeKernel::new(&net, 1, fracnet::integrate::Precision::F64, path).unwrap(),
+                &mut n2,
+            );
+            let f32 = run(
+                &mut *fracnet::integrate::lattice_kernel::build(&net, 1, fracnet::integrate::Precision::F32, 1, path)
+                    .unwrap(),
+                &mut n3,
+            );
+            // f64: the same arithmetic per bond (AVX-512: 1/len to ~1e-16 by
+            // Newton steps instead of the IEEE division), another summation
+            // order: a few ulps per step over 200 steps of displacements ~0.05,
+            // < 1e-13.
+            assert!(
+                dev(&vector) < 1e-13,
+                "ny = {ny}, {name}: f64 lattice kernel off by {}",
+                dev(&vector)
+            );
+            // f32: rounding of the state at 6e-8 relative (positions ~ 20), 1e-5 bounds its growth.
+            assert!(
+                dev(&f32) < 1e-5,
+                "ny = {ny}, {name}: f32 lattice kernel off by {}",
+                dev(&f32)
+            );
+            assert!(dev(&f32) > 0.0, "ny = {ny}, {name}: the f32 kernel ran in f64?");
+        }
         // A wrong tail would leave an atom unmoved: the atoms did move.
         assert!(plain.ux.iter().zip(&s0.ux).any(|(a, b)| a != b));
     }
+}
+
+/// The kernels' vector path: this CPU's fastest, or `FRACNET_SIMD`'s.
+fn simd() -> fracnet::integrate::SimdPath {
+    fracnet::integrate::Simd::Auto
+        .resolve()
+        .expect("FRACNET_SIMD is auto, portable or avx512")
 }

@@ -21,6 +21,30 @@ pub struct PowerLaw {
 }
 
 impl PowerLaw {
+    /// The points (marked `label`) and the fitted line over its range, for
+    /// a log-log plot: the one drawing of a fit, in `fracnet analyze`, the
+    /// run analysis and the reproduction's figures.
+    pub fn plot_series(&self, label: &str) -> Vec<crate::plot::Series> {
+        use crate::plot::{Mark, Series};
+        let line = self
+            .range
+            .iter()
+            .map(|&x| (x, 10f64.powf(self.intercept + self.slope * x.log10())))
+            .collect();
+        vec![
+            Series {
+                label: label.to_string(),
+                points: self.points.iter().map(|p| (p[0], p[1])).collect(),
+                mark: Mark::Points,
+            },
+            Series {
+                label: format!("{label} fit, slope {:.3} +- {:.3}", self.slope, self.slope_stderr),
+                points: line,
+                mark: Mark::Line,
+            },
+        ]
+    }
+
     /// Fits the points with `lo <= x <= hi` and y > 0; `None` with fewer than two.
     pub fn fit(points: Vec<[f64; 2]>, lo: f64, hi: f64) -> Option<PowerLaw> {
         let used: Vec<bool> = points

@@ -87,25 +87,6 @@ fn write_csv(path: &Path, header: &str, rows: impl Iterator<Item = String>) -> R
     std::fs::write(path, s).map_err(|e| Error::io(path, e))
 }
 
-fn fit_series(label: &str, f: &super::fit::PowerLaw) -> Vec<Series> {
-    let line: Vec<(f64, f64)> = [f.range[0], f.range[1]]
-        .iter()
-        .map(|&x| (x, 10f64.powf(f.intercept + f.slope * x.log10())))
-        .collect();
-    vec![
-        Series {
-            label: label.to_string(),
-            points: f.points.iter().map(|p| (p[0], p[1])).collect(),
-            mark: Mark::Points,
-        },
-        Series {
-            label: format!("{label} fit, slope {:.3}", f.slope),
-            points: line,
-            mark: Mark::Line,
-        },
-    ]
-}
-
 /// Analyses `run` (its `final.state` and `snapshots/`), writing into `run/analysis/`.
 pub fn analyze_run(run: &Path, min_triangles: usize) -> Result<RunAnalysis> {
     let final_path = run.join("final.state");
@@ -152,8 +133,10 @@ pub fn analyze_run(run: &Path, min_triangles: usize) -> Result<RunAnalysis> {
             plot::write_png(&fig, &out.join("profiles.png"), 1000, 400)?;
             let dx = crate::units::COLUMN_SPACING;
             // The notch's straight edges are not crack: leave its columns out.
-            let skip = crate::config::Config::from_file(&run.join("config.toml"))
-                .map_or(0, |c| c.lattice.notch)
+            let skip = fin
+                .net
+                .lattice
+                .map_or(0, |lat| crate::lattice::notch::columns(&fin.net, &lat))
                 .min(s.x.len() / 2);
             notch_columns = skip;
             match (
@@ -178,8 +161,8 @@ pub fn analyze_run(run: &Path, min_triangles: usize) -> Result<RunAnalysis> {
                     r.minmax.fit.clone()
                 }
             };
-            let mut series = fit_series("top", &fit(t));
-            series.extend(fit_series("bottom", &fit(b)));
+            let mut series = fit(t).plot_series("top");
+            series.extend(fit(b).plot_series("bottom"));
             let fig = Figure {
                 title: title.into(),
                 x_label: "scale".into(),
@@ -256,7 +239,7 @@ pub fn analyze_run(run: &Path, min_triangles: usize) -> Result<RunAnalysis> {
         .and_then(|s| s.cavities.iter().find(|c| !c.is_crack && c.dimension.is_some()))
     {
         if let Ok(m) = mass::estimate(&c.contour, None, None) {
-            let series = fit_series(&format!("cavity {} ({} triangles)", c.id, c.size), &m.fit);
+            let series = m.fit.plot_series(&format!("cavity {} ({} triangles)", c.id, c.size));
             let fig = Figure {
                 title: "average mass: <N(r)> ~ r^D".into(),
                 x_label: "r".into(),

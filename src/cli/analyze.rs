@@ -2,7 +2,7 @@
 
 use anyhow::{bail, Result};
 use fracnet::analysis::{awc, input, mass, minmax, report, wavelet::Daubechies};
-use fracnet::plot::{self, Figure, Mark, Series};
+use fracnet::plot::{self, Figure};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -82,23 +82,7 @@ pub struct AnalyzeArgs {
 }
 
 fn fit_plot(path: &std::path::Path, title: &str, f: &fracnet::analysis::fit::PowerLaw) -> Result<()> {
-    let line: Vec<(f64, f64)> = f
-        .range
-        .iter()
-        .map(|&x| (x, 10f64.powf(f.intercept + f.slope * x.log10())))
-        .collect();
-    let series = vec![
-        Series {
-            label: "data".into(),
-            points: f.points.iter().map(|p| (p[0], p[1])).collect(),
-            mark: Mark::Points,
-        },
-        Series {
-            label: format!("fit, slope {:.3} +- {:.3}", f.slope, f.slope_stderr),
-            points: line,
-            mark: Mark::Line,
-        },
-    ];
+    let series = f.plot_series("data");
     plot::write_png(
         &Figure {
             title: title.into(),

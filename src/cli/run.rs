@@ -79,7 +79,7 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
         }
     };
     catch_signals();
-    let total = fracnet::lammps::deck::strain_steps(&sim.config) as u64;
+    let total = sim.config.strain.steps() as u64;
     let bar = if args.quiet || !std::io::stderr().is_terminal() {
         ProgressBar::hidden()
     } else {

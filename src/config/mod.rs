@@ -36,7 +36,7 @@ pub const FORMAT_VERSION: u32 = 1;
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Config {
-    /// Format version of the file (must be 1). Default 1.
+    /// Format version of the file (must be 1; required in a file).
     pub version: u32,
     /// Name of the scene, copied into the outputs. Default "paper".
     pub name: String,
@@ -105,6 +105,8 @@ pub struct DynamicsConfig {
     pub threads: usize,
     /// Arithmetic of the lattice kernel: "f64", "mixed" (f64 state, force factor at f32 precision) or "f32" (state and arithmetic in f32). Default "f64".
     pub precision: crate::integrate::Precision,
+    /// Vector instructions of the lattice kernel: "auto" (AVX-512 where the CPU has it, else portable; the environment variable FRACNET_SIMD overrides it), "portable" or "avx512". Default "auto".
+    pub simd: crate::integrate::Simd,
     /// Steps the lattice kernel advances per sweep of memory (0: automatic, 64 with two threads or more and 1 with one; 1 to 256: that many); results do not depend on it. Default 0.
     pub time_tile: usize,
     /// "md" (leap-frog, N steps per strain step) or "quasi-static" (energy
@@ -155,6 +157,18 @@ pub struct StrainConfig {
     /// Move the clamps at constant speed over the whole interval instead of
     /// in one jump at its start (`boundary` and `top` modes, MD only). Default false.
     pub ramp: bool,
+}
+
+impl StrainConfig {
+    /// Strain steps of a test that runs to `max_strain`: the least k with
+    /// k de >= max_strain. The ratio is rounded down by 1e-9 of a step first,
+    /// so that a `max_strain` written as a multiple of the increment (0.00725
+    /// = 10 x 0.000725, which divides to 10.000000000000002) gives that
+    /// multiple. The run loop, the stop rule, the progress bar and the LAMMPS
+    /// deck all count by this.
+    pub fn steps(&self) -> usize {
+        (self.max_strain / self.increment - 1e-9).ceil().max(0.0) as usize
+    }
 }
 
 /// Optional Langevin thermostat (LAMMPS `fix langevin`) on the mobile atoms.
@@ -239,6 +253,7 @@ impl Default for DynamicsConfig {
             threads: 0,
             time_tile: 0,
             precision: crate::integrate::Precision::F64,
+            simd: crate::integrate::Simd::Auto,
             solver: Solver::Md,
         }
     }
@@ -316,6 +331,18 @@ impl Config {
             origin: origin.to_string(),
             message: e.message().to_string(),
         })?;
+        // Every other key has a default; the version does not, so that a
+        // file of another format is refused instead of read as this one.
+        let table: toml::Table = toml::from_str(text).map_err(|e| Error::Config {
+            origin: origin.to_string(),
+            message: e.message().to_string(),
+        })?;
+        if !table.contains_key("version") {
+            return Err(Error::Config {
+                origin: origin.to_string(),
+                message: format!("no `version`: a fracnet scene starts with `version = {FORMAT_VERSION}`"),
+            });
+        }
         cfg.validate()?;
         Ok(cfg)
     }

@@ -2,7 +2,9 @@
 //! from LAMMPS data files). Three plain passes per step: forces, kick and
 //! drift, breaking check.
 
-use super::{damping_of, mean_velocity, spring_forces, Dynamics, EnergyFlows, Kernel, Sample, State, StepReport};
+use super::{
+    damping_of, kicked, mean_velocity, spring_forces, Dynamics, EnergyFlows, Kernel, Sample, State, StepReport,
+};
 use crate::breaking::{self, Candidate};
 use crate::lattice::{role, Network};
 
@@ -56,10 +58,7 @@ impl Kernel for BondListKernel {
             let g = damping_of(flags, d.gamma);
             let mean = |fx: f64, fy: f64| (mean_velocity(vx, fx, g, kick), mean_velocity(vy, fy, g, kick));
             if let Some(l) = &d.langevin {
-                let (lx, ly) = (
-                    -vx / l.damp + amp * l.noise(s.step, a, 0),
-                    -vy / l.damp + amp * l.noise(s.step, a, 1),
-                );
+                let [lx, ly] = l.force(amp, [vx, vy], s.step, a, 0);
                 fx += lx;
                 fy += ly;
                 let (mx, my) = mean(fx, fy);
@@ -70,10 +69,10 @@ impl Kernel for BondListKernel {
                 flows.damping += kick * g * (vx * mx + vy * my);
             }
             if want_sample {
-                let (wx, wy) = (vx + 0.5 * dt * (fx - g * vx), vy + 0.5 * dt * (fy - g * vy));
+                let (wx, wy) = (kicked(vx, fx, g, 0.5 * dt), kicked(vy, fy, g, 0.5 * dt));
                 ke += wx * wx + wy * wy;
             }
-            let (nvx, nvy) = (vx + kick * (fx - g * vx), vy + kick * (fy - g * vy));
+            let (nvx, nvy) = (kicked(vx, fx, g, kick), kicked(vy, fy, g, kick));
             s.vx[a] = nvx;
             s.vy[a] = nvy;
             s.ux[a] += dt * nvx;

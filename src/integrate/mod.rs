@@ -23,6 +23,9 @@
 
 pub mod bond_list;
 pub mod lattice_kernel;
+pub mod simd;
+
+pub use simd::{Simd, SimdPath};
 
 use crate::bond::Harmonic;
 use crate::breaking::BreakRule;
@@ -81,6 +84,19 @@ impl Langevin {
         z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
         z ^= z >> 31;
         (z >> 11) as f64 * (1.0 / (1u64 << 53) as f64) - 0.5
+    }
+
+    /// The thermostat's force on `atom` with velocity `v` at `step`:
+    /// `-v / damp + amp (U - 1/2)` per component, with `amp` from
+    /// [`Self::amplitude`] and the noise of streams `stream` (x) and
+    /// `stream + 1` (y). The kernels' steps draw streams 0 and 1, the
+    /// measurement's half kick 2 and 3.
+    #[inline]
+    pub fn force(&self, amp: f64, v: [f64; 2], step: u64, atom: usize, stream: u64) -> [f64; 2] {
+        [
+            -v[0] / self.damp + amp * self.noise(step, atom, stream),
+            -v[1] / self.damp + amp * self.noise(step, atom, stream + 1),
+        ]
     }
 }
 
@@ -272,6 +288,11 @@ pub trait Kernel: Send {
         1
     }
 
+    /// The vector instructions it runs on.
+    fn simd(&self) -> SimdPath {
+        SimdPath::PORTABLE
+    }
+
     /// Arithmetic of the force factor.
     fn precision(&self) -> Precision {
         Precision::F64
@@ -311,15 +332,28 @@ pub fn step_by_step<K: Kernel + ?Sized>(
     }
 }
 
+/// The bond vector `r = e + (u_j - u_i)` of a bond with rest vector `e`
+/// between atoms displaced by `u_i` and `u_j`, and its squared length
+/// `rx rx + ry ry` (no fused multiply-add). Every kernel, at every width
+/// (scalars, `wide` vectors, AVX-512 lanes), computes `r` and `r^2` by these
+/// two functions, so they round the same way everywhere: the breaking tests
+/// of all kernels (and LAMMPS's, which computes them so too) see the same bits.
+#[inline(always)]
+pub fn stretch<V>(e: [V; 2], ui: [V; 2], uj: [V; 2]) -> ([V; 2], V)
+where
+    V: Copy + std::ops::Add<Output = V> + std::ops::Sub<Output = V> + std::ops::Mul<Output = V>,
+{
+    let r = [e[0] + (uj[0] - ui[0]), e[1] + (uj[1] - ui[1])];
+    (r, r[0] * r[0] + r[1] * r[1])
+}
+
 /// Bond vector `x_j - x_i` of slot `b`: its rest vector plus the difference
-/// of the displacements.
+/// of the displacements (see [`stretch`]).
 #[inline]
 pub fn bond_vector(net: &Network, state: &State, b: usize) -> (f64, f64) {
     let (i, j) = (net.bond_i[b] as usize, net.bond_j[b] as usize);
-    (
-        net.bond_rest[b][0] + (state.ux[j] - state.ux[i]),
-        net.bond_rest[b][1] + (state.uy[j] - state.uy[i]),
-    )
+    let ([rx, ry], _) = stretch(net.bond_rest[b], [state.ux[i], state.uy[i]], [state.ux[j], state.uy[j]]);
+    (rx, ry)
 }
 
 /// The intact bonds longer than sqrt(`lim2`), in slot order: the candidates
@@ -376,7 +410,20 @@ pub fn potential_energy(net: &Network, state: &State, spring: &Harmonic) -> f64 
 /// `kick p mean` (see [`EnergyFlows`]).
 #[inline(always)]
 pub fn mean_velocity(v: f64, f: f64, g: f64, kick: f64) -> f64 {
-    v + 0.5 * kick * (f - g * v)
+    kicked(v, f, g, 0.5 * kick)
+}
+
+/// The velocity after a kick of length `kick` from `v`, under the force `f`
+/// and the damping `-g v` of the velocity before it: `v + kick (f - g v)`,
+/// in this order of operations in every kernel and at every width. A
+/// leap-frog step kicks by dt (dt/2 after a measurement); the full-step
+/// velocity v(t) is a kick of dt/2 from v(t - dt/2).
+#[inline(always)]
+pub fn kicked<T>(v: T, f: T, g: T, kick: T) -> T
+where
+    T: Copy + std::ops::Add<Output = T> + std::ops::Sub<Output = T> + std::ops::Mul<Output = T>,
+{
+    v + kick * (f - g * v)
 }
 
 /// Damping coefficient of atom `a`: `gamma` on damped atoms, 0 elsewhere.
@@ -421,8 +468,14 @@ impl Precision {
 /// Builds the fastest kernel that handles `net`: the fused lattice kernel on
 /// a triangular lattice with unit rest lengths (on `threads` threads, 0: all
 /// cores, `time_tile` steps per sweep), the bond-list kernel otherwise.
-pub fn best_kernel(net: &Network, threads: usize, precision: Precision, time_tile: usize) -> Box<dyn Kernel> {
-    match lattice_kernel::build(net, threads, precision, time_tile) {
+pub fn best_kernel(
+    net: &Network,
+    threads: usize,
+    precision: Precision,
+    time_tile: usize,
+    simd: SimdPath,
+) -> Box<dyn Kernel> {
+    match lattice_kernel::build(net, threads, precision, time_tile, simd) {
         Some(k) => k,
         None => Box::new(bond_list::BondListKernel::new(net)),
     }

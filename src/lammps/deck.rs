@@ -44,11 +44,6 @@ pub struct Deck {
     pub data: String,
 }
 
-/// Number of strain steps that reach `max_strain`.
-pub fn strain_steps(cfg: &Config) -> usize {
-    (cfg.strain.max_strain / cfg.strain.increment - 1e-9).ceil() as usize
-}
-
 fn num(v: f64) -> String {
     // Shortest text that reads back to the same f64.
     format!("{v:?}")
@@ -58,7 +53,7 @@ fn num(v: f64) -> String {
 pub fn generate(cfg: &Config, net: &Network, opts: &DeckOptions) -> Deck {
     let state = State::at_rest(net.atoms());
     let data = super::data::write_string(net, &state, &format!("scene {} seed {}", cfg.name, cfg.seed));
-    let nsteps = opts.strain_steps.unwrap_or_else(|| strain_steps(cfg));
+    let nsteps = opts.strain_steps.unwrap_or_else(|| cfg.strain.steps());
     let boundary = if net.periodic_x.is_some() { "p s p" } else { "s s p" };
     let thermostat = match cfg.thermostat.t_star {
         Some(t) => {

@@ -33,6 +33,16 @@ pub fn carve(net: &mut Network, lat: &Triangular, side: usize) -> usize {
     remove.iter().filter(|&&r| r).count()
 }
 
+/// Columns from the left border that the notch of `net` cuts into (the
+/// notch's side: column c of a notch of side n holds n - c removed atoms);
+/// 0 without a notch. Read from the network, as carved.
+pub fn columns(net: &Network, lat: &Triangular) -> usize {
+    use super::role;
+    (0..lat.nx)
+        .take_while(|&c| (0..lat.ny).any(|r| net.flags[lat.index(c, r)] & role::REMOVED != 0))
+        .count()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -58,6 +68,18 @@ mod tests {
             })
             .collect();
         assert_eq!(per_column[0], 20);
+        assert_eq!(columns(&net, &lat), 20);
+        // The analysis reads the side back from the network, for any side.
+        for side in [1, 2, 5, 10, 33, 50] {
+            let lat = Triangular {
+                nx: 128,
+                ny: 121,
+                periodic_x: false,
+            };
+            let mut net = lat.build(1);
+            carve(&mut net, &lat, side);
+            assert_eq!(columns(&net, &lat), side, "side {side}");
+        }
         for c in 0..20 {
             assert_eq!(per_column[c], 20 - c, "column {c}");
         }

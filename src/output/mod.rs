@@ -36,6 +36,10 @@ pub struct Summary {
     pub seed: u64,
     /// Kernel that ran the dynamics.
     pub kernel: String,
+    /// Its vector instructions: "avx512" or "portable" (the last bits of
+    /// every number depend on it; see `integrate::simd`).
+    #[serde(default)]
+    pub simd: String,
     /// Strain mode ("boundary", "top" or "affine").
     pub strain_mode: crate::protocol::StrainMode,
     /// Whether the clamps were ramped over each interval instead of jumping.
@@ -79,6 +83,7 @@ impl Summary {
             scene: sim.config.name.clone(),
             seed: sim.config.seed,
             kernel: sim.kernel_name().to_string(),
+            simd: sim.kernel_simd().name().to_string(),
             strain_mode: sim.config.strain.mode,
             strain_ramp: sim.config.strain.ramp,
             damped_columns: sim.config.lattice.damped_columns,

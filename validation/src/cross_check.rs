@@ -126,7 +126,7 @@ fn outcome_of(cfg: &Config, rows: &[Row]) -> Outcome {
         end: m.fit_end,
         fraction_of_peak: m.fit_fraction,
     };
-    failure::outcome(rows, range, cfg.strain.stop_stress_fraction, cfg.strain.max_strain).expect("a run has rows")
+    failure::outcome(rows, range, cfg.strain.stop_stress_fraction, cfg.strain.steps()).expect("a run has rows")
 }
 
 /// Converts LAMMPS totals to rows in fracnet's convention, cut at the stress-rule failure.

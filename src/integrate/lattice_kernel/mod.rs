@@ -34,7 +34,9 @@
 // private to this module (a sealed trait).
 #![allow(private_bounds)]
 
-use super::{mean_velocity, Advance, Dynamics, EnergyFlows, Kernel, Precision, Sample, State, StepReport};
+use super::{
+    kicked, mean_velocity, Advance, Dynamics, EnergyFlows, Kernel, Precision, Sample, SimdPath, State, StepReport,
+};
 use crate::breaking::{self, BreakRule, Candidate};
 use crate::lattice::triangular::DIRECTIONS;
 use crate::lattice::{role, BondState, Network, Triangular};
@@ -42,9 +44,11 @@ use bond_forces::{Block, Fuse};
 use rayon::prelude::*;
 use real::{Arrays, Real};
 
+#[cfg(target_arch = "x86_64")]
+mod avx512;
 mod bond_forces;
-mod bond_forces_f32;
 mod leapfrog;
+mod portable;
 mod real;
 mod time_tiling;
 
@@ -63,10 +67,16 @@ pub const DEFAULT_DEPTH: usize = 64;
 /// The lattice kernel for `precision` (f32 state for [`Precision::F32`]),
 /// with `time_tile` steps per sweep (see [`Lattice::with_depth`]), or `None`
 /// if `net` is not a plain triangular lattice.
-pub fn build(net: &Network, threads: usize, precision: Precision, time_tile: usize) -> Option<Box<dyn Kernel>> {
+pub fn build(
+    net: &Network,
+    threads: usize,
+    precision: Precision,
+    time_tile: usize,
+    simd: SimdPath,
+) -> Option<Box<dyn Kernel>> {
     Some(match precision {
-        Precision::F32 => Box::new(Lattice::<f32>::new(net, threads, precision)?.with_depth(time_tile)),
-        _ => Box::new(Lattice::<f64>::new(net, threads, precision)?.with_depth(time_tile)),
+        Precision::F32 => Box::new(Lattice::<f32>::new(net, threads, precision, simd)?.with_depth(time_tile)),
+        _ => Box::new(Lattice::<f64>::new(net, threads, precision, simd)?.with_depth(time_tile)),
     })
 }
 
@@ -119,6 +129,8 @@ struct Tables {
     damped_rows: usize,
     /// Force factor with f32 square root and division.
     mixed: bool,
+    /// The vector instructions the passes use.
+    simd: SimdPath,
 }
 
 /// Work space of one strip.
@@ -331,9 +343,9 @@ impl<T: Real> Worker<T> {
             let fi = to_own.then(|| [&mut fx[oi..], &mut fy[oi..]]);
             let fj = [&mut gx[oj..], &mut gy[oj..]];
             if ctx.t.mixed {
-                T::cross::<true>(b, fi, fj, [&mut *bx, &mut *by], candidates);
+                T::cross::<true>(ctx.t.simd, b, fi, fj, [&mut *bx, &mut *by], candidates);
             } else {
-                T::cross::<false>(b, fi, fj, [&mut *bx, &mut *by], candidates);
+                T::cross::<false>(ctx.t.simd, b, fi, fj, [&mut *bx, &mut *by], candidates);
             }
         }
     }
@@ -357,9 +369,9 @@ impl<T: Real> Worker<T> {
             ..
         } = self;
         if ctx.t.mixed {
-            T::chain::<true>(b, [&mut *fx, &mut *fy], [&mut *bx, &mut *by], candidates);
+            T::chain::<true>(ctx.t.simd, b, [&mut *fx, &mut *fy], [&mut *bx, &mut *by], candidates);
         } else {
-            T::chain::<false>(b, [&mut *fx, &mut *fy], [&mut *bx, &mut *by], candidates);
+            T::chain::<false>(ctx.t.simd, b, [&mut *fx, &mut *fy], [&mut *bx, &mut *by], candidates);
         }
         if let Some(cn) = ctx.t.lat.next_column(c) {
             self.diagonals(ctx, c, own, cols.u(cn), true);
@@ -403,10 +415,7 @@ impl<T: Real> Worker<T> {
             for k in 0..ny - 2 {
                 if mobile[k] != 0 {
                     let a = first + k;
-                    let (lx, ly) = (
-                        -vx[k].wide() / l.damp + amp * l.noise(ctx.step, a, 0),
-                        -vy[k].wide() / l.damp + amp * l.noise(ctx.step, a, 1),
-                    );
+                    let [lx, ly] = l.force(amp, [vx[k].wide(), vy[k].wide()], ctx.step, a, 0);
                     fx[k] += T::of(lx);
                     fy[k] += T::of(ly);
                     let gk = if k < nb || k >= m - nb { d.gamma } else { g };
@@ -428,8 +437,7 @@ impl<T: Real> Worker<T> {
             let gt = T::of(g);
             if ctx.want_sample {
                 for k in lo..hi {
-                    let wx = vx[k] + half_dt * (fx[k] - gt * vx[k]);
-                    let wy = vy[k] + half_dt * (fy[k] - gt * vy[k]);
+                    let (wx, wy) = (kicked(vx[k], fx[k], gt, half_dt), kicked(vy[k], fy[k], gt, half_dt));
                     v2 += (wx * wx + wy * wy).wide();
                 }
             }
@@ -445,6 +453,7 @@ impl<T: Real> Worker<T> {
                 }
             }
             T::kick_drift(
+                ctx.t.simd,
                 leapfrog::Rows {
                     ux: &mut ux[lo..hi],
                     uy: &mut uy[lo..hi],
@@ -536,7 +545,7 @@ impl<T: Real> Lattice<T> {
     /// The kernel for `net` on `threads` threads (0: all cores), or `None` if
     /// `net` is not a plain triangular lattice (unit rest lengths, clamps on
     /// the first and last rows, the same damping on every atom of a column).
-    pub fn new(net: &Network, threads: usize, precision: Precision) -> Option<Self> {
+    pub fn new(net: &Network, threads: usize, precision: Precision, simd: SimdPath) -> Option<Self> {
         let lat = net.lattice?;
         let (nx, ny) = (lat.nx, lat.ny);
         if net.rest_length.iter().any(|&r| r != 1.0) || ny < 3 {
@@ -599,6 +608,7 @@ impl<T: Real> Lattice<T> {
                 damped_column,
                 damped_rows: band,
                 mixed: precision == Precision::Mixed && T::PRECISION == Precision::F64,
+                simd,
             },
             buf: Default::default(),
             workers: (0..strips).map(|_| Worker::new(ny)).collect(),
@@ -882,6 +892,10 @@ impl<T: Real> Kernel for Lattice<T> {
 
     fn name(&self) -> &'static str {
         "lattice"
+    }
+
+    fn simd(&self) -> SimdPath {
+        self.t.simd
     }
 
     fn threads(&self) -> usize {

@@ -7,11 +7,11 @@
 //! the run ends (at every measurement), so everything outside the kernel stays
 //! f64. With f64 the kernel works on the state's own arrays.
 
-use super::bond_forces::{self, Block, Forces};
-use super::bond_forces_f32;
-use super::leapfrog::{self, Rows};
+use super::bond_forces::{Block, Forces};
+use super::leapfrog::Rows;
+use super::portable;
 use crate::breaking::Candidate;
-use crate::integrate::Precision;
+use crate::integrate::{Precision, SimdPath};
 use std::ops::{Add, AddAssign, Mul, Sub, SubAssign};
 
 /// The four state arrays: ux, uy, vx, vy.
@@ -41,18 +41,26 @@ pub(super) trait Real:
     fn of(x: f64) -> Self;
     /// Widens to f64 (exact).
     fn wide(self) -> f64;
-    /// See [`bond_forces::chain`].
-    fn chain<const MIXED: bool>(b: Block<Self>, f: Forces<Self>, scratch: Forces<Self>, out: &mut Vec<Candidate>);
-    /// See [`bond_forces::cross`].
+    /// Bonds within a column on path `simd` (see [`bond_forces`](super::bond_forces));
+    /// `scratch` holds `n` values.
+    fn chain<const MIXED: bool>(
+        simd: SimdPath,
+        b: Block<Self>,
+        f: Forces<Self>,
+        scratch: Forces<Self>,
+        out: &mut Vec<Candidate>,
+    );
+    /// Bonds to the next column on path `simd` (see [`bond_forces`](super::bond_forces)).
     fn cross<const MIXED: bool>(
+        simd: SimdPath,
         b: Block<Self>,
         fi: Option<Forces<Self>>,
         fj: Forces<Self>,
         scratch: Forces<Self>,
         out: &mut Vec<Candidate>,
     );
-    /// See [`leapfrog::kick_drift`].
-    fn kick_drift(r: Rows<Self>, g: Self, kick: Self, dt: Self);
+    /// Kick and drift on path `simd` (see [`leapfrog`](super::leapfrog)).
+    fn kick_drift(simd: SimdPath, r: Rows<Self>, g: Self, kick: Self, dt: Self);
     /// Copies the state into the kernel's arrays `buf` (nothing for f64).
     fn load(s: [&[f64]; 4], buf: &mut [Vec<Self>; 4]);
     /// The arrays the kernel works on: the state's (f64) or `buf`.
@@ -70,20 +78,42 @@ impl Real for f64 {
     fn wide(self) -> f64 {
         self
     }
-    fn chain<const MIXED: bool>(b: Block<Self>, f: Forces<Self>, scratch: Forces<Self>, out: &mut Vec<Candidate>) {
-        bond_forces::chain::<MIXED>(b, f, scratch, out);
+    fn chain<const MIXED: bool>(
+        simd: SimdPath,
+        b: Block<Self>,
+        f: Forces<Self>,
+        scratch: Forces<Self>,
+        out: &mut Vec<Candidate>,
+    ) {
+        match simd.avx512() {
+            // SAFETY: `SimdPath::avx512` is true only where the CPU has AVX-512 F/BW/VL.
+            #[cfg(target_arch = "x86_64")]
+            true => unsafe { super::avx512::chain::<Self, MIXED>(b, f, out) },
+            _ => portable::chain_f64::<MIXED>(b, f, scratch, out),
+        }
     }
     fn cross<const MIXED: bool>(
+        simd: SimdPath,
         b: Block<Self>,
         fi: Option<Forces<Self>>,
         fj: Forces<Self>,
         scratch: Forces<Self>,
         out: &mut Vec<Candidate>,
     ) {
-        bond_forces::cross::<MIXED>(b, fi, fj, scratch, out);
+        match simd.avx512() {
+            // SAFETY: as for `chain`.
+            #[cfg(target_arch = "x86_64")]
+            true => unsafe { super::avx512::cross::<Self, MIXED>(b, fi, fj, out) },
+            _ => portable::cross_f64::<MIXED>(b, fi, fj, scratch, out),
+        }
     }
-    fn kick_drift(r: Rows<Self>, g: Self, kick: Self, dt: Self) {
-        leapfrog::kick_drift(r, g, kick, dt);
+    fn kick_drift(simd: SimdPath, r: Rows<Self>, g: Self, kick: Self, dt: Self) {
+        match simd.avx512() {
+            // SAFETY: as for `chain`.
+            #[cfg(target_arch = "x86_64")]
+            true => unsafe { super::avx512::kick_drift::<Self>(r, g, kick, dt) },
+            _ => portable::kick_drift(r, g, kick, dt),
+        }
     }
     fn load(_: [&[f64]; 4], _: &mut [Vec<Self>; 4]) {}
     fn view<'a>(s: [&'a mut Vec<f64>; 4], _: &'a mut [Vec<Self>; 4]) -> Arrays<'a, Self> {
@@ -101,20 +131,42 @@ impl Real for f32 {
     fn wide(self) -> f64 {
         self as f64
     }
-    fn chain<const MIXED: bool>(b: Block<Self>, f: Forces<Self>, scratch: Forces<Self>, out: &mut Vec<Candidate>) {
-        bond_forces_f32::chain(b, f, scratch, out);
+    fn chain<const MIXED: bool>(
+        simd: SimdPath,
+        b: Block<Self>,
+        f: Forces<Self>,
+        _scratch: Forces<Self>,
+        out: &mut Vec<Candidate>,
+    ) {
+        match simd.avx512() {
+            // SAFETY: `SimdPath::avx512` is true only where the CPU has AVX-512 F/BW/VL.
+            #[cfg(target_arch = "x86_64")]
+            true => unsafe { super::avx512::chain::<Self, false>(b, f, out) },
+            _ => portable::chain_f32(b, f, out),
+        }
     }
     fn cross<const MIXED: bool>(
+        simd: SimdPath,
         b: Block<Self>,
         fi: Option<Forces<Self>>,
         fj: Forces<Self>,
-        scratch: Forces<Self>,
+        _scratch: Forces<Self>,
         out: &mut Vec<Candidate>,
     ) {
-        bond_forces_f32::cross(b, fi, fj, scratch, out);
+        match simd.avx512() {
+            // SAFETY: as for `chain`.
+            #[cfg(target_arch = "x86_64")]
+            true => unsafe { super::avx512::cross::<Self, false>(b, fi, fj, out) },
+            _ => portable::cross_f32(b, fi, fj, out),
+        }
     }
-    fn kick_drift(r: Rows<Self>, g: Self, kick: Self, dt: Self) {
-        leapfrog::kick_drift_f32(r, g, kick, dt);
+    fn kick_drift(simd: SimdPath, r: Rows<Self>, g: Self, kick: Self, dt: Self) {
+        match simd.avx512() {
+            // SAFETY: as for `chain`.
+            #[cfg(target_arch = "x86_64")]
+            true => unsafe { super::avx512::kick_drift::<Self>(r, g, kick, dt) },
+            _ => portable::kick_drift(r, g, kick, dt),
+        }
     }
     fn load(s: [&[f64]; 4], buf: &mut [Vec<Self>; 4]) {
         for (b, s) in buf.iter_mut().zip(s) {

@@ -1,0 +1,365 @@
+//! The AVX-512 kernels: bond forces and leap-frog, written once over the
+//! [`Lanes`] of a 512-bit register (eight f64 or sixteen f32).
+//!
+//! Every entry point is an `unsafe fn` compiled with
+//! `#[target_feature(enable = "avx512f,avx512bw,avx512vl")]`; the generic
+//! bodies and the lane operations are `#[inline(always)]`, so they are
+//! compiled inside the entry points with those features. The kernel calls an
+//! entry point only with a [`SimdPath`](crate::integrate::SimdPath) that
+//! found the features on this CPU.
+//!
+//! Per block of bonds: `r = e + (u_j - u_i)` and `r^2` by
+//! [`stretch`](crate::integrate::stretch), the alive mask from the bytes,
+//! the fused breaking check, then `s = alpha (1 - y)` with `y = 1/len` from
+//! the hardware's 14-bit reciprocal square root refined by Newton steps
+//! `y <- y (3/2 - r^2 y^2 / 2)` (each doubles the correct bits: two for f64,
+//! relative error ~1e-16; one for `mixed`, ~1e-8, and for f32, ~28 bits,
+//! beyond its 24), the forces added to the atoms in the same pass. No
+//! division, no square root, no scalar tail: the last lanes are masked.
+
+use super::bond_forces::{Block, Forces, Fuse};
+use super::leapfrog::Rows;
+use super::real::Real;
+use crate::breaking::Candidate;
+use crate::integrate::{kicked, stretch};
+use std::arch::x86_64::*;
+use std::ops::{Add, Mul, Sub};
+
+/// One 512-bit register of lanes of `Self`, and the operations the kernels
+/// use on it. Masks are the low `N` bits of a `u32`.
+///
+/// # Safety
+/// Every method runs AVX-512 F/BW/VL instructions: call them only from code
+/// compiled with those features on a CPU that has them (the entry points below).
+pub(super) unsafe trait Lanes: Real {
+    /// The register.
+    type V: Copy + Add<Output = Self::V> + Sub<Output = Self::V> + Mul<Output = Self::V>;
+    /// Lanes per register.
+    const N: usize;
+    /// All lanes.
+    const ALL: u32;
+    /// Newton steps after the 14-bit reciprocal square root (`mixed`: the
+    /// f64 kernel's force factor at f32 precision).
+    fn newton_steps(mixed: bool) -> usize;
+    /// Every lane `x`.
+    unsafe fn splat(x: Self) -> Self::V;
+    /// `p[0..N]` on lanes `m`, zero elsewhere.
+    unsafe fn loadu(m: u32, p: *const Self) -> Self::V;
+    /// `p[0..N] = v` on lanes `m`.
+    unsafe fn storeu(m: u32, p: *mut Self, v: Self::V);
+    /// `c - a b`, one rounding.
+    unsafe fn fnmadd(a: Self::V, b: Self::V, c: Self::V) -> Self::V;
+    /// `c - a b` on lanes `m`, zero elsewhere.
+    unsafe fn maskz_fnmadd(m: u32, a: Self::V, b: Self::V, c: Self::V) -> Self::V;
+    /// Reciprocal square root to 14 bits.
+    unsafe fn rsqrt14(v: Self::V) -> Self::V;
+    /// `v` moved one lane up, the last lane of `prev` coming in at lane 0.
+    unsafe fn shift_in(v: Self::V, prev: Self::V) -> Self::V;
+    /// Lanes of `m` where `a > b` (ordered).
+    unsafe fn cmp_gt(m: u32, a: Self::V, b: Self::V) -> u32;
+    /// Lanes of `m` whose byte `p[lane]` is not zero.
+    unsafe fn nonzero_bytes(m: u32, p: *const u8) -> u32;
+}
+
+/// Eight f64 lanes.
+#[derive(Clone, Copy)]
+pub(super) struct F64x8(__m512d);
+
+/// Sixteen f32 lanes.
+#[derive(Clone, Copy)]
+pub(super) struct F32x16(__m512);
+
+/// The arithmetic operators of a register (IEEE, one rounding each).
+macro_rules! operators {
+    ($v:ident, $add:ident, $sub:ident, $mul:ident) => {
+        impl Add for $v {
+            type Output = $v;
+            #[inline(always)]
+            fn add(self, o: $v) -> $v {
+                // SAFETY: a register exists only in code running with AVX-512 (see `Lanes`).
+                $v(unsafe { $add(self.0, o.0) })
+            }
+        }
+        impl Sub for $v {
+            type Output = $v;
+            #[inline(always)]
+            fn sub(self, o: $v) -> $v {
+                // SAFETY: as for `add`.
+                $v(unsafe { $sub(self.0, o.0) })
+            }
+        }
+        impl Mul for $v {
+            type Output = $v;
+            #[inline(always)]
+            fn mul(self, o: $v) -> $v {
+                // SAFETY: as for `add`.
+                $v(unsafe { $mul(self.0, o.0) })
+            }
+        }
+    };
+}
+
+operators!(F64x8, _mm512_add_pd, _mm512_sub_pd, _mm512_mul_pd);
+operators!(F32x16, _mm512_add_ps, _mm512_sub_ps, _mm512_mul_ps);
+
+// SAFETY: every method is an AVX-512 F/BW/VL instruction on its arguments.
+unsafe impl Lanes for f64 {
+    type V = F64x8;
+    const N: usize = 8;
+    const ALL: u32 = 0xff;
+    #[inline(always)]
+    fn newton_steps(mixed: bool) -> usize {
+        if mixed {
+            1
+        } else {
+            2
+        }
+    }
+    #[inline(always)]
+    unsafe fn splat(x: f64) -> F64x8 {
+        F64x8(_mm512_set1_pd(x))
+    }
+    #[inline(always)]
+    unsafe fn loadu(m: u32, p: *const f64) -> F64x8 {
+        F64x8(_mm512_maskz_loadu_pd(m as __mmask8, p))
+    }
+    #[inline(always)]
+    unsafe fn storeu(m: u32, p: *mut f64, v: F64x8) {
+        _mm512_mask_storeu_pd(p, m as __mmask8, v.0)
+    }
+    #[inline(always)]
+    unsafe fn fnmadd(a: F64x8, b: F64x8, c: F64x8) -> F64x8 {
+        F64x8(_mm512_fnmadd_pd(a.0, b.0, c.0))
+    }
+    #[inline(always)]
+    unsafe fn maskz_fnmadd(m: u32, a: F64x8, b: F64x8, c: F64x8) -> F64x8 {
+        F64x8(_mm512_maskz_fnmadd_pd(m as __mmask8, a.0, b.0, c.0))
+    }
+    #[inline(always)]
+    unsafe fn rsqrt14(v: F64x8) -> F64x8 {
+        F64x8(_mm512_rsqrt14_pd(v.0))
+    }
+    #[inline(always)]
+    unsafe fn shift_in(v: F64x8, prev: F64x8) -> F64x8 {
+        F64x8(_mm512_castsi512_pd(_mm512_alignr_epi64::<7>(
+            _mm512_castpd_si512(v.0),
+            _mm512_castpd_si512(prev.0),
+        )))
+    }
+    #[inline(always)]
+    unsafe fn cmp_gt(m: u32, a: F64x8, b: F64x8) -> u32 {
+        _mm512_mask_cmp_pd_mask::<_CMP_GT_OQ>(m as __mmask8, a.0, b.0) as u32
+    }
+    #[inline(always)]
+    unsafe fn nonzero_bytes(m: u32, p: *const u8) -> u32 {
+        let bytes = _mm_maskz_loadu_epi8(m as __mmask16, p as *const i8);
+        _mm_mask_test_epi8_mask(m as __mmask16, bytes, bytes) as u32
+    }
+}
+
+// SAFETY: every method is an AVX-512 F/BW/VL instruction on its arguments.
+unsafe impl Lanes for f32 {
+    type V = F32x16;
+    const N: usize = 16;
+    const ALL: u32 = 0xffff;
+    #[inline(always)]
+    fn newton_steps(_: bool) -> usize {
+        1
+    }
+    #[inline(always)]
+    unsafe fn splat(x: f32) -> F32x16 {
+        F32x16(_mm512_set1_ps(x))
+    }
+    #[inline(always)]
+    unsafe fn loadu(m: u32, p: *const f32) -> F32x16 {
+        F32x16(_mm512_maskz_loadu_ps(m as __mmask16, p))
+    }
+    #[inline(always)]
+    unsafe fn storeu(m: u32, p: *mut f32, v: F32x16) {
+        _mm512_mask_storeu_ps(p, m as __mmask16, v.0)
+    }
+    #[inline(always)]
+    unsafe fn fnmadd(a: F32x16, b: F32x16, c: F32x16) -> F32x16 {
+        F32x16(_mm512_fnmadd_ps(a.0, b.0, c.0))
+    }
+    #[inline(always)]
+    unsafe fn maskz_fnmadd(m: u32, a: F32x16, b: F32x16, c: F32x16) -> F32x16 {
+        F32x16(_mm512_maskz_fnmadd_ps(m as __mmask16, a.0, b.0, c.0))
+    }
+    #[inline(always)]
+    unsafe fn rsqrt14(v: F32x16) -> F32x16 {
+        F32x16(_mm512_rsqrt14_ps(v.0))
+    }
+    #[inline(always)]
+    unsafe fn shift_in(v: F32x16, prev: F32x16) -> F32x16 {
+        F32x16(_mm512_castsi512_ps(_mm512_alignr_epi32::<15>(
+            _mm512_castps_si512(v.0),
+            _mm512_castps_si512(prev.0),
+        )))
+    }
+    #[inline(always)]
+    unsafe fn cmp_gt(m: u32, a: F32x16, b: F32x16) -> u32 {
+        _mm512_mask_cmp_ps_mask::<_CMP_GT_OQ>(m as __mmask16, a.0, b.0) as u32
+    }
+    #[inline(always)]
+    unsafe fn nonzero_bytes(m: u32, p: *const u8) -> u32 {
+        let bytes = _mm_maskz_loadu_epi8(m as __mmask16, p as *const i8);
+        _mm_mask_test_epi8_mask(m as __mmask16, bytes, bytes) as u32
+    }
+}
+
+/// Lanes `k..k + N` that are below `n`.
+#[inline(always)]
+fn lanes<L: Lanes>(n: usize, k: usize) -> u32 {
+    match n.saturating_sub(k) {
+        r if r >= L::N => L::ALL,
+        r => (1u32 << r) - 1,
+    }
+}
+
+/// The forces of bonds `k..k + N` of `b` (lanes `m`): (bx, by), zero on
+/// dead and masked lanes and on bonds over threshold, which are reported.
+///
+/// # Safety
+/// AVX-512 F/BW/VL; lanes of `m` in bounds of all of `b`'s slices.
+#[inline(always)]
+unsafe fn bonds<L: Lanes, const MIXED: bool>(b: &Block<L>, k: usize, m: u32, out: &mut Vec<Candidate>) -> [L::V; 2] {
+    let load = |v: &[L]| L::loadu(m, v.as_ptr().add(k));
+    let e = [L::splat(L::of(b.e[0])), L::splat(L::of(b.e[1]))];
+    let ([rx, ry], r2) = stretch(e, [load(b.ui[0]), load(b.ui[1])], [load(b.uj[0]), load(b.uj[1])]);
+    let mut live = L::nonzero_bytes(m, b.alive.as_ptr().add(k));
+    if let Some(f) = b.fuse {
+        let over = L::cmp_gt(live, r2, L::splat(L::of(f.lim2)));
+        if over != 0 {
+            let mut v = [L::ZERO; 16];
+            L::storeu(L::ALL, v.as_mut_ptr(), r2);
+            report(f, k, over, &v[..L::N], out);
+            live &= !over;
+        }
+    }
+    // Masked lanes have r^2 = |e|^2 = 1: no infinities.
+    let h = L::splat(L::of(0.5)) * r2;
+    let three_halves = L::splat(L::of(1.5));
+    let mut y = L::rsqrt14(r2);
+    for _ in 0..L::newton_steps(MIXED) {
+        y = y * L::fnmadd(h, y * y, three_halves);
+    }
+    let a = L::splat(L::of(b.alpha));
+    let s = L::maskz_fnmadd(live, a, y, a);
+    [s * rx, s * ry]
+}
+
+/// The rare lanes over threshold (rule `all`, checked in the force pass):
+/// they break before this step's forces.
+#[cold]
+#[inline(never)]
+fn report<T: Real>(f: Fuse, k: usize, over: u32, r2: &[T], out: &mut Vec<Candidate>) {
+    for (l, r2) in r2.iter().enumerate().filter(|&(l, _)| over & (1 << l) != 0) {
+        out.push(Candidate {
+            bond: (3 * (f.first_atom + k + l) + f.dir) as u32,
+            r2: r2.wide(),
+        });
+    }
+}
+
+/// `f[k..k + N] += d` on lanes `m`.
+///
+/// # Safety
+/// AVX-512 F; lanes of `m` in bounds of `f`.
+#[inline(always)]
+unsafe fn add<L: Lanes>(f: &mut [L], k: usize, m: u32, d: L::V) {
+    let p = f.as_mut_ptr().add(k);
+    L::storeu(m, p, L::loadu(m, p) + d);
+}
+
+/// `f[k..k + N] -= d` on lanes `m`.
+///
+/// # Safety
+/// AVX-512 F; lanes of `m` in bounds of `f`.
+#[inline(always)]
+unsafe fn sub<L: Lanes>(f: &mut [L], k: usize, m: u32, d: L::V) {
+    let p = f.as_mut_ptr().add(k);
+    L::storeu(m, p, L::loadu(m, p) - d);
+}
+
+/// Bonds within a column (see [`bond_forces::chain`](super::bond_forces)).
+///
+/// # Safety
+/// The CPU has AVX-512 F, BW and VL.
+#[target_feature(enable = "avx512f,avx512bw,avx512vl")]
+pub(super) unsafe fn chain<L: Lanes, const MIXED: bool>(b: Block<L>, f: Forces<L>, out: &mut Vec<Candidate>) {
+    let n = b.alive.len();
+    assert!(b.ui.iter().chain(&b.uj).all(|u| u.len() >= n) && f.iter().all(|f| f.len() > n));
+    let [fx, fy] = f;
+    // Atom k gets b[k] - b[k - 1]: the bonds shifted one lane up, the
+    // previous iteration's last lane coming in. Bond lanes stay below n and
+    // atom lanes below n + 1, in bounds by the assert.
+    let (mut px, mut py) = (L::splat(L::ZERO), L::splat(L::ZERO));
+    let mut k = 0;
+    while k <= n {
+        let [bx, by] = bonds::<L, MIXED>(&b, k, lanes::<L>(n, k), out);
+        let m = lanes::<L>(n + 1, k);
+        add::<L>(fx, k, m, bx - L::shift_in(bx, px));
+        add::<L>(fy, k, m, by - L::shift_in(by, py));
+        (px, py) = (bx, by);
+        k += L::N;
+    }
+}
+
+/// Bonds to the next column (see [`bond_forces::cross`](super::bond_forces)).
+///
+/// # Safety
+/// The CPU has AVX-512 F, BW and VL.
+#[target_feature(enable = "avx512f,avx512bw,avx512vl")]
+pub(super) unsafe fn cross<L: Lanes, const MIXED: bool>(
+    b: Block<L>,
+    fi: Option<Forces<L>>,
+    fj: Forces<L>,
+    out: &mut Vec<Candidate>,
+) {
+    let n = b.alive.len();
+    assert!(b.ui.iter().chain(&b.uj).all(|u| u.len() >= n) && fj.iter().all(|f| f.len() >= n));
+    assert!(fi.as_ref().is_none_or(|fi| fi.iter().all(|f| f.len() >= n)));
+    let [fjx, fjy] = fj;
+    let mut fi = fi;
+    // Lanes stay below n, in bounds by the asserts.
+    let mut k = 0;
+    while k < n {
+        let m = lanes::<L>(n, k);
+        let [bx, by] = bonds::<L, MIXED>(&b, k, m, out);
+        if let Some([fix, fiy]) = fi.as_mut() {
+            add::<L>(fix, k, m, bx);
+            add::<L>(fiy, k, m, by);
+        }
+        sub::<L>(fjx, k, m, bx);
+        sub::<L>(fjy, k, m, by);
+        k += L::N;
+    }
+}
+
+/// Kick and drift (see [`leapfrog`](super::leapfrog)): `v += kick (f - g v)`,
+/// then `u += dt v`, no fused multiply-add.
+///
+/// # Safety
+/// The CPU has AVX-512 F, BW and VL.
+#[target_feature(enable = "avx512f,avx512bw,avx512vl")]
+pub(super) unsafe fn kick_drift<L: Lanes>(r: Rows<L>, g: L, kick: L, dt: L) {
+    let n = r.ux.len();
+    assert!([r.uy.len(), r.vx.len(), r.vy.len(), r.fx.len(), r.fy.len()]
+        .iter()
+        .all(|&l| l == n));
+    let (g, kick, dt) = (L::splat(g), L::splat(kick), L::splat(dt));
+    // Lanes stay below n, in bounds of every slice by the assert.
+    let mut k = 0;
+    while k < n {
+        let m = lanes::<L>(n, k);
+        for (u, v, f) in [(&mut *r.ux, &mut *r.vx, r.fx), (&mut *r.uy, &mut *r.vy, r.fy)] {
+            let (pu, pv) = (u.as_mut_ptr().add(k), v.as_mut_ptr().add(k));
+            let vk = L::loadu(m, pv);
+            let nv = kicked(vk, L::loadu(m, f.as_ptr().add(k)), g, kick);
+            L::storeu(m, pv, nv);
+            L::storeu(m, pu, L::loadu(m, pu) + dt * nv);
+        }
+        k += L::N;
+    }
+}

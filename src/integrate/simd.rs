@@ -1,0 +1,115 @@
+//! Which vector instructions the lattice kernel runs on, chosen at run time.
+//!
+//! One binary runs on every x86-64 CPU (and builds for any other target):
+//! the AVX-512 kernels are compiled with `#[target_feature]` and taken only
+//! where [`is_x86_feature_detected!`] finds AVX-512 F, BW and VL; elsewhere
+//! the portable kernels run (four-wide f64 with `wide`, plain f32 loops,
+//! IEEE square root and division). The two paths differ in the last bits:
+//! AVX-512 takes `1/len` from a 14-bit reciprocal square root refined by
+//! Newton steps, so `summary.json` and `fracnet bench` name the path taken.
+
+use crate::error::{Error, Result};
+use serde::{Deserialize, Serialize};
+
+/// The `dynamics.simd` setting.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Simd {
+    /// AVX-512 where the CPU has it, else portable; the environment
+    /// variable [`SIMD_ENV`] (`portable` or `avx512`) overrides it.
+    #[default]
+    Auto,
+    /// The portable kernels, on any CPU.
+    Portable,
+    /// The AVX-512 kernels; an error on a CPU without AVX-512 F, BW and VL.
+    Avx512,
+}
+
+/// The environment variable that replaces `simd = "auto"`: lets one build
+/// test both paths (`.ci/run` runs the kernel tests again with
+/// `FRACNET_SIMD=portable`).
+pub const SIMD_ENV: &str = "FRACNET_SIMD";
+
+/// A resolved choice: only [`Simd::resolve`] makes one that uses AVX-512,
+/// after checking the CPU, so the kernels may trust it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SimdPath {
+    avx512: bool,
+}
+
+impl SimdPath {
+    /// The portable kernels.
+    pub const PORTABLE: SimdPath = SimdPath { avx512: false };
+
+    /// Whether the AVX-512 kernels run (the CPU has been checked).
+    pub fn avx512(self) -> bool {
+        self.avx512
+    }
+
+    /// "avx512" or "portable", as in `summary.json`.
+    pub fn name(self) -> &'static str {
+        if self.avx512 {
+            "avx512"
+        } else {
+            "portable"
+        }
+    }
+
+    /// The fastest path this CPU runs.
+    pub fn detect() -> SimdPath {
+        SimdPath {
+            avx512: avx512_available(),
+        }
+    }
+}
+
+/// Whether this CPU has AVX-512 F, BW and VL (the kernels' instructions).
+pub fn avx512_available() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        is_x86_feature_detected!("avx512f")
+            && is_x86_feature_detected!("avx512bw")
+            && is_x86_feature_detected!("avx512vl")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+impl Simd {
+    /// The name used in configurations.
+    pub fn name(self) -> &'static str {
+        match self {
+            Simd::Auto => "auto",
+            Simd::Portable => "portable",
+            Simd::Avx512 => "avx512",
+        }
+    }
+
+    /// The path this choice takes on this CPU; `Auto` reads [`SIMD_ENV`].
+    pub fn resolve(self) -> Result<SimdPath> {
+        let choice = match self {
+            Simd::Auto => match std::env::var(SIMD_ENV) {
+                Ok(v) => match v.as_str() {
+                    "" | "auto" => Simd::Auto,
+                    "portable" => Simd::Portable,
+                    "avx512" => Simd::Avx512,
+                    _ => return Err(Error::invalid(SIMD_ENV, v, "expected auto, portable or avx512")),
+                },
+                Err(_) => Simd::Auto,
+            },
+            other => other,
+        };
+        match choice {
+            Simd::Auto => Ok(SimdPath::detect()),
+            Simd::Portable => Ok(SimdPath::PORTABLE),
+            Simd::Avx512 if avx512_available() => Ok(SimdPath { avx512: true }),
+            Simd::Avx512 => Err(Error::invalid(
+                "dynamics.simd",
+                "avx512",
+                "this CPU lacks AVX-512 F, BW or VL; use \"auto\" or \"portable\"",
+            )),
+        }
+    }
+}
