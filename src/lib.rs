@@ -57,6 +57,7 @@ pub mod protocol;
 pub mod quasistatic;
 pub mod render;
 pub mod reproduce;
+pub mod run_loop;
 pub mod simulation;
 pub mod units;
 

@@ -754,10 +754,7 @@ impl Simulation {
 
     /// Runs strain steps until [`Self::finished`], calling `on_row` after each.
     pub fn run_to_end(&mut self, mut on_row: impl FnMut(&Row)) -> Result<Vec<Row>> {
-        while !self.finished() {
-            let row = self.strain_step()?;
-            on_row(&row);
-        }
+        crate::run_loop::run(self, &mut |_: &Simulation, row: &Row| on_row(row))?;
         Ok(self.rows.clone())
     }
 

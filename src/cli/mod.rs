@@ -44,16 +44,13 @@ pub struct SceneArgs {
 impl SceneArgs {
     /// The resolved, validated configuration.
     pub fn resolve(&self) -> Result<Config> {
-        let mut base = match (&self.config, &self.scene) {
-            (Some(path), _) => Config::from_file(path)?,
-            (None, Some(name)) => Config::scene(name)?,
-            (None, None) => Config::scene("quick")?,
-        };
-        if let Some(file) = &self.lattice {
-            base.lattice.file = Some(file.clone());
-            base.lattice.porosity = 0.0;
+        Ok(config::Source {
+            scene: self.scene.as_deref(),
+            file: self.config.as_deref(),
+            lattice: self.lattice.as_deref(),
+            sets: &self.sets,
         }
-        Ok(config::apply_overrides(&base, &self.sets)?)
+        .resolve("quick")?)
     }
 }
 

@@ -1,11 +1,12 @@
 //! `fracnet reproduce`: the runs of Table 1 side by side, resumable, then the report.
 
-use super::run::{catch_signals, drive, finish, interrupted, Ended};
+use super::run::{catch_signals, drive, finish, interrupted};
 use anyhow::{bail, Context, Result};
 use fracnet::config::Config;
 use fracnet::integrate::Precision;
 use fracnet::output::{checkpoint, RunDir};
 use fracnet::reproduce::{self, CellReport, Options, Planned, Scale, CELLS};
+use fracnet::run_loop::Ended;
 use fracnet::simulation::Simulation;
 use std::collections::VecDeque;
 use std::io::{IsTerminal, Write};

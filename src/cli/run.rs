@@ -2,14 +2,14 @@
 
 use super::SceneArgs;
 use anyhow::{Context, Result};
-use fracnet::output::{self, checkpoint, RunDir, Summary};
+use fracnet::output::{self, checkpoint, Recorder, RunDir, Summary};
+use fracnet::run_loop::{self, Ended};
 use fracnet::simulation::Simulation;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::time::{Duration, Instant};
 
 /// Arguments of `fracnet run`.
 #[derive(clap::Args, Debug)]
@@ -99,7 +99,7 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
         ));
     })?;
     bar.finish_and_clear();
-    if ended == Ended::Interrupted {
+    if ended == Ended::Stopped {
         eprintln!(
             "fracnet: interrupted at MD step {}: checkpoint written; go on with: fracnet run --resume {}",
             sim.state.step,
@@ -164,70 +164,20 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// How [`drive`] ended.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(super) enum Ended {
-    /// The test is over.
-    Finished,
-    /// SIGINT or SIGTERM: a checkpoint was written.
-    Interrupted,
-}
-
 /// Whether SIGINT or SIGTERM came (see [`catch_signals`]).
 pub(super) fn interrupted() -> bool {
     INTERRUPTED.load(Ordering::SeqCst)
 }
 
-/// Runs `sim` to the end of its test in `dir`: a row of `steps.csv` per
-/// strain step (and `on_row`), the snapshots and checkpoints its
-/// configuration asks for, and a checkpoint and [`Ended::Interrupted`] on
-/// SIGINT or SIGTERM.
+/// Runs `sim` to the end of its test in `dir` (see [`Recorder`]), stopping
+/// with a checkpoint on SIGINT or SIGTERM.
 pub(super) fn drive(
     sim: &mut Simulation,
     dir: &mut RunDir,
     mut on_row: impl FnMut(&fracnet::measure::Row),
 ) -> Result<Ended> {
-    let out = sim.config.output.clone();
-    let snap_every = out.snapshot_every;
-    let ckpt_every = out.checkpoint_every;
-    let ckpt_after = Duration::from_secs_f64(out.checkpoint_minutes * 60.0);
-    let mut snap_strains = out.snapshot_strains.clone();
-    snap_strains.sort_by(f64::total_cmp);
-    let mut next_strain = snap_strains
-        .iter()
-        .take_while(|&&e| sim.rows.last().is_some_and(|r| r.strain >= e - 1e-12))
-        .count();
-    let mut last_ckpt = Instant::now();
-    while !sim.finished() {
-        let mut pause = || interrupted() || (!ckpt_after.is_zero() && last_ckpt.elapsed() >= ckpt_after);
-        let Some(row) = sim.strain_step_paused(&[], &mut Vec::new(), &mut pause)? else {
-            checkpoint::write(dir.path(), sim)?;
-            if interrupted() {
-                return Ok(Ended::Interrupted);
-            }
-            last_ckpt = Instant::now();
-            continue;
-        };
-        dir.write_row(&row)?;
-        let mut snap = snap_every > 0 && row.strain_step % snap_every == 0;
-        while next_strain < snap_strains.len() && row.strain >= snap_strains[next_strain] - 1e-12 {
-            snap = true;
-            next_strain += 1;
-        }
-        if snap {
-            dir.write_snapshot(sim)?;
-        }
-        if interrupted() {
-            checkpoint::write(dir.path(), sim)?;
-            return Ok(Ended::Interrupted);
-        }
-        if ckpt_every > 0 && row.strain_step % ckpt_every == 0 {
-            checkpoint::write(dir.path(), sim)?;
-            last_ckpt = Instant::now();
-        }
-        on_row(&row);
-    }
-    Ok(Ended::Finished)
+    let mut recorder = Recorder::new(sim, dir, &interrupted, &mut on_row);
+    Ok(run_loop::run(sim, &mut recorder)?)
 }
 
 /// Writes the final files of a finished run (`summary.json`, `breaks.csv`,

@@ -20,7 +20,7 @@
 mod overrides;
 mod scenes;
 
-pub use overrides::apply_overrides;
+pub use overrides::{apply_overrides, Source};
 pub use scenes::{scene_names, SCENES};
 
 use crate::breaking::BreakRule;

@@ -3,6 +3,36 @@
 use super::Config;
 use crate::error::{Error, Result};
 
+/// Where a run's configuration comes from: a built-in scene or a TOML file,
+/// a LAMMPS data file for the network, and `--set` overrides. The command
+/// line and `validate` resolve their arguments by this.
+#[derive(Clone, Debug, Default)]
+pub struct Source<'a> {
+    /// Built-in scene name.
+    pub scene: Option<&'a str>,
+    /// TOML file (instead of a scene).
+    pub file: Option<&'a std::path::Path>,
+    /// LAMMPS data file of the network (porosity 0 unless set).
+    pub lattice: Option<&'a std::path::Path>,
+    /// `key=value` overrides.
+    pub sets: &'a [String],
+}
+
+impl Source<'_> {
+    /// The validated configuration; `default_scene` when neither a scene nor a file is named.
+    pub fn resolve(&self, default_scene: &str) -> Result<Config> {
+        let mut base = match (self.file, self.scene) {
+            (Some(path), _) => Config::from_file(path)?,
+            (None, name) => Config::scene(name.unwrap_or(default_scene))?,
+        };
+        if let Some(file) = self.lattice {
+            base.lattice.file = Some(file.to_path_buf());
+            base.lattice.porosity = 0.0;
+        }
+        apply_overrides(&base, self.sets)
+    }
+}
+
 /// Applies `key=value` overrides (dotted keys, TOML values; a value that is
 /// not valid TOML is taken as a string) and validates the result.
 pub fn apply_overrides(cfg: &Config, sets: &[String]) -> Result<Config> {

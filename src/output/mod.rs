@@ -15,7 +15,10 @@
 //! what it measured.
 
 pub mod checkpoint;
+mod recorder;
 pub mod state;
+
+pub use recorder::Recorder;
 
 use crate::error::{Error, Result};
 use crate::failure::Outcome;

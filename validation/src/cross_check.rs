@@ -215,17 +215,19 @@ pub fn run_seed(cfg: &Config, lmp: &Lammps, dir: &Path, mpi: Option<usize>) -> R
     let ids = atom_ids(&sim.net);
     let present: Vec<usize> = (0..sim.net.atoms()).filter(|&a| ids[a] > 0).collect();
     let mut frames = Vec::new();
-    let mut md_seconds = 0.0;
-    while !sim.finished() {
-        let t = Instant::now();
-        let row = sim.strain_step()?;
-        md_seconds += t.elapsed().as_secs_f64();
+    let t = Instant::now();
+    // The positions after each strain step, timed without copying them.
+    let mut copying = 0.0;
+    fracnet::run_loop::run(&mut sim, &mut |sim: &Simulation, row: &Row| {
         if frames.len() < MAX_FRAMES {
+            let c = Instant::now();
             let x = present.iter().map(|&a| sim.net.ref_x[a] + sim.state.ux[a]).collect();
             let y = present.iter().map(|&a| sim.net.ref_y[a] + sim.state.uy[a]).collect();
             frames.push((row.md_step, x, y));
+            copying += c.elapsed().as_secs_f64();
         }
-    }
+    })?;
+    let md_seconds = t.elapsed().as_secs_f64() - copying;
     let mut native_rows = sim.rows.clone();
     for r in native_rows.iter_mut() {
         r.connected = true; // judged by the stress rule, like LAMMPS

@@ -3,7 +3,7 @@
 
 use anyhow::Result;
 use clap::Parser;
-use fracnet::config::{self, Config};
+use fracnet::config;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use validate::{cross_check, elastic, lammps_run::Lammps, report};
@@ -41,11 +41,13 @@ fn run(args: Args) -> Result<bool> {
     if args.mpi == Some(0) {
         anyhow::bail!("--mpi must be at least 1");
     }
-    let base = match (&args.config, &args.scene) {
-        (Some(p), _) => Config::from_file(p)?,
-        (None, s) => Config::scene(s.as_deref().unwrap_or("small"))?,
-    };
-    let mut cfg = config::apply_overrides(&base, &args.sets)?;
+    let mut cfg = config::Source {
+        scene: args.scene.as_deref(),
+        file: args.config.as_deref(),
+        lattice: None,
+        sets: &args.sets,
+    }
+    .resolve("small")?;
     // The cross-check uses LAMMPS's rule: the paper's would differ by construction.
     cfg.dynamics.breaking = fracnet::breaking::BreakRule::Lammps;
     let lmp = Lammps::find()?;

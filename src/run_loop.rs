@@ -1,0 +1,76 @@
+//! The run loop: strain steps until the test is over, and what watches it.
+//!
+//! [`run`] is the one loop every front end uses: `fracnet run` and
+//! `fracnet reproduce` (with [`Recorder`](crate::output::Recorder), which
+//! writes the rows, snapshots and checkpoints of a run directory), `validate`
+//! (which keeps frames of positions) and [`Simulation::run_to_end`]. The
+//! loop itself does no I/O; an [`Observer`] sees each row, and may pause a
+//! strain step between two pieces of MD steps (to checkpoint it) and end the
+//! run there.
+
+use crate::error::Result;
+use crate::measure::Row;
+use crate::simulation::Simulation;
+
+/// What to do at a pause.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Flow {
+    /// Go on with the strain step.
+    Continue,
+    /// End the run here (the simulation is at a pause point: it can be
+    /// saved and resumed to the same bits).
+    Stop,
+}
+
+/// How [`run`] ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Ended {
+    /// The test is over ([`Simulation::finished`]).
+    Finished,
+    /// An observer said [`Flow::Stop`].
+    Stopped,
+}
+
+/// Watches a run.
+pub trait Observer {
+    /// A strain step ended with `row`; `sim` is just after it. `Flow::Stop`
+    /// ends the run after this row.
+    fn on_row(&mut self, sim: &Simulation, row: &Row) -> Result<Flow>;
+
+    /// Asked every [`PIECE`](crate::simulation::PIECE) MD steps within a
+    /// strain step: whether to pause there. Default: never.
+    fn pause_now(&mut self) -> bool {
+        false
+    }
+
+    /// The strain step paused at a pause point (after `pause_now` said yes).
+    fn on_pause(&mut self, _sim: &Simulation) -> Result<Flow> {
+        Ok(Flow::Continue)
+    }
+}
+
+/// Any `FnMut(&Simulation, &Row)` observes the rows and never pauses.
+impl<F: FnMut(&Simulation, &Row)> Observer for F {
+    fn on_row(&mut self, sim: &Simulation, row: &Row) -> Result<Flow> {
+        self(sim, row);
+        Ok(Flow::Continue)
+    }
+}
+
+/// Runs strain steps of `sim` until its test is over or `obs` stops it.
+pub fn run(sim: &mut Simulation, obs: &mut dyn Observer) -> Result<Ended> {
+    while !sim.finished() {
+        let row = {
+            let mut pause = || obs.pause_now();
+            sim.strain_step_paused(&[], &mut Vec::new(), &mut pause)?
+        };
+        let flow = match row {
+            Some(row) => obs.on_row(sim, &row)?,
+            None => obs.on_pause(sim)?,
+        };
+        if flow == Flow::Stop {
+            return Ok(Ended::Stopped);
+        }
+    }
+    Ok(Ended::Finished)
+}
