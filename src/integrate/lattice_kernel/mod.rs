@@ -4,7 +4,7 @@
 //! index arithmetic (see [`crate::lattice::triangular`]), with one alive mask
 //! per forward direction. One step streams the lattice once, column by column:
 //!
-//! 1. forces of the column's forward bonds (`bond_forces.rs`), added to the
+//! 1. forces of the column's forward bonds (`column.rs`, `bond_forces.rs`), added to the
 //!    column and to the next column's accumulator; under rule `all` the
 //!    breaking test of the step's start positions happens in the same loop;
 //! 2. the column's force is then complete: kick and drift it at once
@@ -29,6 +29,14 @@
 //!
 //! With periodic x, column 0 waits for the last column and moves at the end
 //! (one strip only).
+//!
+//! Files: `column.rs` (a column's step, a strip's sweep), `strips.rs` (one
+//! step of the lattice on the threads), `time_tiling.rs` (several steps per
+//! sweep), `breaking_check.rs` (the bonds against d*, the breaks),
+//! `bond_forces.rs` (a block of bonds) with its two paths `avx512.rs` and
+//! `portable.rs`, `leapfrog.rs` (kick and drift), `real.rs` (f64 or f32
+//! state, and the dispatch to a path); this file holds the kernel's tables
+//! and its [`Kernel`] implementation.
 
 // `Lattice<T>` is public for T = f64 and f32 only; its bound `Real` stays
 // private to this module (a sealed trait).
@@ -41,15 +49,20 @@ use crate::breaking::{self, BreakRule, Candidate};
 use crate::lattice::triangular::DIRECTIONS;
 use crate::lattice::{role, BondState, Network, Triangular};
 use bond_forces::{Block, Fuse};
+use breaking_check::{apply_breaks, check_column, fuses_check, rows};
 use rayon::prelude::*;
 use real::{Arrays, Real};
+use strips::{reborrow, report};
 
 #[cfg(target_arch = "x86_64")]
 mod avx512;
 mod bond_forces;
+mod breaking_check;
+mod column;
 mod leapfrog;
 mod portable;
 mod real;
+mod strips;
 mod time_tiling;
 
 /// Narrowest strip, in columns.
@@ -184,361 +197,6 @@ struct Ctx<'a> {
     fused_check: bool,
     /// Rule `lammps`: the check of the next step runs lagged in this pass.
     lagged_check: bool,
-}
-
-/// Pushes the alive bonds of one block longer than sqrt(lim2).
-#[allow(clippy::too_many_arguments)]
-fn check_block<T: Real>(
-    lim2: f64,
-    e: [f64; 2],
-    dir: usize,
-    first_atom: usize,
-    uxi: &[T],
-    uyi: &[T],
-    uxj: &[T],
-    uyj: &[T],
-    alive: &[u8],
-    out: &mut Vec<Candidate>,
-) {
-    let n = alive.len();
-    let (uxi, uyi, uxj, uyj) = (&uxi[..n], &uyi[..n], &uxj[..n], &uyj[..n]);
-    let (ex, ey, lim2) = (T::of(e[0]), T::of(e[1]), T::of(lim2));
-    let r2_of = |k: usize| {
-        let rx = ex + (uxj[k] - uxi[k]);
-        let ry = ey + (uyj[k] - uyi[k]);
-        rx * rx + ry * ry
-    };
-    let mut over = false;
-    for k in 0..n {
-        over |= alive[k] != 0 && r2_of(k) > lim2;
-    }
-    if over {
-        for k in 0..n {
-            let r2 = r2_of(k);
-            if alive[k] != 0 && r2 > lim2 {
-                out.push(Candidate {
-                    bond: (3 * (first_atom + k) + dir) as u32,
-                    r2: r2.wide(),
-                });
-            }
-        }
-    }
-}
-
-/// Rows of the owner column and of the partner column for direction `dir`
-/// of column `c`: (owner start, partner start, count).
-#[inline]
-fn rows(dir: usize, c: usize, ny: usize) -> (usize, usize, usize) {
-    match dir {
-        0 => (0, 1, ny - 1),
-        1 => {
-            let s1 = Triangular::s1(c);
-            (0, s1, ny - s1)
-        }
-        _ => {
-            let s2 = Triangular::s2(c);
-            (s2, 0, ny - s2)
-        }
-    }
-}
-
-/// Tests the bonds `dirs` owned by column `c`, with positions `own` (column
-/// c) and `next` (the partner column of the diagonals).
-fn check_column<T: Real>(
-    ctx: &Ctx,
-    c: usize,
-    own: [&[T]; 2],
-    next: Option<[&[T]; 2]>,
-    dirs: &[usize],
-    out: &mut Vec<Candidate>,
-) {
-    let ny = ctx.t.lat.ny;
-    let lim2 = ctx.d.break_length * ctx.d.break_length;
-    let base = c * ny;
-    for &dir in dirs {
-        let other = if dir == 0 {
-            own
-        } else if let Some(n) = next {
-            n
-        } else {
-            continue;
-        };
-        let (oi, oj, n) = rows(dir, c, ny);
-        check_block(
-            lim2,
-            DIRECTIONS[dir],
-            dir,
-            base + oi,
-            &own[0][oi..oi + n],
-            &own[1][oi..oi + n],
-            &other[0][oj..oj + n],
-            &other[1][oj..oj + n],
-            &ctx.t.alive[dir][base + oi..base + oi + n],
-            out,
-        );
-    }
-}
-
-impl<T: Real> Worker<T> {
-    fn new(ny: usize) -> Self {
-        let z = || vec![T::ZERO; ny];
-        Worker {
-            fcur: [z(), z()],
-            fnext: [z(), z()],
-            fsave: [z(), z()],
-            bx: z(),
-            by: z(),
-            candidates: Vec::new(),
-        }
-    }
-
-    /// Block `n` of bonds of direction `dir` owned by the atoms from
-    /// `first_atom` on, with owner and partner positions.
-    fn block<'a>(
-        ctx: &'a Ctx,
-        dir: usize,
-        first_atom: usize,
-        ui: [&'a [T]; 2],
-        uj: [&'a [T]; 2],
-        n: usize,
-    ) -> Block<'a, T> {
-        Block {
-            alpha: ctx.d.spring.alpha,
-            e: DIRECTIONS[dir],
-            ui,
-            uj,
-            alive: &ctx.t.alive[dir][first_atom..first_atom + n],
-            fuse: ctx.fused_check.then_some(Fuse {
-                lim2: ctx.d.break_length * ctx.d.break_length,
-                dir,
-                first_atom,
-            }),
-        }
-    }
-
-    /// Adds the forces of the diagonal bonds owned by column `c` (positions
-    /// `own`, partner column `next`) to `fcur` (column c, when `to_own`) and
-    /// `fnext` (next column).
-    fn diagonals(&mut self, ctx: &Ctx, c: usize, own: [&[T]; 2], next: [&[T]; 2], to_own: bool) {
-        let ny = ctx.t.lat.ny;
-        let base = c * ny;
-        let Worker {
-            fcur: [fx, fy],
-            fnext: [gx, gy],
-            bx,
-            by,
-            candidates,
-            ..
-        } = self;
-        for dir in [1, 2] {
-            let (oi, oj, n) = rows(dir, c, ny);
-            let b = Self::block(
-                ctx,
-                dir,
-                base + oi,
-                [&own[0][oi..], &own[1][oi..]],
-                [&next[0][oj..], &next[1][oj..]],
-                n,
-            );
-            let fi = to_own.then(|| [&mut fx[oi..], &mut fy[oi..]]);
-            let fj = [&mut gx[oj..], &mut gy[oj..]];
-            if ctx.t.mixed {
-                T::cross::<true>(ctx.t.simd, b, fi, fj, [&mut *bx, &mut *by], candidates);
-            } else {
-                T::cross::<false>(ctx.t.simd, b, fi, fj, [&mut *bx, &mut *by], candidates);
-            }
-        }
-    }
-
-    /// Moves to column `c`: the forces its left neighbour's bonds left in
-    /// `fnext` become `fcur`, then the forces of `c`'s forward bonds are
-    /// added to `fcur` and to a cleared `fnext`.
-    fn column_forces(&mut self, ctx: &Ctx, cols: &Cols<T>, c: usize) {
-        std::mem::swap(&mut self.fcur, &mut self.fnext);
-        for v in self.fnext.iter_mut() {
-            v.fill(T::ZERO);
-        }
-        let ny = ctx.t.lat.ny;
-        let own = cols.u(c);
-        let b = Self::block(ctx, 0, c * ny, own, [&own[0][1..], &own[1][1..]], ny - 1);
-        let Worker {
-            fcur: [fx, fy],
-            bx,
-            by,
-            candidates,
-            ..
-        } = self;
-        if ctx.t.mixed {
-            T::chain::<true>(ctx.t.simd, b, [&mut *fx, &mut *fy], [&mut *bx, &mut *by], candidates);
-        } else {
-            T::chain::<false>(ctx.t.simd, b, [&mut *fx, &mut *fy], [&mut *bx, &mut *by], candidates);
-        }
-        if let Some(cn) = ctx.t.lat.next_column(c) {
-            self.diagonals(ctx, c, own, cols.u(cn), true);
-        }
-    }
-
-    /// Kick and drift of column `c` with the force `f`; the column's sum of
-    /// full-step v^2 and its clamp forces when `want_sample` (see
-    /// [`report`]), and the energy it exchanged (see [`EnergyFlows`]).
-    fn move_column(ctx: &Ctx, cols: &mut Cols<T>, c: usize, f: &mut [Vec<T>; 2]) -> ColumnStep {
-        let ny = ctx.t.lat.ny;
-        let d = ctx.d;
-        let g = if ctx.t.damped_column[c] { d.gamma } else { 0.0 };
-        let (dt, kick) = (d.dt, ctx.kick);
-        let o = (c - cols.c0) * ny;
-        let (lo, hi) = (o + 1, o + ny - 1);
-        let [fx, fy] = f;
-        let mut sample = Sample::default();
-        let mut flows = EnergyFlows::default();
-        if ctx.want_sample {
-            // Rows 0 and ny - 1 are the clamps; their forces are complete here.
-            sample.bottom_force = fy[0].wide();
-            sample.top_force = fy[ny - 1].wide();
-        }
-        let [vb, vt] = d.clamp_velocity;
-        if vb != 0.0 || vt != 0.0 {
-            // The trapezoid rule over the ramp: the first step (a half kick) weighs half.
-            flows.clamp_work = -(fy[0].wide() * vb + fy[ny - 1].wide() * vt) * kick;
-        }
-        let m = ny - 2;
-        // Damped rows next to each clamp in an undamped column (none in a damped one).
-        let nb = if g == 0.0 { ctx.t.damped_rows.min(m / 2) } else { 0 };
-        let (fx, fy) = (&mut fx[1..ny - 1], &mut fy[1..ny - 1]);
-        let (ux, uy) = (&mut cols.ux[lo..hi], &mut cols.uy[lo..hi]);
-        let (vx, vy) = (&mut cols.vx[lo..hi], &mut cols.vy[lo..hi]);
-        if let Some(l) = &d.langevin {
-            let amp = l.amplitude(dt);
-            let first = c * ny + 1;
-            let mobile = &ctx.t.mobile[first..first + ny - 2];
-            let mut work = 0.0;
-            for k in 0..ny - 2 {
-                if mobile[k] != 0 {
-                    let a = first + k;
-                    let [lx, ly] = l.force(amp, [vx[k].wide(), vy[k].wide()], ctx.step, a, 0);
-                    fx[k] += T::of(lx);
-                    fy[k] += T::of(ly);
-                    let gk = if k < nb || k >= m - nb { d.gamma } else { g };
-                    let (mx, my) = (
-                        mean_velocity(vx[k].wide(), fx[k].wide(), gk, kick),
-                        mean_velocity(vy[k].wide(), fy[k].wide(), gk, kick),
-                    );
-                    work += kick * (lx * mx + ly * my);
-                }
-            }
-            flows.thermostat = -work;
-        }
-        let half_dt = T::of(0.5 * dt);
-        // Mobile rows [0, m) of the column in bands of one damping each: the
-        // rows next to the clamps and the middle (one band without damped rows).
-        let bands = [(0, nb, d.gamma), (nb, m - nb, g), (m - nb, m, d.gamma)];
-        let mut v2 = 0.0;
-        for &(lo, hi, g) in bands.iter().filter(|b| b.1 > b.0) {
-            let gt = T::of(g);
-            if ctx.want_sample {
-                for k in lo..hi {
-                    let (wx, wy) = (kicked(vx[k], fx[k], gt, half_dt), kicked(vy[k], fy[k], gt, half_dt));
-                    v2 += (wx * wx + wy * wy).wide();
-                }
-            }
-            if g != 0.0 {
-                // Power of the damping force -g v(t - dt/2) on the mean velocity.
-                for k in lo..hi {
-                    let (ox, oy) = (vx[k].wide(), vy[k].wide());
-                    let (mx, my) = (
-                        mean_velocity(ox, fx[k].wide(), g, kick),
-                        mean_velocity(oy, fy[k].wide(), g, kick),
-                    );
-                    flows.damping += kick * g * (ox * mx + oy * my);
-                }
-            }
-            T::kick_drift(
-                ctx.t.simd,
-                leapfrog::Rows {
-                    ux: &mut ux[lo..hi],
-                    uy: &mut uy[lo..hi],
-                    vx: &mut vx[lo..hi],
-                    vy: &mut vy[lo..hi],
-                    fx: &fx[lo..hi],
-                    fy: &fy[lo..hi],
-                },
-                gt,
-                T::of(kick),
-                T::of(dt),
-            );
-        }
-        sample.kinetic_energy = v2;
-        // Clamps in a strain ramp (never removed: the notch stays clear of them).
-        if vb != 0.0 || vt != 0.0 {
-            cols.uy[o] += T::of(dt * vb);
-            cols.uy[o + ny - 1] += T::of(dt * vt);
-        }
-        ColumnStep { sample, flows }
-    }
-
-    /// Forces of column `c` (completing those its left neighbour's bonds
-    /// left in `fnext`), then its kick and drift; returns what it measured (see
-    /// [`Self::move_column`]).
-    fn column_step(&mut self, ctx: &Ctx, cols: &mut Cols<T>, c: usize) -> ColumnStep {
-        self.column_forces(ctx, cols, c);
-        let mut f = std::mem::take(&mut self.fcur);
-        let ke = Self::move_column(ctx, cols, c, &mut f);
-        self.fcur = f;
-        ke
-    }
-
-    /// One step of the strip `cols`; per-column samples into `ke`.
-    fn sweep(&mut self, ctx: &Ctx, mut cols: Cols<T>, ke: &mut [ColumnStep]) {
-        let nx = ctx.t.lat.nx;
-        let periodic = ctx.t.lat.periodic_x;
-        let (c0, c1) = (cols.c0, cols.c1);
-        for v in self.fnext.iter_mut() {
-            v.fill(T::ZERO);
-        }
-        if c0 > 0 {
-            // Column c0 - 1's diagonals into column c0, exactly as its own strip computes them.
-            let left = cols.left.expect("left halo");
-            let own = cols.u(c0);
-            self.diagonals(ctx, c0 - 1, left, own, false);
-        }
-        for c in c0..c1 {
-            if periodic && c == 0 {
-                // Column 0 still waits for the last column's bonds.
-                self.column_forces(ctx, &cols, c);
-                std::mem::swap(&mut self.fsave, &mut self.fcur);
-                continue;
-            }
-            ke[c - c0] = self.column_step(ctx, &mut cols, c);
-            if ctx.lagged_check {
-                let own = cols.u(c);
-                check_column(ctx, c, own, None, &[0], &mut self.candidates);
-                if c > c0 && !(periodic && c == 1) {
-                    check_column(ctx, c - 1, cols.u(c - 1), Some(own), &[1, 2], &mut self.candidates);
-                }
-            }
-        }
-        if periodic {
-            let mut f = std::mem::take(&mut self.fsave);
-            for k in 0..2 {
-                for (a, &b) in f[k].iter_mut().zip(&self.fnext[k]) {
-                    *a += b;
-                }
-            }
-            ke[0] = Self::move_column(ctx, &mut cols, 0, &mut f);
-            self.fsave = f;
-            if ctx.lagged_check {
-                check_column(ctx, 0, cols.u(0), Some(cols.u(1)), &[0, 1, 2], &mut self.candidates);
-                check_column(
-                    ctx,
-                    nx - 1,
-                    cols.u(nx - 1),
-                    Some(cols.u(0)),
-                    &[1, 2],
-                    &mut self.candidates,
-                );
-            }
-        }
-    }
 }
 
 impl<T: Real> Lattice<T> {
@@ -676,154 +334,6 @@ impl Tables {
             lagged_check,
         }
     }
-}
-
-/// Whether a step with `kick` tests its start positions inside its force
-/// pass: rule `all`, and not the first step after a measurement (a half
-/// kick: those positions were checked before it, or just moved by a strain
-/// step).
-fn fuses_check(d: &Dynamics, kick: f64) -> bool {
-    d.rule == BreakRule::All && kick == d.dt
-}
-
-/// Breaks the chosen candidates in `net` and clears their alive masks;
-/// returns their ids and the energy they held.
-fn apply_breaks(
-    alive: &mut [Vec<u8>; 3],
-    net: &mut Network,
-    candidates: &mut Vec<Candidate>,
-    d: &Dynamics,
-    scratch: &mut breaking::Scratch,
-) -> (Vec<u32>, f64) {
-    let broken = breaking::select(net, candidates, d.rule, scratch);
-    let (ids, energy) = breaking::ids_and_energy(net, &broken, &d.spring);
-    for &b in &ids {
-        alive[b as usize % 3][b as usize / 3] = 0;
-    }
-    (ids, energy)
-}
-
-impl<T: Real> Lattice<T> {
-    /// One step of the arrays `a` (ux, uy, vx, vy) from integer time `step`.
-    fn step_arrays(
-        &mut self,
-        net: &mut Network,
-        a: Arrays<T>,
-        step: u64,
-        d: &Dynamics,
-        kick: f64,
-        want_sample: bool,
-    ) -> StepReport {
-        let ny = self.t.lat.ny;
-        let ctx = self.t.ctx(
-            d,
-            kick,
-            want_sample,
-            step,
-            fuses_check(d, kick),
-            d.rule == BreakRule::Lammps,
-        );
-        let [sux, suy, svx, svy] = a;
-        let strips = self.workers.len();
-        // Halos: the positions of each strip's neighbour columns before the step.
-        for (k, h) in self.halos.iter_mut().enumerate() {
-            let (c0, c1) = (self.bounds[k], self.bounds[k + 1]);
-            if c0 > 0 {
-                h[0].copy_from_slice(&sux[(c0 - 1) * ny..c0 * ny]);
-                h[1].copy_from_slice(&suy[(c0 - 1) * ny..c0 * ny]);
-            }
-            if c1 < self.t.lat.nx {
-                h[2].copy_from_slice(&sux[c1 * ny..(c1 + 1) * ny]);
-                h[3].copy_from_slice(&suy[c1 * ny..(c1 + 1) * ny]);
-            }
-        }
-        {
-            let mut jobs = Vec::with_capacity(strips);
-            let (mut ux, mut uy, mut vx, mut vy) = (&mut sux[..], &mut suy[..], &mut svx[..], &mut svy[..]);
-            let mut ke = &mut self.column_sample[..];
-            for (k, (w, h)) in self.workers.iter_mut().zip(&self.halos).enumerate() {
-                let (c0, c1) = (self.bounds[k], self.bounds[k + 1]);
-                let len = (c1 - c0) * ny;
-                let (a, rest) = std::mem::take(&mut ux).split_at_mut(len);
-                ux = rest;
-                let (b, rest) = std::mem::take(&mut uy).split_at_mut(len);
-                uy = rest;
-                let (e, rest) = std::mem::take(&mut vx).split_at_mut(len);
-                vx = rest;
-                let (f, rest) = std::mem::take(&mut vy).split_at_mut(len);
-                vy = rest;
-                let (kk, rest) = std::mem::take(&mut ke).split_at_mut(c1 - c0);
-                ke = rest;
-                jobs.push((w, c0, c1, a, b, e, f, kk, h));
-            }
-            type Job<'a, T> = (
-                &'a mut Worker<T>,
-                usize,
-                usize,
-                &'a mut [T],
-                &'a mut [T],
-                &'a mut [T],
-                &'a mut [T],
-                &'a mut [ColumnStep],
-                &'a [Vec<T>; 4],
-            );
-            let run = |(w, c0, c1, ux, uy, vx, vy, ke, h): Job<T>| {
-                let cols = Cols {
-                    c0,
-                    c1,
-                    ny,
-                    ux,
-                    uy,
-                    vx,
-                    vy,
-                    left: (c0 > 0).then(|| [&h[0][..], &h[1][..]]),
-                    right: (c1 < ctx.t.lat.nx).then(|| [&h[2][..], &h[3][..]]),
-                };
-                w.sweep(&ctx, cols, ke);
-            };
-            match &self.pool {
-                Some(pool) => pool.install(|| jobs.into_par_iter().for_each(run)),
-                None => jobs.into_iter().for_each(run),
-            }
-        }
-        // Bonds across strip edges: both columns have moved now.
-        for k in (1..strips).filter(|_| ctx.lagged_check) {
-            let c = self.bounds[k];
-            let (own, next) = (
-                [&sux[(c - 1) * ny..c * ny], &suy[(c - 1) * ny..c * ny]],
-                [&sux[c * ny..(c + 1) * ny], &suy[c * ny..(c + 1) * ny]],
-            );
-            check_column(&ctx, c - 1, own, Some(next), &[1, 2], &mut self.candidates);
-        }
-        for w in self.workers.iter_mut() {
-            self.candidates.append(&mut w.candidates);
-        }
-        let (broken, energy) = apply_breaks(&mut self.t.alive, net, &mut self.candidates, d, &mut self.scratch);
-        report(broken, energy, want_sample, &self.column_sample)
-    }
-}
-
-/// The report of a step from its bonds broken (and their `energy`) and its
-/// columns' measurements, summed in column order whatever the thread count.
-fn report(broken: Vec<u32>, energy: f64, want_sample: bool, columns: &[ColumnStep]) -> StepReport {
-    let (mut sample, mut flows) = (Sample::default(), EnergyFlows::default());
-    for c in columns {
-        sample += c.sample;
-        flows += c.flows;
-    }
-    sample.kinetic_energy *= 0.5;
-    flows.breaking = energy;
-    StepReport {
-        broken,
-        sample: want_sample.then_some(sample),
-        flows,
-    }
-}
-
-/// The arrays again, for a shorter borrow.
-fn reborrow<'b, T>(a: &'b mut Arrays<'_, T>) -> Arrays<'b, T> {
-    let [u, v, w, x] = a;
-    [&mut **u, &mut **v, &mut **w, &mut **x]
 }
 
 impl<T: Real> Kernel for Lattice<T> {
