@@ -1,5 +1,6 @@
 //! The crack analysis estimators on data of known exponent, and their input checks.
 
+use approx::assert_abs_diff_eq;
 use fracnet::analysis::{awc, input, mass, minmax, synthetic, wavelet};
 use std::path::Path;
 
@@ -38,7 +39,7 @@ fn the_dwt_matches_pywavelets_to_1e_12() {
     for (name, h) in &f.filters {
         assert_eq!(which(name).low_pass(), h.as_slice(), "{name} filter");
         // Orthonormal filters sum to sqrt(2): 1e-15 is rounding over 24 taps.
-        assert!((h.iter().sum::<f64>() - 2f64.sqrt()).abs() < 1e-15);
+        assert_abs_diff_eq!(h.iter().sum::<f64>(), 2f64.sqrt(), epsilon = 1e-15);
     }
     for c in &f.cases {
         let ours = wavelet::wavedec(&c.x, which(&c.wavelet), c.level);
@@ -110,11 +111,11 @@ fn average_mass_finds_the_dimension_of_known_curves() {
     let koch = synthetic::koch(7);
     let d = mass::estimate(&koch, None, None).unwrap().dimension;
     // SPEC: within 0.02 of ln 4 / ln 3.
-    assert!((d - 4f64.ln() / 3f64.ln()).abs() < 0.02, "Koch: {d}");
+    assert_abs_diff_eq!(d, 4f64.ln() / 3f64.ln(), epsilon = 0.02);
     let line: Vec<[f64; 2]> = (0..2000).map(|i| [i as f64 * 0.01, 0.5 * i as f64 * 0.01]).collect();
     let d = mass::estimate(&line, None, None).unwrap().dimension;
     // A straight line: N(r) = 2 r / spacing + 1, slope just under 1 at small r.
-    assert!((d - 1.0).abs() < 0.03, "line: {d}");
+    assert_abs_diff_eq!(d, 1.0, epsilon = 0.03);
     let circle: Vec<[f64; 2]> = (0..4000)
         .map(|i| {
             let t = i as f64 * std::f64::consts::TAU / 4000.0;
@@ -123,7 +124,7 @@ fn average_mass_finds_the_dimension_of_known_curves() {
         .collect();
     let d = mass::estimate(&circle, None, None).unwrap().dimension;
     // A circle of radius 10 probed up to r = 4: curvature bends N(r) by O((r/R)^2).
-    assert!((d - 1.0).abs() < 0.03, "circle: {d}");
+    assert_abs_diff_eq!(d, 1.0, epsilon = 0.03);
 }
 
 #[test]

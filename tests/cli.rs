@@ -1,5 +1,6 @@
 //! The `fracnet` executable, run for real in temporary directories.
 
+use approx::assert_abs_diff_eq;
 use std::path::Path;
 use std::process::{Command, Output};
 
@@ -207,7 +208,7 @@ fn analyze_reads_profiles_contours_and_run_directories() {
     );
     assert!(o.status.success(), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-    assert!((v["dimension"].as_f64().unwrap() - 1.2619).abs() < 0.03, "{v}");
+    assert_abs_diff_eq!(v["dimension"].as_f64().unwrap(), 1.2619, epsilon = 0.03);
     // Bad input: one line, non-zero exit.
     std::fs::write(tmp.path().join("bad.csv"), "x,z\n0,1\n1,nan\n").unwrap();
     std::fs::write(tmp.path().join("empty.csv"), "").unwrap();

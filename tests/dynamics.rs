@@ -2,6 +2,7 @@
 //! energy conservation without damping and loading, energy loss only through
 //! the damped border atoms, and the two kernels agreeing to rounding.
 
+use approx::{assert_abs_diff_eq, assert_relative_eq};
 use fracnet::bond::Harmonic;
 use fracnet::config::{Config, KernelChoice};
 use fracnet::integrate::Simd;
@@ -224,10 +225,10 @@ fn kernels_agree(rule: fracnet::breaking::BreakRule, damped_rows: usize) {
     assert!(dev < 1e-10, "max position difference {dev}");
     assert_eq!(ra.broken_total, rb.broken_total);
     assert!(ra.broken_total > 0, "the test must break bonds");
-    assert!((ra.stress_sum - rb.stress_sum).abs() < 1e-10);
+    assert_abs_diff_eq!(ra.stress_sum, rb.stress_sum, epsilon = 1e-10);
     // The window averages sum the kernels' samples (the same bound).
-    assert!((ra.stress_sum_mean - rb.stress_sum_mean).abs() < 1e-10);
-    assert!((ra.kinetic_energy_mean / rb.kinetic_energy_mean - 1.0).abs() < 1e-10);
+    assert_abs_diff_eq!(ra.stress_sum_mean, rb.stress_sum_mean, epsilon = 1e-10);
+    assert_relative_eq!(ra.kinetic_energy_mean, rb.kinetic_energy_mean, max_relative = 1e-10);
     assert_eq!(a.net.bond_state, b.net.bond_state);
 }
 

@@ -3,6 +3,7 @@
 //! and the free-sided 128 x 48 top-reaction slope 1.2513 of a linear static
 //! solve, reached both by energy minimisation and by damped MD.
 
+use approx::{assert_abs_diff_eq, assert_relative_eq};
 use fracnet::bond::Harmonic;
 use fracnet::config::Config;
 use fracnet::integrate::{spring_forces, State};
@@ -36,8 +37,8 @@ fn periodic_lattice_under_uniaxial_strain_gives_c22() {
     let ratio = top_stress(&net, &state) / eps / C22;
     // The affine state is the exact equilibrium of a Bravais lattice; the only
     // departure from C22 is the nonlinearity of the bond geometry, O(eps) = 1e-4.
-    assert!((ratio - 1.0).abs() < 5e-3, "sigma/eps/C22 = {ratio}");
-    assert!((ratio - 1.0).abs() < 1e-3, "sigma/eps/C22 = {ratio}");
+    assert_abs_diff_eq!(ratio, 1.0, epsilon = 5e-3);
+    assert_abs_diff_eq!(ratio, 1.0, epsilon = 1e-3);
 }
 
 /// Top-stress / (eps C22) of a periodic lattice after a boundary-mode step,
@@ -63,7 +64,7 @@ fn periodic_lattice_relaxes_to_c22_from_a_boundary_step() {
     // few rows that stiffens the sample by O(1/H). It must vanish as 1/H.
     let (r21, r41) = (periodic_boundary_static_ratio(21), periodic_boundary_static_ratio(41));
     // Within the 0.5% the specification asks of a laterally uniform lattice at ny = 41.
-    assert!((r41 - 1.0).abs() < 5e-3, "ny = 41: {r41}");
+    assert_abs_diff_eq!(r41, 1.0, epsilon = 5e-3);
     // 1/H scaling: doubling H (20 -> 40) halves the excess; 20% slack covers
     // the O(1/H^2) terms and the O(eps) nonlinearity.
     let scaling = (r21 - 1.0) / (r41 - 1.0);
@@ -92,9 +93,9 @@ fn periodic_lattice_relaxes_to_c22_from_a_boundary_step() {
     // The slowest mode (wavelength 40, omega ~ 0.17) decays in ~20 time units
     // under gamma = 0.3; 200 time units leave e^-10 of it, far below 1e-4.
     let md = row.stress_top / 1e-4 / C22;
-    assert!((md - r21).abs() < 1e-4, "MD {md} vs static {r21}");
+    assert_abs_diff_eq!(md, r21, epsilon = 1e-4);
     // Both clamps carry the same reaction at equilibrium.
-    assert!((row.stress_top - row.stress_bottom).abs() < 1e-4 * row.stress_top);
+    assert_abs_diff_eq!(row.stress_top, row.stress_bottom, epsilon = 1e-4 * row.stress_top);
 }
 
 #[test]
@@ -121,8 +122,8 @@ fn free_sided_128x48_static_slope_matches_the_linear_solve() {
     let slope = top_stress(&net, &state) / eps;
     // SPEC gives 1.2513 (4 digits); the nonlinearity at eps = 1e-4 is 1e-4.
     // 1% is the bound the specification asks for; the 0.1% check shows how close it is.
-    assert!((slope / FREE_128X48_TOP - 1.0).abs() < 1e-2, "slope {slope}");
-    assert!((slope / FREE_128X48_TOP - 1.0).abs() < 1e-3, "slope {slope}");
+    assert_relative_eq!(slope, FREE_128X48_TOP, max_relative = 1e-2);
+    assert_relative_eq!(slope, FREE_128X48_TOP, max_relative = 1e-3);
 }
 
 #[test]
@@ -141,7 +142,7 @@ fn free_sided_128x48_damped_md_slope_matches_the_linear_solve() {
     // gamma = 0.15 is near critical for the slowest stretching mode
     // (omega ~ 0.07); 400 time units leave its amplitude below 1e-3.
     let slope = row.stress_top / 1e-4;
-    assert!((slope / FREE_128X48_TOP - 1.0).abs() < 1e-2, "slope {slope}");
+    assert_relative_eq!(slope, FREE_128X48_TOP, max_relative = 1e-2);
     // The sum convention doubles it (SPEC: 2.5026).
     assert!(
         (row.stress_sum / 1e-4 / 2.5026 - 1.0).abs() < 1e-2,
@@ -199,7 +200,7 @@ fn small_stiffness(edit: impl Fn(&mut Config)) -> f64 {
 fn md_stiffness_from_the_averaged_stress_matches_the_quasi_static_one() {
     let qs = small_stiffness(|c| c.dynamics.solver = fracnet::config::Solver::QuasiStatic);
     // The static modulus of this notched 64 x 32 lattice (measured 2.327).
-    assert!((qs - 2.33).abs() < 0.02, "quasi-static stiffness {qs}");
+    assert_abs_diff_eq!(qs, 2.33, epsilon = 0.02);
     type Edit = dyn Fn(&mut Config);
     let modes: [(&str, &Edit); 4] = [
         ("boundary", &|_| {}),

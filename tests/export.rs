@@ -1,6 +1,7 @@
 //! `fracnet export`: the trajectory holds the states it was made from, and
 //! LAMMPS reads it back (`read_data` + `read_dump`) to the same positions.
 
+use approx::assert_abs_diff_eq;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -85,8 +86,16 @@ fn the_trajectory_holds_every_state_and_its_intact_bonds() {
             let row = &atoms[ids[a] as usize - 1];
             assert_eq!(row[0] as u32, ids[a]);
             // Written with 11 significant digits.
-            assert!((row[2] - (s.net.ref_x[a] + s.state.ux[a])).abs() < 1e-8 * (1.0 + row[2].abs()));
-            assert!((row[3] - (s.net.ref_y[a] + s.state.uy[a])).abs() < 1e-8 * (1.0 + row[3].abs()));
+            assert_abs_diff_eq!(
+                row[2],
+                (s.net.ref_x[a] + s.state.ux[a]),
+                epsilon = 1e-8 * (1.0 + row[2].abs())
+            );
+            assert_abs_diff_eq!(
+                row[3],
+                (s.net.ref_y[a] + s.state.uy[a]),
+                epsilon = 1e-8 * (1.0 + row[3].abs())
+            );
         }
     }
     // The topology holds every bond loaded, the broken ones included.
@@ -125,8 +134,16 @@ fn lammps_reads_the_trajectory_back() {
     for a in (0..last.net.atoms()).filter(|&a| ids[a] > 0) {
         let row = &back[0].1[ids[a] as usize - 1];
         // LAMMPS writes 6 significant digits by default.
-        assert!((row[1] - (last.net.ref_x[a] + last.state.ux[a])).abs() < 1e-4 * (1.0 + row[1].abs()));
-        assert!((row[2] - (last.net.ref_y[a] + last.state.uy[a])).abs() < 1e-4 * (1.0 + row[2].abs()));
+        assert_abs_diff_eq!(
+            row[1],
+            (last.net.ref_x[a] + last.state.ux[a]),
+            epsilon = 1e-4 * (1.0 + row[1].abs())
+        );
+        assert_abs_diff_eq!(
+            row[2],
+            (last.net.ref_y[a] + last.state.uy[a]),
+            epsilon = 1e-4 * (1.0 + row[2].abs())
+        );
         checked += 1;
     }
     assert_eq!(checked, back[0].1.len());

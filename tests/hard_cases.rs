@@ -2,6 +2,7 @@
 //! step per strain step, a single strain step, avalanches, atoms that lose
 //! every bond, networks near and past rigidity percolation.
 
+use approx::assert_abs_diff_eq;
 use fracnet::config::{Config, Solver};
 use fracnet::lattice::{role, BondState};
 use fracnet::protocol::StrainMode;
@@ -107,7 +108,7 @@ fn near_and_past_rigidity_the_static_modulus_falls_toward_zero_and_says_so() {
     // Intact: 2.5 in the sum convention (SPEC 2.5026 for 128 x 48); porous
     // c = 0.3: a few tenths; past c_r = 0.3398 the network is floppy and a
     // finite lattice keeps only a small, size-dependent residue.
-    assert!((k0 - 2.5).abs() < 0.1, "c = 0: {k0}");
+    assert_abs_diff_eq!(k0, 2.5, epsilon = 0.1);
     assert!(k3 < 0.5 * k0 && k3 > 0.0, "c = 0.3: {k3}");
     // Measured: 2.514, 0.247, 0.0025.
     assert!(k36 < 0.05 * k3, "c = 0.36: {k36} against {k3} at c = 0.3");
@@ -139,7 +140,7 @@ fn an_atom_that_loses_every_bond_flies_at_constant_speed() {
     let row = sim.strain_step().unwrap();
     // No force, no damping (an interior atom): x = N dt v, to rounding of 500 additions.
     let t = 500.0 * 0.01;
-    assert!((sim.state.ux[a] - 0.3 * t).abs() < 1e-12, "{}", sim.state.ux[a]);
+    assert_abs_diff_eq!(sim.state.ux[a], 0.3 * t, epsilon = 1e-12);
     assert!((sim.state.uy[a] + 0.2 * t).abs() < 1e-12, "{}", sim.state.uy[a]);
     assert!(row.kinetic_energy.is_finite() && row.kinetic_energy >= 0.5 * (0.09 + 0.04));
     assert!(sim.net.flags[a] & role::FROZEN == 0);

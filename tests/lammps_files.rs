@@ -1,6 +1,7 @@
 //! LAMMPS files: the golden decks regenerate exactly, data files round-trip
 //! into the native engine, and malformed data files are refused with the line.
 
+use approx::assert_relative_eq;
 use fracnet::config::Config;
 use fracnet::integrate::State;
 use fracnet::lammps::{data, deck};
@@ -100,7 +101,7 @@ fn a_data_file_runs_on_the_native_engine_as_the_lattice_does() {
             (ra.stress_sum - rb.stress_sum).abs() < 1e-9 * ra.stress_sum.abs().max(1e-3),
             "{ra:?}\n{rb:?}"
         );
-        assert!((ra.kinetic_energy / rb.kinetic_energy - 1.0).abs() < 1e-9);
+        assert_relative_eq!(ra.kinetic_energy, rb.kinetic_energy, max_relative = 1e-9);
         assert_eq!(ra.broken_total, rb.broken_total);
     }
     assert!(

@@ -2,6 +2,7 @@
 //! protocol (clamps move only by strain steps), and bit-for-bit
 //! reproducibility.
 
+use approx::assert_relative_eq;
 use fracnet::config::Config;
 use fracnet::integrate::Precision;
 use fracnet::lattice::{porosity, role, BondState, Triangular};
@@ -161,7 +162,7 @@ fn the_langevin_thermostat_holds_the_asked_temperature() {
     // E = n kT in 2D. The window means fluctuate by ~ 1/sqrt(n_atoms x
     // correlated samples) ~ 2%; leap-frog at dt = 0.01 shifts T by O(dt/damp) = 2%,
     // and the border damping takes a little. 10% covers it.
-    assert!((mean / 40.0 - 1.0).abs() < 0.1, "T* = {mean}");
+    assert_relative_eq!(mean, 40.0, max_relative = 0.1);
 }
 
 #[test]
