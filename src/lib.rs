@@ -59,6 +59,7 @@ pub mod render;
 pub mod reproduce;
 pub mod run_loop;
 pub mod simulation;
+pub mod static_modulus;
 pub mod units;
 
 pub use error::{Error, Result};

@@ -223,3 +223,53 @@ fn md_stiffness_from_the_averaged_stress_matches_the_quasi_static_one() {
         assert!((md / qs - 1.0).abs() < 0.05, "{name}: MD {md} vs quasi-static {qs}");
     }
 }
+
+#[test]
+fn the_exact_static_modulus_is_the_analytic_one_and_the_limit_of_the_solvers() {
+    use fracnet::static_modulus::static_modulus;
+    // Periodic x: the affine state is the equilibrium, the modulus C22 to rounding.
+    let periodic = Triangular {
+        nx: 32,
+        ny: 21,
+        periodic_x: true,
+    }
+    .build(0);
+    let s = static_modulus(&periodic, StrainMode::Affine, 1.0).unwrap();
+    // Tolerance: the CG residual 1e-12 and rounding over ~1300 unknowns.
+    assert_relative_eq!(s.top, C22, max_relative = 1e-9);
+    assert_relative_eq!(s.bottom, C22, max_relative = 1e-9);
+    // The free-sided 128 x 48 lattice: SPEC's 1.2513, given to 4 digits.
+    let free = Triangular {
+        nx: 128,
+        ny: 48,
+        periodic_x: false,
+    }
+    .build(1);
+    let s = static_modulus(&free, StrainMode::Boundary, 1.0).unwrap();
+    assert_relative_eq!(s.top, FREE_128X48_TOP, max_relative = 5e-5);
+    // A porous notched network, where no formula exists: the quasi-static
+    // solver's first strain step and the MD stiffness fit reach it.
+    let mut cfg = Config::scene("small").unwrap();
+    cfg.lattice.porosity = 0.2;
+    cfg.dynamics.break_length = 2.0;
+    let net = fracnet::simulation::build_network(&cfg).unwrap();
+    let exact = static_modulus(&net, cfg.strain.mode, 1.0).unwrap();
+    assert!(exact.modulus > 0.0 && exact.residual < 1e-12, "{exact:?}");
+    let mut qs = cfg.clone();
+    qs.dynamics.solver = fracnet::config::Solver::QuasiStatic;
+    qs.strain.increment = 1e-5;
+    qs.strain.max_strain = qs.strain.increment;
+    let mut sim = Simulation::new(&qs).unwrap();
+    sim.run_to_end(|_| {}).unwrap();
+    let first = sim.outcome().unwrap().initial_stiffness;
+    // A small strain step: the secant departs from the tangent at 0 by the
+    // network's nonlinearity, measured ~7 de relative here (at the scene's
+    // de = 0.000725 the secant is 0.9483 against 0.9436, +0.5%: the porous
+    // network stiffens as it is pulled); at de = 1e-5 that is 7e-5, and
+    // FIRE's force tolerance adds less (measured 3.7e-5 in all).
+    assert_relative_eq!(first, exact.modulus, max_relative = 2e-4);
+    eprintln!(
+        "exact {:.6} ({} CG iterations), quasi-static first step {first:.6}",
+        exact.modulus, exact.iterations
+    );
+}
