@@ -41,6 +41,11 @@ pub struct BenchRow {
     /// LAMMPS ms/step on the same lattice in the same run divided by this
     /// row's (absent when LAMMPS did not run).
     pub speedup_vs_lammps: Option<f64>,
+    /// The row's compute floor ([`compute_floor_ms`], at the clock read
+    /// from /proc/cpuinfo), for the AVX-512 lattice kernel; absent elsewhere.
+    pub floor_ms: Option<f64>,
+    /// `ms_per_step / floor_ms`.
+    pub floor_ratio: Option<f64>,
 }
 
 /// Memory bandwidth of this machine on the kernel's working set.
@@ -71,16 +76,38 @@ pub struct Bandwidth {
     pub compute_floor_ms_per_step: Option<f64>,
 }
 
-/// AVX-512 FP instructions per 8 atom-steps, counted in
-/// `integrate/lattice_kernel/{bond_forces,leapfrog}.rs`: a block of eight
-/// bonds costs 19 (r: 4, r^2: 3, 1/len: 1 + 1 + 2 x 3 Newton, factor: 1,
-/// force: 2); the in-column chain adds 6 (two lane shifts, two subtractions,
-/// two additions), each of the two diagonal blocks 4 (two additions, two
-/// subtractions), kick and drift 12. Fused breaking tests add 3 compares.
+/// AVX-512 FP instructions per atom-step of the f64 path, counted in
+/// `integrate/lattice_kernel/avx512.rs` (see [`vector_ops_per_atom`]).
 pub const VECTOR_OPS_PER_ATOM: f64 = (19.0 + 6.0 + 2.0 * (19.0 + 4.0) + 12.0) / 8.0;
 
+/// AVX-512 FP instructions per atom-step of the AVX-512 path in
+/// `precision`, counted in `integrate/lattice_kernel/avx512.rs`: a register
+/// of bonds costs 13 + 3 per Newton step (r: 4, r^2: 3, 1/len: 1 + 1 and 3
+/// per Newton step, factor: 1, force: 2; two Newton steps in f64, one in
+/// `mixed` and f32); the in-column chain adds 6 (two lane shifts, two
+/// subtractions, two additions), each of the two diagonal blocks 4 (two
+/// additions, two subtractions), kick and drift 12; all per register of 8
+/// (f64) or 16 (f32) atoms. Fused breaking tests add 3 compares. f64: 10.4,
+/// mixed: 9.3, f32: 4.6.
+pub fn vector_ops_per_atom(precision: Precision) -> f64 {
+    let (newton, lanes) = match precision {
+        Precision::F64 => (2.0, 8.0),
+        Precision::Mixed => (1.0, 8.0),
+        Precision::F32 => (1.0, 16.0),
+    };
+    let block = 13.0 + 3.0 * newton;
+    (block + 6.0 + 2.0 * (block + 4.0) + 12.0) / lanes
+}
+
+/// The compute floor of `atoms` atom-steps on `threads` cores: the vector
+/// instructions of [`vector_ops_per_atom`] at two per cycle (two 512-bit FP
+/// ports) at `clock_ghz`, ms per step.
+pub fn compute_floor_ms(atoms: usize, precision: Precision, threads: usize, clock_ghz: f64) -> f64 {
+    atoms as f64 * vector_ops_per_atom(precision) / 2.0 / (clock_ghz * 1e9) * 1e3 / threads.max(1) as f64
+}
+
 /// Nominal clock from /proc/cpuinfo, GHz.
-fn clock_ghz() -> Option<f64> {
+pub fn clock_ghz() -> Option<f64> {
     let info = std::fs::read_to_string("/proc/cpuinfo").ok()?;
     let line = info.lines().find(|l| l.starts_with("cpu MHz"))?;
     let mhz: f64 = line.split(':').nth(1)?.trim().parse().ok()?;
@@ -121,7 +148,7 @@ pub fn bandwidth(name: &str, repeats: usize) -> Result<Bandwidth> {
         tiled_floor_ms_per_step: kernel_bytes / tile as f64 / (gbs * 1e9) * 1e3,
         vector_ops_per_atom: VECTOR_OPS_PER_ATOM,
         clock_ghz: clock,
-        compute_floor_ms_per_step: clock.map(|g| n as f64 * VECTOR_OPS_PER_ATOM / 2.0 / (g * 1e9) * 1e3),
+        compute_floor_ms_per_step: clock.map(|g| compute_floor_ms(n, Precision::F64, 1, g)),
     })
 }
 
@@ -166,6 +193,8 @@ pub fn lammps(name: &str, steps: u64) -> Result<Option<BenchRow>> {
         ns_per_bond_step: ms * 1e6 / bonds as f64,
         atom_steps_per_s: net.present_atoms() as f64 / (ms * 1e-3),
         speedup_vs_lammps: Some(1.0),
+        floor_ms: None,
+        floor_ratio: None,
     }))
 }
 
@@ -206,45 +235,136 @@ pub fn native(name: &str, steps: Option<u64>, repeats: usize) -> Result<Vec<Benc
         cfg.dynamics.threads = threads;
         cfg.dynamics.precision = precision;
         cfg.dynamics.time_tile = time_tile;
-        let mut sim = Simulation::new(&cfg)?;
-        // One strain step so that the lattice is stressed and moving.
-        sim.strain_step()?;
-        let atoms = sim.net.present_atoms();
-        let bonds = sim.net.count(BondState::Intact);
-        let n = steps.unwrap_or_else(|| ((2.5e8 / (bonds.max(1) as f64)) as u64).clamp(10, 100_000));
-        let mut times = Vec::with_capacity(repeats);
-        sim.advance_plain(n.min(20));
-        for _ in 0..repeats {
-            let t = Instant::now();
-            sim.advance_plain(n);
-            times.push(t.elapsed().as_secs_f64() / n as f64);
-        }
-        times.sort_by(f64::total_cmp);
-        let med = times[times.len() / 2];
-        rows.push(BenchRow {
-            lattice: name.to_string(),
-            atoms,
-            bonds,
-            kernel: sim.kernel_name().to_string(),
-            precision: sim.kernel_precision().name().into(),
-            simd: sim.kernel_simd().name().into(),
-            threads: sim.kernel_threads(),
-            time_tile: sim.kernel_time_tile(),
-            steps: n,
-            ms_per_step: med * 1e3,
-            ms_per_step_min: times[0] * 1e3,
-            ns_per_bond_step: med * 1e9 / bonds as f64,
-            atom_steps_per_s: atoms as f64 / med,
-            speedup_vs_lammps: None,
-        });
+        rows.push(time_config(name, &cfg, steps, repeats)?);
     }
     Ok(rows)
+}
+
+/// Times `cfg` (a bench lattice, `steps_between` 1): one strain step so that
+/// the lattice is stressed and moving, then `repeats` runs of `steps` MD
+/// steps (default: about 0.5 s of work each); the row holds their median.
+pub fn time_config(name: &str, cfg: &Config, steps: Option<u64>, repeats: usize) -> Result<BenchRow> {
+    let mut sim = Simulation::new(cfg)?;
+    sim.strain_step()?;
+    let atoms = sim.net.present_atoms();
+    let bonds = sim.net.count(BondState::Intact);
+    let n = steps.unwrap_or_else(|| ((2.5e8 / (bonds.max(1) as f64)) as u64).clamp(10, 100_000));
+    let mut times = Vec::with_capacity(repeats);
+    sim.advance_plain(n.min(20));
+    for _ in 0..repeats {
+        let t = Instant::now();
+        sim.advance_plain(n);
+        times.push(t.elapsed().as_secs_f64() / n as f64);
+    }
+    times.sort_by(f64::total_cmp);
+    let med = times[times.len() / 2];
+    let floor_ms = (sim.kernel_name() == "lattice" && sim.kernel_simd().avx512())
+        .then(clock_ghz)
+        .flatten()
+        .map(|g| compute_floor_ms(atoms, sim.kernel_precision(), sim.kernel_threads(), g));
+    Ok(BenchRow {
+        lattice: name.to_string(),
+        atoms,
+        bonds,
+        kernel: sim.kernel_name().to_string(),
+        precision: sim.kernel_precision().name().into(),
+        simd: sim.kernel_simd().name().into(),
+        threads: sim.kernel_threads(),
+        time_tile: sim.kernel_time_tile(),
+        steps: n,
+        ms_per_step: med * 1e3,
+        ms_per_step_min: times[0] * 1e3,
+        ns_per_bond_step: med * 1e9 / bonds as f64,
+        atom_steps_per_s: atoms as f64 / med,
+        speedup_vs_lammps: None,
+        floor_ms,
+        floor_ratio: floor_ms.map(|f| med * 1e3 / f),
+    })
+}
+
+/// Lattices of 8 k to 3.3 M atoms (the paper's aspect, c = 0.3, notched)
+/// for the size sweep: (nx, ny).
+pub const SWEEP_SIZES: [(usize, usize); 5] = [(200, 41), (448, 91), (1024, 201), (2048, 401), (4096, 801)];
+
+/// The size sweep: the lattice kernel (AVX-512 where the CPU has it) in f64
+/// and f32, on one thread and on every core, over [`SWEEP_SIZES`].
+pub fn sizes(steps: Option<u64>, repeats: usize) -> Result<Vec<BenchRow>> {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let threads = if cores > 1 { vec![1, cores] } else { vec![1] };
+    let mut rows = Vec::new();
+    for (nx, ny) in SWEEP_SIZES {
+        for precision in [Precision::F64, Precision::F32] {
+            for &t in &threads {
+                let mut cfg = lattice_config("paper")?;
+                cfg.lattice.nx = nx;
+                cfg.lattice.ny = ny;
+                cfg.lattice.notch = ny / 4;
+                cfg.dynamics.kernel = KernelChoice::Lattice;
+                cfg.dynamics.precision = precision;
+                cfg.dynamics.threads = t;
+                rows.push(time_config(&format!("{nx}x{ny}"), &cfg, steps, repeats)?);
+            }
+        }
+    }
+    Ok(rows)
+}
+
+/// One thread against every core, timed in turns (1, 2, 1, 2, ...) so that
+/// the neighbours' load falls on both alike.
+#[derive(Clone, Debug, Serialize)]
+pub struct Interleaved {
+    /// Lattice name.
+    pub lattice: String,
+    /// Precision.
+    pub precision: String,
+    /// Threads of the second of each pair.
+    pub threads: usize,
+    /// ms/step of each one-thread run, in order.
+    pub one_thread_ms: Vec<f64>,
+    /// ms/step of each run on `threads`, in order.
+    pub many_threads_ms: Vec<f64>,
+    /// Median over the pairs of (one thread / `threads`): the speed-up.
+    pub median_speedup: f64,
+}
+
+/// [`Interleaved`] for f64 and f32 on lattice `name`: `pairs` pairs of runs
+/// of `repeats` repeats each, at the default time tile.
+pub fn interleaved(name: &str, pairs: usize, steps: Option<u64>, repeats: usize) -> Result<Vec<Interleaved>> {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let mut out = Vec::new();
+    for precision in [Precision::F64, Precision::F32] {
+        let cfg = |threads: usize| -> Result<Config> {
+            let mut c = lattice_config(name)?;
+            c.dynamics.kernel = KernelChoice::Lattice;
+            c.dynamics.precision = precision;
+            c.dynamics.threads = threads;
+            c.dynamics.time_tile = crate::integrate::lattice_kernel::DEFAULT_DEPTH;
+            Ok(c)
+        };
+        let (one, many) = (cfg(1)?, cfg(cores)?);
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        for _ in 0..pairs.max(1) {
+            a.push(time_config(name, &one, steps, repeats)?.ms_per_step);
+            b.push(time_config(name, &many, steps, repeats)?.ms_per_step);
+        }
+        let mut ratios: Vec<f64> = a.iter().zip(&b).map(|(x, y)| x / y).collect();
+        ratios.sort_by(f64::total_cmp);
+        out.push(Interleaved {
+            lattice: name.to_string(),
+            precision: precision.name().into(),
+            threads: cores,
+            one_thread_ms: a,
+            many_threads_ms: b,
+            median_speedup: ratios[ratios.len() / 2],
+        });
+    }
+    Ok(out)
 }
 
 /// The rows as an aligned text table.
 pub fn table(rows: &[BenchRow]) -> String {
     let mut s = format!(
-        "{:<8} {:>8} {:>8} {:<10} {:<5} {:<8} {:>7} {:>5} {:>10} {:>10} {:>14} {:>9}\n",
+        "{:<8} {:>8} {:>8} {:<10} {:<5} {:<8} {:>7} {:>5} {:>10} {:>10} {:>9} {:>14} {:>9} {:>7}\n",
         "lattice",
         "atoms",
         "bonds",
@@ -255,12 +375,14 @@ pub fn table(rows: &[BenchRow]) -> String {
         "tile",
         "ms/step",
         "ns/bond",
+        "ns/atom",
         "atom-steps/s",
-        "vs LAMMPS"
+        "vs LAMMPS",
+        "/floor"
     );
     for r in rows {
         s += &format!(
-            "{:<8} {:>8} {:>8} {:<10} {:<5} {:<8} {:>7} {:>5} {:>10.3} {:>10.2} {:>14.3e} {:>9}\n",
+            "{:<8} {:>8} {:>8} {:<10} {:<5} {:<8} {:>7} {:>5} {:>10.3} {:>10.2} {:>9.2} {:>14.3e} {:>9} {:>7}\n",
             r.lattice,
             r.atoms,
             r.bonds,
@@ -271,8 +393,10 @@ pub fn table(rows: &[BenchRow]) -> String {
             r.time_tile,
             r.ms_per_step,
             r.ns_per_bond_step,
+            1e9 / r.atom_steps_per_s,
             r.atom_steps_per_s,
-            r.speedup_vs_lammps.map_or("-".to_string(), |x| format!("{x:.1}x"))
+            r.speedup_vs_lammps.map_or("-".to_string(), |x| format!("{x:.1}x")),
+            r.floor_ratio.map_or("-".to_string(), |x| format!("{x:.2}x"))
         );
     }
     s

@@ -30,6 +30,27 @@ pub struct BenchArgs {
     /// Skip the LAMMPS rows even when `lmp` is installed.
     #[arg(long)]
     pub no_lammps: bool,
+    /// Instead: the size sweep, 8 k to 3.3 M atoms, f64 and f32, one thread and every core.
+    #[arg(long, conflicts_with = "interleave")]
+    pub sizes: bool,
+    /// Instead: one thread against every core in turns (1, 2, 1, 2, ...), this many pairs, on `--lattice`.
+    #[arg(long, value_name = "PAIRS")]
+    pub interleave: Option<usize>,
+}
+
+/// How the floors of the table are counted.
+fn floor_note() -> String {
+    use fracnet::integrate::Precision;
+    let ops = |p| bench::vector_ops_per_atom(p);
+    let clock = bench::clock_ghz().map_or("unknown (no floors)".to_string(), |g| format!("{g:.2} GHz"));
+    format!(
+        "/floor: ms/step over the compute floor of the AVX-512 path: {:.2} (f64), {:.2} (mixed), {:.2} (f32) vector FP \
+         instructions per atom-step, counted in the source (src/bench.rs), two per cycle per core, at the clock \
+         /proc/cpuinfo reads now: {clock}",
+        ops(Precision::F64),
+        ops(Precision::Mixed),
+        ops(Precision::F32)
+    )
 }
 
 pub fn run(args: BenchArgs) -> Result<ExitCode> {
@@ -43,6 +64,48 @@ pub fn run(args: BenchArgs) -> Result<ExitCode> {
     }
     if args.steps == Some(0) {
         anyhow::bail!("--steps must be at least 1");
+    }
+    if args.interleave == Some(0) {
+        anyhow::bail!("--interleave must be at least 1");
+    }
+    if args.sizes {
+        let rows = bench::sizes(args.steps, args.repeats)?;
+        if args.json {
+            println!(
+                "{}",
+                serde_json::to_string_pretty(&serde_json::json!({ "rows": rows }))?
+            );
+        } else {
+            print!("{}", bench::table(&rows));
+            println!("{}", floor_note());
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
+    if let Some(pairs) = args.interleave {
+        let mut all = Vec::new();
+        for l in &lattices {
+            all.extend(bench::interleaved(l, pairs, args.steps, args.repeats)?);
+        }
+        if args.json {
+            println!(
+                "{}",
+                serde_json::to_string_pretty(&serde_json::json!({ "interleaved": all }))?
+            );
+        } else {
+            for r in &all {
+                let f = |v: &[f64]| v.iter().map(|x| format!("{x:.3}")).collect::<Vec<_>>().join(" ");
+                println!(
+                    "{} {}: 1 thread {} ms; {} threads {} ms; median speed-up {:.2}x",
+                    r.lattice,
+                    r.precision,
+                    f(&r.one_thread_ms),
+                    r.threads,
+                    f(&r.many_threads_ms),
+                    r.median_speedup
+                );
+            }
+        }
+        return Ok(ExitCode::SUCCESS);
     }
     let mut rows: Vec<BenchRow> = Vec::new();
     let mut memory = Vec::new();
@@ -67,6 +130,7 @@ pub fn run(args: BenchArgs) -> Result<ExitCode> {
         );
     } else {
         print!("{}", bench::table(&rows));
+        println!("{}", floor_note());
         for m in &memory {
             println!(
                 "{}: streaming 4 state arrays runs at {:.1} GB/s; one sweep moves {:.1} MB, a floor of {:.3} ms/step, \
