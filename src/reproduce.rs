@@ -475,12 +475,16 @@ impl CellReport {
 
 /// Reads a finished run directory (its `summary.json`; the roughness and
 /// cavities from `analysis` when given).
-pub fn read_run(dir: &Path, seed: u64, analysis: Option<&crate::analysis::report::RunAnalysis>) -> Result<RunResult> {
+pub fn read_run(
+    dir: &Path,
+    seed: u64,
+    analysis: Option<&crate::analysis::run_analysis::RunAnalysis>,
+) -> Result<RunResult> {
     let p = dir.join("summary.json");
     let text = std::fs::read_to_string(&p).map_err(|e| Error::io(&p, e))?;
     let summary: serde_json::Value =
         serde_json::from_str(&text).map_err(|e| Error::Analysis(format!("{}: {e}", p.display())))?;
-    let zetas = |f: fn(&crate::analysis::report::Roughness) -> f64| {
+    let zetas = |f: fn(&crate::analysis::run_analysis::Roughness) -> f64| {
         analysis
             .map(|a| [&a.top, &a.bottom].iter().filter_map(|r| r.as_ref().map(f)).collect())
             .unwrap_or_default()

@@ -12,15 +12,20 @@
 //! * [`synthetic`]: self-affine profiles (Davies-Harte fBm) and Koch curves
 //!   of known exponent, to measure the estimators' accuracy;
 //! * [`fit`]: the power-law fits all of them report;
-//! * [`input`]: reading profile and contour files.
+//! * [`input`]: reading profile and contour files;
+//! * [`run_analysis`]: all of it on a finished run, without I/O, and
+//!   [`report`]: reading a run directory into it and writing `RUN/analysis/`;
+//! * [`estimator_accuracy`]: the estimators on profiles of known exponent.
 
 pub mod awc;
 pub mod cavity;
+pub mod estimator_accuracy;
 pub mod fit;
 pub mod input;
 pub mod mass;
 pub mod minmax;
 pub mod profile;
 pub mod report;
+pub mod run_analysis;
 pub mod synthetic;
 pub mod wavelet;

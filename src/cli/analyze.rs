@@ -1,7 +1,7 @@
 //! `fracnet analyze`: crack roughness, cavities, and the estimators' accuracy.
 
 use anyhow::{bail, Result};
-use fracnet::analysis::{awc, input, mass, minmax, report, wavelet::Daubechies};
+use fracnet::analysis::{awc, estimator_accuracy, input, mass, minmax, report, wavelet::Daubechies};
 use fracnet::plot::{self, Figure};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -103,11 +103,11 @@ pub fn run(a: AnalyzeArgs) -> Result<ExitCode> {
         if a.realisations < 2 {
             bail!("--realisations must be at least 2");
         }
-        let rows = report::accuracy(a.realisations);
+        let rows = estimator_accuracy::accuracy(a.realisations);
         if a.json {
             println!("{}", serde_json::to_string_pretty(&rows)?);
         } else {
-            print!("{}", report::accuracy_table(&rows));
+            print!("{}", estimator_accuracy::accuracy_table(&rows));
         }
         return Ok(ExitCode::SUCCESS);
     }
