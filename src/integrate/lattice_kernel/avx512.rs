@@ -223,12 +223,17 @@ fn lanes<L: Lanes>(n: usize, k: usize) -> u32 {
 /// # Safety
 /// AVX-512 F/BW/VL; lanes of `m` in bounds of all of `b`'s slices.
 #[inline(always)]
-unsafe fn bonds<L: Lanes, const MIXED: bool>(b: &Block<L>, k: usize, m: u32, out: &mut Vec<Candidate>) -> [L::V; 2] {
+unsafe fn bonds<L: Lanes, const MIXED: bool, const FUSE: bool>(
+    b: &Block<L>,
+    k: usize,
+    m: u32,
+    out: &mut Vec<Candidate>,
+) -> [L::V; 2] {
     let load = |v: &[L]| L::loadu(m, v.as_ptr().add(k));
     let e = [L::splat(L::of(b.e[0])), L::splat(L::of(b.e[1]))];
     let ([rx, ry], r2) = stretch(e, [load(b.ui[0]), load(b.ui[1])], [load(b.uj[0]), load(b.uj[1])]);
     let mut live = L::nonzero_bytes(m, b.alive.as_ptr().add(k));
-    if let Some(f) = b.fuse {
+    if let Some(f) = b.fuse.filter(|_| FUSE) {
         let over = L::cmp_gt(live, r2, L::splat(L::of(f.lim2)));
         if over != 0 {
             let mut v = [L::ZERO; 16];
@@ -288,22 +293,64 @@ unsafe fn sub<L: Lanes>(f: &mut [L], k: usize, m: u32, d: L::V) {
 /// The CPU has AVX-512 F, BW and VL.
 #[target_feature(enable = "avx512f,avx512bw,avx512vl")]
 pub(super) unsafe fn chain<L: Lanes, const MIXED: bool>(b: Block<L>, f: Forces<L>, out: &mut Vec<Candidate>) {
+    if b.fuse.is_some() {
+        chain_with::<L, MIXED, true>(b, f, out)
+    } else {
+        chain_with::<L, MIXED, false>(b, f, out)
+    }
+}
+
+/// [`chain`] with the fused breaking check (`FUSE`) or without, so that the
+/// loop does not ask at every register.
+#[inline(always)]
+unsafe fn chain_with<L: Lanes, const MIXED: bool, const FUSE: bool>(
+    b: Block<L>,
+    f: Forces<L>,
+    out: &mut Vec<Candidate>,
+) {
     let n = b.alive.len();
     assert!(b.ui.iter().chain(&b.uj).all(|u| u.len() >= n) && f.iter().all(|f| f.len() > n));
     let [fx, fy] = f;
     // Atom k gets b[k] - b[k - 1]: the bonds shifted one lane up, the
     // previous iteration's last lane coming in. Bond lanes stay below n and
     // atom lanes below n + 1, in bounds by the assert.
-    let (mut px, mut py) = (L::splat(L::ZERO), L::splat(L::ZERO));
+    let mut prev = [L::splat(L::ZERO), L::splat(L::ZERO)];
     let mut k = 0;
-    while k <= n {
-        let [bx, by] = bonds::<L, MIXED>(&b, k, lanes::<L>(n, k), out);
-        let m = lanes::<L>(n + 1, k);
-        add::<L>(fx, k, m, bx - L::shift_in(bx, px));
-        add::<L>(fy, k, m, by - L::shift_in(by, py));
-        (px, py) = (bx, by);
+    // Whole registers first: every lane in range, no mask to compute.
+    while k + L::N <= n {
+        chain_register::<L, MIXED, FUSE>(&b, [&mut *fx, &mut *fy], k, L::ALL, L::ALL, &mut prev, out);
         k += L::N;
     }
+    // The tail: the last bonds and the last atom (n bonds move n + 1 atoms).
+    while k <= n {
+        let (bond_lanes, atom_lanes) = (lanes::<L>(n, k), lanes::<L>(n + 1, k));
+        chain_register::<L, MIXED, FUSE>(&b, [&mut *fx, &mut *fy], k, bond_lanes, atom_lanes, &mut prev, out);
+        k += L::N;
+    }
+}
+
+/// One register of [`chain_with`]: the bonds from `k` on (lanes
+/// `bond_lanes`), added to the atoms from `k` on (lanes `atom_lanes`) less
+/// the bonds one lane down, the last of `prev` coming in; `prev` becomes
+/// these bonds.
+///
+/// # Safety
+/// AVX-512 F/BW/VL; the lanes in bounds.
+#[inline(always)]
+unsafe fn chain_register<L: Lanes, const MIXED: bool, const FUSE: bool>(
+    b: &Block<L>,
+    f: Forces<L>,
+    k: usize,
+    bond_lanes: u32,
+    atom_lanes: u32,
+    prev: &mut [L::V; 2],
+    out: &mut Vec<Candidate>,
+) {
+    let [bx, by] = bonds::<L, MIXED, FUSE>(b, k, bond_lanes, out);
+    let [fx, fy] = f;
+    add::<L>(fx, k, atom_lanes, bx - L::shift_in(bx, prev[0]));
+    add::<L>(fy, k, atom_lanes, by - L::shift_in(by, prev[1]));
+    *prev = [bx, by];
 }
 
 /// Bonds to the next column (see [`bond_forces::cross`](super::bond_forces)).
@@ -317,6 +364,23 @@ pub(super) unsafe fn cross<L: Lanes, const MIXED: bool>(
     fj: Forces<L>,
     out: &mut Vec<Candidate>,
 ) {
+    match (b.fuse.is_some(), fi) {
+        (true, Some(fi)) => cross_with::<L, MIXED, true, true>(b, Some(fi), fj, out),
+        (true, None) => cross_with::<L, MIXED, true, false>(b, None, fj, out),
+        (false, Some(fi)) => cross_with::<L, MIXED, false, true>(b, Some(fi), fj, out),
+        (false, None) => cross_with::<L, MIXED, false, false>(b, None, fj, out),
+    }
+}
+
+/// [`cross`] with or without the fused check (`FUSE`) and the owners'
+/// forces (`TO_OWN`), decided once per block.
+#[inline(always)]
+unsafe fn cross_with<L: Lanes, const MIXED: bool, const FUSE: bool, const TO_OWN: bool>(
+    b: Block<L>,
+    fi: Option<Forces<L>>,
+    fj: Forces<L>,
+    out: &mut Vec<Candidate>,
+) {
     let n = b.alive.len();
     assert!(b.ui.iter().chain(&b.uj).all(|u| u.len() >= n) && fj.iter().all(|f| f.len() >= n));
     assert!(fi.as_ref().is_none_or(|fi| fi.iter().all(|f| f.len() >= n)));
@@ -324,17 +388,39 @@ pub(super) unsafe fn cross<L: Lanes, const MIXED: bool>(
     let mut fi = fi;
     // Lanes stay below n, in bounds by the asserts.
     let mut k = 0;
-    while k < n {
-        let m = lanes::<L>(n, k);
-        let [bx, by] = bonds::<L, MIXED>(&b, k, m, out);
-        if let Some([fix, fiy]) = fi.as_mut() {
+    while k + L::N <= n {
+        cross_register::<L, MIXED, FUSE, TO_OWN>(&b, fi.as_mut(), [&mut *fjx, &mut *fjy], k, L::ALL, out);
+        k += L::N;
+    }
+    if k < n {
+        cross_register::<L, MIXED, FUSE, TO_OWN>(&b, fi.as_mut(), [&mut *fjx, &mut *fjy], k, lanes::<L>(n, k), out);
+    }
+}
+
+/// One register of [`cross_with`]: the bonds from `k` on (lanes `m`), added
+/// to their owners (when `TO_OWN`) and taken from their partners.
+///
+/// # Safety
+/// AVX-512 F/BW/VL; the lanes in bounds.
+#[inline(always)]
+unsafe fn cross_register<L: Lanes, const MIXED: bool, const FUSE: bool, const TO_OWN: bool>(
+    b: &Block<L>,
+    fi: Option<&mut Forces<L>>,
+    fj: Forces<L>,
+    k: usize,
+    m: u32,
+    out: &mut Vec<Candidate>,
+) {
+    let [bx, by] = bonds::<L, MIXED, FUSE>(b, k, m, out);
+    if TO_OWN {
+        if let Some([fix, fiy]) = fi {
             add::<L>(fix, k, m, bx);
             add::<L>(fiy, k, m, by);
         }
-        sub::<L>(fjx, k, m, bx);
-        sub::<L>(fjy, k, m, by);
-        k += L::N;
     }
+    let [fjx, fjy] = fj;
+    sub::<L>(fjx, k, m, bx);
+    sub::<L>(fjy, k, m, by);
 }
 
 /// Kick and drift (see [`leapfrog`](super::leapfrog)): `v += kick (f - g v)`,
@@ -343,7 +429,7 @@ pub(super) unsafe fn cross<L: Lanes, const MIXED: bool>(
 /// # Safety
 /// The CPU has AVX-512 F, BW and VL.
 #[target_feature(enable = "avx512f,avx512bw,avx512vl")]
-pub(super) unsafe fn kick_drift<L: Lanes>(r: Rows<L>, g: L, kick: L, dt: L) {
+pub(super) unsafe fn kick_drift<L: Lanes>(mut r: Rows<L>, g: L, kick: L, dt: L) {
     let n = r.ux.len();
     assert!([r.uy.len(), r.vx.len(), r.vy.len(), r.fx.len(), r.fy.len()]
         .iter()
@@ -351,15 +437,26 @@ pub(super) unsafe fn kick_drift<L: Lanes>(r: Rows<L>, g: L, kick: L, dt: L) {
     let (g, kick, dt) = (L::splat(g), L::splat(kick), L::splat(dt));
     // Lanes stay below n, in bounds of every slice by the assert.
     let mut k = 0;
-    while k < n {
-        let m = lanes::<L>(n, k);
-        for (u, v, f) in [(&mut *r.ux, &mut *r.vx, r.fx), (&mut *r.uy, &mut *r.vy, r.fy)] {
-            let (pu, pv) = (u.as_mut_ptr().add(k), v.as_mut_ptr().add(k));
-            let vk = L::loadu(m, pv);
-            let nv = kicked(vk, L::loadu(m, f.as_ptr().add(k)), g, kick);
-            L::storeu(m, pv, nv);
-            L::storeu(m, pu, L::loadu(m, pu) + dt * nv);
-        }
+    while k + L::N <= n {
+        kick_drift_register::<L>(&mut r, k, L::ALL, [g, kick, dt]);
         k += L::N;
+    }
+    if k < n {
+        kick_drift_register::<L>(&mut r, k, lanes::<L>(n, k), [g, kick, dt]);
+    }
+}
+
+/// One register of [`kick_drift`]: rows from `k` on (lanes `m`).
+///
+/// # Safety
+/// AVX-512 F; the lanes in bounds.
+#[inline(always)]
+unsafe fn kick_drift_register<L: Lanes>(r: &mut Rows<L>, k: usize, m: u32, [g, kick, dt]: [L::V; 3]) {
+    for (u, v, f) in [(&mut *r.ux, &mut *r.vx, r.fx), (&mut *r.uy, &mut *r.vy, r.fy)] {
+        let (pu, pv) = (u.as_mut_ptr().add(k), v.as_mut_ptr().add(k));
+        let vk = L::loadu(m, pv);
+        let nv = kicked(vk, L::loadu(m, f.as_ptr().add(k)), g, kick);
+        L::storeu(m, pv, nv);
+        L::storeu(m, pu, L::loadu(m, pu) + dt * nv);
     }
 }
