@@ -299,6 +299,8 @@ pub fn sizes(steps: Option<u64>, repeats: usize) -> Result<Vec<BenchRow>> {
                 cfg.lattice.nx = nx;
                 cfg.lattice.ny = ny;
                 cfg.lattice.notch = ny / 4;
+                // The paper's clamp jump, de H / 2 = 0.0725, at every height.
+                cfg.strain.increment = 0.000725 * 200.0 / (ny - 1) as f64;
                 cfg.dynamics.kernel = KernelChoice::Lattice;
                 cfg.dynamics.precision = precision;
                 cfg.dynamics.threads = t;

@@ -1,0 +1,114 @@
+//! The four cells of Table 1 and the paper's values for them.
+
+use super::*;
+
+/// A value of the paper, with its stated spread when it gives one.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct PaperValue {
+    /// The value.
+    pub value: f64,
+    /// Its "+-", if stated.
+    pub spread: Option<f64>,
+}
+
+pub(super) const fn paper(value: f64) -> Option<PaperValue> {
+    Some(PaperValue { value, spread: None })
+}
+
+const fn paper_pm(value: f64, spread: f64) -> Option<PaperValue> {
+    Some(PaperValue {
+        value,
+        spread: Some(spread),
+    })
+}
+
+/// One cell of Table 1 and what the paper reports for it.
+#[derive(Clone, Copy, Debug)]
+pub struct Cell {
+    /// The scene that runs it at full scale.
+    pub scene: &'static str,
+    /// Porosity c.
+    pub c: f64,
+    /// MD steps per strain step at full scale.
+    pub n: u64,
+    /// The paper's T*.
+    pub t_star: f64,
+    /// Strain at sigma_max.
+    pub eps_at_sigma_max: Option<PaperValue>,
+    /// sigma_max.
+    pub sigma_max: Option<PaperValue>,
+    /// Strain at complete failure.
+    pub eps_max: Option<PaperValue>,
+    /// Stiffness after eps = 0.005.
+    pub stiffness: Option<PaperValue>,
+    /// Intercept of the stiffness fit.
+    pub stress_offset: Option<PaperValue>,
+    /// Bonds broken at the end.
+    pub broken_bonds: Option<PaperValue>,
+    /// AWC roughness exponent.
+    pub zeta_awc: Option<PaperValue>,
+    /// Min-max roughness exponent.
+    pub zeta_minmax: Option<PaperValue>,
+}
+
+/// The four cells, with the values of `SPEC.md` section 2 (the paper's
+/// Table 1 and text). The paper gives the stress offset and the broken
+/// bonds for c = 0.3 only, and the roughness without saying which porosity.
+pub const CELLS: [Cell; 4] = [
+    Cell {
+        scene: "paper-intact",
+        c: 0.0,
+        n: 100_000,
+        t_star: 80.0,
+        eps_at_sigma_max: paper(0.014),
+        sigma_max: paper(0.029),
+        eps_max: paper(0.024),
+        stiffness: paper_pm(2.5, 0.2),
+        stress_offset: None,
+        broken_bonds: None,
+        zeta_awc: paper_pm(0.60, 0.07),
+        zeta_minmax: paper_pm(0.65, 0.1),
+    },
+    Cell {
+        scene: "paper-intact-cold",
+        c: 0.0,
+        n: 1_000_000,
+        t_star: 8.0,
+        eps_at_sigma_max: paper(0.0096),
+        sigma_max: paper(0.024),
+        eps_max: paper(0.012),
+        stiffness: paper_pm(2.5, 0.2),
+        stress_offset: None,
+        broken_bonds: None,
+        zeta_awc: paper_pm(0.55, 0.1),
+        zeta_minmax: paper_pm(0.55, 0.02),
+    },
+    Cell {
+        scene: "paper",
+        c: 0.3,
+        n: 100_000,
+        t_star: 80.0,
+        eps_at_sigma_max: paper(0.023),
+        sigma_max: paper(0.017),
+        eps_max: paper(0.029),
+        stiffness: paper_pm(0.70, 0.04),
+        stress_offset: paper(2e-3),
+        broken_bonds: paper(241.0),
+        zeta_awc: paper_pm(0.60, 0.07),
+        zeta_minmax: paper_pm(0.65, 0.1),
+    },
+    Cell {
+        scene: "paper-cold",
+        c: 0.3,
+        n: 1_000_000,
+        t_star: 8.0,
+        eps_at_sigma_max: paper(0.022),
+        sigma_max: paper(0.013),
+        eps_max: paper(0.026),
+        stiffness: paper_pm(0.70, 0.04),
+        stress_offset: paper(2e-4),
+        broken_bonds: paper(209.0),
+        zeta_awc: paper_pm(0.55, 0.1),
+        zeta_minmax: paper_pm(0.55, 0.02),
+    },
+];

@@ -1,0 +1,168 @@
+//! The report's figures: the paper's Figs. 2-10 from the runs.
+
+use super::*;
+
+/// The figures a report writes, with what each shows.
+pub const FIGURES: [(&str, &str); 7] = [
+    ("fig10_cavity_dimension.png", "cavity dimension D against distance to the crack tip, all stages of all seeds, with the paper's 1.5 and 1.35 (Fig. 10)"),
+    ("fig3_damage-CELL.png", "damage maps of seed 1 where a quarter, a half and three quarters of its bonds had broken: intact bonds grey, broken red, porosity white (Figs. 3-4)"),
+    (
+        "fig2_stress_strain.png",
+        "window-averaged stress against strain, seed 1 of each cell, with the paper's peaks (Fig. 2)",
+    ),
+    (
+        "fig5_broken_bonds.png",
+        "broken bonds against strain, seed 1 of each cell (Fig. 5)",
+    ),
+    ("fig6_profiles-CELL.png", "the crack profiles of seed 1 (Fig. 6)"),
+    (
+        "fig7_awc-CELL.png",
+        "AWC wavelet coefficients against scale with the fits, seed 1 (Fig. 7)",
+    ),
+    (
+        "fig8_minmax-CELL.png",
+        "min-max widths against window with the fits, seed 1 (Fig. 8)",
+    ),
+];
+
+/// The rows of a run's `steps.csv`.
+pub fn read_steps(dir: &Path) -> Result<Vec<crate::measure::Row>> {
+    let p = dir.join("steps.csv");
+    let mut r = csv::Reader::from_path(&p).map_err(|e| Error::io(&p, e.into()))?;
+    r.deserialize()
+        .collect::<std::result::Result<Vec<_>, _>>()
+        .map_err(|e| Error::Analysis(format!("{}: {e}", p.display())))
+}
+
+/// Three damage maps of a run, stacked: at the strain steps where the broken
+/// bonds first reach a quarter, a half and three quarters of their final
+/// count (the crack growing); `None` without breaks or snapshots.
+pub fn damage_panels(run: &Path, rows: &[crate::measure::Row]) -> Result<Option<crate::render::Image>> {
+    let Some(last) = rows.last().filter(|r| r.broken_total > 0) else {
+        return Ok(None);
+    };
+    let mut img: Option<crate::render::Image> = None;
+    for q in [0.25, 0.5, 0.75] {
+        let target = (q * last.broken_total as f64).ceil() as usize;
+        let Some(r) = rows.iter().find(|r| r.broken_total >= target) else {
+            continue;
+        };
+        let p = run
+            .join("snapshots")
+            .join(format!("strain-step-{:05}.state", r.strain_step));
+        if !p.is_file() {
+            return Ok(None);
+        }
+        let panel = crate::render::damage_map(&crate::output::state::read(&p)?, 1600);
+        img = Some(match img {
+            None => panel,
+            Some(above) => above.stacked(&panel, 12),
+        });
+    }
+    Ok(img)
+}
+
+/// Writes the figures of [`FIGURES`] into `out` from the first run of each cell.
+pub fn write_figures(out: &Path, cells: &[CellReport]) -> Result<()> {
+    use crate::plot::{write_png, Figure, Mark, Series};
+    let mut stress = Vec::new();
+    let mut broken = Vec::new();
+    let mut peaks = Vec::new();
+    for c in cells {
+        let Some(run) = c.runs.first() else { continue };
+        let rows = read_steps(&run.dir)?;
+        let label = format!("{} (c = {}, N = {})", c.scene, c.c, c.n);
+        stress.push(Series {
+            label: label.clone(),
+            points: rows.iter().map(|r| (r.strain, r.stress_sum_mean)).collect(),
+            mark: Mark::Line,
+        });
+        broken.push(Series {
+            label,
+            points: rows.iter().map(|r| (r.strain, r.broken_total as f64)).collect(),
+            mark: Mark::Line,
+        });
+        if let (Some(e), Some(s)) = (c.eps_at_sigma_max.paper, c.sigma_max.paper) {
+            peaks.push((e, s));
+        }
+        if let Some(img) = damage_panels(&run.dir, &rows)? {
+            let p = out.join(format!("fig3_damage-{}.png", c.scene));
+            img.write_png(&p)?;
+        }
+        for (from, to) in [
+            ("profiles.png", "fig6_profiles"),
+            ("awc.png", "fig7_awc"),
+            ("minmax.png", "fig8_minmax"),
+        ] {
+            let src = run.dir.join("analysis").join(from);
+            if src.is_file() {
+                let dst = out.join(format!("{to}-{}.png", c.scene));
+                std::fs::copy(&src, &dst).map_err(|e| Error::io(&dst, e))?;
+            }
+        }
+    }
+    stress.push(Series {
+        label: "the paper's (eps at sigma_max, sigma_max)".into(),
+        points: peaks,
+        mark: Mark::Points,
+    });
+    let fig = |title: &str, y: &str, series| Figure {
+        title: title.into(),
+        x_label: "strain".into(),
+        y_label: y.into(),
+        log_axes: false,
+        series,
+    };
+    write_png(
+        &fig(
+            "stress against strain (seed 1 of each cell)",
+            "stress (window average, sum convention)",
+            stress,
+        ),
+        &out.join("fig2_stress_strain.png"),
+        1000,
+        640,
+    )?;
+    let mut dims: Vec<Series> = cells
+        .iter()
+        .filter(|c| !c.cavity_dimension.is_empty())
+        .map(|c| Series {
+            label: format!("{} (all seeds)", c.scene),
+            points: c.cavity_dimension.iter().map(|&(lo, d, _)| (lo + 25.0, d)).collect(),
+            mark: Mark::Line,
+        })
+        .collect();
+    let far = cells
+        .iter()
+        .flat_map(|c| c.cavity_dimension.iter().map(|b| b.0 + 50.0))
+        .fold(100.0, f64::max);
+    for (d, what) in [(1.5, "paper: 1.5 far from the tip"), (1.35, "paper: 1.35 closer")] {
+        dims.push(Series {
+            label: what.into(),
+            points: vec![(0.0, d), (far, d)],
+            mark: Mark::Points,
+        });
+    }
+    write_png(
+        &Figure {
+            title: "cavity dimension against distance to the crack tip".into(),
+            x_label: "distance to the tip (spacings, bin centres)".into(),
+            y_label: "D (average mass)".into(),
+            log_axes: false,
+            series: dims,
+        },
+        &out.join("fig10_cavity_dimension.png"),
+        1000,
+        640,
+    )?;
+    write_png(
+        &fig(
+            "broken bonds against strain (seed 1 of each cell)",
+            "broken bonds",
+            broken,
+        ),
+        &out.join("fig5_broken_bonds.png"),
+        1000,
+        640,
+    )
+}

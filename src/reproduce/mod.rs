@@ -1,0 +1,180 @@
+//! The reproduction of the paper's Table 1: the four cells (c = 0 and 0.3,
+//! N = 1e5 and 1e6, the `paper*` scenes), several seeds each, at the
+//! paper's scale or at a reduced one; the statistics over seeds next to the
+//! paper's values, and the figures.
+//!
+//! The runs themselves are driven by the `fracnet reproduce` command (one
+//! run directory per cell and seed, resumable); this module plans them
+//! ([`plan`]) and turns finished run directories into the report
+//! ([`CellReport`], [`markdown`], [`write_figures`]).
+//!
+//! **Reduced scale.** The lattice is 256 x 41 (a quarter of the width, a
+//! fifth of the height, a power of two for the wavelets), the notch 10 (a
+//! fifth), and N a fifth of the paper's (2e4 and 2e5): the number of sound
+//! crossings of the sample per strain step is kept (the crossing time
+//! scales with the height), and with it the decay of the ringing after each
+//! jump. T* is a total kinetic energy; the reduced lattice has 1/20 of the
+//! paper's atoms, so `t_star_paper_lattice` (T* times the ratio of the atom
+//! counts) is the number to set against the paper's. How far the reduced
+//! numbers sit from the full ones is measured in the report when both exist.
+
+use crate::config::Config;
+use crate::error::{Error, Result};
+use crate::integrate::Precision;
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+
+/// Which lattice the cells run on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Scale {
+    /// 64 x 21, notch 5, N / 200: the whole pipeline in seconds, for tests.
+    Tiny,
+    /// 256 x 41, N / 5 (see the module doc).
+    Reduced,
+    /// The paper's: 1024 x 201, N = 1e5 and 1e6.
+    Full,
+}
+
+impl Scale {
+    /// Its name in directories and reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            Scale::Tiny => "tiny",
+            Scale::Reduced => "reduced",
+            Scale::Full => "full",
+        }
+    }
+}
+
+mod cells;
+mod figures;
+mod report;
+mod statistics;
+
+use cells::paper;
+pub use cells::{Cell, PaperValue, CELLS};
+pub use figures::{damage_panels, read_steps, write_figures, FIGURES};
+pub use report::markdown;
+pub use statistics::{read_run, CellReport, RunResult, Stat, PAPER_ATOMS};
+
+/// The reduced lattice: columns, atoms per column, notch, and the divisor of N.
+pub const REDUCED: (usize, usize, usize, u64) = (256, 41, 10, 5);
+
+/// The tiny lattice of the tests: columns, atoms per column, notch, divisor of N.
+pub const TINY: (usize, usize, usize, u64) = (64, 21, 5, 200);
+
+/// What a reproduction runs besides its scale.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Options {
+    /// Which lattice.
+    pub scale: Scale,
+    /// Seeds 1..=seeds per cell.
+    pub seeds: u64,
+    /// Arithmetic of the kernel.
+    pub precision: Precision,
+    /// Time step (N scaled to keep the physical time of a strain step); `None`: the scenes' 0.01.
+    pub dt: Option<f64>,
+}
+
+/// One run of the plan.
+#[derive(Clone, Debug)]
+pub struct Planned {
+    /// Index into [`CELLS`].
+    pub cell: usize,
+    /// Its seed.
+    pub seed: u64,
+    /// The configuration it runs.
+    pub config: Config,
+    /// Its directory, relative to the reproduction's.
+    pub dir: PathBuf,
+}
+
+/// The configuration of `cell` with `seed` under `opts`.
+pub fn config_for(cell: &Cell, seed: u64, opts: &Options) -> Result<Config> {
+    let mut c = Config::scene(cell.scene)?;
+    c.seed = seed;
+    c.dynamics.precision = opts.precision;
+    let shrink = match opts.scale {
+        Scale::Full => None,
+        Scale::Reduced => Some(REDUCED),
+        Scale::Tiny => Some(TINY),
+    };
+    if opts.scale == Scale::Tiny {
+        // Strain steps large enough for the tiny sample to break in a few.
+        c.strain.increment = 0.004;
+    }
+    if let Some((nx, ny, notch, n_div)) = shrink {
+        c.lattice.nx = nx;
+        c.lattice.ny = ny;
+        c.lattice.notch = notch;
+        c.strain.steps_between = cell.n / n_div;
+    }
+    if let Some(dt) = opts.dt {
+        let base = c.dynamics.dt;
+        c.strain.steps_between = ((c.strain.steps_between as f64) * base / dt).round().max(1.0) as u64;
+        c.dynamics.dt = dt;
+    }
+    // Every strain step's state, for the damage maps and the cavities.
+    c.output.snapshot_every = 1;
+    c.validate()?;
+    Ok(c)
+}
+
+/// Where the runs of `opts` go, under the reproduction's directory.
+pub fn variant_dir(opts: &Options) -> PathBuf {
+    let mut name = opts.scale.name().to_string();
+    if opts.precision != Precision::F32 {
+        name.push('-');
+        name.push_str(opts.precision.name());
+    }
+    if let Some(dt) = opts.dt {
+        name.push_str(&format!("-dt{dt}"));
+    }
+    PathBuf::from(name)
+}
+
+/// Seeds a cell runs: an intact lattice without a thermostat has nothing
+/// random in it (the seed draws the porosity and the thermostat's noise),
+/// so its seeds would repeat the same run to the bit: it runs seed 1 alone.
+pub fn seeds_of(cell: &Cell, seeds: u64) -> u64 {
+    if cell.c == 0.0 {
+        1
+    } else {
+        seeds
+    }
+}
+
+/// Every run of a reproduction, the longest first.
+pub fn plan(opts: &Options) -> Result<Vec<Planned>> {
+    if opts.seeds == 0 {
+        return Err(Error::invalid("--seeds", "0", "needs at least one seed per cell"));
+    }
+    let mut runs = Vec::new();
+    for (k, cell) in CELLS.iter().enumerate() {
+        for seed in 1..=seeds_of(cell, opts.seeds) {
+            runs.push(Planned {
+                cell: k,
+                seed,
+                config: config_for(cell, seed, opts)?,
+                dir: variant_dir(opts).join(cell.scene).join(format!("seed{seed}")),
+            });
+        }
+    }
+    runs.sort_by_key(|r| std::cmp::Reverse(r.config.strain.steps_between));
+    Ok(runs)
+}
+
+/// Whether two configurations run the same physics: they may differ in
+/// what is written and in how many threads compute it (the results are
+/// bit-identical for any thread count and time tile).
+pub fn same_run(a: &Config, b: &Config) -> bool {
+    let norm = |c: &Config| {
+        let mut c = c.clone();
+        c.output = Default::default();
+        c.dynamics.threads = 0;
+        c.dynamics.time_tile = 0;
+        c.to_toml()
+    };
+    norm(a) == norm(b)
+}

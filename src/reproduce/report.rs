@@ -1,0 +1,126 @@
+//! `report.md`: Table 1 side by side with the paper.
+
+use super::*;
+
+fn fmt(x: f64, digits: usize) -> String {
+    if x.is_finite() {
+        format!("{x:.digits$}")
+    } else {
+        "-".into()
+    }
+}
+
+/// `report.md`: Table 1 side by side with the paper, one block per cell.
+pub fn markdown(scale: Scale, cells: &[CellReport], wall_seconds: f64) -> String {
+    use std::fmt::Write as _;
+    let mut md = String::new();
+    let _ = writeln!(
+        md,
+        "# Table 1 of the paper, reproduced by fracnet ({} scale)\n",
+        scale.name()
+    );
+    let _ = writeln!(
+        md,
+        "Each number is the mean over seeds +- its standard error (n = seeds; for zeta, seeds x two surfaces). \
+         `agree`: within two standard errors or the paper's stated spread of the paper's value; `differ` otherwise. \
+         The paper's values are single samples. Wall clock of the runs, summed: {:.0} s.\n",
+        wall_seconds
+    );
+    if scale == Scale::Reduced {
+        let (nx, ny, notch, d) = REDUCED;
+        let _ = writeln!(
+            md,
+            "Reduced scale: {nx} x {ny} lattice, notch {notch}, N / {d} (see `src/reproduce.rs`). \
+             T* is a total kinetic energy: `T* (paper lattice)` multiplies it by the paper lattice's atoms over these.\n"
+        );
+    }
+    for c in cells {
+        let _ = writeln!(
+            md,
+            "## {} (c = {}, N = {}, paper: T* = {})\n\n{} run(s), {} atoms.{}\n",
+            c.scene,
+            c.c,
+            c.n,
+            c.paper_t_star,
+            c.runs.len(),
+            c.atoms,
+            if c.c == 0.0 {
+                " An intact lattice has nothing random in it: one seed is the whole ensemble."
+            } else {
+                ""
+            }
+        );
+        let _ = writeln!(md, "| quantity | fracnet | paper | |\n|---|---|---|---|");
+        for (name, s, d) in c.rows() {
+            let err = if s.stderr.is_finite() {
+                format!(" +- {}", fmt(s.stderr, d))
+            } else {
+                String::new()
+            };
+            let p = match (s.paper, s.paper_spread) {
+                (Some(v), Some(e)) => format!("{} +- {}", fmt(v, d), fmt(e, d)),
+                (Some(v), None) => fmt(v, d.max(1)),
+                _ => "-".into(),
+            };
+            let verdict = if s.verdict == "no paper value" { "" } else { s.verdict };
+            let _ = writeln!(
+                md,
+                "| {name} | {}{err} (n = {}) | {p} | {verdict} |",
+                fmt(s.mean, d),
+                s.n_seeds
+            );
+        }
+        for r in &c.runs {
+            if let Some(note) = &r.analysis_note {
+                let _ = writeln!(md, "\nSeed {}: {note}.", r.seed);
+            }
+        }
+        if !c.cavity_dimension.is_empty() {
+            let bins: Vec<String> = c
+                .cavity_dimension
+                .iter()
+                .map(|(lo, d, n)| format!("{lo:.0}-{:.0}: {d:.2} ({n})", lo + 50.0))
+                .collect();
+            let _ = writeln!(
+                md,
+                "\nCavity dimension D against distance to the tip (spacings: D (cavities)), all stages of all seeds: {} (paper: 1.5 far, 1.35 closer, 1.0 just before coalescence).",
+                bins.join(", ")
+            );
+        }
+        let _ = writeln!(md);
+    }
+    let _ = writeln!(md, "\n## Where fracnet differs from the paper\n");
+    for c in cells {
+        let differ: Vec<&str> = c
+            .rows()
+            .iter()
+            .filter(|r| r.1.verdict == "differ")
+            .map(|r| r.0)
+            .collect();
+        if differ.is_empty() {
+            continue;
+        }
+        let _ = writeln!(
+            md,
+            "- **{}**: {} differ. Measured with it: T* {} on the paper lattice's scale against the paper's {} (the loading chosen in \
+             docs/protocol.md), stiffness {} against {}.",
+            c.scene,
+            differ.join(", "),
+            fmt(c.t_star_paper_lattice.mean, 1),
+            c.paper_t_star,
+            fmt(c.stiffness.mean, 3),
+            c.stiffness.paper.map_or("-".into(), |v| fmt(v, 2)),
+        );
+    }
+    let _ = writeln!(md, "\n## Figures\n");
+    for (file, what) in FIGURES {
+        let _ = writeln!(md, "- `{file}`: {what}");
+    }
+    let _ = writeln!(md, "\n## Runs\n");
+    for c in cells {
+        for r in &c.runs {
+            let _ = writeln!(md, "- {} seed {}: `{}`", c.scene, r.seed, r.dir.display());
+        }
+    }
+    md
+}

@@ -1,0 +1,224 @@
+//! The numbers of finished runs, and their statistics over seeds per cell.
+
+use super::*;
+
+/// Mean, standard error and seed count of one quantity, with the paper's value.
+#[derive(Clone, Debug, Serialize)]
+pub struct Stat {
+    /// Mean over seeds.
+    pub mean: f64,
+    /// Standard error of the mean (NaN with one value).
+    pub stderr: f64,
+    /// Values it is made of.
+    pub n_seeds: usize,
+    /// The paper's value, if it gives one.
+    pub paper: Option<f64>,
+    /// The paper's stated spread.
+    pub paper_spread: Option<f64>,
+    /// `agree` (within two standard errors or the paper's spread), `differ`,
+    /// `no paper value`, or `not measured` (no run gave it).
+    pub verdict: &'static str,
+}
+
+impl Stat {
+    /// The statistics of `values` (NaN ones left out) against `paper`.
+    pub fn of(values: &[f64], paper: Option<PaperValue>) -> Stat {
+        let v: Vec<f64> = values.iter().copied().filter(|x| x.is_finite()).collect();
+        let n = v.len();
+        let mean = if n == 0 {
+            f64::NAN
+        } else {
+            v.iter().sum::<f64>() / n as f64
+        };
+        let stderr = if n < 2 {
+            f64::NAN
+        } else {
+            let var = v.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / (n - 1) as f64;
+            (var / n as f64).sqrt()
+        };
+        let verdict = match paper {
+            _ if n == 0 => "not measured",
+            None => "no paper value",
+            Some(p) => {
+                let tol = p
+                    .spread
+                    .unwrap_or(0.0)
+                    .max(if stderr.is_finite() { 2.0 * stderr } else { 0.0 });
+                if (mean - p.value).abs() <= tol {
+                    "agree"
+                } else {
+                    "differ"
+                }
+            }
+        };
+        Stat {
+            mean,
+            stderr,
+            n_seeds: n,
+            paper: paper.map(|p| p.value),
+            paper_spread: paper.and_then(|p| p.spread),
+            verdict,
+        }
+    }
+}
+
+/// What one finished run gave.
+#[derive(Clone, Debug, Serialize)]
+pub struct RunResult {
+    /// Its seed.
+    pub seed: u64,
+    /// Its directory.
+    pub dir: PathBuf,
+    /// `summary.json`.
+    pub summary: serde_json::Value,
+    /// The roughness exponents of its two surfaces (AWC, min-max), when the analysis gave them.
+    pub zeta_awc: Vec<f64>,
+    /// Min-max exponents of the two surfaces.
+    pub zeta_minmax: Vec<f64>,
+    /// Mean cavity dimension by distance to the tip: (bin start, D, count).
+    pub dimension_by_distance: Vec<(f64, f64, usize)>,
+    /// Why the analysis gave no roughness, if it gave none.
+    pub analysis_note: Option<String>,
+}
+
+impl RunResult {
+    fn number(&self, key: &str) -> f64 {
+        self.summary.get(key).and_then(|v| v.as_f64()).unwrap_or(f64::NAN)
+    }
+}
+
+/// One cell of the report.
+#[derive(Clone, Debug, Serialize)]
+pub struct CellReport {
+    /// Its scene.
+    pub scene: &'static str,
+    /// Porosity.
+    pub c: f64,
+    /// MD steps per strain step of these runs.
+    pub n: u64,
+    /// Atoms of these runs' lattice.
+    pub atoms: usize,
+    /// The paper's T* for the cell.
+    pub paper_t_star: f64,
+    /// T* (mean over each run's rows), this lattice.
+    pub t_star: Stat,
+    /// T* times the paper lattice's atoms over these runs' (the same as `t_star` at full scale).
+    pub t_star_paper_lattice: Stat,
+    /// Strain at sigma_max.
+    pub eps_at_sigma_max: Stat,
+    /// sigma_max.
+    pub sigma_max: Stat,
+    /// Strain at failure.
+    pub eps_max: Stat,
+    /// Stiffness after eps = 0.005.
+    pub stiffness: Stat,
+    /// Its intercept.
+    pub stress_offset: Stat,
+    /// Bonds broken at the end.
+    pub broken_bonds: Stat,
+    /// AWC exponent over seeds and both surfaces.
+    pub zeta_awc: Stat,
+    /// Min-max exponent over seeds and both surfaces.
+    pub zeta_minmax: Stat,
+    /// Cavity dimension D (average mass) against distance to the crack tip,
+    /// pooled over the runs' stages: (bin start in spacings, mean D, cavities).
+    pub cavity_dimension: Vec<(f64, f64, usize)>,
+    /// Wall-clock seconds of its runs, summed.
+    pub wall_seconds: f64,
+    /// The runs.
+    pub runs: Vec<RunResult>,
+}
+
+/// The runs' D-by-distance bins pooled: each bin's mean weighted by its cavities.
+fn pooled_dimension(runs: &[RunResult]) -> Vec<(f64, f64, usize)> {
+    let mut bins: std::collections::BTreeMap<i64, (f64, usize)> = Default::default();
+    for r in runs {
+        for &(lo, d, n) in &r.dimension_by_distance {
+            let e = bins.entry(lo.round() as i64).or_default();
+            e.0 += d * n as f64;
+            e.1 += n;
+        }
+    }
+    bins.into_iter()
+        .filter(|(_, (_, n))| *n > 0)
+        .map(|(lo, (s, n))| (lo as f64, s / n as f64, n))
+        .collect()
+}
+
+/// Atoms of the paper lattice (1024 x 201).
+pub const PAPER_ATOMS: f64 = 1024.0 * 201.0;
+
+impl CellReport {
+    /// The statistics of `cell` over its finished `runs`, planned with `n` MD steps per strain step.
+    pub fn of(cell: &Cell, n: u64, runs: Vec<RunResult>) -> CellReport {
+        let col = |key: &str| runs.iter().map(|r| r.number(key)).collect::<Vec<f64>>();
+        let atoms = runs.first().map_or(f64::NAN, |r| r.number("atoms"));
+        let t = col("t_star_mean");
+        let scale = PAPER_ATOMS / atoms;
+        let flat =
+            |f: fn(&RunResult) -> &Vec<f64>| runs.iter().flat_map(|r| f(r).iter().copied()).collect::<Vec<f64>>();
+        CellReport {
+            scene: cell.scene,
+            c: cell.c,
+            n,
+            atoms: atoms as usize,
+            paper_t_star: cell.t_star,
+            t_star: Stat::of(&t, None),
+            t_star_paper_lattice: Stat::of(&t.iter().map(|x| x * scale).collect::<Vec<_>>(), paper(cell.t_star)),
+            eps_at_sigma_max: Stat::of(&col("eps_at_sigma_max"), cell.eps_at_sigma_max),
+            sigma_max: Stat::of(&col("sigma_max"), cell.sigma_max),
+            eps_max: Stat::of(&col("eps_max"), cell.eps_max),
+            stiffness: Stat::of(&col("stiffness"), cell.stiffness),
+            stress_offset: Stat::of(&col("stiffness_intercept"), cell.stress_offset),
+            broken_bonds: Stat::of(&col("broken_bonds"), cell.broken_bonds),
+            zeta_awc: Stat::of(&flat(|r| &r.zeta_awc), cell.zeta_awc),
+            zeta_minmax: Stat::of(&flat(|r| &r.zeta_minmax), cell.zeta_minmax),
+            wall_seconds: col("wall_seconds").iter().filter(|x| x.is_finite()).sum(),
+            cavity_dimension: pooled_dimension(&runs),
+            runs,
+        }
+    }
+
+    /// The rows of Table 1 for this cell: (name, statistic, format precision).
+    pub fn rows(&self) -> [(&'static str, &Stat, usize); 10] {
+        [
+            ("T* (paper lattice)", &self.t_star_paper_lattice, 1),
+            ("eps at sigma_max", &self.eps_at_sigma_max, 4),
+            ("sigma_max", &self.sigma_max, 4),
+            ("eps_max", &self.eps_max, 4),
+            ("stiffness", &self.stiffness, 3),
+            ("stress offset", &self.stress_offset, 5),
+            ("broken bonds", &self.broken_bonds, 0),
+            ("zeta AWC", &self.zeta_awc, 2),
+            ("zeta min-max", &self.zeta_minmax, 2),
+            ("T* (this lattice)", &self.t_star, 1),
+        ]
+    }
+}
+
+/// Reads a finished run directory (its `summary.json`; the roughness and
+/// cavities from `analysis` when given).
+pub fn read_run(
+    dir: &Path,
+    seed: u64,
+    analysis: Option<&crate::analysis::run_analysis::RunAnalysis>,
+) -> Result<RunResult> {
+    let p = dir.join("summary.json");
+    let text = std::fs::read_to_string(&p).map_err(|e| Error::io(&p, e))?;
+    let summary: serde_json::Value =
+        serde_json::from_str(&text).map_err(|e| Error::Analysis(format!("{}: {e}", p.display())))?;
+    let zetas = |f: fn(&crate::analysis::run_analysis::Roughness) -> f64| {
+        analysis
+            .map(|a| [&a.top, &a.bottom].iter().filter_map(|r| r.as_ref().map(f)).collect())
+            .unwrap_or_default()
+    };
+    Ok(RunResult {
+        seed,
+        dir: dir.to_path_buf(),
+        summary,
+        zeta_awc: zetas(|r| r.awc.zeta),
+        zeta_minmax: zetas(|r| r.minmax.zeta),
+        dimension_by_distance: analysis.map(|a| a.dimension_by_distance.clone()).unwrap_or_default(),
+        analysis_note: analysis.and_then(|a| a.profile_note.clone()),
+    })
+}
