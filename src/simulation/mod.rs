@@ -21,6 +21,12 @@ use crate::measure::{self, Row};
 use crate::{bond::Harmonic, connectivity, protocol, units};
 use std::time::Instant;
 
+mod progress;
+mod setup;
+
+pub use progress::{Interval, Progress};
+pub use setup::{build_network, check_loading, check_stability, dynamics};
+
 /// A bond that broke, when and where.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct BreakEvent {
@@ -32,169 +38,9 @@ pub struct BreakEvent {
     pub strain: f64,
 }
 
-/// Builds the network a configuration describes: the lattice (or the data
-/// file), then the porosity, then the notch.
-pub fn build_network(cfg: &Config) -> Result<Network> {
-    let l = &cfg.lattice;
-    let mut net = match &l.file {
-        Some(path) => crate::lammps::data::read(path)?,
-        None => {
-            let lat = Triangular {
-                nx: l.nx,
-                ny: l.ny,
-                periodic_x: l.periodic_x,
-            };
-            let mut net = lat.build(l.damped_columns);
-            lat.damp_rows(&mut net, l.damped_rows);
-            net
-        }
-    };
-    porosity::apply(&mut net, l.porosity, cfg.seed);
-    if let (Some(lat), None) = (net.lattice, &l.file) {
-        notch::carve(&mut net, &lat, l.notch);
-    }
-    Ok(net)
-}
-
-/// Refuses a time step at which leap-frog diverges on `net`: dt at or above
-/// 2 / omega_max, or a border damping with gamma dt >= 2 (the velocity
-/// factor 1 - gamma dt of a damped atom then grows in size). On a network cut
-/// from the triangular lattice omega_max is at most sqrt(6 alpha), the
-/// highest frequency of the infinite lattice (removing bonds or clamping
-/// atoms only lowers it; the clamped 40 x 24 lattice has 2.444 against
-/// sqrt(6) = 2.449); any other network gets a power iteration.
-pub fn check_stability(cfg: &Config, net: &Network) -> Result<()> {
-    let d = &cfg.dynamics;
-    if d.solver == Solver::QuasiStatic {
-        return Ok(());
-    }
-    let omega = if net.lattice.is_some() {
-        (6.0 * d.alpha).sqrt()
-    } else {
-        crate::quasistatic::omega_max(net, &Harmonic { alpha: d.alpha })
-    };
-    let limit = 2.0 / omega;
-    if d.dt >= limit {
-        return Err(Error::invalid(
-            "dynamics.dt",
-            d.dt,
-            &format!("at or above the stability limit 2/omega_max = {limit:.4} of this network (omega_max = {omega:.4}): leap-frog diverges"),
-        ));
-    }
-    if d.gamma * d.dt >= 2.0 {
-        return Err(Error::invalid(
-            "dynamics.gamma",
-            d.gamma,
-            &format!(
-                "gamma dt = {} >= 2: the damped atoms' velocities grow instead of decaying",
-                d.gamma * d.dt
-            ),
-        ));
-    }
-    Ok(())
-}
-
-/// Refuses a test that cannot measure anything: a network whose clamps no
-/// path of intact bonds joins before loading (porosity past the connectivity
-/// threshold c_p = 0.653, a notch across the sample), or a strain step whose
-/// jump of the clamps stretches their bonds past the breaking length at once.
-pub fn check_loading(cfg: &Config, net: &Network) -> Result<()> {
-    if !connectivity::spans(net) {
-        return Err(Error::invalid(
-            "lattice",
-            format!("c = {}, notch {}", cfg.lattice.porosity, cfg.lattice.notch),
-            "no path of intact bonds joins the clamped rows before any strain (past the connectivity threshold c_p = 0.653, or a notch across the sample)",
-        ));
-    }
-    let s = &cfg.strain;
-    let jump = match s.mode {
-        protocol::StrainMode::Boundary => 0.5 * s.increment * net.height,
-        protocol::StrainMode::Top => s.increment * net.height,
-        // Every bond stretches by at most de times its length.
-        protocol::StrainMode::Affine => s.increment,
-    };
-    let room = cfg.dynamics.break_length - 1.0;
-    if !s.ramp && cfg.dynamics.solver == Solver::Md && jump >= room {
-        return Err(Error::invalid(
-            "strain.increment",
-            s.increment,
-            &format!(
-                "each strain step moves the clamps by {jump:.4} at once, at or past the breaking stretch d* - d = {room:.4}: their bonds would break outright"
-            ),
-        ));
-    }
-    Ok(())
-}
-
-/// The dynamics a configuration describes, for a network of `mobile` atoms.
-pub fn dynamics(cfg: &Config, mobile: usize) -> Dynamics {
-    let d = &cfg.dynamics;
-    let eps_c = units::breaking_energy(d.alpha, d.break_length);
-    Dynamics {
-        dt: d.dt,
-        gamma: d.gamma,
-        spring: Harmonic { alpha: d.alpha },
-        break_length: d.break_length,
-        rule: d.breaking,
-        langevin: cfg.thermostat.t_star.map(|t| Langevin {
-            kt: t * eps_c / mobile.max(1) as f64,
-            damp: cfg.thermostat.damp,
-            seed: cfg.seed,
-        }),
-        clamp_velocity: [0.0, 0.0],
-    }
-}
-
 /// MD steps between two points where a strain step may be paused (see
 /// [`Simulation::strain_step_paused`]): a few seconds on the paper lattice.
 pub const PIECE: u64 = 10_000;
-
-/// A strain step in progress: MD steps done since the increase, bonds broken
-/// in them, and the window sums so far.
-#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct Interval {
-    /// MD steps done since the strain increase.
-    pub done: u64,
-    /// Bonds broken in them.
-    pub broken: usize,
-    /// Sum of the window samples so far.
-    pub sum: Sample,
-    /// How many samples that sum holds.
-    pub count: usize,
-    /// Energy exchanged since the strain increase (its jump included).
-    #[serde(default)]
-    pub flows: EnergyFlows,
-}
-
-/// Where a run stands, besides its bond states and [`State`] (a checkpoint).
-#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct Progress {
-    /// Strain steps begun.
-    pub strain_step: usize,
-    /// Current strain.
-    pub strain: f64,
-    /// Bonds broken so far.
-    pub broken_total: usize,
-    /// Whether the clamps were joined at the last measurement.
-    pub connected: bool,
-    /// The rows so far.
-    pub rows: Vec<Row>,
-    /// The bonds broken so far.
-    pub breaks: Vec<BreakEvent>,
-    /// The strain step in progress, if the run was paused inside one.
-    pub interval: Option<Interval>,
-    /// Velocities of the clamps (a ramp in progress).
-    pub clamp_velocity: [f64; 2],
-    /// Wall-clock seconds the run had taken.
-    pub elapsed_seconds: f64,
-    /// Unconverged energy minimisations so far.
-    #[serde(default)]
-    pub unconverged: usize,
-    /// Energy exchanged up to the last measurement; `None` in a checkpoint
-    /// written before the ledger existed (its rows then have no ledger).
-    #[serde(default)]
-    pub flows: Option<EnergyFlows>,
-}
 
 /// A strain test in progress.
 pub struct Simulation {
@@ -693,63 +539,6 @@ impl Simulation {
         }
         self.strain = new_strain;
         iv
-    }
-
-    /// Everything besides the network's bond states and the [`State`] that
-    /// a run needs to go on exactly where it is (see [`Self::resume`]).
-    pub fn progress(&self) -> Progress {
-        Progress {
-            strain_step: self.strain_step,
-            strain: self.strain,
-            broken_total: self.broken_total,
-            connected: self.connected,
-            rows: self.rows.clone(),
-            breaks: self.breaks.clone(),
-            interval: self.interval.clone(),
-            clamp_velocity: self.dynamics.clamp_velocity,
-            elapsed_seconds: self.elapsed_seconds(),
-            unconverged: self.unconverged,
-            flows: self.ledger_known.then_some(self.flows),
-        }
-    }
-
-    /// Wall-clock seconds of the run so far (across resumes).
-    pub fn elapsed_seconds(&self) -> f64 {
-        self.started.elapsed().as_secs_f64()
-    }
-
-    /// Puts a simulation built from the same configuration where a saved
-    /// one was: its bond states (`bond_state`), positions and velocities
-    /// (`state`) and `progress`. What follows is bit for bit what the saved
-    /// run would have done.
-    pub fn resume(&mut self, bond_state: &[crate::lattice::BondState], state: State, progress: Progress) -> Result<()> {
-        if bond_state.len() != self.net.slots() || state.ux.len() != self.net.atoms() {
-            return Err(Error::invalid(
-                "checkpoint",
-                format!("{} atoms, {} bond slots", state.ux.len(), bond_state.len()),
-                &format!(
-                    "does not fit this configuration's network ({} atoms, {} bond slots)",
-                    self.net.atoms(),
-                    self.net.slots()
-                ),
-            ));
-        }
-        self.net.bond_state.copy_from_slice(bond_state);
-        self.kernel.sync_bonds(&self.net);
-        self.state = state;
-        self.strain_step = progress.strain_step;
-        self.strain = progress.strain;
-        self.broken_total = progress.broken_total;
-        self.connected = progress.connected;
-        self.rows = progress.rows;
-        self.breaks = progress.breaks;
-        self.interval = progress.interval;
-        self.dynamics.clamp_velocity = progress.clamp_velocity;
-        self.unconverged = progress.unconverged;
-        self.ledger_known = progress.flows.is_some();
-        self.flows = progress.flows.unwrap_or_default();
-        self.started = Instant::now() - std::time::Duration::from_secs_f64(progress.elapsed_seconds.max(0.0));
-        Ok(())
     }
 
     /// Runs strain steps until [`Self::finished`], calling `on_row` after each.
