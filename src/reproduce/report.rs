@@ -30,7 +30,7 @@ pub fn markdown(scale: Scale, cells: &[CellReport], wall_seconds: f64) -> String
         let (nx, ny, notch, d) = REDUCED;
         let _ = writeln!(
             md,
-            "Reduced scale: {nx} x {ny} lattice, notch {notch}, N / {d} (see `src/reproduce.rs`). \
+            "Reduced scale: {nx} x {ny} lattice, notch {notch}, N / {d} (see `src/reproduce/mod.rs`). \
              T* is a total kinetic energy: `T* (paper lattice)` multiplies it by the paper lattice's atoms over these.\n"
         );
     }
