@@ -1,15 +1,20 @@
 //! PNG plots: stress-strain overlays, log-log fits. Drawn with plotters into
 //! a memory buffer with an embedded font (DejaVu Sans, see
 //! `assets/fonts/DejaVu-LICENSE`), so the output does not depend on the
-//! fonts a machine has.
+//! fonts a machine has. The drawing needs the `plots` feature (on by
+//! default); without it [`write_png`] is an error that says so, and run
+//! directories have no `stress_strain.png`. [`write_rgb`] (damage maps)
+//! needs only the `png` crate.
 
 use crate::error::{Error, Result};
+#[cfg(feature = "plots")]
 use plotters::prelude::*;
 use std::path::Path;
-use std::sync::Once;
 
+#[cfg(feature = "plots")]
 static FONT: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
-static REGISTER: Once = Once::new();
+#[cfg(feature = "plots")]
+static REGISTER: std::sync::Once = std::sync::Once::new();
 
 /// How a series is drawn.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -47,6 +52,7 @@ pub struct Figure {
     pub series: Vec<Series>,
 }
 
+#[cfg(feature = "plots")]
 const COLORS: [RGBColor; 10] = [
     RGBColor(31, 119, 180),
     RGBColor(214, 39, 40),
@@ -64,7 +70,17 @@ fn draw_err<E: std::fmt::Debug>(path: &Path, e: E) -> Error {
     Error::io(path, std::io::Error::other(format!("cannot draw the plot: {e:?}")))
 }
 
+/// Without the `plots` feature: the error that says the figure needs it.
+#[cfg(not(feature = "plots"))]
+pub fn write_png(_fig: &Figure, path: &Path, _width: u32, _height: u32) -> Result<()> {
+    Err(draw_err(
+        path,
+        "this fracnet was built without the `plots` feature (plotters); build it with `--features plots`",
+    ))
+}
+
 /// Draws `fig` as a `width` x `height` PNG at `path`.
+#[cfg(feature = "plots")]
 pub fn write_png(fig: &Figure, path: &Path, width: u32, height: u32) -> Result<()> {
     REGISTER.call_once(|| {
         let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);

@@ -202,9 +202,11 @@ impl RunDir {
         Ok(p)
     }
 
-    /// Writes `breaks.csv`, `summary.json`, `final.state` and `stress_strain.png`.
+    /// Writes `breaks.csv`, `summary.json`, `final.state` and (with the
+    /// `plots` feature) `stress_strain.png`.
     pub fn finish(&self, sim: &Simulation, summary: Option<&Summary>) -> Result<()> {
         write_breaks(&self.path.join("breaks.csv"), sim, &sim.breaks)?;
+        #[cfg(feature = "plots")]
         crate::plot::write_png(
             &stress_strain_figure(&sim.config.name, &sim.rows),
             &self.path.join("stress_strain.png"),
