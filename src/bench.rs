@@ -67,7 +67,7 @@ pub struct Bandwidth {
     /// The memory floor with that tile: the state streams once per tile.
     pub tiled_floor_ms_per_step: f64,
     /// Vector floating-point instructions per atom-step of the AVX-512
-    /// path, counted in the source ([`VECTOR_OPS_PER_ATOM`]).
+    /// path in f64, counted in the source ([`vector_ops_per_atom`]).
     pub vector_ops_per_atom: f64,
     /// Nominal clock of this machine (GHz, from /proc/cpuinfo), when known.
     pub clock_ghz: Option<f64>,
@@ -75,10 +75,6 @@ pub struct Bandwidth {
     /// cycle (two 512-bit FP ports) at the nominal clock, ms/step.
     pub compute_floor_ms_per_step: Option<f64>,
 }
-
-/// AVX-512 FP instructions per atom-step of the f64 path, counted in
-/// `integrate/lattice_kernel/avx512.rs` (see [`vector_ops_per_atom`]).
-pub const VECTOR_OPS_PER_ATOM: f64 = (19.0 + 6.0 + 2.0 * (19.0 + 4.0) + 12.0) / 8.0;
 
 /// AVX-512 FP instructions per atom-step of the AVX-512 path in
 /// `precision`, counted in `integrate/lattice_kernel/avx512.rs`: a register
@@ -146,7 +142,7 @@ pub fn bandwidth(name: &str, repeats: usize) -> Result<Bandwidth> {
         floor_ms_per_step: kernel_bytes / (gbs * 1e9) * 1e3,
         time_tile: tile,
         tiled_floor_ms_per_step: kernel_bytes / tile as f64 / (gbs * 1e9) * 1e3,
-        vector_ops_per_atom: VECTOR_OPS_PER_ATOM,
+        vector_ops_per_atom: vector_ops_per_atom(Precision::F64),
         clock_ghz: clock,
         compute_floor_ms_per_step: clock.map(|g| compute_floor_ms(n, Precision::F64, 1, g)),
     })
