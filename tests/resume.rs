@@ -12,7 +12,9 @@ use std::process::Command;
 /// breaking from the third strain step on.
 fn config(threads: usize) -> Config {
     let mut c = Config::scene("quick").unwrap();
-    c.lattice.nx = 48;
+    // 64 columns: two strips of the kernel's smallest width (32), so that the
+    // two-thread run really runs on two threads.
+    c.lattice.nx = 64;
     c.lattice.ny = 24;
     c.lattice.notch = 6;
     c.strain.steps_between = 25_000;
@@ -63,7 +65,10 @@ fn a_run_paused_and_resumed_from_its_checkpoint_file_is_bit_identical() {
                 .is_none()
             {
                 checkpoint::write(dir.path(), &sim).unwrap();
-                sim = checkpoint::resume(dir.path()).unwrap();
+                // Alternate the thread count: a run may go on on another number of threads.
+                let other = if resumes % 2 == 0 { 3 - threads } else { threads };
+                sim = checkpoint::resume(dir.path(), Some(other)).unwrap();
+                assert_eq!(sim.kernel_threads(), other);
                 resumes += 1;
             }
         }

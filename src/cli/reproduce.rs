@@ -136,7 +136,7 @@ fn run_one(root: &Path, p: &Planned, threads: usize, board: &Mutex<Board>, k: us
     let (mut sim, mut run_dir) = match status(&dir, &p.config)? {
         Status::Finished => return Ok(Ended::Finished),
         Status::Resume => {
-            let sim = checkpoint::resume(&dir)?;
+            let sim = checkpoint::resume(&dir, Some(threads))?;
             let run_dir = RunDir::reopen(&dir, &sim.rows)?;
             (sim, run_dir)
         }

@@ -25,6 +25,10 @@ pub struct RunArgs {
     /// Go on with the interrupted run in this directory, from its checkpoint.
     #[arg(long, value_name = "DIR", conflicts_with_all = ["out", "force", "scene", "config", "sets", "lattice"])]
     pub resume: Option<PathBuf>,
+    /// Kernel threads (replaces `dynamics.threads`; with `--resume` too: the
+    /// results are bit-identical for any count).
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
     /// No progress bar, no final report.
     #[arg(long, short)]
     pub quiet: bool,
@@ -56,12 +60,15 @@ pub(super) fn catch_signals() {
 pub fn run(args: RunArgs) -> Result<ExitCode> {
     let (mut sim, mut dir) = match &args.resume {
         Some(path) => {
-            let sim = checkpoint::resume(path)?;
+            let sim = checkpoint::resume(path, args.threads)?;
             let dir = RunDir::reopen(path, &sim.rows)?;
             (sim, dir)
         }
         None => {
-            let cfg = args.scene.resolve()?;
+            let mut cfg = args.scene.resolve()?;
+            if let Some(t) = args.threads {
+                cfg.dynamics.threads = t;
+            }
             let out = match &args.out {
                 Some(p) => p.clone(),
                 None => output::fresh_path(&PathBuf::from("runs").join(&cfg.name)),

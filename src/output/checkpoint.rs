@@ -29,9 +29,14 @@ pub fn write(dir: &Path, sim: &Simulation) -> Result<()> {
 }
 
 /// The simulation of run directory `dir` (its `config.toml`), put back where
-/// its checkpoint left it.
-pub fn resume(dir: &Path) -> Result<Simulation> {
-    let cfg = Config::from_file(&dir.join("config.toml"))?;
+/// its checkpoint left it, on `threads` kernel threads if given (else the
+/// count in `config.toml`): the results are bit-identical for any count, so
+/// a run started on one thread may go on on two.
+pub fn resume(dir: &Path, threads: Option<usize>) -> Result<Simulation> {
+    let mut cfg = Config::from_file(&dir.join("config.toml"))?;
+    if let Some(t) = threads {
+        cfg.dynamics.threads = t;
+    }
     let file = path(dir);
     if !file.is_file() {
         return Err(Error::io(
