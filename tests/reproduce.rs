@@ -123,3 +123,64 @@ fn a_directory_of_another_configuration_is_refused() {
     assert!(!o.status.success());
     assert!(err.contains("holds a run of another configuration"), "{err}");
 }
+
+#[test]
+fn the_cost_against_error_study_sets_each_variant_against_the_f64_reference() {
+    let tmp = tempfile::tempdir().unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_fracnet"))
+        .args([
+            "reproduce",
+            "--scale",
+            "tiny",
+            "--seeds",
+            "2",
+            "--cells",
+            "paper",
+            "--cost-error",
+            "--out",
+            "r",
+        ])
+        .current_dir(tmp.path())
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // Only the chosen cell ran, in each variant's directory.
+    for dir in ["tiny-f64", "tiny", "tiny-dt0.02", "tiny-dt0.04"] {
+        assert!(
+            tmp.path()
+                .join("r")
+                .join(dir)
+                .join("paper/seed2/summary.json")
+                .is_file(),
+            "{dir}"
+        );
+        assert!(!tmp.path().join("r").join(dir).join("paper-cold").exists(), "{dir}");
+    }
+    let md = std::fs::read_to_string(tmp.path().join("r/cost_error-tiny.md")).unwrap();
+    assert!(md.contains("| f32, dt 0.01 | f32, dt 0.02 | f32, dt 0.04 |"), "{md}");
+    let rows: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(tmp.path().join("r/cost_error-tiny.json")).unwrap()).unwrap();
+    let rows = rows.as_array().unwrap();
+    assert_eq!(rows.len(), 4);
+    // The reference against itself: no shift, speed-up 1.
+    assert_eq!(rows[0]["name"], "f64, dt 0.01");
+    assert_eq!(rows[0]["worst_shift"].as_f64(), Some(0.0));
+    assert_eq!(rows[0]["speedup"].as_f64(), Some(1.0));
+    // Every variant has each Table 1 number of the cell the reference has (no roughness at this scale).
+    for r in rows {
+        assert!(r["shifts"].as_array().unwrap().len() >= 7, "{r}");
+    }
+}
+
+#[test]
+fn an_unknown_cell_is_named_in_one_sentence() {
+    let tmp = tempfile::tempdir().unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_fracnet"))
+        .args(["reproduce", "--scale", "tiny", "--cells", "paper,papr", "--out", "r"])
+        .current_dir(tmp.path())
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success());
+    assert!(err.contains("`--cells`: papr"), "{err}");
+}

@@ -39,6 +39,15 @@ pub struct ReproduceArgs {
     /// Directory of the runs and the report (default `runs/reproduce`).
     #[arg(long, default_value = "runs/reproduce")]
     pub out: PathBuf,
+    /// Cells to run, by scene (comma-separated; default all four).
+    #[arg(long, value_delimiter = ',', value_name = "SCENES")]
+    pub cells: Vec<String>,
+    /// The cost-against-error study: the reproduction in f64 at dt 0.01 (the
+    /// reference) and in f32 at dt 0.01, 0.02 and 0.04, then
+    /// `OUT/cost_error-SCALE.md` (each Table 1 number's shift in units of its
+    /// spread over seeds, and the wall clock).
+    #[arg(long, conflicts_with_all = ["precision", "dt"])]
+    pub cost_error: bool,
     /// Write the report from the finished runs there are; run nothing.
     #[arg(long)]
     pub report_only: bool,
@@ -179,17 +188,50 @@ pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
             PrecisionArg::F64 => Precision::F64,
         },
         dt: args.dt,
+        cells: args.cells.clone(),
     };
-    let plan = reproduce::plan(&opts)?;
+    std::fs::create_dir_all(&args.out).with_context(|| format!("cannot create {}", args.out.display()))?;
+    catch_signals();
+    if !args.cost_error {
+        return Ok(match execute(&args, &opts)? {
+            Some(_) => ExitCode::SUCCESS,
+            None => ExitCode::from(130),
+        });
+    }
+    let mut measured = Vec::new();
+    for v in reproduce::cost_error::variants(&opts) {
+        eprintln!(
+            "reproduce: cost against error, variant {}",
+            reproduce::cost_error::label(&v)
+        );
+        match execute(&args, &v)? {
+            Some(cells) => measured.push((v, cells)),
+            None => return Ok(ExitCode::from(130)),
+        }
+    }
+    let rows = reproduce::cost_error::compare(&measured);
+    let base = args.out.join(format!("cost_error-{}", scale.name()));
+    let md = base.with_extension("md");
+    std::fs::write(&md, reproduce::cost_error::markdown(scale, &measured, &rows))
+        .with_context(|| format!("cannot write {}", md.display()))?;
+    let json = serde_json::to_string_pretty(&rows)? + "\n";
+    fracnet::output::state::write_atomic(&base.with_extension("json"), json.as_bytes())?;
+    eprintln!("reproduce: cost against error in {}", md.display());
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Runs (unless `--report-only`) the plan of `opts` and writes its report;
+/// the cells' statistics, or `None` when interrupted.
+fn execute(args: &ReproduceArgs, opts: &Options) -> Result<Option<Vec<CellReport>>> {
+    let scale = opts.scale;
+    let plan = reproduce::plan(opts)?;
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let jobs = args.jobs.unwrap_or(cores).max(1).min(plan.len());
     let threads = args.threads.unwrap_or(cores / jobs).max(1);
-    std::fs::create_dir_all(&args.out).with_context(|| format!("cannot create {}", args.out.display()))?;
     if !args.report_only {
         for p in &plan {
             status(&args.out.join(&p.dir), &p.config)?;
         }
-        catch_signals();
         // Strain steps to failure guessed from the paper's eps_max (the ETA only).
         let guess = |p: &Planned| {
             let eps = CELLS[p.cell].eps_max.map_or(0.03, |v| v.value) * 1.2;
@@ -207,7 +249,7 @@ pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
         eprintln!(
             "reproduce: {} runs ({} cells, {} seeds each with porosity, one intact) at {} scale in {}, {jobs} side by side on {threads} thread(s) each",
             plan.len(),
-            CELLS.len(),
+            CELLS.iter().filter(|c| opts.runs_cell(c.scene)).count(),
             opts.seeds,
             scale.name(),
             args.out.display()
@@ -239,20 +281,21 @@ pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
             eprintln!(
                 "fracnet: reproduce interrupted; every unfinished run has a checkpoint. Go on with the same command."
             );
-            return Ok(ExitCode::from(130));
+            return Ok(None);
         }
     }
-    let report = report(&args.out, &opts, &plan)?;
+    let (report, cells) = report(&args.out, opts, &plan)?;
     eprintln!("reproduce: report in {}", report.display());
-    Ok(ExitCode::SUCCESS)
+    Ok(Some(cells))
 }
 
-/// Analyses the finished runs of `plan` and writes the report of `opts` into its directory.
-fn report(root: &Path, opts: &Options, plan: &[Planned]) -> Result<PathBuf> {
+/// Analyses the finished runs of `plan` and writes the report of `opts` into
+/// its directory; the report's path and the cells' statistics.
+fn report(root: &Path, opts: &Options, plan: &[Planned]) -> Result<(PathBuf, Vec<CellReport>)> {
     let out = root.join(reproduce::variant_dir(opts));
     std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
     let mut cells = Vec::new();
-    for (k, cell) in CELLS.iter().enumerate() {
+    for (k, cell) in CELLS.iter().enumerate().filter(|(_, c)| opts.runs_cell(c.scene)) {
         let mut runs = Vec::new();
         let mut mine: Vec<&Planned> = plan.iter().filter(|p| p.cell == k).collect();
         mine.sort_by_key(|p| p.seed);
@@ -288,5 +331,5 @@ fn report(root: &Path, opts: &Options, plan: &[Planned]) -> Result<PathBuf> {
     let p = out.join("report.json");
     fracnet::output::state::write_atomic(&p, (serde_json::to_string_pretty(&json)? + "\n").as_bytes())?;
     reproduce::write_figures(&out, &cells)?;
-    Ok(out.join("report.md"))
+    Ok((out.join("report.md"), cells))
 }

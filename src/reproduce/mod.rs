@@ -48,6 +48,7 @@ impl Scale {
 }
 
 mod cells;
+pub mod cost_error;
 mod figures;
 mod report;
 mod statistics;
@@ -75,6 +76,15 @@ pub struct Options {
     pub precision: Precision,
     /// Time step (N scaled to keep the physical time of a strain step); `None`: the scenes' 0.01.
     pub dt: Option<f64>,
+    /// Scenes of the cells to run (empty: all four).
+    pub cells: Vec<String>,
+}
+
+impl Options {
+    /// Whether the cell of `scene` is in these options' plan.
+    pub fn runs_cell(&self, scene: &str) -> bool {
+        self.cells.is_empty() || self.cells.iter().any(|c| c == scene)
+    }
 }
 
 /// One run of the plan.
@@ -150,8 +160,20 @@ pub fn plan(opts: &Options) -> Result<Vec<Planned>> {
     if opts.seeds == 0 {
         return Err(Error::invalid("--seeds", "0", "needs at least one seed per cell"));
     }
+    if let Some(bad) = opts
+        .cells
+        .iter()
+        .find(|c| !CELLS.iter().any(|cell| cell.scene == c.as_str()))
+    {
+        let names: Vec<&str> = CELLS.iter().map(|c| c.scene).collect();
+        return Err(Error::invalid(
+            "--cells",
+            bad,
+            &format!("is not a cell of Table 1; the cells are {}", names.join(", ")),
+        ));
+    }
     let mut runs = Vec::new();
-    for (k, cell) in CELLS.iter().enumerate() {
+    for (k, cell) in CELLS.iter().enumerate().filter(|(_, c)| opts.runs_cell(c.scene)) {
         for seed in 1..=seeds_of(cell, opts.seeds) {
             runs.push(Planned {
                 cell: k,
