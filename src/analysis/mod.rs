@@ -6,6 +6,7 @@
 //!   against PyWavelets;
 //! * [`awc`]: the average wavelet coefficient method for the roughness exponent;
 //! * [`minmax`]: the min-max (detrended range) method;
+//! * [`crossover`]: the scale above which a profile stops being self-affine;
 //! * [`mass`]: the average mass method for the fractal dimension of a contour;
 //! * [`cavity`]: cavities (connected sets of open lattice triangles), their
 //!   contours, and their tracking across snapshots;
@@ -19,6 +20,7 @@
 
 pub mod awc;
 pub mod cavity;
+pub mod crossover;
 pub mod estimator_accuracy;
 pub mod fit;
 pub mod input;

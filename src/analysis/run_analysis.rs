@@ -4,7 +4,7 @@
 //! against the distance to the crack tip. [`report`](super::report) reads a
 //! run directory into it and writes the results.
 
-use super::{awc, cavity, mass, minmax, profile, wavelet::Daubechies};
+use super::{awc, cavity, crossover, mass, minmax, profile, wavelet::Daubechies};
 use crate::error::Result;
 use crate::output::state::Snapshot;
 use serde::Serialize;
@@ -21,6 +21,8 @@ pub struct Roughness {
     pub minmax: minmax::MinMaxResult,
     /// Average-mass dimension of the full contour.
     pub contour_dimension: Option<f64>,
+    /// The crossover of the profile (absent when it is too short for one).
+    pub crossover: Option<crossover::Crossover>,
 }
 
 /// Cavity statistics of one stage.
@@ -74,6 +76,7 @@ fn roughness(z: &[f64], dx: f64, contour: &[[f64; 2]]) -> Result<Roughness> {
         )?,
         minmax: minmax::estimate(z, dx, None, None)?,
         contour_dimension: mass::estimate(contour, None, None).ok().map(|m| m.dimension),
+        crossover: crossover::estimate(z, dx).ok(),
     })
 }
 

@@ -120,6 +120,20 @@ pub fn run(a: AnalyzeArgs) -> Result<ExitCode> {
                 (Some(z), Some(m)) => println!("roughness: zeta AWC {z:.3}, min-max {m:.3} (mean of both surfaces)"),
                 _ => println!("no crack profile: {}", r.profile_note.clone().unwrap_or_default()),
             }
+            for (side, surface) in [("top", &r.top), ("bottom", &r.bottom)] {
+                if let Some(c) = surface.as_ref().and_then(|s| s.crossover.as_ref()) {
+                    match c.length {
+                        Some(l) => println!(
+                            "  {side}: crossover at {l:.0} spacings (slope {:.2} under it, {:.2} over it)",
+                            c.slope_below, c.slope_above
+                        ),
+                        None => println!(
+                            "  {side}: self-affine over every width to {:.0} spacings (slope {:.2}, then {:.2}): no crossover",
+                            c.largest_width, c.slope_below, c.slope_above
+                        ),
+                    }
+                }
+            }
             let last = r.stages.last().expect("the final state is a stage");
             println!(
                 "cavities at the end: {}, over {} stages, {} mergers",

@@ -49,6 +49,9 @@ pub struct Cell {
     pub zeta_awc: Option<PaperValue>,
     /// Min-max roughness exponent.
     pub zeta_minmax: Option<PaperValue>,
+    /// Crossover length of the crack profiles, spacings (the paper: ~100 at
+    /// T* = 8, "larger" at T* = 80: no number).
+    pub crossover: Option<PaperValue>,
 }
 
 /// The four cells, with the values of `SPEC.md` section 2 (the paper's
@@ -68,6 +71,7 @@ pub const CELLS: [Cell; 4] = [
         broken_bonds: None,
         zeta_awc: paper_pm(0.60, 0.07),
         zeta_minmax: paper_pm(0.65, 0.1),
+        crossover: None,
     },
     Cell {
         scene: "paper-intact-cold",
@@ -82,6 +86,7 @@ pub const CELLS: [Cell; 4] = [
         broken_bonds: None,
         zeta_awc: paper_pm(0.55, 0.1),
         zeta_minmax: paper_pm(0.55, 0.02),
+        crossover: paper(100.0),
     },
     Cell {
         scene: "paper",
@@ -96,6 +101,7 @@ pub const CELLS: [Cell; 4] = [
         broken_bonds: paper(241.0),
         zeta_awc: paper_pm(0.60, 0.07),
         zeta_minmax: paper_pm(0.65, 0.1),
+        crossover: None,
     },
     Cell {
         scene: "paper-cold",
@@ -110,5 +116,6 @@ pub const CELLS: [Cell; 4] = [
         broken_bonds: paper(209.0),
         zeta_awc: paper_pm(0.55, 0.1),
         zeta_minmax: paper_pm(0.55, 0.02),
+        crossover: paper(100.0),
     },
 ];

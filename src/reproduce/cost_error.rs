@@ -17,6 +17,10 @@ pub const VARIANTS: [(Precision, Option<f64>); 4] = [
     (Precision::F32, Some(0.04)),
 ];
 
+/// The row of T* on the run's own lattice: the same number as T* on the
+/// paper lattice, scaled.
+const THIS_LATTICE: &str = "T* (this lattice)";
+
 /// The options of every variant, on the scale, seeds and cells of `base`.
 pub fn variants(base: &Options) -> Vec<Options> {
     VARIANTS
@@ -96,7 +100,9 @@ pub fn compare(measured: &[(Options, Vec<CellReport>)]) -> Vec<VariantRow> {
                     complete = false;
                     continue;
                 };
-                for ((quantity, a, _), (_, b, _)) in r.rows().into_iter().zip(v.rows()).take(9) {
+                for ((quantity, a, _), (_, b, _)) in
+                    r.rows().into_iter().zip(v.rows()).filter(|r| r.0 .0 != THIS_LATTICE)
+                {
                     if a.n_seeds == 0 || b.n_seeds == 0 {
                         complete &= a.n_seeds == 0;
                         continue;
@@ -169,7 +175,7 @@ pub fn markdown(scale: Scale, measured: &[(Options, Vec<CellReport>)], rows: &[V
         md.push_str("\n|---|---|");
         md.push_str(&"---|".repeat(rows.len() - 1));
         md.push('\n');
-        for (quantity, a, digits) in r.rows().into_iter().take(9) {
+        for (quantity, a, digits) in r.rows().into_iter().filter(|r| r.0 != THIS_LATTICE) {
             if a.n_seeds == 0 {
                 continue;
             }

@@ -75,6 +75,14 @@ pub fn markdown(scale: Scale, cells: &[CellReport], wall_seconds: f64) -> String
                 let _ = writeln!(md, "\nSeed {}: {note}.", r.seed);
             }
         }
+        let (surfaces, straight) = c.crossover_surfaces;
+        if surfaces > 0 {
+            let _ = writeln!(
+                md,
+                "\nCrossover length (`fracnet analyze`, the min-max broken-line fit): found on {} of {surfaces} surfaces; the other {straight} are self-affine over every window width up to a quarter of the profile.",
+                surfaces - straight
+            );
+        }
         if !c.cavity_dimension.is_empty() {
             let bins: Vec<String> = c
                 .cavity_dimension

@@ -75,6 +75,9 @@ pub struct RunResult {
     pub zeta_awc: Vec<f64>,
     /// Min-max exponents of the two surfaces.
     pub zeta_minmax: Vec<f64>,
+    /// Crossover lengths of the two surfaces (spacings; NaN where the
+    /// surface is self-affine over every width measured).
+    pub crossover: Vec<f64>,
     /// Mean cavity dimension by distance to the tip: (bin start, D, count).
     pub dimension_by_distance: Vec<(f64, f64, usize)>,
     /// Why the analysis gave no roughness, if it gave none.
@@ -120,6 +123,11 @@ pub struct CellReport {
     pub zeta_awc: Stat,
     /// Min-max exponent over seeds and both surfaces.
     pub zeta_minmax: Stat,
+    /// Crossover length over the surfaces that have one (spacings).
+    pub crossover: Stat,
+    /// Surfaces analysed for a crossover, and how many of them are self-affine
+    /// over every width measured (no crossover under a quarter of the profile).
+    pub crossover_surfaces: (usize, usize),
     /// Cavity dimension D (average mass) against distance to the crack tip,
     /// pooled over the runs' stages: (bin start in spacings, mean D, cavities).
     pub cavity_dimension: Vec<(f64, f64, usize)>,
@@ -173,6 +181,11 @@ impl CellReport {
             broken_bonds: Stat::of(&col("broken_bonds"), cell.broken_bonds),
             zeta_awc: Stat::of(&flat(|r| &r.zeta_awc), cell.zeta_awc),
             zeta_minmax: Stat::of(&flat(|r| &r.zeta_minmax), cell.zeta_minmax),
+            crossover: Stat::of(&flat(|r| &r.crossover), cell.crossover),
+            crossover_surfaces: (
+                flat(|r| &r.crossover).len(),
+                flat(|r| &r.crossover).iter().filter(|x| x.is_nan()).count(),
+            ),
             wall_seconds: col("wall_seconds").iter().filter(|x| x.is_finite()).sum(),
             cavity_dimension: pooled_dimension(&runs),
             runs,
@@ -180,7 +193,7 @@ impl CellReport {
     }
 
     /// The rows of Table 1 for this cell: (name, statistic, format precision).
-    pub fn rows(&self) -> [(&'static str, &Stat, usize); 10] {
+    pub fn rows(&self) -> [(&'static str, &Stat, usize); 11] {
         [
             ("T* (paper lattice)", &self.t_star_paper_lattice, 1),
             ("eps at sigma_max", &self.eps_at_sigma_max, 4),
@@ -191,6 +204,7 @@ impl CellReport {
             ("broken bonds", &self.broken_bonds, 0),
             ("zeta AWC", &self.zeta_awc, 2),
             ("zeta min-max", &self.zeta_minmax, 2),
+            ("crossover length", &self.crossover, 0),
             ("T* (this lattice)", &self.t_star, 1),
         ]
     }
@@ -218,6 +232,7 @@ pub fn read_run(
         summary,
         zeta_awc: zetas(|r| r.awc.zeta),
         zeta_minmax: zetas(|r| r.minmax.zeta),
+        crossover: zetas(|r| r.crossover.as_ref().and_then(|c| c.length).unwrap_or(f64::NAN)),
         dimension_by_distance: analysis.map(|a| a.dimension_by_distance.clone()).unwrap_or_default(),
         analysis_note: analysis.and_then(|a| a.profile_note.clone()),
     })
