@@ -84,7 +84,24 @@ fn a_tiny_reproduction_writes_every_row_number_and_figure() {
             cell["scene"]
         );
         assert!(cell["sigma_max"]["mean"].as_f64().unwrap() > 0.0);
+        // Figs. 9-10 wherever seed 1 has a cavity followed over stages.
+        let seed1 = &cell["runs"][0];
+        let stages = seed1["tracked_cavity"].as_array().unwrap();
+        let scene = cell["scene"].as_str().unwrap();
+        for fig in ["fig9_cavity", "fig10_cavity_mass"] {
+            let p = out.join(format!("{fig}-{scene}.png"));
+            assert_eq!(p.is_file(), !stages.is_empty(), "{}", p.display());
+            if p.is_file() {
+                let (w, h) = png_size(&p);
+                assert!(w >= 800 && h >= 500, "{fig}: {w} x {h}");
+            }
+        }
+        for st in stages {
+            assert_eq!(st["id"], stages[0]["id"], "one cavity across the stages");
+        }
     }
+    // The tiny intact cold lattice has such a cavity: the figures are not skipped everywhere.
+    assert!(out.join("fig9_cavity-paper-intact-cold.png").is_file());
     for fig in [
         "fig2_stress_strain.png",
         "fig5_broken_bonds.png",

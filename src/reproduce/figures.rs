@@ -3,7 +3,15 @@
 use super::*;
 
 /// The figures a report writes, with what each shows.
-pub const FIGURES: [(&str, &str); 7] = [
+pub const FIGURES: [(&str, &str); 9] = [
+    (
+        "fig9_cavity-CELL.png",
+        "the cavity of seed 1 followed over the most saved stages, its contour at the first, middle and last of them, with its distance to the crack tip and D (Fig. 9)",
+    ),
+    (
+        "fig10_cavity_mass-CELL.png",
+        "average mass M(r) of that cavity's contour at the three stages, with the fits whose slope is D (Fig. 10)",
+    ),
     ("fig10_cavity_dimension.png", "cavity dimension D against distance to the crack tip, all stages of all seeds, with the paper's 1.5 and 1.35 (Fig. 10)"),
     ("fig3_damage-CELL.png", "damage maps of seed 1 where a quarter, a half and three quarters of its bonds had broken: intact bonds grey, broken red, porosity white (Figs. 3-4)"),
     (
@@ -62,6 +70,72 @@ pub fn damage_panels(run: &Path, rows: &[crate::measure::Row]) -> Result<Option<
     Ok(img)
 }
 
+/// Figs. 9 and 10 of `scene` from its tracked cavity (nothing when there is none).
+fn cavity_figures(out: &Path, scene: &str, cavity: &[CavityStage]) -> Result<()> {
+    use crate::plot::{write_png, Figure, Mark, Series};
+    let Some(first) = cavity.first() else {
+        return Ok(());
+    };
+    let label = |c: &CavityStage| {
+        format!(
+            "stage {} (eps {:.4}): {} triangles, {:.0} from the tip, D = {}",
+            c.stage,
+            c.strain,
+            c.size,
+            c.distance_to_tip,
+            c.dimension.map_or("-".into(), |d| format!("{d:.2}"))
+        )
+    };
+    let contours: Vec<Series> = cavity
+        .iter()
+        .map(|c| Series {
+            label: label(c),
+            // Dots: a contour of several loops (a cavity with islands) is not one polyline.
+            points: c.contour.iter().map(|p| (p[0], p[1])).collect(),
+            mark: Mark::Points,
+        })
+        .collect();
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for p in cavity.iter().flat_map(|c| &c.contour) {
+        for k in 0..2 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    // The picture's shape follows the cavity's, within limits, so that it is not squashed.
+    let aspect = ((hi[1] - lo[1]) / (hi[0] - lo[0]).max(1e-9)).clamp(0.4, 1.5);
+    write_png(
+        &Figure {
+            title: format!("{scene}, seed 1: cavity {} at three stages", first.id),
+            x_label: "x (lattice spacings)".into(),
+            y_label: "y (lattice spacings)".into(),
+            log_axes: false,
+            series: contours,
+        },
+        &out.join(format!("fig9_cavity-{scene}.png")),
+        1000,
+        (300.0 + 700.0 * aspect) as u32,
+    )?;
+    let mut mass = Vec::new();
+    for c in cavity {
+        if let Ok(m) = crate::analysis::mass::estimate(&c.contour, None, None) {
+            mass.extend(m.fit.plot_series(&format!("stage {} (eps {:.4})", c.stage, c.strain)));
+        }
+    }
+    write_png(
+        &Figure {
+            title: format!("{scene}, seed 1: average mass of cavity {}'s contour", first.id),
+            x_label: "r (lattice spacings)".into(),
+            y_label: "M(r), contour points within r".into(),
+            log_axes: true,
+            series: mass,
+        },
+        &out.join(format!("fig10_cavity_mass-{scene}.png")),
+        1000,
+        640,
+    )
+}
+
 /// Writes the figures of [`FIGURES`] into `out` from the first run of each cell.
 pub fn write_figures(out: &Path, cells: &[CellReport]) -> Result<()> {
     use crate::plot::{write_png, Figure, Mark, Series};
@@ -89,6 +163,7 @@ pub fn write_figures(out: &Path, cells: &[CellReport]) -> Result<()> {
             let p = out.join(format!("fig3_damage-{}.png", c.scene));
             img.write_png(&p)?;
         }
+        cavity_figures(out, c.scene, &run.tracked_cavity)?;
         for (from, to) in [
             ("profiles.png", "fig6_profiles"),
             ("awc.png", "fig7_awc"),

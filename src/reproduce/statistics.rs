@@ -82,6 +82,63 @@ pub struct RunResult {
     pub dimension_by_distance: Vec<(f64, f64, usize)>,
     /// Why the analysis gave no roughness, if it gave none.
     pub analysis_note: Option<String>,
+    /// The cavity followed longest across the saved stages, at three of them (Fig. 9).
+    pub tracked_cavity: Vec<CavityStage>,
+}
+
+/// One cavity at one stage, for the paper's Figs. 9-10.
+#[derive(Clone, Debug, Serialize)]
+pub struct CavityStage {
+    /// Its id (the same at every stage).
+    pub id: usize,
+    /// The stage.
+    pub stage: usize,
+    /// Strain of the stage.
+    pub strain: f64,
+    /// Triangles.
+    pub size: usize,
+    /// Distance from its centroid to the crack tip (spacings).
+    pub distance_to_tip: f64,
+    /// Average-mass dimension of its contour.
+    pub dimension: Option<f64>,
+    /// The contour (current positions).
+    #[serde(skip)]
+    pub contour: Vec<[f64; 2]>,
+}
+
+/// The cavity (not the crack) seen at the most stages, the largest at its
+/// last one among equals, at its first, middle and last stage (fewer when
+/// it is seen at fewer); empty when no cavity is seen twice.
+pub fn tracked_cavity(a: &crate::analysis::run_analysis::RunAnalysis) -> Vec<CavityStage> {
+    let mut seen: std::collections::BTreeMap<usize, Vec<CavityStage>> = Default::default();
+    for s in &a.stages {
+        for c in s.cavities.iter().filter(|c| !c.is_crack && c.dimension.is_some()) {
+            seen.entry(c.id).or_default().push(CavityStage {
+                id: c.id,
+                stage: s.stage,
+                strain: s.strain,
+                size: c.size,
+                distance_to_tip: c.distance_to_tip,
+                dimension: c.dimension,
+                contour: c.contour.clone(),
+            });
+        }
+    }
+    let Some(mut best) = seen
+        .into_values()
+        .filter(|v| v.len() >= 2)
+        .max_by_key(|v| (v.len(), v.last().map_or(0, |c| c.size)))
+    else {
+        return Vec::new();
+    };
+    let n = best.len();
+    let keep = [0, n / 2, n - 1];
+    let mut k = 0;
+    best.retain(|_| {
+        k += 1;
+        keep.contains(&(k - 1))
+    });
+    best
 }
 
 impl RunResult {
@@ -235,5 +292,6 @@ pub fn read_run(
         crossover: zetas(|r| r.crossover.as_ref().and_then(|c| c.length).unwrap_or(f64::NAN)),
         dimension_by_distance: analysis.map(|a| a.dimension_by_distance.clone()).unwrap_or_default(),
         analysis_note: analysis.and_then(|a| a.profile_note.clone()),
+        tracked_cavity: analysis.map(tracked_cavity).unwrap_or_default(),
     })
 }
