@@ -59,6 +59,8 @@ pub(super) unsafe trait Lanes: Real {
     unsafe fn cmp_gt(m: u32, a: Self::V, b: Self::V) -> u32;
     /// Lanes of `m` whose byte `p[lane]` is not zero.
     unsafe fn nonzero_bytes(m: u32, p: *const u8) -> u32;
+    /// `acc` plus the lanes of `v` widened to f64, lane j of `v` on lane j mod 8 of `acc`.
+    unsafe fn add_wide(acc: __m512d, v: Self::V) -> __m512d;
 }
 
 /// Eight f64 lanes.
@@ -155,6 +157,10 @@ unsafe impl Lanes for f64 {
         let bytes = _mm_maskz_loadu_epi8(m as __mmask16, p as *const i8);
         _mm_mask_test_epi8_mask(m as __mmask16, bytes, bytes) as u32
     }
+    #[inline(always)]
+    unsafe fn add_wide(acc: __m512d, v: F64x8) -> __m512d {
+        _mm512_add_pd(acc, v.0)
+    }
 }
 
 // SAFETY: every method is an AVX-512 F/BW/VL instruction on its arguments.
@@ -205,6 +211,13 @@ unsafe impl Lanes for f32 {
     unsafe fn nonzero_bytes(m: u32, p: *const u8) -> u32 {
         let bytes = _mm_maskz_loadu_epi8(m as __mmask16, p as *const i8);
         _mm_mask_test_epi8_mask(m as __mmask16, bytes, bytes) as u32
+    }
+    #[inline(always)]
+    unsafe fn add_wide(acc: __m512d, v: F32x16) -> __m512d {
+        let lo = _mm512_cvtps_pd(_mm512_castps512_ps256(v.0));
+        let hi = _mm512_cvtps_pd(_mm256_castpd_ps(_mm512_extractf64x4_pd::<1>(_mm512_castps_pd(v.0))));
+        // Lanes 0..8 then 8..16: row k lands on lane k mod 8 in the order of the rows.
+        _mm512_add_pd(_mm512_add_pd(acc, lo), hi)
     }
 }
 
@@ -424,39 +437,73 @@ unsafe fn cross_register<L: Lanes, const MIXED: bool, const FUSE: bool, const TO
 }
 
 /// Kick and drift (see [`leapfrog`](super::leapfrog)): `v += kick (f - g v)`,
-/// then `u += dt v`, no fused multiply-add.
+/// then `u += dt v`, no fused multiply-add; with `sample = Some(dt / 2)`, the
+/// sum of the full-step |v + dt/2 (f - g v)|^2 of the rows, each square
+/// widened to f64 and summed on eight f64 lanes (row k on lane k mod 8, as
+/// in the portable path), then pairwise.
 ///
 /// # Safety
 /// The CPU has AVX-512 F, BW and VL.
 #[target_feature(enable = "avx512f,avx512bw,avx512vl")]
-pub(super) unsafe fn kick_drift<L: Lanes>(mut r: Rows<L>, g: L, kick: L, dt: L) {
+pub(super) unsafe fn kick_drift<L: Lanes>(mut r: Rows<L>, g: L, kick: L, dt: L, sample: Option<L>) -> f64 {
     let n = r.ux.len();
     assert!([r.uy.len(), r.vx.len(), r.vy.len(), r.fx.len(), r.fy.len()]
         .iter()
         .all(|&l| l == n));
-    let (g, kick, dt) = (L::splat(g), L::splat(kick), L::splat(dt));
+    let c = [L::splat(g), L::splat(kick), L::splat(dt)];
     // Lanes stay below n, in bounds of every slice by the assert.
     let mut k = 0;
-    while k + L::N <= n {
-        kick_drift_register::<L>(&mut r, k, L::ALL, [g, kick, dt]);
-        k += L::N;
-    }
-    if k < n {
-        kick_drift_register::<L>(&mut r, k, lanes::<L>(n, k), [g, kick, dt]);
+    match sample {
+        None => {
+            while k + L::N <= n {
+                kick_drift_register::<L, false>(&mut r, k, L::ALL, c, c[0]);
+                k += L::N;
+            }
+            if k < n {
+                kick_drift_register::<L, false>(&mut r, k, lanes::<L>(n, k), c, c[0]);
+            }
+            0.0
+        }
+        Some(h) => {
+            let (h, mut acc) = (L::splat(h), _mm512_setzero_pd());
+            while k + L::N <= n {
+                acc = L::add_wide(acc, kick_drift_register::<L, true>(&mut r, k, L::ALL, c, h));
+                k += L::N;
+            }
+            if k < n {
+                acc = L::add_wide(acc, kick_drift_register::<L, true>(&mut r, k, lanes::<L>(n, k), c, h));
+            }
+            let mut a = [0.0f64; 8];
+            _mm512_storeu_pd(a.as_mut_ptr(), acc);
+            super::portable::lane_sum(&a)
+        }
     }
 }
 
-/// One register of [`kick_drift`]: rows from `k` on (lanes `m`).
+/// One register of [`kick_drift`]: rows from `k` on (lanes `m`); with
+/// `SAMPLE`, the full-step |v|^2 of its lanes (0 on masked lanes).
 ///
 /// # Safety
 /// AVX-512 F; the lanes in bounds.
 #[inline(always)]
-unsafe fn kick_drift_register<L: Lanes>(r: &mut Rows<L>, k: usize, m: u32, [g, kick, dt]: [L::V; 3]) {
+unsafe fn kick_drift_register<L: Lanes, const SAMPLE: bool>(
+    r: &mut Rows<L>,
+    k: usize,
+    m: u32,
+    [g, kick, dt]: [L::V; 3],
+    half: L::V,
+) -> L::V {
+    let mut w2 = L::splat(L::ZERO);
     for (u, v, f) in [(&mut *r.ux, &mut *r.vx, r.fx), (&mut *r.uy, &mut *r.vy, r.fy)] {
         let (pu, pv) = (u.as_mut_ptr().add(k), v.as_mut_ptr().add(k));
-        let vk = L::loadu(m, pv);
-        let nv = kicked(vk, L::loadu(m, f.as_ptr().add(k)), g, kick);
+        let (vk, fk) = (L::loadu(m, pv), L::loadu(m, f.as_ptr().add(k)));
+        if SAMPLE {
+            let w = kicked(vk, fk, g, half);
+            w2 = w2 + w * w;
+        }
+        let nv = kicked(vk, fk, g, kick);
         L::storeu(m, pv, nv);
         L::storeu(m, pu, L::loadu(m, pu) + dt * nv);
     }
+    w2
 }

@@ -162,12 +162,6 @@ impl<T: Real> Worker<T> {
         let mut v2 = 0.0;
         for &(lo, hi, g) in bands.iter().filter(|b| b.1 > b.0) {
             let gt = T::of(g);
-            if ctx.want_sample {
-                for k in lo..hi {
-                    let (wx, wy) = (kicked(vx[k], fx[k], gt, half_dt), kicked(vy[k], fy[k], gt, half_dt));
-                    v2 += (wx * wx + wy * wy).wide();
-                }
-            }
             if g != 0.0 {
                 // Power of the damping force -g v(t - dt/2) on the mean velocity.
                 for k in lo..hi {
@@ -179,7 +173,7 @@ impl<T: Real> Worker<T> {
                     flows.damping += kick * g * (ox * mx + oy * my);
                 }
             }
-            T::kick_drift(
+            v2 += T::kick_drift(
                 ctx.t.simd,
                 leapfrog::Rows {
                     ux: &mut ux[lo..hi],
@@ -192,6 +186,7 @@ impl<T: Real> Worker<T> {
                 gt,
                 T::of(kick),
                 T::of(dt),
+                ctx.want_sample.then_some(half_dt),
             );
         }
         sample.kinetic_energy = v2;

@@ -42,9 +42,7 @@
 // private to this module (a sealed trait).
 #![allow(private_bounds)]
 
-use super::{
-    kicked, mean_velocity, Advance, Dynamics, EnergyFlows, Kernel, Precision, Sample, SimdPath, State, StepReport,
-};
+use super::{mean_velocity, Advance, Dynamics, EnergyFlows, Kernel, Precision, Sample, SimdPath, State, StepReport};
 use crate::breaking::{self, BreakRule, Candidate};
 use crate::lattice::triangular::DIRECTIONS;
 use crate::lattice::{role, BondState, Network, Triangular};

@@ -208,14 +208,99 @@ fn bond_f32(b: &Block<f32>, k: usize, out: &mut Vec<Candidate>) -> (f32, f32) {
 }
 
 /// Kick and drift of `r` with damping `g` in any float type, in a plain
-/// loop (the compiler vectorises it).
-pub(super) fn kick_drift<T: Real>(r: Rows<T>, g: T, kick: T, dt: T) {
+/// loop (the compiler vectorises it); with `sample = Some(dt / 2)` the sum
+/// of the full-step |v(t)|^2 = |v + dt/2 (f - g v)|^2 of the rows (see
+/// [`V2_LANES`]).
+pub(super) fn kick_drift<T: Real>(r: Rows<T>, g: T, kick: T, dt: T, sample: Option<T>) -> f64 {
+    let mut acc = [0.0f64; V2_LANES];
     for k in 0..r.ux.len() {
+        if let Some(h) = sample {
+            let (wx, wy) = (kicked(r.vx[k], r.fx[k], g, h), kicked(r.vy[k], r.fy[k], g, h));
+            acc[k % V2_LANES] += (wx * wx + wy * wy).wide();
+        }
         let nvx = kicked(r.vx[k], r.fx[k], g, kick);
         let nvy = kicked(r.vy[k], r.fy[k], g, kick);
         r.vx[k] = nvx;
         r.vy[k] = nvy;
         r.ux[k] += dt * nvx;
         r.uy[k] += dt * nvy;
+    }
+    lane_sum(&acc)
+}
+
+/// Accumulators of the full-step v^2 sum: row k goes to lane k mod 8, in
+/// order, so that the sum is not one chain of dependent additions (a
+/// latency of 4 cycles per atom, which made a sampled step cost twice a plain
+/// one) and its order is fixed by the column alone (the same for any thread
+/// count and tile). The AVX-512 path sums the same way, eight f64 lanes.
+pub(super) const V2_LANES: usize = 8;
+
+/// The lanes added pairwise: ((0 + 1) + (2 + 3)) + ((4 + 5) + (6 + 7)).
+pub(super) fn lane_sum(a: &[f64; V2_LANES]) -> f64 {
+    ((a[0] + a[1]) + (a[2] + a[3])) + ((a[4] + a[5]) + (a[6] + a[7]))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::real::Real;
+    use super::*;
+    use crate::integrate::SimdPath;
+
+    /// 37 rows of made-up state (not a multiple of 8 or 16: masked tails).
+    fn rows<T: Real>() -> [Vec<T>; 6] {
+        std::array::from_fn(|a| {
+            (0..37)
+                .map(|k| T::of(((k * 7 + a * 13) % 11) as f64 * 0.173 - 0.8))
+                .collect()
+        })
+    }
+
+    fn run<T: Real>(simd: SimdPath, sample: Option<T>) -> ([Vec<T>; 6], f64) {
+        let mut s = rows::<T>();
+        let [ux, uy, vx, vy, fx, fy] = &mut s;
+        let v2 = T::kick_drift(
+            simd,
+            Rows { ux, uy, vx, vy, fx, fy },
+            T::of(0.3),
+            T::of(0.01),
+            T::of(0.01),
+            sample,
+        );
+        (s, v2)
+    }
+
+    fn same_on_both_paths<T: Real + std::fmt::Debug>() {
+        let half = Some(T::of(0.005));
+        // The sum by hand, lane k mod 8 in row order, then pairwise.
+        let s = rows::<T>();
+        let mut acc = [0.0; V2_LANES];
+        for k in 0..37 {
+            let (wx, wy) = (
+                kicked(s[2][k], s[4][k], T::of(0.3), T::of(0.005)),
+                kicked(s[3][k], s[5][k], T::of(0.3), T::of(0.005)),
+            );
+            acc[k % V2_LANES] += (wx * wx + wy * wy).wide();
+        }
+        let portable = run::<T>(SimdPath::PORTABLE, half);
+        assert_eq!(portable.1, lane_sum(&acc));
+        // Sampling leaves the step alone.
+        assert_eq!(run::<T>(SimdPath::PORTABLE, None).0, portable.0);
+        if SimdPath::detect().avx512() {
+            let wide = run::<T>(SimdPath::detect(), half);
+            assert_eq!(wide.1, portable.1, "the AVX-512 sum is the portable one to the bit");
+            assert_eq!(wide.0, portable.0);
+        } else {
+            eprintln!("note: this CPU has no AVX-512; only the portable path was checked");
+        }
+    }
+
+    #[test]
+    fn the_full_step_v2_sum_is_the_same_on_every_path_f64() {
+        same_on_both_paths::<f64>();
+    }
+
+    #[test]
+    fn the_full_step_v2_sum_is_the_same_on_every_path_f32() {
+        same_on_both_paths::<f32>();
     }
 }

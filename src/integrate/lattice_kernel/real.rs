@@ -59,8 +59,10 @@ pub(super) trait Real:
         scratch: Forces<Self>,
         out: &mut Vec<Candidate>,
     );
-    /// Kick and drift on path `simd` (see [`leapfrog`](super::leapfrog)).
-    fn kick_drift(simd: SimdPath, r: Rows<Self>, g: Self, kick: Self, dt: Self);
+    /// Kick and drift on path `simd` (see [`leapfrog`](super::leapfrog));
+    /// with `sample = Some(dt / 2)`, also the sum over rows of the full-step
+    /// |v(t)|^2 (0 without).
+    fn kick_drift(simd: SimdPath, r: Rows<Self>, g: Self, kick: Self, dt: Self, sample: Option<Self>) -> f64;
     /// Copies the state into the kernel's arrays `buf` (nothing for f64).
     fn load(s: [&[f64]; 4], buf: &mut [Vec<Self>; 4]);
     /// The arrays the kernel works on: the state's (f64) or `buf`.
@@ -107,12 +109,12 @@ impl Real for f64 {
             _ => portable::cross_f64::<MIXED>(b, fi, fj, scratch, out),
         }
     }
-    fn kick_drift(simd: SimdPath, r: Rows<Self>, g: Self, kick: Self, dt: Self) {
+    fn kick_drift(simd: SimdPath, r: Rows<Self>, g: Self, kick: Self, dt: Self, sample: Option<Self>) -> f64 {
         match simd.avx512() {
             // SAFETY: as for `chain`.
             #[cfg(target_arch = "x86_64")]
-            true => unsafe { super::avx512::kick_drift::<Self>(r, g, kick, dt) },
-            _ => portable::kick_drift(r, g, kick, dt),
+            true => unsafe { super::avx512::kick_drift::<Self>(r, g, kick, dt, sample) },
+            _ => portable::kick_drift(r, g, kick, dt, sample),
         }
     }
     fn load(_: [&[f64]; 4], _: &mut [Vec<Self>; 4]) {}
@@ -160,12 +162,12 @@ impl Real for f32 {
             _ => portable::cross_f32(b, fi, fj, out),
         }
     }
-    fn kick_drift(simd: SimdPath, r: Rows<Self>, g: Self, kick: Self, dt: Self) {
+    fn kick_drift(simd: SimdPath, r: Rows<Self>, g: Self, kick: Self, dt: Self, sample: Option<Self>) -> f64 {
         match simd.avx512() {
             // SAFETY: as for `chain`.
             #[cfg(target_arch = "x86_64")]
-            true => unsafe { super::avx512::kick_drift::<Self>(r, g, kick, dt) },
-            _ => portable::kick_drift(r, g, kick, dt),
+            true => unsafe { super::avx512::kick_drift::<Self>(r, g, kick, dt, sample) },
+            _ => portable::kick_drift(r, g, kick, dt, sample),
         }
     }
     fn load(s: [&[f64]; 4], buf: &mut [Vec<Self>; 4]) {
