@@ -71,6 +71,10 @@ pub struct VariantRow {
     pub wall_seconds: f64,
     /// The reference's wall clock over this one's.
     pub speedup: f64,
+    /// MD steps of its finished runs, summed.
+    pub md_steps: f64,
+    /// The reference's MD steps over this one's (what dt saves, free of the machine's noise).
+    pub step_ratio: f64,
     /// Its numbers against the reference's.
     pub shifts: Vec<Shift>,
     /// The largest |shift| over the numbers of cells with two seeds or more.
@@ -90,6 +94,8 @@ pub fn compare(measured: &[(Options, Vec<CellReport>)]) -> Vec<VariantRow> {
         return Vec::new();
     };
     let ref_wall: f64 = reference.iter().map(|c| c.wall_seconds).sum();
+    let steps = |cells: &[CellReport]| -> f64 { cells.iter().map(|c| c.md_steps()).sum() };
+    let ref_steps = steps(reference);
     measured
         .iter()
         .map(|(opts, cells)| {
@@ -115,14 +121,14 @@ pub fn compare(measured: &[(Options, Vec<CellReport>)]) -> Vec<VariantRow> {
                         reference: a.mean,
                         spread: sd,
                         value: b.mean,
-                        shift: if sd > 0.0 {
+                        shift: if a.n_seeds < 2 {
+                            f64::NAN
+                        } else if sd > 0.0 {
                             d / sd
                         } else if d == 0.0 {
                             0.0
-                        } else if a.n_seeds >= 2 {
-                            d.signum() * f64::INFINITY
                         } else {
-                            f64::NAN
+                            d.signum() * f64::INFINITY
                         },
                         relative: d / a.mean.abs(),
                     });
@@ -140,6 +146,8 @@ pub fn compare(measured: &[(Options, Vec<CellReport>)]) -> Vec<VariantRow> {
                 dt: opts.dt.unwrap_or(0.01),
                 wall_seconds: wall,
                 speedup: ref_wall / wall,
+                md_steps: steps(cells),
+                step_ratio: ref_steps / steps(cells),
                 worst_shift: worst,
                 below_spread: complete && worst < 1.0,
                 shifts,
@@ -200,11 +208,13 @@ pub fn markdown(scale: Scale, measured: &[(Options, Vec<CellReport>)], rows: &[V
         }
         md.push('\n');
     }
-    md.push_str("## Summary\n\n| variant | wall clock (s) | speed-up | worst shift (spreads) | below the spread |\n|---|---|---|---|---|\n");
+    md.push_str("## Summary\n\n| variant | MD steps | fewer steps | wall clock (s) | speed-up | worst shift (spreads) | below the spread |\n|---|---|---|---|---|---|---|\n");
     for row in rows {
         md.push_str(&format!(
-            "| {} | {:.0} | {:.2} | {:.2} | {} |\n",
+            "| {} | {:.3e} | {:.2}x | {:.0} | {:.2}x | {:.2} | {} |\n",
             row.name,
+            row.md_steps,
+            row.step_ratio,
             row.wall_seconds,
             row.speedup,
             row.worst_shift,

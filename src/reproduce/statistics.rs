@@ -249,6 +249,15 @@ impl CellReport {
         }
     }
 
+    /// MD steps of its runs, summed.
+    pub fn md_steps(&self) -> f64 {
+        self.runs
+            .iter()
+            .map(|r| r.number("md_steps"))
+            .filter(|x| x.is_finite())
+            .sum()
+    }
+
     /// The rows of Table 1 for this cell: (name, statistic, format precision).
     pub fn rows(&self) -> [(&'static str, &Stat, usize); 11] {
         [
