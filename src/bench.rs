@@ -278,6 +278,69 @@ pub fn time_config(name: &str, cfg: &Config, steps: Option<u64>, repeats: usize)
     })
 }
 
+/// Where the time of the time-tiled lattice kernel goes on lattice `name`:
+/// f64 and f32, on one thread and on every core, tiles of the default depth;
+/// `steps` MD steps (default: about 2 s of work) after one strain step.
+pub fn phases(name: &str, steps: Option<u64>) -> Result<Vec<(BenchRow, crate::integrate::PhaseTimes)>> {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let mut out = Vec::new();
+    for precision in [Precision::F64, Precision::F32] {
+        for threads in if cores > 1 { vec![1, cores] } else { vec![1] } {
+            let mut cfg = lattice_config(name)?;
+            cfg.dynamics.kernel = KernelChoice::Lattice;
+            cfg.dynamics.threads = threads;
+            cfg.dynamics.precision = precision;
+            cfg.dynamics.time_tile = crate::integrate::lattice_kernel::DEFAULT_DEPTH;
+            let mut row = time_config(name, &cfg, Some(64), 1)?;
+            let mut sim = Simulation::new(&cfg)?;
+            sim.strain_step()?;
+            let n = steps.unwrap_or_else(|| ((2.0 / (row.ms_per_step * 1e-3)) as u64).clamp(64, 1_000_000));
+            sim.time_phases(true);
+            let t = Instant::now();
+            sim.advance_plain(n);
+            let wall = t.elapsed().as_secs_f64();
+            let Some(ph) = sim.phase_times() else {
+                continue;
+            };
+            row.steps = n;
+            row.ms_per_step = wall * 1e3 / n as f64;
+            row.floor_ratio = row.floor_ms.map(|f| row.ms_per_step / f);
+            out.push((row, ph));
+        }
+    }
+    Ok(out)
+}
+
+/// The table of [`phases`]: per row, each phase's share of the wall clock
+/// and each thread's work and wait.
+pub fn phase_table(rows: &[(BenchRow, crate::integrate::PhaseTimes)]) -> String {
+    let mut s = String::from(
+        "prec  threads   steps  ms/step   setup  parallel  serial   per thread: work / wait (share of the parallel part)\n",
+    );
+    for (r, p) in rows {
+        let total = p.setup + p.parallel + p.serial;
+        let pct = |x: f64| format!("{:>5.1}%", 100.0 * x / total);
+        let threads: Vec<String> = p
+            .work
+            .iter()
+            .zip(&p.wait)
+            .map(|(w, q)| format!("{:.1}% / {:.1}%", 100.0 * w / p.parallel, 100.0 * q / p.parallel))
+            .collect();
+        s.push_str(&format!(
+            "{:<5} {:>7} {:>7} {:>8.3}  {}  {}  {}   {}\n",
+            r.precision,
+            r.threads,
+            r.steps,
+            r.ms_per_step,
+            pct(p.setup),
+            pct(p.parallel),
+            pct(p.serial),
+            threads.join(", ")
+        ));
+    }
+    s
+}
+
 /// Lattices of 8 k to 3.3 M atoms (the paper's aspect, c = 0.3, notched)
 /// for the size sweep: (nx, ny).
 pub const SWEEP_SIZES: [(usize, usize); 5] = [(200, 41), (448, 91), (1024, 201), (2048, 401), (4096, 801)];

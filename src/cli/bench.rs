@@ -36,6 +36,10 @@ pub struct BenchArgs {
     /// Instead: one thread against every core in turns (1, 2, 1, 2, ...), this many pairs, on `--lattice`.
     #[arg(long, value_name = "PAIRS")]
     pub interleave: Option<usize>,
+    /// Instead: where the time-tiled kernel's time goes (set-up, threads, serial part; each thread's work and
+    /// wait), f64 and f32, one thread and every core, on `--lattice`.
+    #[arg(long, conflicts_with_all = ["interleave", "sizes"])]
+    pub phases: bool,
 }
 
 /// How the floors of the table are counted.
@@ -78,6 +82,25 @@ pub fn run(args: BenchArgs) -> Result<ExitCode> {
         } else {
             print!("{}", bench::table(&rows));
             println!("{}", floor_note());
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
+    if args.phases {
+        let mut all = Vec::new();
+        for l in &lattices {
+            all.extend(bench::phases(l, args.steps)?);
+        }
+        if args.json {
+            let rows: Vec<_> = all
+                .iter()
+                .map(|(r, p)| serde_json::json!({ "row": r, "phases": p }))
+                .collect();
+            println!(
+                "{}",
+                serde_json::to_string_pretty(&serde_json::json!({ "phases": rows }))?
+            );
+        } else {
+            print!("{}", bench::phase_table(&all));
         }
         return Ok(ExitCode::SUCCESS);
     }

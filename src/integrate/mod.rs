@@ -27,6 +27,24 @@ pub mod simd;
 
 pub use simd::{Simd, SimdPath};
 
+/// Where the time of a kernel's time tiles went (see
+/// [`Kernel::time_phases`]; `fracnet bench --phases`). Seconds.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
+pub struct PhaseTimes {
+    /// Tiles timed.
+    pub tiles: u64,
+    /// Before the threads start: the tables copied for each thread, work space cleared.
+    pub setup: f64,
+    /// The threads' part, from their start to the last one's end.
+    pub parallel: f64,
+    /// After it: the bonds each step broke applied to the network, the reports summed.
+    pub serial: f64,
+    /// Per thread (the first is the calling one): time in its columns.
+    pub work: Vec<f64>,
+    /// Per thread: time spent waiting for the thread before it.
+    pub wait: Vec<f64>,
+}
+
 use crate::bond::Harmonic;
 use crate::breaking::BreakRule;
 use crate::lattice::{role, BondState, Network};
@@ -301,6 +319,16 @@ pub trait Kernel: Send {
     /// Steps [`Kernel::advance`] does per sweep of memory under `d`.
     fn time_tile(&self, _d: &Dynamics) -> usize {
         1
+    }
+
+    /// Starts (`true`, from zero) or stops timing the phases of the steps
+    /// (kernels that run time tiles; a no-op elsewhere).
+    fn time_phases(&mut self, _on: bool) {}
+
+    /// The phase times since [`Kernel::time_phases`] started them, if it did
+    /// and the kernel ran time tiles.
+    fn phase_times(&self) -> Option<PhaseTimes> {
+        None
     }
 
     /// Runs the breaking check of the current positions if the kernel has

@@ -160,6 +160,16 @@ impl Simulation {
         self.kernel.time_tile(&self.dynamics)
     }
 
+    /// Starts (from zero) or stops timing the kernel's phases (see [`crate::integrate::PhaseTimes`]).
+    pub fn time_phases(&mut self, on: bool) {
+        self.kernel.time_phases(on);
+    }
+
+    /// The kernel's phase times since [`Self::time_phases`], if it ran time tiles.
+    pub fn phase_times(&self) -> Option<crate::integrate::PhaseTimes> {
+        self.kernel.phase_times()
+    }
+
     /// Threads the kernel runs on.
     pub fn kernel_threads(&self) -> usize {
         self.kernel.threads()

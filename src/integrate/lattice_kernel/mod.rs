@@ -116,6 +116,8 @@ pub struct Lattice<T: Real> {
     level_sample: Vec<Vec<ColumnStep>>,
     /// Copies of the tables for the threads of a tile after the first.
     group_tables: Vec<Tables>,
+    /// Phase times of the tiles, while timed.
+    phases: Option<crate::integrate::PhaseTimes>,
 }
 
 /// What one column's step measured: its sample (when asked for) and the
@@ -287,6 +289,7 @@ impl<T: Real> Lattice<T> {
             levels: Vec::new(),
             level_sample: Vec::new(),
             group_tables: Vec::new(),
+            phases: None,
         };
         k.sync_bonds(net);
         Some(k)
@@ -400,6 +403,14 @@ impl<T: Real> Kernel for Lattice<T> {
 
     fn name(&self) -> &'static str {
         "lattice"
+    }
+
+    fn time_phases(&mut self, on: bool) {
+        self.phases = on.then(Default::default);
+    }
+
+    fn phase_times(&self) -> Option<crate::integrate::PhaseTimes> {
+        self.phases.clone().filter(|p| p.tiles > 0)
     }
 
     fn simd(&self) -> SimdPath {

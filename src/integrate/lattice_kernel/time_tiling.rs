@@ -30,8 +30,9 @@ use super::{apply_breaks, fuses_check, report, Cols, ColumnStep, Lattice, Tables
 use crate::breaking::BreakRule;
 use crate::integrate::{Dynamics, StepReport};
 use crate::lattice::Network;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 use std::sync::Mutex;
+use std::time::Instant;
 
 /// One step of a tile.
 #[derive(Clone, Copy, Debug)]
@@ -51,6 +52,9 @@ struct Link {
     breaks: Mutex<Vec<u32>>,
     /// Length of `breaks`, readable without the lock.
     count: AtomicUsize,
+    /// Nanoseconds its group worked and waited (when timed).
+    work_ns: AtomicU64,
+    wait_ns: AtomicU64,
 }
 
 /// The state arrays, shared by the groups of a tile. Each group touches only
@@ -110,6 +114,8 @@ struct Group<'a, T> {
     /// The link of the group before it, and its own.
     before: Option<&'a Link>,
     mine: &'a Link,
+    /// Whether to time its work and waits (into `mine`).
+    timed: bool,
 }
 
 /// Marks a group's link as abandoned if the group unwinds, so that the
@@ -130,12 +136,16 @@ impl<T: Real> Group<'_, T> {
         let (nx, n) = (s.nx, self.plans.len());
         let mut seen = 0;
         let mut found = vec![0; n];
+        let start = self.timed.then(Instant::now);
+        let mut waited = 0u64;
         for p in 0..nx + n - 1 {
             if let Some(before) = self.before {
                 // Our first step moves column p: the group before must have
                 // finished p and p + 1 (it reads p + 1 while it moves p).
                 let need = (p + 2).min(nx);
                 let mut spins = 0u32;
+                // The clock is read only when there is a wait to time.
+                let wait_start = (self.timed && before.done.load(Ordering::Acquire) < need).then(Instant::now);
                 loop {
                     let done = before.done.load(Ordering::Acquire);
                     assert!(done != usize::MAX, "the thread before this one in the tile failed");
@@ -148,6 +158,9 @@ impl<T: Real> Group<'_, T> {
                     } else {
                         std::thread::yield_now();
                     }
+                }
+                if let Some(t) = wait_start {
+                    waited += t.elapsed().as_nanos() as u64;
                 }
                 if before.count.load(Ordering::Acquire) > seen {
                     let theirs = before.breaks.lock().expect("no group panics");
@@ -196,6 +209,11 @@ impl<T: Real> Group<'_, T> {
                 self.mine.done.store(p + 2 - n, Ordering::Release);
             }
         }
+        if let Some(t) = start {
+            let total = t.elapsed().as_nanos() as u64;
+            self.mine.wait_ns.store(waited, Ordering::Relaxed);
+            self.mine.work_ns.store(total.saturating_sub(waited), Ordering::Relaxed);
+        }
     }
 }
 
@@ -215,6 +233,7 @@ impl<T: Real> Lattice<T> {
         d: &Dynamics,
         plans: &[Plan],
     ) -> Vec<StepReport> {
+        let clock = self.phases.is_some().then(Instant::now);
         let (nx, ny) = (self.t.lat.nx, self.t.lat.ny);
         let depth = plans.len();
         let groups = self.workers.len().min(depth);
@@ -255,7 +274,7 @@ impl<T: Real> Lattice<T> {
             nx,
             ny,
         };
-        {
+        let setup_end = {
             // Steps split as evenly as they go, earlier groups taking the extra ones.
             let mut parts = Vec::with_capacity(groups);
             let (mut workers, mut kes) = (&mut self.levels[..depth], &mut self.level_sample[..depth]);
@@ -275,11 +294,14 @@ impl<T: Real> Lattice<T> {
                     t: tables.next().expect("a table per group"),
                     before: g.checked_sub(1).map(|b| &links[b]),
                     mine: &links[g],
+                    timed: clock.is_some(),
                 });
                 first += n;
             }
             let mut parts = parts.into_iter();
             let lead = parts.next().expect("at least one group");
+            // When timed: the end of the set-up.
+            let setup_end = clock.map(|t| t.elapsed());
             if groups == 1 {
                 lead.run(shared, d, step0);
             } else {
@@ -290,12 +312,27 @@ impl<T: Real> Lattice<T> {
                     lead.run(shared, d, step0);
                 });
             }
-        }
+            setup_end
+        };
+        let parallel_end = clock.map(|t| t.elapsed());
         let mut reports = Vec::with_capacity(depth);
         for (k, plan) in plans.iter().enumerate() {
             self.candidates.append(&mut self.levels[k].candidates);
             let (broken, energy) = apply_breaks(&mut self.t.alive, net, &mut self.candidates, d, &mut self.scratch);
             reports.push(report(broken, energy, plan.want_sample, &self.level_sample[k]));
+        }
+        if let (Some(t), Some(ph), Some(a), Some(b)) = (clock, self.phases.as_mut(), setup_end, parallel_end) {
+            let end = t.elapsed();
+            ph.tiles += 1;
+            ph.setup += a.as_secs_f64();
+            ph.parallel += (b - a).as_secs_f64();
+            ph.serial += (end - b).as_secs_f64();
+            ph.work.resize(groups.max(ph.work.len()), 0.0);
+            ph.wait.resize(groups.max(ph.wait.len()), 0.0);
+            for (g, l) in links.iter().enumerate() {
+                ph.work[g] += l.work_ns.load(Ordering::Relaxed) as f64 * 1e-9;
+                ph.wait[g] += l.wait_ns.load(Ordering::Relaxed) as f64 * 1e-9;
+            }
         }
         reports
     }
