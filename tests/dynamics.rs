@@ -413,3 +413,38 @@ fn simd() -> fracnet::integrate::SimdPath {
         .resolve()
         .expect("FRACNET_SIMD is auto, portable or avx512")
 }
+
+#[test]
+fn the_phase_times_account_for_every_tile_and_leave_the_bits_alone() {
+    // 64 columns: two strips of the smallest width, so two threads really run.
+    let mut cfg = Config::scene("quick").unwrap();
+    cfg.lattice.nx = 64;
+    cfg.lattice.ny = 24;
+    cfg.lattice.notch = 6;
+    cfg.strain.steps_between = 100;
+    cfg.dynamics.kernel = KernelChoice::Lattice;
+    cfg.dynamics.threads = 2;
+    cfg.dynamics.time_tile = 16;
+    let run = |timed: bool| {
+        let mut sim = Simulation::new(&cfg).unwrap();
+        sim.strain_step().unwrap();
+        sim.time_phases(timed);
+        sim.advance_plain(100);
+        (sim.state.clone(), sim.phase_times())
+    };
+    let (plain, none) = run(false);
+    assert!(none.is_none(), "no times unless asked for");
+    let (timed, phases) = run(true);
+    assert_eq!(plain, timed, "timing changes no bit");
+    let p = phases.expect("a tiled two-thread kernel times its tiles");
+    // 100 steps in tiles of 16: seven tiles (the last of 4 steps).
+    assert_eq!(p.tiles, 7);
+    assert_eq!((p.work.len(), p.wait.len()), (2, 2));
+    assert_eq!(p.wait[0], 0.0, "the first thread waits for no one");
+    for (w, q) in p.work.iter().zip(&p.wait) {
+        // A thread's work and waits lie within the threads' part (plus a
+        // microsecond of clock reads per tile).
+        assert!(w + q <= p.parallel + 7e-6, "{p:?}");
+    }
+    assert!(p.setup >= 0.0 && p.serial >= 0.0 && p.parallel > 0.0, "{p:?}");
+}
