@@ -124,6 +124,11 @@ pub fn tracked_cavity(a: &crate::analysis::run_analysis::RunAnalysis) -> Vec<Cav
             });
         }
     }
+    // The final state repeats the last snapshot when the run ended on a
+    // strain step: one stage per strain.
+    for v in seen.values_mut() {
+        v.dedup_by(|b, a| b.strain == a.strain);
+    }
     let Some(mut best) = seen
         .into_values()
         .filter(|v| v.len() >= 2)
