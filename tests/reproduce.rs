@@ -100,8 +100,8 @@ fn a_tiny_reproduction_writes_every_row_number_and_figure() {
             assert_eq!(st["id"], stages[0]["id"], "one cavity across the stages");
         }
     }
-    // The tiny intact cold lattice has such a cavity: the figures are not skipped everywhere.
-    assert!(out.join("fig9_cavity-paper-intact-cold.png").is_file());
+    // (The tiny runs follow no cavity over two strains: the figures and the
+    // choice of the cavity are tested in `reproduce::figures` and `::statistics`.)
     for fig in [
         "fig2_stress_strain.png",
         "fig5_broken_bonds.png",

@@ -241,3 +241,43 @@ pub fn write_figures(out: &Path, cells: &[CellReport]) -> Result<()> {
         640,
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_followed_cavity_gets_its_two_figures() {
+        // A cavity growing as a circle of radius 3, 4, 5 (40 contour points each).
+        let stages: Vec<CavityStage> = (0..3)
+            .map(|k| {
+                let r = 3.0 + k as f64;
+                CavityStage {
+                    id: 7,
+                    stage: 10 + k,
+                    strain: 0.01 * (k + 1) as f64,
+                    size: 30 * (k + 1),
+                    distance_to_tip: 100.0 - 10.0 * k as f64,
+                    dimension: Some(1.0),
+                    contour: (0..40)
+                        .map(|i| {
+                            let a = std::f64::consts::TAU * i as f64 / 40.0;
+                            [50.0 + r * a.cos(), 20.0 + r * a.sin()]
+                        })
+                        .collect(),
+                }
+            })
+            .collect();
+        let dir = tempfile::tempdir().unwrap();
+        cavity_figures(dir.path(), "paper", &stages).unwrap();
+        for f in ["fig9_cavity-paper.png", "fig10_cavity_mass-paper.png"] {
+            let bytes = std::fs::read(dir.path().join(f)).unwrap();
+            assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{f} is a PNG");
+            assert!(bytes.len() > 10_000, "{f}: {} bytes, a drawn figure", bytes.len());
+        }
+        // No cavity followed: no figure, no error.
+        let empty = tempfile::tempdir().unwrap();
+        cavity_figures(empty.path(), "paper", &[]).unwrap();
+        assert_eq!(std::fs::read_dir(empty.path()).unwrap().count(), 0);
+    }
+}

@@ -309,3 +309,65 @@ pub fn read_run(
         tracked_cavity: analysis.map(tracked_cavity).unwrap_or_default(),
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::cavity::Cavity;
+    use crate::analysis::run_analysis::{RunAnalysis, Stage};
+
+    fn cavity(id: usize, size: usize, is_crack: bool) -> Cavity {
+        Cavity {
+            id,
+            size,
+            centroid: [0.0, 0.0],
+            is_crack,
+            distance_to_tip: 10.0,
+            dimension: Some(1.2),
+            contour: vec![[0.0, 0.0]; size],
+            triangles: Vec::new(),
+        }
+    }
+
+    fn stage(k: usize, strain: f64, cavities: Vec<Cavity>) -> Stage {
+        Stage {
+            stage: k,
+            file: PathBuf::new(),
+            strain,
+            tip: [0.0, 0.0],
+            cavities,
+        }
+    }
+
+    #[test]
+    fn the_cavity_seen_longest_is_followed_at_its_first_middle_and_last_strain() {
+        // Cavity 1 at stages 0-4, cavity 2 at 1-2, the crack (id 0) everywhere;
+        // stage 5, the final state, repeats stage 4's strain.
+        let mut stages: Vec<Stage> = (0..5)
+            .map(|k| {
+                let mut c = vec![cavity(0, 500, true), cavity(1, 10 + k, false)];
+                if (1..=2).contains(&k) {
+                    c.push(cavity(2, 90, false));
+                }
+                stage(k, 0.001 * k as f64, c)
+            })
+            .collect();
+        stages.push(stage(5, 0.004, vec![cavity(0, 500, true), cavity(1, 14, false)]));
+        let a = RunAnalysis {
+            top: None,
+            bottom: None,
+            zeta_awc: None,
+            zeta_minmax: None,
+            profile_note: None,
+            notch_columns: 0,
+            stages,
+            merges: Vec::new(),
+            dimension_by_distance: Vec::new(),
+        };
+        let t = tracked_cavity(&a);
+        assert_eq!(
+            t.iter().map(|c| (c.id, c.stage)).collect::<Vec<_>>(),
+            [(1, 0), (1, 2), (1, 4)]
+        );
+    }
+}
