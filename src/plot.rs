@@ -70,6 +70,35 @@ fn draw_err<E: std::fmt::Debug>(path: &Path, e: E) -> Error {
     Error::io(path, std::io::Error::other(format!("cannot draw the plot: {e:?}")))
 }
 
+/// The corner of the plot whose box (the outer 45% of the width, 30% of the
+/// height) holds the fewest data points, lines counted by their points:
+/// where the legend hides the least.
+#[cfg(feature = "plots")]
+fn legend_corner(series: &[(usize, &Series, Vec<(f64, f64)>)], [x0, x1, y0, y1]: [f64; 4]) -> SeriesLabelPosition {
+    let corners = [
+        (SeriesLabelPosition::UpperRight, true, true),
+        (SeriesLabelPosition::UpperLeft, false, true),
+        (SeriesLabelPosition::LowerRight, true, false),
+        (SeriesLabelPosition::LowerLeft, false, false),
+    ];
+    let inside = |&(x, y): &(f64, f64), right: bool, upper: bool| {
+        let fx = (x - x0) / (x1 - x0);
+        let fy = (y - y0) / (y1 - y0);
+        (if right { fx > 0.55 } else { fx < 0.45 }) && (if upper { fy > 0.7 } else { fy < 0.3 })
+    };
+    corners
+        .into_iter()
+        .min_by_key(|&(_, right, upper)| {
+            series
+                .iter()
+                .flat_map(|(_, _, p)| p.iter())
+                .filter(|p| inside(p, right, upper))
+                .count()
+        })
+        .map(|c| c.0)
+        .expect("four corners")
+}
+
 /// Without the `plots` feature: the error that says the figure needs it.
 #[cfg(not(feature = "plots"))]
 pub fn write_png(_fig: &Figure, path: &Path, _width: u32, _height: u32) -> Result<()> {
@@ -150,6 +179,7 @@ pub fn write_png(fig: &Figure, path: &Path, width: u32, height: u32) -> Result<(
         }
         chart
             .configure_series_labels()
+            .position(legend_corner(&series, [x0 - dx, x1 + dx, y0 - dy, y1 + dy]))
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
             .label_font(("sans-serif", 14))
@@ -169,4 +199,25 @@ pub fn write_rgb(path: &Path, width: u32, height: u32, rgb: &[u8]) -> Result<()>
     let mut w = enc.write_header().map_err(|e| draw_err(path, e))?;
     w.write_image_data(rgb).map_err(|e| draw_err(path, e))?;
     Ok(())
+}
+
+#[cfg(all(test, feature = "plots"))]
+mod legend_tests {
+    use super::*;
+
+    #[test]
+    fn the_legend_goes_to_the_emptiest_corner() {
+        let s = Series {
+            label: "rising".into(),
+            points: (0..=10).map(|k| (k as f64, k as f64)).collect(),
+            mark: Mark::Line,
+        };
+        // A rising line fills the lower-left and upper-right corners.
+        let drawn = vec![(0, &s, s.points.clone())];
+        let corner = legend_corner(&drawn, [0.0, 10.0, 0.0, 10.0]);
+        assert!(
+            matches!(corner, SeriesLabelPosition::UpperLeft | SeriesLabelPosition::LowerRight),
+            "{corner:?}"
+        );
+    }
 }

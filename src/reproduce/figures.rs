@@ -214,8 +214,10 @@ pub fn write_figures(out: &Path, cells: &[CellReport]) -> Result<()> {
     for (d, what) in [(1.5, "paper: 1.5 far from the tip"), (1.35, "paper: 1.35 closer")] {
         dims.push(Series {
             label: what.into(),
-            points: vec![(0.0, d), (far, d)],
-            mark: Mark::Points,
+            // A horizontal line across the distances, sampled so that the
+            // legend's placement sees it.
+            points: (0..=20).map(|k| (far * k as f64 / 20.0, d)).collect(),
+            mark: Mark::Line,
         });
     }
     write_png(
