@@ -70,11 +70,15 @@ fn draw_err<E: std::fmt::Debug>(path: &Path, e: E) -> Error {
     Error::io(path, std::io::Error::other(format!("cannot draw the plot: {e:?}")))
 }
 
+/// A series to draw: its index (its colour), itself, its points in plot coordinates.
+#[cfg(feature = "plots")]
+type Drawn<'a> = (usize, &'a Series, Vec<(f64, f64)>);
+
 /// The corner of the plot whose box (the outer 45% of the width, 30% of the
 /// height) holds the fewest data points, lines counted by their points:
 /// where the legend hides the least.
 #[cfg(feature = "plots")]
-fn legend_corner(series: &[(usize, &Series, Vec<(f64, f64)>)], [x0, x1, y0, y1]: [f64; 4]) -> SeriesLabelPosition {
+fn legend_corner(series: &[Drawn], [x0, x1, y0, y1]: [f64; 4]) -> SeriesLabelPosition {
     let corners = [
         (SeriesLabelPosition::UpperRight, true, true),
         (SeriesLabelPosition::UpperLeft, false, true),
@@ -115,7 +119,6 @@ pub fn write_png(fig: &Figure, path: &Path, width: u32, height: u32) -> Result<(
         let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
     });
     let tr = |v: f64| if fig.log_axes { v.log10() } else { v };
-    type Drawn<'a> = (usize, &'a Series, Vec<(f64, f64)>);
     let series: Vec<Drawn> = fig
         .series
         .iter()
