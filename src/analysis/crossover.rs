@@ -16,7 +16,7 @@
 //! Measured on 1024-point profiles (the tests): fractional Brownian motion
 //! (no crossover; h = 0.4, 0.6, 0.8, ten seeds each) gives slope ratios
 //! 0.63-1.07; profiles with a built-in crossover xi = 8 and 16 give
-//! 0.32-0.53, with the breakpoint at 2.7-5 xi, and xi = 32 gives 0.48-0.68
+//! 0.32-0.53, with the breakpoint at 2.6-5 xi, and xi = 32 gives 0.48-0.68
 //! (one in five missed), the breakpoint at 1.5-2.6 xi. So the estimate is
 //! the scale of the bend to a factor of about 3, found when it lies under a
 //! tenth of the profile.
