@@ -451,33 +451,46 @@ pub(super) unsafe fn kick_drift<L: Lanes>(mut r: Rows<L>, g: L, kick: L, dt: L, 
         .iter()
         .all(|&l| l == n));
     let c = [L::splat(g), L::splat(kick), L::splat(dt)];
-    // Lanes stay below n, in bounds of every slice by the assert.
-    let mut k = 0;
     match sample {
         None => {
-            while k + L::N <= n {
-                kick_drift_register::<L, false>(&mut r, k, L::ALL, c, c[0]);
-                k += L::N;
-            }
-            if k < n {
-                kick_drift_register::<L, false>(&mut r, k, lanes::<L>(n, k), c, c[0]);
-            }
+            kick_drift_rows::<L, false>(&mut r, c, c[0]);
             0.0
         }
         Some(h) => {
-            let (h, mut acc) = (L::splat(h), _mm512_setzero_pd());
-            while k + L::N <= n {
-                acc = L::add_wide(acc, kick_drift_register::<L, true>(&mut r, k, L::ALL, c, h));
-                k += L::N;
-            }
-            if k < n {
-                acc = L::add_wide(acc, kick_drift_register::<L, true>(&mut r, k, lanes::<L>(n, k), c, h));
-            }
             let mut a = [0.0f64; 8];
-            _mm512_storeu_pd(a.as_mut_ptr(), acc);
+            _mm512_storeu_pd(a.as_mut_ptr(), kick_drift_rows::<L, true>(&mut r, c, L::splat(h)));
             super::portable::lane_sum(&a)
         }
     }
+}
+
+/// The registers of [`kick_drift`], whole ones then the masked tail; with
+/// `SAMPLE` (and `half` = dt/2), the full-step |v|^2 summed on eight f64
+/// lanes (zero without).
+///
+/// # Safety
+/// AVX-512 F; every slice of `r` as long as `r.ux`.
+#[inline(always)]
+unsafe fn kick_drift_rows<L: Lanes, const SAMPLE: bool>(r: &mut Rows<L>, c: [L::V; 3], half: L::V) -> __m512d {
+    let n = r.ux.len();
+    let mut acc = _mm512_setzero_pd();
+    // Whole registers with the all-lanes mask, then one masked tail (no
+    // closure: it would not inherit the entry point's target features).
+    let mut k = 0;
+    while k + L::N <= n {
+        let w2 = kick_drift_register::<L, SAMPLE>(r, k, L::ALL, c, half);
+        if SAMPLE {
+            acc = L::add_wide(acc, w2);
+        }
+        k += L::N;
+    }
+    if k < n {
+        let w2 = kick_drift_register::<L, SAMPLE>(r, k, lanes::<L>(n, k), c, half);
+        if SAMPLE {
+            acc = L::add_wide(acc, w2);
+        }
+    }
+    acc
 }
 
 /// One register of [`kick_drift`]: rows from `k` on (lanes `m`); with
