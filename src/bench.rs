@@ -242,6 +242,11 @@ pub fn native(name: &str, steps: Option<u64>, repeats: usize) -> Result<Vec<Benc
 pub fn time_config(name: &str, cfg: &Config, steps: Option<u64>, repeats: usize) -> Result<BenchRow> {
     let mut sim = Simulation::new(cfg)?;
     sim.strain_step()?;
+    Ok(time_simulation(name, &mut sim, steps, repeats))
+}
+
+/// [`time_config`] on a simulation already built and strained.
+fn time_simulation(name: &str, sim: &mut Simulation, steps: Option<u64>, repeats: usize) -> BenchRow {
     let atoms = sim.net.present_atoms();
     let bonds = sim.net.count(BondState::Intact);
     let n = steps.unwrap_or_else(|| ((2.5e8 / (bonds.max(1) as f64)) as u64).clamp(10, 100_000));
@@ -258,7 +263,7 @@ pub fn time_config(name: &str, cfg: &Config, steps: Option<u64>, repeats: usize)
         .then(clock_ghz)
         .flatten()
         .map(|g| compute_floor_ms(atoms, sim.kernel_precision(), sim.kernel_threads(), g));
-    Ok(BenchRow {
+    BenchRow {
         lattice: name.to_string(),
         atoms,
         bonds,
@@ -275,7 +280,7 @@ pub fn time_config(name: &str, cfg: &Config, steps: Option<u64>, repeats: usize)
         speedup_vs_lammps: None,
         floor_ms,
         floor_ratio: floor_ms.map(|f| med * 1e3 / f),
-    })
+    }
 }
 
 /// Where the time of the time-tiled lattice kernel goes on lattice `name`:
@@ -291,9 +296,10 @@ pub fn phases(name: &str, steps: Option<u64>) -> Result<Vec<(BenchRow, crate::in
             cfg.dynamics.threads = threads;
             cfg.dynamics.precision = precision;
             cfg.dynamics.time_tile = crate::integrate::lattice_kernel::DEFAULT_DEPTH;
-            let mut row = time_config(name, &cfg, Some(64), 1)?;
             let mut sim = Simulation::new(&cfg)?;
             sim.strain_step()?;
+            // 64 steps for the row's description and a first estimate of the cost.
+            let mut row = time_simulation(name, &mut sim, Some(64), 1);
             let n = steps.unwrap_or_else(|| ((2.0 / (row.ms_per_step * 1e-3)) as u64).clamp(64, 1_000_000));
             sim.time_phases(true);
             let t = Instant::now();
