@@ -41,7 +41,9 @@ pub struct PhaseTimes {
     pub serial: f64,
     /// Per thread (the first is the calling one): time in its columns.
     pub work: Vec<f64>,
-    /// Per thread: time spent waiting for the thread before it.
+    /// Per thread: time spent waiting for the thread before it. What is
+    /// left of `parallel` beside a thread's work and wait, it was not in its
+    /// tile: started late (a thread is started per tile) or done early.
     pub wait: Vec<f64>,
 }
 
