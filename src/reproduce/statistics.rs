@@ -110,10 +110,35 @@ pub struct CavityStage {
 /// last one among equals, at its first, middle and last stage (fewer when
 /// it is seen at fewer); empty when no cavity is seen twice.
 pub fn tracked_cavity(a: &crate::analysis::run_analysis::RunAnalysis) -> Vec<CavityStage> {
-    let mut seen: std::collections::BTreeMap<usize, Vec<CavityStage>> = Default::default();
+    use crate::analysis::cavity::Cavity;
+    // Per cavity id, its appearances (stage, cavity) in stage order. The
+    // final state repeats the last snapshot when the run ended on a strain
+    // step: one appearance per strain.
+    let mut seen: std::collections::BTreeMap<usize, Vec<(&crate::analysis::run_analysis::Stage, &Cavity)>> =
+        Default::default();
     for s in &a.stages {
         for c in s.cavities.iter().filter(|c| !c.is_crack && c.dimension.is_some()) {
-            seen.entry(c.id).or_default().push(CavityStage {
+            let v = seen.entry(c.id).or_default();
+            if v.last().is_none_or(|(last, _)| last.strain != s.strain) {
+                v.push((s, c));
+            }
+        }
+    }
+    let Some(best) = seen
+        .into_values()
+        .filter(|v| v.len() >= 2)
+        .max_by_key(|v| (v.len(), v.last().map_or(0, |(_, c)| c.size)))
+    else {
+        return Vec::new();
+    };
+    // First, middle and last, each once (the contours of these alone copied).
+    let n = best.len();
+    let mut keep = vec![0, n / 2, n - 1];
+    keep.dedup();
+    keep.into_iter()
+        .map(|k| {
+            let (s, c) = best[k];
+            CavityStage {
                 id: c.id,
                 stage: s.stage,
                 strain: s.strain,
@@ -121,29 +146,9 @@ pub fn tracked_cavity(a: &crate::analysis::run_analysis::RunAnalysis) -> Vec<Cav
                 distance_to_tip: c.distance_to_tip,
                 dimension: c.dimension,
                 contour: c.contour.clone(),
-            });
-        }
-    }
-    // The final state repeats the last snapshot when the run ended on a
-    // strain step: one stage per strain.
-    for v in seen.values_mut() {
-        v.dedup_by(|b, a| b.strain == a.strain);
-    }
-    let Some(mut best) = seen
-        .into_values()
-        .filter(|v| v.len() >= 2)
-        .max_by_key(|v| (v.len(), v.last().map_or(0, |c| c.size)))
-    else {
-        return Vec::new();
-    };
-    let n = best.len();
-    let keep = [0, n / 2, n - 1];
-    let mut k = 0;
-    best.retain(|_| {
-        k += 1;
-        keep.contains(&(k - 1))
-    });
-    best
+            }
+        })
+        .collect()
 }
 
 impl RunResult {
