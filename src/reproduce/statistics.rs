@@ -232,6 +232,7 @@ impl CellReport {
         let scale = PAPER_ATOMS / atoms;
         let flat =
             |f: fn(&RunResult) -> &Vec<f64>| runs.iter().flat_map(|r| f(r).iter().copied()).collect::<Vec<f64>>();
+        let crossover = flat(|r| &r.crossover);
         CellReport {
             scene: cell.scene,
             c: cell.c,
@@ -248,11 +249,8 @@ impl CellReport {
             broken_bonds: Stat::of(&col("broken_bonds"), cell.broken_bonds),
             zeta_awc: Stat::of(&flat(|r| &r.zeta_awc), cell.zeta_awc),
             zeta_minmax: Stat::of(&flat(|r| &r.zeta_minmax), cell.zeta_minmax),
-            crossover: Stat::of(&flat(|r| &r.crossover), cell.crossover),
-            crossover_surfaces: (
-                flat(|r| &r.crossover).len(),
-                flat(|r| &r.crossover).iter().filter(|x| x.is_nan()).count(),
-            ),
+            crossover: Stat::of(&crossover, cell.crossover),
+            crossover_surfaces: (crossover.len(), crossover.iter().filter(|x| x.is_nan()).count()),
             wall_seconds: col("wall_seconds").iter().filter(|x| x.is_finite()).sum(),
             cavity_dimension: pooled_dimension(&runs),
             runs,
