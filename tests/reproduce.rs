@@ -5,9 +5,20 @@
 use std::path::Path;
 use std::process::Command;
 
-fn reproduce(dir: &Path) -> std::process::Output {
+/// `fracnet ARGS` in `dir`.
+fn fracnet(dir: &Path, args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_fracnet"))
-        .args([
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("the fracnet binary runs")
+}
+
+/// The tiny reproduction, two seeds, two jobs, into `dir/r`.
+fn reproduce(dir: &Path) -> std::process::Output {
+    fracnet(
+        dir,
+        &[
             "reproduce",
             "--scale",
             "tiny",
@@ -17,10 +28,8 @@ fn reproduce(dir: &Path) -> std::process::Output {
             "2",
             "--out",
             "r",
-        ])
-        .current_dir(dir)
-        .output()
-        .expect("the fracnet binary runs")
+        ],
+    )
 }
 
 fn png_size(path: &Path) -> (u32, u32) {
@@ -144,8 +153,9 @@ fn a_directory_of_another_configuration_is_refused() {
 #[test]
 fn the_cost_against_error_study_sets_each_variant_against_the_f64_reference() {
     let tmp = tempfile::tempdir().unwrap();
-    let o = Command::new(env!("CARGO_BIN_EXE_fracnet"))
-        .args([
+    let o = fracnet(
+        tmp.path(),
+        &[
             "reproduce",
             "--scale",
             "tiny",
@@ -156,10 +166,8 @@ fn the_cost_against_error_study_sets_each_variant_against_the_f64_reference() {
             "--cost-error",
             "--out",
             "r",
-        ])
-        .current_dir(tmp.path())
-        .output()
-        .unwrap();
+        ],
+    );
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     // Only the chosen cell ran, in each variant's directory.
     for dir in ["tiny-f64", "tiny", "tiny-dt0.02", "tiny-dt0.04"] {
@@ -192,11 +200,10 @@ fn the_cost_against_error_study_sets_each_variant_against_the_f64_reference() {
 #[test]
 fn an_unknown_cell_is_named_in_one_sentence() {
     let tmp = tempfile::tempdir().unwrap();
-    let o = Command::new(env!("CARGO_BIN_EXE_fracnet"))
-        .args(["reproduce", "--scale", "tiny", "--cells", "paper,papr", "--out", "r"])
-        .current_dir(tmp.path())
-        .output()
-        .unwrap();
+    let o = fracnet(
+        tmp.path(),
+        &["reproduce", "--scale", "tiny", "--cells", "paper,papr", "--out", "r"],
+    );
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(!o.status.success());
     assert!(err.contains("`--cells`: papr"), "{err}");
