@@ -448,3 +448,84 @@ fn the_phase_times_account_for_every_tile_and_leave_the_bits_alone() {
     }
     assert!(p.setup >= 0.0 && p.serial >= 0.0 && p.parallel > 0.0, "{p:?}");
 }
+
+#[test]
+fn the_one_pass_column_step_keeps_every_bit_of_the_four_sweeps() {
+    // The one pass is AVX-512 code; without AVX-512 neither path exists here
+    // and asking for the sweeps is the one clear error.
+    if !fracnet::integrate::simd::avx512_available() {
+        let e = Simd::Avx512Sweeps.resolve().unwrap_err().to_string();
+        assert!(e.contains("dynamics.simd"), "{e}");
+        return;
+    }
+    use fracnet::breaking::BreakRule;
+    use fracnet::integrate::Precision;
+    use fracnet::protocol::StrainMode;
+    let mut broke = 0;
+    // Columns of 16 k - 1, 16 k, 16 k + 1 atoms and short ones (every tail of
+    // the 8- and 16-lane registers, the extra register of partner rows),
+    // damped rows 0 to 3, one and three damped side columns, all precisions,
+    // both breaking rules, jumps and ramps.
+    for (i, &(ny, rows, cols, precision)) in [
+        (31, 1, 1, Precision::F32),
+        (32, 1, 1, Precision::F32),
+        (33, 2, 3, Precision::F32),
+        (47, 0, 1, Precision::F64),
+        (48, 1, 3, Precision::F64),
+        (49, 3, 1, Precision::Mixed),
+        (8, 1, 1, Precision::F64),
+        (17, 1, 2, Precision::F32),
+    ]
+    .iter()
+    .enumerate()
+    {
+        let mut cfg = Config::scene("quick").unwrap();
+        cfg.lattice.nx = 40;
+        cfg.lattice.ny = ny;
+        cfg.lattice.notch = ny / 4;
+        cfg.lattice.porosity = 0.1;
+        cfg.lattice.damped_rows = rows;
+        cfg.lattice.damped_columns = cols;
+        cfg.seed = i as u64;
+        // Jumps of 0.045 (both clamps) or 0.09 (the top one), under d* - d.
+        cfg.strain.increment = 0.09 / (ny - 1) as f64;
+        cfg.strain.steps_between = 300;
+        cfg.strain.ramp = i % 3 == 2;
+        cfg.strain.mode = if i % 4 == 3 {
+            StrainMode::Top
+        } else {
+            StrainMode::Boundary
+        };
+        cfg.dynamics.breaking = if i % 2 == 1 { BreakRule::Lammps } else { BreakRule::All };
+        cfg.dynamics.precision = precision;
+        cfg.dynamics.kernel = KernelChoice::Lattice;
+        cfg.dynamics.threads = 1;
+        let run = |simd: Simd| {
+            let mut cfg = cfg.clone();
+            cfg.dynamics.simd = simd;
+            let mut s = Simulation::new(&cfg).unwrap();
+            let rows: Vec<Row> = (0..12).map(|_| s.strain_step().unwrap()).collect();
+            (s.state.clone(), rows)
+        };
+        let (one, one_rows) = run(Simd::Avx512);
+        let (sweeps, sweep_rows) = run(Simd::Avx512Sweeps);
+        let case = format!("ny {ny}, damped rows {rows}, columns {cols}, {precision:?}, case {i}");
+        assert!(one == sweeps, "{case}: the one pass moved the atoms differently");
+        for (a, b) in one_rows.iter().zip(&sweep_rows) {
+            // The sampled v^2 is summed in another order (one sum per column
+            // instead of one per damping band): a few ulps of the mean.
+            assert_relative_eq!(a.kinetic_energy_mean, b.kinetic_energy_mean, max_relative = 1e-14);
+            let same = |r: &Row| {
+                let mut r = r.clone();
+                (r.kinetic_energy_mean, r.t_star_mean, r.wall_seconds) = (0.0, 0.0, 0.0);
+                format!("{r:?}")
+            };
+            assert_eq!(same(a), same(b), "{case}");
+        }
+        broke += one_rows.last().unwrap().broken_total;
+    }
+    assert!(
+        broke > 0,
+        "no bond broke: the breaking check inside the pass was not met"
+    );
+}

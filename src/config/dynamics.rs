@@ -29,7 +29,7 @@ pub struct DynamicsConfig {
     pub threads: usize,
     /// Arithmetic of the lattice kernel: "f64", "mixed" (f64 state, force factor at f32 precision) or "f32" (state and arithmetic in f32). Default "f64".
     pub precision: crate::integrate::Precision,
-    /// Vector instructions of the lattice kernel: "auto" (AVX-512 where the CPU has it, else portable; the environment variable FRACNET_SIMD overrides it), "portable" or "avx512". Default "auto".
+    /// Vector instructions of the lattice kernel: "auto" (AVX-512 where the CPU has it, else portable; the environment variable FRACNET_SIMD overrides it), "portable", "avx512" or "avx512-sweeps" (AVX-512 with each column's step in four sweeps instead of one pass: the same bits, slower, for comparison). Default "auto".
     pub simd: crate::integrate::Simd,
     /// Steps the lattice kernel advances per sweep of memory (0: automatic, 64 with two threads or more and 1 with one; 1 to 256: that many); results do not depend on it. Default 0.
     pub time_tile: usize,

@@ -16,13 +16,19 @@ use serde::{Deserialize, Serialize};
 #[serde(rename_all = "lowercase")]
 pub enum Simd {
     /// AVX-512 where the CPU has it, else portable; the environment
-    /// variable [`SIMD_ENV`] (`portable` or `avx512`) overrides it.
+    /// variable [`SIMD_ENV`] (`portable`, `avx512` or `avx512-sweeps`) overrides it.
     #[default]
     Auto,
     /// The portable kernels, on any CPU.
     Portable,
     /// The AVX-512 kernels; an error on a CPU without AVX-512 F, BW and VL.
     Avx512,
+    /// The AVX-512 kernels with each column's step in four sweeps (its
+    /// chain, each diagonal, the kick and drift) instead of one pass over its
+    /// rows: the same bits, slower; the reference the one pass is tested
+    /// against, and a row of `fracnet bench`.
+    #[serde(rename = "avx512-sweeps")]
+    Avx512Sweeps,
 }
 
 /// The environment variable that replaces `simd = "auto"`: lets one build
@@ -35,23 +41,33 @@ pub const SIMD_ENV: &str = "FRACNET_SIMD";
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct SimdPath {
     avx512: bool,
+    sweeps: bool,
 }
 
 impl SimdPath {
     /// The portable kernels.
-    pub const PORTABLE: SimdPath = SimdPath { avx512: false };
+    pub const PORTABLE: SimdPath = SimdPath {
+        avx512: false,
+        sweeps: false,
+    };
 
     /// Whether the AVX-512 kernels run (the CPU has been checked).
     pub fn avx512(self) -> bool {
         self.avx512
     }
 
-    /// "avx512" or "portable", as in `summary.json`.
+    /// Whether a column's step runs in one pass over its rows (AVX-512, not
+    /// [`Simd::Avx512Sweeps`]).
+    pub fn one_pass(self) -> bool {
+        self.avx512 && !self.sweeps
+    }
+
+    /// "avx512", "avx512-sweeps" or "portable", as in `summary.json`.
     pub fn name(self) -> &'static str {
-        if self.avx512 {
-            "avx512"
-        } else {
-            "portable"
+        match (self.avx512, self.sweeps) {
+            (true, false) => "avx512",
+            (true, true) => "avx512-sweeps",
+            _ => "portable",
         }
     }
 
@@ -59,6 +75,7 @@ impl SimdPath {
     pub fn detect() -> SimdPath {
         SimdPath {
             avx512: avx512_available(),
+            sweeps: false,
         }
     }
 }
@@ -84,6 +101,7 @@ impl Simd {
             Simd::Auto => "auto",
             Simd::Portable => "portable",
             Simd::Avx512 => "avx512",
+            Simd::Avx512Sweeps => "avx512-sweeps",
         }
     }
 
@@ -95,7 +113,14 @@ impl Simd {
                     "" | "auto" => Simd::Auto,
                     "portable" => Simd::Portable,
                     "avx512" => Simd::Avx512,
-                    _ => return Err(Error::invalid(SIMD_ENV, v, "expected auto, portable or avx512")),
+                    "avx512-sweeps" => Simd::Avx512Sweeps,
+                    _ => {
+                        return Err(Error::invalid(
+                            SIMD_ENV,
+                            v,
+                            "expected auto, portable, avx512 or avx512-sweeps",
+                        ))
+                    }
                 },
                 Err(_) => Simd::Auto,
             },
@@ -104,10 +129,13 @@ impl Simd {
         match choice {
             Simd::Auto => Ok(SimdPath::detect()),
             Simd::Portable => Ok(SimdPath::PORTABLE),
-            Simd::Avx512 if avx512_available() => Ok(SimdPath { avx512: true }),
-            Simd::Avx512 => Err(Error::invalid(
+            Simd::Avx512 | Simd::Avx512Sweeps if avx512_available() => Ok(SimdPath {
+                avx512: true,
+                sweeps: choice == Simd::Avx512Sweeps,
+            }),
+            Simd::Avx512 | Simd::Avx512Sweeps => Err(Error::invalid(
                 "dynamics.simd",
-                "avx512",
+                choice.name(),
                 "this CPU lacks AVX-512 F, BW or VL; use \"auto\" or \"portable\"",
             )),
         }

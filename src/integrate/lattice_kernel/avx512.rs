@@ -61,6 +61,12 @@ pub(super) unsafe trait Lanes: Real {
     unsafe fn nonzero_bytes(m: u32, p: *const u8) -> u32;
     /// `acc` plus the lanes of `v` widened to f64, lane j of `v` on lane j mod 8 of `acc`.
     unsafe fn add_wide(acc: __m512d, v: Self::V) -> __m512d;
+    /// `a + b` on lanes `m`, `a` elsewhere.
+    unsafe fn mask_add(m: u32, a: Self::V, b: Self::V) -> Self::V;
+    /// `a - b` on lanes `m`, `a` elsewhere.
+    unsafe fn mask_sub(m: u32, a: Self::V, b: Self::V) -> Self::V;
+    /// `v` on lanes `m`, zero elsewhere.
+    unsafe fn maskz_mov(m: u32, v: Self::V) -> Self::V;
 }
 
 /// Eight f64 lanes.
@@ -123,11 +129,19 @@ unsafe impl Lanes for f64 {
     }
     #[inline(always)]
     unsafe fn loadu(m: u32, p: *const f64) -> F64x8 {
-        F64x8(_mm512_maskz_loadu_pd(m as __mmask8, p))
+        if m == Self::ALL {
+            F64x8(_mm512_loadu_pd(p))
+        } else {
+            F64x8(_mm512_maskz_loadu_pd(m as __mmask8, p))
+        }
     }
     #[inline(always)]
     unsafe fn storeu(m: u32, p: *mut f64, v: F64x8) {
-        _mm512_mask_storeu_pd(p, m as __mmask8, v.0)
+        if m == Self::ALL {
+            _mm512_storeu_pd(p, v.0)
+        } else {
+            _mm512_mask_storeu_pd(p, m as __mmask8, v.0)
+        }
     }
     #[inline(always)]
     unsafe fn fnmadd(a: F64x8, b: F64x8, c: F64x8) -> F64x8 {
@@ -161,6 +175,18 @@ unsafe impl Lanes for f64 {
     unsafe fn add_wide(acc: __m512d, v: F64x8) -> __m512d {
         _mm512_add_pd(acc, v.0)
     }
+    #[inline(always)]
+    unsafe fn mask_add(m: u32, a: F64x8, b: F64x8) -> F64x8 {
+        F64x8(_mm512_mask_add_pd(a.0, m as __mmask8, a.0, b.0))
+    }
+    #[inline(always)]
+    unsafe fn mask_sub(m: u32, a: F64x8, b: F64x8) -> F64x8 {
+        F64x8(_mm512_mask_sub_pd(a.0, m as __mmask8, a.0, b.0))
+    }
+    #[inline(always)]
+    unsafe fn maskz_mov(m: u32, v: F64x8) -> F64x8 {
+        F64x8(_mm512_maskz_mov_pd(m as __mmask8, v.0))
+    }
 }
 
 // SAFETY: every method is an AVX-512 F/BW/VL instruction on its arguments.
@@ -178,11 +204,19 @@ unsafe impl Lanes for f32 {
     }
     #[inline(always)]
     unsafe fn loadu(m: u32, p: *const f32) -> F32x16 {
-        F32x16(_mm512_maskz_loadu_ps(m as __mmask16, p))
+        if m == Self::ALL {
+            F32x16(_mm512_loadu_ps(p))
+        } else {
+            F32x16(_mm512_maskz_loadu_ps(m as __mmask16, p))
+        }
     }
     #[inline(always)]
     unsafe fn storeu(m: u32, p: *mut f32, v: F32x16) {
-        _mm512_mask_storeu_ps(p, m as __mmask16, v.0)
+        if m == Self::ALL {
+            _mm512_storeu_ps(p, v.0)
+        } else {
+            _mm512_mask_storeu_ps(p, m as __mmask16, v.0)
+        }
     }
     #[inline(always)]
     unsafe fn fnmadd(a: F32x16, b: F32x16, c: F32x16) -> F32x16 {
@@ -219,11 +253,23 @@ unsafe impl Lanes for f32 {
         // Lanes 0..8 then 8..16: row k lands on lane k mod 8 in the order of the rows.
         _mm512_add_pd(_mm512_add_pd(acc, lo), hi)
     }
+    #[inline(always)]
+    unsafe fn mask_add(m: u32, a: F32x16, b: F32x16) -> F32x16 {
+        F32x16(_mm512_mask_add_ps(a.0, m as __mmask16, a.0, b.0))
+    }
+    #[inline(always)]
+    unsafe fn mask_sub(m: u32, a: F32x16, b: F32x16) -> F32x16 {
+        F32x16(_mm512_mask_sub_ps(a.0, m as __mmask16, a.0, b.0))
+    }
+    #[inline(always)]
+    unsafe fn maskz_mov(m: u32, v: F32x16) -> F32x16 {
+        F32x16(_mm512_maskz_mov_ps(m as __mmask16, v.0))
+    }
 }
 
 /// Lanes `k..k + N` that are below `n`.
 #[inline(always)]
-fn lanes<L: Lanes>(n: usize, k: usize) -> u32 {
+pub(super) fn lanes<L: Lanes>(n: usize, k: usize) -> u32 {
     match n.saturating_sub(k) {
         r if r >= L::N => L::ALL,
         r => (1u32 << r) - 1,
@@ -243,10 +289,32 @@ unsafe fn bonds<L: Lanes, const MIXED: bool, const FUSE: bool>(
     out: &mut Vec<Candidate>,
 ) -> [L::V; 2] {
     let load = |v: &[L]| L::loadu(m, v.as_ptr().add(k));
-    let e = [L::splat(L::of(b.e[0])), L::splat(L::of(b.e[1]))];
-    let ([rx, ry], r2) = stretch(e, [load(b.ui[0]), load(b.ui[1])], [load(b.uj[0]), load(b.uj[1])]);
-    let mut live = L::nonzero_bytes(m, b.alive.as_ptr().add(k));
-    if let Some(f) = b.fuse.filter(|_| FUSE) {
+    let ui = [load(b.ui[0]), load(b.ui[1])];
+    let uj = [load(b.uj[0]), load(b.uj[1])];
+    let live = L::nonzero_bytes(m, b.alive.as_ptr().add(k));
+    bond_forces::<L, MIXED, FUSE>(b.alpha, b.e, ui, uj, live, b.fuse.filter(|_| FUSE).map(|f| (f, k)), out)
+}
+
+/// The forces (bx, by) of the bonds of rest vector `e` between the lanes of
+/// `ui` and `uj`, on the lanes `live` (zero elsewhere and on bonds over the
+/// threshold of `fuse`, which are reported with their first lane at
+/// `fuse.1` of the block).
+///
+/// # Safety
+/// AVX-512 F/BW/VL.
+#[inline(always)]
+pub(super) unsafe fn bond_forces<L: Lanes, const MIXED: bool, const FUSE: bool>(
+    alpha: f64,
+    e: [f64; 2],
+    ui: [L::V; 2],
+    uj: [L::V; 2],
+    mut live: u32,
+    fuse: Option<(Fuse, usize)>,
+    out: &mut Vec<Candidate>,
+) -> [L::V; 2] {
+    let e = [L::splat(L::of(e[0])), L::splat(L::of(e[1]))];
+    let ([rx, ry], r2) = stretch(e, ui, uj);
+    if let Some((f, k)) = fuse.filter(|_| FUSE) {
         let over = L::cmp_gt(live, r2, L::splat(L::of(f.lim2)));
         if over != 0 {
             let mut v = [L::ZERO; 16];
@@ -262,7 +330,7 @@ unsafe fn bonds<L: Lanes, const MIXED: bool, const FUSE: bool>(
     for _ in 0..L::newton_steps(MIXED) {
         y = y * L::fnmadd(h, y * y, three_halves);
     }
-    let a = L::splat(L::of(b.alpha));
+    let a = L::splat(L::of(alpha));
     let s = L::maskz_fnmadd(live, a, y, a);
     [s * rx, s * ry]
 }

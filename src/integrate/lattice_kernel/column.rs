@@ -202,11 +202,86 @@ impl<T: Real> Worker<T> {
     /// left in `fnext`), then its kick and drift; returns what it measured (see
     /// [`Self::move_column`]).
     pub(super) fn column_step(&mut self, ctx: &Ctx, cols: &mut Cols<T>, c: usize) -> ColumnStep {
+        #[cfg(target_arch = "x86_64")]
+        if ctx.t.simd.one_pass() && ctx.d.langevin.is_none() {
+            return self.one_pass(ctx, cols, c);
+        }
         self.column_forces(ctx, cols, c);
         let mut f = std::mem::take(&mut self.fcur);
         let ke = Self::move_column(ctx, cols, c, &mut f);
         self.fcur = f;
         ke
+    }
+
+    /// [`Self::column_step`] in one pass over the column's rows
+    /// (`column_pass.rs`, AVX-512; no thermostat): the same bits.
+    #[cfg(target_arch = "x86_64")]
+    fn one_pass(&mut self, ctx: &Ctx, cols: &mut Cols<T>, c: usize) -> ColumnStep {
+        use super::column_pass::{Column, Damped, Params};
+        std::mem::swap(&mut self.fcur, &mut self.fnext);
+        let ny = ctx.t.lat.ny;
+        let d = ctx.d;
+        let cn = ctx.t.lat.next_column(c);
+        if cn.is_none() {
+            // Nothing reads it; cleared as `column_forces` leaves it.
+            self.fnext.iter_mut().for_each(|v| v.fill(T::ZERO));
+        }
+        let base = c * ny;
+        let o = (c - cols.c0) * ny;
+        let p = Params {
+            alpha: d.spring.alpha,
+            lim2: ctx.fused_check.then_some(d.break_length * d.break_length),
+            gamma: d.gamma,
+            damped: if ctx.t.damped_column[c] {
+                Damped::All
+            } else {
+                Damped::Rows(ctx.t.damped_rows)
+            },
+            kick: ctx.kick,
+            dt: d.dt,
+            sample: ctx.want_sample,
+        };
+        let (u, v, next) = cols.column_and_next(c, cn);
+        let Worker {
+            fcur: [fx, fy],
+            fnext: [gx, gy],
+            candidates,
+            ..
+        } = self;
+        let col = Column {
+            base,
+            u,
+            v,
+            next,
+            s1: Triangular::s1(c),
+            alive: std::array::from_fn(|dir| &ctx.t.alive[dir][base..base + ny]),
+            fcur: [&fx[..], &fy[..]],
+            fnext: [&mut gx[..], &mut gy[..]],
+        };
+        // SAFETY: `simd.avx512()` holds only where the CPU has AVX-512 F/BW/VL.
+        let out = unsafe {
+            if ctx.t.mixed {
+                T::column_pass::<true>(col, &p, candidates)
+            } else {
+                T::column_pass::<false>(col, &p, candidates)
+            }
+        };
+        let mut step = ColumnStep::default();
+        if ctx.want_sample {
+            step.sample = Sample {
+                kinetic_energy: out.v2,
+                bottom_force: out.clamp_fy[0],
+                top_force: out.clamp_fy[1],
+            };
+        }
+        step.flows.damping = out.damping;
+        let [vb, vt] = d.clamp_velocity;
+        if vb != 0.0 || vt != 0.0 {
+            step.flows.clamp_work = -(out.clamp_fy[0] * vb + out.clamp_fy[1] * vt) * ctx.kick;
+            cols.uy[o] += T::of(d.dt * vb);
+            cols.uy[o + ny - 1] += T::of(d.dt * vt);
+        }
+        step
     }
 
     /// One step of the strip `cols`; per-column samples into `ke`.

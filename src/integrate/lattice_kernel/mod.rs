@@ -57,6 +57,8 @@ mod avx512;
 mod bond_forces;
 mod breaking_check;
 mod column;
+#[cfg(target_arch = "x86_64")]
+mod column_pass;
 mod leapfrog;
 mod portable;
 mod real;
@@ -172,6 +174,27 @@ struct Cols<'a, T> {
 }
 
 impl<T> Cols<'_, T> {
+    /// The displacements and velocities of column `c` (in the strip), to
+    /// move, and the displacements of column `cn` (in the strip or a halo), to read.
+    #[allow(clippy::type_complexity)]
+    fn column_and_next(&mut self, c: usize, cn: Option<usize>) -> ([&mut [T]; 2], [&mut [T]; 2], Option<[&[T]; 2]>) {
+        let (ny, c0) = (self.ny, self.c0);
+        let o = (c - c0) * ny;
+        let inside = cn.filter(|&n| n >= c0 && n < self.c1).map(|n| (n - c0) * ny);
+        let (ox, nx) = split_column(&mut *self.ux, o, ny, inside);
+        let (oy, ny_) = split_column(&mut *self.uy, o, ny, inside);
+        let next = match (nx, ny_) {
+            (Some(x), Some(y)) => Some([x, y]),
+            _ => match cn {
+                Some(n) if n == self.c1 => Some(self.right.expect("right halo")),
+                Some(_) => Some(self.left.expect("left halo")),
+                None => None,
+            },
+        };
+        let v = [&mut self.vx[o..o + ny], &mut self.vy[o..o + ny]];
+        ([ox, oy], v, next)
+    }
+
     fn u(&self, c: usize) -> [&[T]; 2] {
         let ny = self.ny;
         if c >= self.c0 && c < self.c1 {
@@ -182,6 +205,22 @@ impl<T> Cols<'_, T> {
         } else {
             self.left.expect("left halo")
         }
+    }
+}
+
+/// The `ny` values from `o` of `a`, to write, and the `ny` from `other`
+/// (another column of `a`), to read.
+fn split_column<T>(a: &mut [T], o: usize, ny: usize, other: Option<usize>) -> (&mut [T], Option<&[T]>) {
+    match other {
+        Some(p) if p > o => {
+            let (own, rest) = a[o..].split_at_mut(ny);
+            (own, Some(&rest[p - o - ny..p - o]))
+        }
+        Some(p) => {
+            let (before, rest) = a.split_at_mut(o);
+            (&mut rest[..ny], Some(&before[p..p + ny]))
+        }
+        None => (&mut a[o..o + ny], None),
     }
 }
 

@@ -63,6 +63,16 @@ pub(super) trait Real:
     /// with `sample = Some(dt / 2)`, also the sum over rows of the full-step
     /// |v(t)|^2 (0 without).
     fn kick_drift(simd: SimdPath, r: Rows<Self>, g: Self, kick: Self, dt: Self, sample: Option<Self>) -> f64;
+    /// One column's whole step in one pass (see [`column_pass`](super::column_pass)).
+    ///
+    /// # Safety
+    /// The CPU has AVX-512 F, BW and VL.
+    #[cfg(target_arch = "x86_64")]
+    unsafe fn column_pass<const MIXED: bool>(
+        c: super::column_pass::Column<Self>,
+        p: &super::column_pass::Params,
+        out: &mut Vec<Candidate>,
+    ) -> super::column_pass::Out;
     /// Copies the state into the kernel's arrays `buf` (nothing for f64).
     fn load(s: [&[f64]; 4], buf: &mut [Vec<Self>; 4]);
     /// The arrays the kernel works on: the state's (f64) or `buf`.
@@ -117,6 +127,15 @@ impl Real for f64 {
             _ => portable::kick_drift(r, g, kick, dt, sample),
         }
     }
+    #[cfg(target_arch = "x86_64")]
+    unsafe fn column_pass<const MIXED: bool>(
+        c: super::column_pass::Column<Self>,
+        p: &super::column_pass::Params,
+        out: &mut Vec<Candidate>,
+    ) -> super::column_pass::Out {
+        // SAFETY: the caller's.
+        unsafe { super::column_pass::step::<Self, MIXED>(c, p, out) }
+    }
     fn load(_: [&[f64]; 4], _: &mut [Vec<Self>; 4]) {}
     fn view<'a>(s: [&'a mut Vec<f64>; 4], _: &'a mut [Vec<Self>; 4]) -> Arrays<'a, Self> {
         s.map(|v| &mut v[..])
@@ -169,6 +188,15 @@ impl Real for f32 {
             true => unsafe { super::avx512::kick_drift::<Self>(r, g, kick, dt, sample) },
             _ => portable::kick_drift(r, g, kick, dt, sample),
         }
+    }
+    #[cfg(target_arch = "x86_64")]
+    unsafe fn column_pass<const MIXED: bool>(
+        c: super::column_pass::Column<Self>,
+        p: &super::column_pass::Params,
+        out: &mut Vec<Candidate>,
+    ) -> super::column_pass::Out {
+        // SAFETY: the caller's.
+        unsafe { super::column_pass::step::<Self, MIXED>(c, p, out) }
     }
     fn load(s: [&[f64]; 4], buf: &mut [Vec<Self>; 4]) {
         for (b, s) in buf.iter_mut().zip(s) {

@@ -1,0 +1,381 @@
+//! A column's whole step in one pass over its rows (AVX-512): for each
+//! register of rows, the three forward bonds (within the column, and the two
+//! diagonals to the next column), the force of those rows completed in the
+//! register, the kick and drift, and the next column's share of the diagonals
+//! stored once.
+//!
+//! The passes of `column.rs` do the same work in four sweeps of the column
+//! (the chain, each diagonal, the kick and drift), reading back through memory
+//! the force each sweep left; here the force stays in the register, and the
+//! next column's accumulator is written, not read and written. Every
+//! arithmetic operation is the one those sweeps do, in the same order
+//! (masked adds keep the lanes a sweep does not touch), so the trajectory
+//! keeps every bit; only the sum of the sampled v^2 is taken in another
+//! order (one sum over the column instead of one per damping band).
+//!
+//! Why the diagonals fit one register: atom row r of column c is bonded to
+//! rows r + s1 (+30 deg) and r - s2 (-30 deg) of column c + 1, with
+//! s1 + s2 = 1. On the owner rows [k, k + N) both diagonals' forces land on
+//! the owners' lanes. The partner rows [k - s2, k - s2 + N) receive the -30
+//! deg bonds of the same lanes and the +30 deg bonds of owners k - 1 + l:
+//! those one lane up, the last lane of the previous register coming in, as
+//! the chain does for its own partners.
+
+use super::avx512::{bond_forces, lanes, Lanes};
+use super::bond_forces::Fuse;
+use crate::breaking::Candidate;
+use crate::integrate::{kicked, mean_velocity};
+use crate::lattice::triangular::DIRECTIONS;
+use std::arch::x86_64::*;
+
+/// One column for [`step`]: `ny` rows of every slice.
+pub(super) struct Column<'a, T> {
+    /// Atom index of the column's row 0.
+    pub base: usize,
+    /// Displacements (x, y), moved by the step.
+    pub u: [&'a mut [T]; 2],
+    /// Velocities (x, y), kicked by the step.
+    pub v: [&'a mut [T]; 2],
+    /// Displacements of the next column (the diagonals' partners), if any.
+    pub next: Option<[&'a [T]; 2]>,
+    /// Row offset of the +30 deg partner (`Triangular::s1`).
+    pub s1: usize,
+    /// Alive masks of the three directions from the column's row 0 on.
+    pub alive: [&'a [u8]; 3],
+    /// Forces the previous column's diagonals left on this column.
+    pub fcur: [&'a [T]; 2],
+    /// Forces of this column's diagonals on the next column (every row written).
+    pub fnext: [&'a mut [T]; 2],
+}
+
+/// Which rows the damping acts on.
+#[derive(Clone, Copy, Debug)]
+pub(super) enum Damped {
+    /// Every mobile row (a damped column).
+    All,
+    /// The `n` mobile rows next to each clamp.
+    Rows(usize),
+}
+
+/// The step's constants.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Params {
+    pub alpha: f64,
+    /// Squared breaking length when the breaking check is fused in the pass.
+    pub lim2: Option<f64>,
+    pub gamma: f64,
+    pub damped: Damped,
+    pub kick: f64,
+    pub dt: f64,
+    /// Whether to sum the full-step v^2.
+    pub sample: bool,
+}
+
+/// What a column's step measured.
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct Out {
+    /// Sum of the full-step |v|^2 of the mobile rows (when sampled).
+    pub v2: f64,
+    /// Energy the damping took, as `EnergyFlows::damping` counts it.
+    pub damping: f64,
+    /// The y forces on rows 0 and ny - 1 (the clamps).
+    pub clamp_fy: [f64; 2],
+}
+
+/// The step of one column (see the module doc).
+///
+/// # Safety
+/// The CPU has AVX-512 F, BW and VL.
+#[target_feature(enable = "avx512f,avx512bw,avx512vl")]
+pub(super) unsafe fn step<L: Lanes, const MIXED: bool>(c: Column<L>, p: &Params, out: &mut Vec<Candidate>) -> Out {
+    match (p.lim2.is_some(), p.sample) {
+        (true, true) => step_with::<L, MIXED, true, true>(c, p, out),
+        (true, false) => step_with::<L, MIXED, true, false>(c, p, out),
+        (false, true) => step_with::<L, MIXED, false, true>(c, p, out),
+        (false, false) => step_with::<L, MIXED, false, false>(c, p, out),
+    }
+}
+
+/// The lane masks of one register of rows `k..k + N`.
+#[derive(Clone, Copy)]
+struct Masks {
+    /// Rows of the column.
+    rows: u32,
+    /// Owners of a bond within the column (rows < ny - 1).
+    chain: u32,
+    /// Owners of a +30 deg bond (rows < ny - s1).
+    up: u32,
+    /// Owners of a -30 deg bond (rows >= s2).
+    down: u32,
+    /// Partner rows (k - s2 + lane) that get a +30 deg bond: owner k - 1 + lane valid.
+    up_partner: u32,
+    /// Partner rows in the column: the lanes of `fnext` stored.
+    partner: u32,
+    /// Mobile rows (not the clamps).
+    mobile: u32,
+    /// Damped mobile rows.
+    damped: u32,
+}
+
+impl Masks {
+    #[inline(always)]
+    fn at<L: Lanes>(k: usize, ny: usize, s1: usize, damped: [(usize, usize); 2]) -> Masks {
+        let (s2, lo) = (1 - s1, |n: usize| lanes::<L>(n, k));
+        let between = |a: usize, b: usize| lo(b) & !lo(a);
+        Masks {
+            rows: lo(ny),
+            chain: lo(ny - 1),
+            up: lo(ny - s1),
+            down: between(s2, ny),
+            up_partner: between(1, ny - s1 + 1),
+            partner: between(s2, ny + s2),
+            mobile: between(1, ny - 1),
+            damped: between(damped[0].0, damped[0].1) | between(damped[1].0, damped[1].1),
+        }
+    }
+}
+
+/// The column's arrays as pointers, taken once from its slices.
+struct Ptrs<L> {
+    u: [*mut L; 2],
+    v: [*mut L; 2],
+    next: Option<[*const L; 2]>,
+    alive: [*const u8; 3],
+    fcur: [*const L; 2],
+    fnext: [*mut L; 2],
+}
+
+/// [`step`] with the fused check (`FUSE`) and the sample (`SAMPLE`) decided once.
+#[inline(always)]
+unsafe fn step_with<L: Lanes, const MIXED: bool, const FUSE: bool, const SAMPLE: bool>(
+    c: Column<L>,
+    p: &Params,
+    out: &mut Vec<Candidate>,
+) -> Out {
+    let ny = c.u[0].len();
+    let s1 = c.s1;
+    assert!(ny >= 2 && s1 <= 1);
+    assert!([c.u[1].len(), c.v[0].len(), c.v[1].len()].iter().all(|&l| l == ny));
+    assert!(c.fcur.iter().all(|f| f.len() == ny) && c.fnext.iter().all(|f| f.len() == ny));
+    assert!(c.alive.iter().all(|a| a.len() >= ny));
+    assert!(c.next.is_none_or(|n| n.iter().all(|n| n.len() == ny)));
+    let Column {
+        base,
+        u: [ux, uy],
+        v: [vx, vy],
+        next,
+        alive,
+        fcur,
+        fnext: [gx, gy],
+        ..
+    } = c;
+    let ptrs = Ptrs {
+        u: [ux.as_mut_ptr(), uy.as_mut_ptr()],
+        v: [vx.as_mut_ptr(), vy.as_mut_ptr()],
+        next: next.map(|n| [n[0].as_ptr(), n[1].as_ptr()]),
+        alive: alive.map(|a| a.as_ptr()),
+        fcur: [fcur[0].as_ptr(), fcur[1].as_ptr()],
+        fnext: [gx.as_mut_ptr(), gy.as_mut_ptr()],
+    };
+    // Damped row ranges, as `move_column` bands them (none without damping).
+    let damped = match p.damped {
+        _ if p.gamma == 0.0 => [(0, 0), (0, 0)],
+        Damped::All => [(1, ny - 1), (0, 0)],
+        Damped::Rows(n) => {
+            let n = n.min((ny - 2) / 2);
+            [(1, 1 + n), (ny - 1 - n, ny - 1)]
+        }
+    };
+    // Registers with every row in the column and mobile, none damped.
+    let interior = |k: usize| {
+        let clear = |(a, b): (usize, usize)| a == b || k + L::N <= a || k >= b;
+        k >= 1 && k + L::N < ny && clear(damped[0]) && clear(damped[1])
+    };
+    let cst = Consts::<L>::new(p);
+    let mut run = Running::<L>::new();
+    let mut o = Out::default();
+    let last = ny - 1;
+    let mut k = 0;
+    // The partner rows run one past the owners' when s2 = 1.
+    while k < ny + 1 - s1 {
+        if interior(k) {
+            let all = Masks {
+                rows: L::ALL,
+                chain: L::ALL,
+                up: L::ALL,
+                down: L::ALL,
+                up_partner: L::ALL,
+                partner: L::ALL,
+                mobile: L::ALL,
+                damped: 0,
+            };
+            register::<L, MIXED, FUSE, SAMPLE>(&ptrs, base, s1, p, &cst, k, all, &mut run, &mut o, out);
+        } else {
+            let masks = Masks::at::<L>(k, ny, s1, damped);
+            let f = register::<L, MIXED, FUSE, SAMPLE>(&ptrs, base, s1, p, &cst, k, masks, &mut run, &mut o, out);
+            let mut fy = [L::ZERO; 16];
+            L::storeu(L::ALL, fy.as_mut_ptr(), f[1]);
+            if k == 0 {
+                o.clamp_fy[0] = fy[0].wide();
+            }
+            if (k..k + L::N).contains(&last) {
+                o.clamp_fy[1] = fy[last - k].wide();
+            }
+        }
+        k += L::N;
+    }
+    if SAMPLE {
+        let mut a = [0.0f64; 8];
+        _mm512_storeu_pd(a.as_mut_ptr(), run.v2);
+        o.v2 = super::portable::lane_sum(&a);
+    }
+    o
+}
+
+/// Registers of the constants.
+struct Consts<L: Lanes> {
+    zero: L::V,
+    gamma: L::V,
+    kick: L::V,
+    dt: L::V,
+    half: L::V,
+}
+
+impl<L: Lanes> Consts<L> {
+    #[inline(always)]
+    unsafe fn new(p: &Params) -> Self {
+        Consts {
+            zero: L::splat(L::ZERO),
+            gamma: L::splat(L::of(p.gamma)),
+            kick: L::splat(L::of(p.kick)),
+            dt: L::splat(L::of(p.dt)),
+            half: L::splat(L::of(0.5 * p.dt)),
+        }
+    }
+}
+
+/// What one register hands to the next: the last lanes of its chain and +30
+/// deg bonds come in at lane 0 of the next; the sampled v^2 so far.
+struct Running<L: Lanes> {
+    chain: [L::V; 2],
+    up: [L::V; 2],
+    v2: __m512d,
+}
+
+impl<L: Lanes> Running<L> {
+    #[inline(always)]
+    unsafe fn new() -> Self {
+        let z = L::splat(L::ZERO);
+        Running {
+            chain: [z, z],
+            up: [z, z],
+            v2: _mm512_setzero_pd(),
+        }
+    }
+}
+
+/// One register of rows `k..k + N` (masks `m`); returns the rows' complete force.
+///
+/// # Safety
+/// AVX-512 F/BW/VL; `q` from a column as [`step_with`] asserts it. Lanes
+/// outside a load's or store's mask are not touched: there the offsets may
+/// point before or past the column (`wrapping_add`).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+unsafe fn register<L: Lanes, const MIXED: bool, const FUSE: bool, const SAMPLE: bool>(
+    q: &Ptrs<L>,
+    base: usize,
+    s1: usize,
+    p: &Params,
+    cst: &Consts<L>,
+    k: usize,
+    m: Masks,
+    run: &mut Running<L>,
+    o: &mut Out,
+    out: &mut Vec<Candidate>,
+) -> [L::V; 2] {
+    let s2 = 1 - s1;
+    let fuse = |dir: usize| {
+        p.lim2.filter(|_| FUSE).map(|lim2| {
+            let first_atom = base;
+            (Fuse { lim2, dir, first_atom }, k)
+        })
+    };
+    let at = |p: *const L, off: usize| p.wrapping_add(k + off);
+    let ui = [L::loadu(m.rows, at(q.u[0], 0)), L::loadu(m.rows, at(q.u[1], 0))];
+    // Within the column (`bond_forces::chain`): its lanes past the last bond
+    // exactly zero, as that sweep's masked loads make them.
+    let ui0 = [L::maskz_mov(m.chain, ui[0]), L::maskz_mov(m.chain, ui[1])];
+    let uj0 = [L::loadu(m.chain, at(q.u[0], 1)), L::loadu(m.chain, at(q.u[1], 1))];
+    let live0 = L::nonzero_bytes(m.chain, q.alive[0].wrapping_add(k));
+    let b0 = bond_forces::<L, MIXED, FUSE>(p.alpha, DIRECTIONS[0], ui0, uj0, live0, fuse(0), out);
+    // The rows' force: what the previous column left, the chain, the diagonals.
+    let mut f = [L::loadu(m.rows, at(q.fcur[0], 0)), L::loadu(m.rows, at(q.fcur[1], 0))];
+    for d in 0..2 {
+        f[d] = L::mask_add(m.rows, f[d], b0[d] - L::shift_in(b0[d], run.chain[d]));
+    }
+    run.chain = b0;
+    if let Some(next) = q.next {
+        let uj1 = [L::loadu(m.up, at(next[0], s1)), L::loadu(m.up, at(next[1], s1))];
+        let live1 = L::nonzero_bytes(m.up, q.alive[1].wrapping_add(k));
+        let b1 = bond_forces::<L, MIXED, FUSE>(p.alpha, DIRECTIONS[1], ui, uj1, live1, fuse(1), out);
+        let down = |p: *const L| p.wrapping_add(k).wrapping_sub(s2);
+        let uj2 = [L::loadu(m.down, down(next[0])), L::loadu(m.down, down(next[1]))];
+        let live2 = L::nonzero_bytes(m.down, q.alive[2].wrapping_add(k));
+        let b2 = bond_forces::<L, MIXED, FUSE>(p.alpha, DIRECTIONS[2], ui, uj2, live2, fuse(2), out);
+        for d in 0..2 {
+            f[d] = L::mask_add(m.down, L::mask_add(m.up, f[d], b1[d]), b2[d]);
+            // The next column's rows k - s2 + lane: (0 - b1) - b2, as the two
+            // diagonal sweeps leave them on a cleared accumulator.
+            let up = L::shift_in(b1[d], run.up[d]);
+            let g = L::mask_sub(m.down, L::mask_sub(m.up_partner, cst.zero, up), b2[d]);
+            L::storeu(m.partner, q.fnext[d].wrapping_add(k).wrapping_sub(s2), g);
+        }
+        run.up = b1;
+    }
+    // Kick and drift of the mobile rows (`leapfrog`), the damping per lane.
+    let v = [L::loadu(m.mobile, at(q.v[0], 0)), L::loadu(m.mobile, at(q.v[1], 0))];
+    let g = L::maskz_mov(m.damped, cst.gamma);
+    if m.damped != 0 {
+        damping_power::<L>(p, m.damped, v, f, &mut o.damping);
+    }
+    let mut w2 = cst.zero;
+    for d in 0..2 {
+        if SAMPLE {
+            let w = kicked(v[d], f[d], g, cst.half);
+            w2 = w2 + w * w;
+        }
+        let nv = kicked(v[d], f[d], g, cst.kick);
+        L::storeu(m.mobile, q.v[d].wrapping_add(k), nv);
+        L::storeu(m.mobile, q.u[d].wrapping_add(k), ui[d] + cst.dt * nv);
+    }
+    if SAMPLE {
+        run.v2 = L::add_wide(run.v2, L::maskz_mov(m.mobile, w2));
+    }
+    f
+}
+
+/// Adds to `acc` the power of the damping force on the lanes `lanes`, row
+/// by row, as `move_column` sums it (f64, on the mean velocity of the step).
+/// Inlined in the pass, its scalar f64 code runs as VEX instructions, with
+/// no switch out of the AVX-512 state (a quarter of the step went to it when
+/// it was plain SSE code in a function of its own).
+///
+/// # Safety
+/// AVX-512 F/BW/VL.
+#[inline(always)]
+unsafe fn damping_power<L: Lanes>(p: &Params, lanes: u32, v: [L::V; 2], f: [L::V; 2], acc: &mut f64) {
+    let mut a = [[L::ZERO; 16]; 4];
+    for (a, r) in a.iter_mut().zip([v[0], v[1], f[0], f[1]]) {
+        L::storeu(L::ALL, a.as_mut_ptr(), r);
+    }
+    let (g, kick) = (p.gamma, p.kick);
+    for l in (0..L::N).filter(|l| lanes & (1 << l) != 0) {
+        let (ox, oy) = (a[0][l].wide(), a[1][l].wide());
+        let (mx, my) = (
+            mean_velocity(ox, a[2][l].wide(), g, kick),
+            mean_velocity(oy, a[3][l].wide(), g, kick),
+        );
+        *acc += kick * g * (ox * mx + oy * my);
+    }
+}
