@@ -41,8 +41,9 @@ pub struct BenchRow {
     /// LAMMPS ms/step on the same lattice in the same run divided by this
     /// row's (absent when LAMMPS did not run).
     pub speedup_vs_lammps: Option<f64>,
-    /// The row's compute floor ([`compute_floor_ms`], at the clock read
-    /// from /proc/cpuinfo), for the AVX-512 lattice kernel; absent elsewhere.
+    /// The row's compute floor ([`compute_floor_ms`], at the issue rate
+    /// [`vector_rate`] measures right after the row), for the AVX-512
+    /// lattice kernel; absent elsewhere.
     pub floor_ms: Option<f64>,
     /// `ms_per_step / floor_ms`.
     pub floor_ratio: Option<f64>,
@@ -71,20 +72,24 @@ pub struct Bandwidth {
     pub vector_ops_per_atom: f64,
     /// Nominal clock of this machine (GHz, from /proc/cpuinfo), when known.
     pub clock_ghz: Option<f64>,
-    /// The compute floor on one core: the vector instructions at two per
-    /// cycle (two 512-bit FP ports) at the nominal clock, ms/step.
+    /// 512-bit multiplies one core completes per ns, measured ([`vector_rate`]).
+    pub vector_rate_per_ns: Option<f64>,
+    /// The compute floor on one core: the vector instructions at that rate, ms/step.
     pub compute_floor_ms_per_step: Option<f64>,
 }
 
 /// AVX-512 FP instructions per atom-step of the AVX-512 path in
-/// `precision`, counted in `integrate/lattice_kernel/avx512.rs`: a register
-/// of bonds costs 13 + 3 per Newton step (r: 4, r^2: 3, 1/len: 1 + 1 and 3
-/// per Newton step, factor: 1, force: 2; two Newton steps in f64, one in
-/// `mixed` and f32); the in-column chain adds 6 (two lane shifts, two
-/// subtractions, two additions), each of the two diagonal blocks 4 (two
-/// additions, two subtractions), kick and drift 12; all per register of 8
-/// (f64) or 16 (f32) atoms. Fused breaking tests add 3 compares. f64: 10.4,
-/// mixed: 9.3, f32: 4.6.
+/// `precision`, counted in `integrate/lattice_kernel/column_pass.rs` (the
+/// one pass over a column's rows; `objdump -d` of its loop over whole
+/// registers agrees): a register of bonds costs 13 + 3 per Newton step (r:
+/// 4, r^2: 3, 1/len: 1 + 1 and 3 per Newton step, factor: 1, force: 2; two
+/// Newton steps in f64, one in `mixed` and f32), three registers of bonds
+/// per register of atoms; the chain's share of the atoms adds 6 (two lane
+/// shifts, two subtractions, two additions), the diagonals' 10 (four
+/// additions to the owners; two lane shifts and four subtractions for the
+/// partners), kick and drift 12; all per register of 8 (f64) or 16 (f32)
+/// atoms. Fused breaking tests add 3 compares. f64: 10.6, mixed: 9.5,
+/// f32: 4.75.
 pub fn vector_ops_per_atom(precision: Precision) -> f64 {
     let (newton, lanes) = match precision {
         Precision::F64 => (2.0, 8.0),
@@ -92,14 +97,57 @@ pub fn vector_ops_per_atom(precision: Precision) -> f64 {
         Precision::F32 => (1.0, 16.0),
     };
     let block = 13.0 + 3.0 * newton;
-    (block + 6.0 + 2.0 * (block + 4.0) + 12.0) / lanes
+    (3.0 * block + 6.0 + 10.0 + 12.0) / lanes
 }
 
 /// The compute floor of `atoms` atom-steps on `threads` cores: the vector
-/// instructions of [`vector_ops_per_atom`] at two per cycle (two 512-bit FP
-/// ports) at `clock_ghz`, ms per step.
-pub fn compute_floor_ms(atoms: usize, precision: Precision, threads: usize, clock_ghz: f64) -> f64 {
-    atoms as f64 * vector_ops_per_atom(precision) / 2.0 / (clock_ghz * 1e9) * 1e3 / threads.max(1) as f64
+/// instructions of [`vector_ops_per_atom`] at `rate` per ns per core (see
+/// [`vector_rate`]), ms per step.
+pub fn compute_floor_ms(atoms: usize, precision: Precision, threads: usize, rate: f64) -> f64 {
+    atoms as f64 * vector_ops_per_atom(precision) / (rate * 1e9) * 1e3 / threads.max(1) as f64
+}
+
+/// How many independent 512-bit multiplies one core completes per ns now
+/// (`None` without AVX-512): twelve independent chains of `vmulps` (more
+/// than the two FP ports times their four cycles of latency, so only the
+/// ports limit), the best of seven runs of 4e5 rounds (about 2 ms each, so
+/// that the neighbours' share of the core is mostly left out). Two per
+/// cycle at the clock the core runs 512-bit code at: the issue rate the
+/// floors assume, measured instead of read from the nominal clock.
+pub fn vector_rate() -> Option<f64> {
+    #[cfg(target_arch = "x86_64")]
+    if crate::integrate::simd::avx512_available() {
+        const ROUNDS: usize = 400_000;
+        let best = (0..7)
+            .map(|_| {
+                let t = Instant::now();
+                // SAFETY: the CPU has AVX-512 F (checked above).
+                std::hint::black_box(unsafe { multiply_chains(ROUNDS) });
+                t.elapsed().as_secs_f64()
+            })
+            .fold(f64::INFINITY, f64::min);
+        return Some(12.0 * ROUNDS as f64 / best / 1e9);
+    }
+    None
+}
+
+/// Twelve chains of `rounds` dependent 512-bit multiplies each.
+///
+/// # Safety
+/// The CPU has AVX-512 F.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+unsafe fn multiply_chains(rounds: usize) -> f32 {
+    use std::arch::x86_64::*;
+    let a = _mm512_set1_ps(std::hint::black_box(1.000_000_1));
+    let mut x = [_mm512_set1_ps(1.0); 12];
+    for _ in 0..rounds {
+        for x in x.iter_mut() {
+            *x = _mm512_mul_ps(*x, a);
+        }
+    }
+    let s = x.iter().fold(_mm512_setzero_ps(), |s, &x| _mm512_add_ps(s, x));
+    _mm512_reduce_add_ps(s)
 }
 
 /// Nominal clock from /proc/cpuinfo, GHz.
@@ -134,6 +182,7 @@ pub fn bandwidth(name: &str, repeats: usize) -> Result<Bandwidth> {
     let kernel_bytes = n as f64 * (64.0 + 4.0);
     let tile = crate::integrate::lattice_kernel::DEFAULT_DEPTH;
     let clock = clock_ghz();
+    let rate = vector_rate();
     Ok(Bandwidth {
         lattice: name.to_string(),
         bytes_per_pass: bytes,
@@ -144,7 +193,8 @@ pub fn bandwidth(name: &str, repeats: usize) -> Result<Bandwidth> {
         tiled_floor_ms_per_step: kernel_bytes / tile as f64 / (gbs * 1e9) * 1e3,
         vector_ops_per_atom: vector_ops_per_atom(Precision::F64),
         clock_ghz: clock,
-        compute_floor_ms_per_step: clock.map(|g| compute_floor_ms(n, Precision::F64, 1, g)),
+        vector_rate_per_ns: rate,
+        compute_floor_ms_per_step: rate.map(|r| compute_floor_ms(n, Precision::F64, 1, r)),
     })
 }
 
@@ -219,6 +269,9 @@ pub fn native(name: &str, steps: Option<u64>, repeats: usize) -> Result<Vec<Benc
         cases.push((KernelChoice::Lattice, t, Precision::F32, tile, Simd::Auto));
     }
     if Simd::Auto.resolve()?.avx512() {
+        // Each column's step in four sweeps, as before the one pass: the same bits.
+        cases.push((KernelChoice::Lattice, 1, Precision::F64, 1, Simd::Avx512Sweeps));
+        cases.push((KernelChoice::Lattice, 1, Precision::F32, tile, Simd::Avx512Sweeps));
         // What a CPU without AVX-512 runs, on one thread.
         cases.push((KernelChoice::Lattice, 1, Precision::F64, tile, Simd::Portable));
         cases.push((KernelChoice::Lattice, 1, Precision::F32, tile, Simd::Portable));
@@ -259,10 +312,11 @@ fn time_simulation(name: &str, sim: &mut Simulation, steps: Option<u64>, repeats
     }
     times.sort_by(f64::total_cmp);
     let med = times[times.len() / 2];
+    // The issue rate measured right after the row, under the same load.
     let floor_ms = (sim.kernel_name() == "lattice" && sim.kernel_simd().avx512())
-        .then(clock_ghz)
+        .then(vector_rate)
         .flatten()
-        .map(|g| compute_floor_ms(atoms, sim.kernel_precision(), sim.kernel_threads(), g));
+        .map(|r| compute_floor_ms(atoms, sim.kernel_precision(), sim.kernel_threads(), r));
     BenchRow {
         lattice: name.to_string(),
         atoms,
@@ -431,7 +485,7 @@ pub fn interleaved(name: &str, pairs: usize, steps: Option<u64>, repeats: usize)
 /// The rows as an aligned text table.
 pub fn table(rows: &[BenchRow]) -> String {
     let mut s = format!(
-        "{:<8} {:>8} {:>8} {:<10} {:<5} {:<8} {:>7} {:>5} {:>10} {:>10} {:>9} {:>14} {:>9} {:>7}\n",
+        "{:<8} {:>8} {:>8} {:<10} {:<5} {:<13} {:>7} {:>5} {:>10} {:>10} {:>9} {:>14} {:>9} {:>7}\n",
         "lattice",
         "atoms",
         "bonds",
@@ -449,7 +503,7 @@ pub fn table(rows: &[BenchRow]) -> String {
     );
     for r in rows {
         s += &format!(
-            "{:<8} {:>8} {:>8} {:<10} {:<5} {:<8} {:>7} {:>5} {:>10.3} {:>10.2} {:>9.2} {:>14.3e} {:>9} {:>7}\n",
+            "{:<8} {:>8} {:>8} {:<10} {:<5} {:<13} {:>7} {:>5} {:>10.3} {:>10.2} {:>9.2} {:>14.3e} {:>9} {:>7}\n",
             r.lattice,
             r.atoms,
             r.bonds,

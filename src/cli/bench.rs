@@ -46,11 +46,18 @@ pub struct BenchArgs {
 fn floor_note() -> String {
     use fracnet::integrate::Precision;
     let ops = |p| bench::vector_ops_per_atom(p);
-    let clock = bench::clock_ghz().map_or("unknown (no floors)".to_string(), |g| format!("{g:.2} GHz"));
+    let rate = match (bench::vector_rate(), bench::clock_ghz()) {
+        (Some(r), Some(g)) => format!(
+            "{r:.2} per ns now ({:.2} per cycle at the {g:.2} GHz /proc/cpuinfo reads)",
+            r / g
+        ),
+        (Some(r), None) => format!("{r:.2} per ns now"),
+        (None, _) => "unknown without AVX-512 (no floors)".to_string(),
+    };
     format!(
         "/floor: ms/step over the compute floor of the AVX-512 path: {:.2} (f64), {:.2} (mixed), {:.2} (f32) vector FP \
-         instructions per atom-step, counted in the source (src/bench.rs), two per cycle per core, at the clock \
-         /proc/cpuinfo reads now: {clock}",
+         instructions per atom-step, counted in the source (src/bench.rs), at the rate one core completes independent \
+         512-bit multiplies, measured after each row: {rate}",
         ops(Precision::F64),
         ops(Precision::Mixed),
         ops(Precision::F32)
@@ -165,10 +172,10 @@ pub fn run(args: BenchArgs) -> Result<ExitCode> {
                 m.tiled_floor_ms_per_step,
                 m.time_tile
             );
-            if let (Some(ghz), Some(floor)) = (m.clock_ghz, m.compute_floor_ms_per_step) {
+            if let (Some(rate), Some(floor)) = (m.vector_rate_per_ns, m.compute_floor_ms_per_step) {
                 println!(
-                    "{}: {:.1} AVX-512 FP instructions per atom-step, two per cycle at {:.2} GHz: a compute floor of {:.3} ms/step on one core",
-                    m.lattice, m.vector_ops_per_atom, ghz, floor
+                    "{}: {:.1} AVX-512 FP instructions per atom-step at {:.2} per ns: a compute floor of {:.3} ms/step on one core",
+                    m.lattice, m.vector_ops_per_atom, rate, floor
                 );
             }
         }

@@ -17,7 +17,7 @@
 //! beyond its 24), the forces added to the atoms in the same pass. No
 //! division, no square root, no scalar tail: the last lanes are masked.
 
-use super::bond_forces::{Block, Forces, Fuse};
+use super::bond_forces::{Block, Forces};
 use super::leapfrog::Rows;
 use super::real::Real;
 use crate::breaking::Candidate;
@@ -292,13 +292,15 @@ unsafe fn bonds<L: Lanes, const MIXED: bool, const FUSE: bool>(
     let ui = [load(b.ui[0]), load(b.ui[1])];
     let uj = [load(b.uj[0]), load(b.uj[1])];
     let live = L::nonzero_bytes(m, b.alive.as_ptr().add(k));
-    bond_forces::<L, MIXED, FUSE>(b.alpha, b.e, ui, uj, live, b.fuse.filter(|_| FUSE).map(|f| (f, k)), out)
+    let fuse = b.fuse.filter(|_| FUSE).map(|f| (f.lim2, f.dir, f.first_atom + k));
+    bond_forces::<L, MIXED, FUSE>(b.alpha, b.e, ui, uj, live, fuse, out)
 }
 
 /// The forces (bx, by) of the bonds of rest vector `e` between the lanes of
-/// `ui` and `uj`, on the lanes `live` (zero elsewhere and on bonds over the
-/// threshold of `fuse`, which are reported with their first lane at
-/// `fuse.1` of the block).
+/// `ui` and `uj`, on the lanes `live` (zero elsewhere and on bonds longer
+/// than `sqrt(lim2)` of `fuse = (lim2, dir, atom of lane 0)`, which are
+/// reported). Plain numbers, not a [`Fuse`](super::bond_forces::Fuse): a struct for the cold call was
+/// built on the stack at every register (three stores per block).
 ///
 /// # Safety
 /// AVX-512 F/BW/VL.
@@ -309,17 +311,17 @@ pub(super) unsafe fn bond_forces<L: Lanes, const MIXED: bool, const FUSE: bool>(
     ui: [L::V; 2],
     uj: [L::V; 2],
     mut live: u32,
-    fuse: Option<(Fuse, usize)>,
+    fuse: Option<(f64, usize, usize)>,
     out: &mut Vec<Candidate>,
 ) -> [L::V; 2] {
     let e = [L::splat(L::of(e[0])), L::splat(L::of(e[1]))];
     let ([rx, ry], r2) = stretch(e, ui, uj);
-    if let Some((f, k)) = fuse.filter(|_| FUSE) {
-        let over = L::cmp_gt(live, r2, L::splat(L::of(f.lim2)));
+    if let Some((lim2, dir, first)) = fuse.filter(|_| FUSE) {
+        let over = L::cmp_gt(live, r2, L::splat(L::of(lim2)));
         if over != 0 {
             let mut v = [L::ZERO; 16];
             L::storeu(L::ALL, v.as_mut_ptr(), r2);
-            report(f, k, over, &v[..L::N], out);
+            report(dir, first, over, &v[..L::N], out);
             live &= !over;
         }
     }
@@ -339,10 +341,10 @@ pub(super) unsafe fn bond_forces<L: Lanes, const MIXED: bool, const FUSE: bool>(
 /// they break before this step's forces.
 #[cold]
 #[inline(never)]
-fn report<T: Real>(f: Fuse, k: usize, over: u32, r2: &[T], out: &mut Vec<Candidate>) {
+fn report<T: Real>(dir: usize, first: usize, over: u32, r2: &[T], out: &mut Vec<Candidate>) {
     for (l, r2) in r2.iter().enumerate().filter(|&(l, _)| over & (1 << l) != 0) {
         out.push(Candidate {
-            bond: (3 * (f.first_atom + k + l) + f.dir) as u32,
+            bond: (3 * (first + l) + dir) as u32,
             r2: r2.wide(),
         });
     }

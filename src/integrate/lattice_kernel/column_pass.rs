@@ -22,7 +22,6 @@
 //! the chain does for its own partners.
 
 use super::avx512::{bond_forces, lanes, Lanes};
-use super::bond_forces::Fuse;
 use crate::breaking::Candidate;
 use crate::integrate::{kicked, mean_velocity};
 use crate::lattice::triangular::DIRECTIONS;
@@ -295,12 +294,7 @@ unsafe fn register<L: Lanes, const MIXED: bool, const FUSE: bool, const SAMPLE: 
     out: &mut Vec<Candidate>,
 ) -> [L::V; 2] {
     let s2 = 1 - s1;
-    let fuse = |dir: usize| {
-        p.lim2.filter(|_| FUSE).map(|lim2| {
-            let first_atom = base;
-            (Fuse { lim2, dir, first_atom }, k)
-        })
-    };
+    let fuse = |dir: usize| p.lim2.filter(|_| FUSE).map(|lim2| (lim2, dir, base + k));
     let at = |p: *const L, off: usize| p.wrapping_add(k + off);
     let ui = [L::loadu(m.rows, at(q.u[0], 0)), L::loadu(m.rows, at(q.u[1], 0))];
     // Within the column (`bond_forces::chain`): its lanes past the last bond
