@@ -414,20 +414,52 @@ pub fn sizes(steps: Option<u64>, repeats: usize) -> Result<Vec<BenchRow>> {
     for (nx, ny) in SWEEP_SIZES {
         for precision in [Precision::F64, Precision::F32] {
             for &t in &threads {
-                let mut cfg = lattice_config("paper")?;
-                cfg.lattice.nx = nx;
-                cfg.lattice.ny = ny;
-                cfg.lattice.notch = ny / 4;
-                // The paper's clamp jump, de H / 2 = 0.0725, at every height.
-                cfg.strain.increment = 0.000725 * 200.0 / (ny - 1) as f64;
-                cfg.dynamics.kernel = KernelChoice::Lattice;
-                cfg.dynamics.precision = precision;
-                cfg.dynamics.threads = t;
+                let cfg = shape_config(nx, ny, precision, t, 0, Simd::Auto)?;
                 rows.push(time_config(&format!("{nx}x{ny}"), &cfg, steps, repeats)?);
             }
         }
     }
     Ok(rows)
+}
+
+/// About 205 000 atoms in columns of 51 to 801 (nx, ny), for the column sweep.
+pub const COLUMN_SHAPES: [(usize, usize); 5] = [(4096, 51), (2048, 101), (1024, 201), (512, 401), (256, 801)];
+
+/// The column sweep: the same atom count in columns of [`COLUMN_SHAPES`],
+/// one thread, one step per sweep, f64 and f32, on every vector path this
+/// CPU runs (AVX-512 in one pass and in four sweeps, portable): what a
+/// column costs beyond its atoms.
+pub fn columns(steps: Option<u64>, repeats: usize) -> Result<Vec<BenchRow>> {
+    let mut paths = vec![Simd::Portable];
+    if Simd::Auto.resolve()?.avx512() {
+        paths = vec![Simd::Avx512, Simd::Avx512Sweeps, Simd::Portable];
+    }
+    let mut rows = Vec::new();
+    for (nx, ny) in COLUMN_SHAPES {
+        for precision in [Precision::F64, Precision::F32] {
+            for &simd in &paths {
+                let cfg = shape_config(nx, ny, precision, 1, 1, simd)?;
+                rows.push(time_config(&format!("{nx}x{ny}"), &cfg, steps, repeats)?);
+            }
+        }
+    }
+    Ok(rows)
+}
+
+/// The paper scene on an `nx` x `ny` lattice (notch ny / 4, the paper's
+/// clamp jump de H / 2 = 0.0725 at every height) for the sweeps.
+fn shape_config(nx: usize, ny: usize, precision: Precision, threads: usize, tile: usize, simd: Simd) -> Result<Config> {
+    let mut cfg = lattice_config("paper")?;
+    cfg.lattice.nx = nx;
+    cfg.lattice.ny = ny;
+    cfg.lattice.notch = ny / 4;
+    cfg.strain.increment = 0.000725 * 200.0 / (ny - 1) as f64;
+    cfg.dynamics.kernel = KernelChoice::Lattice;
+    cfg.dynamics.precision = precision;
+    cfg.dynamics.threads = threads;
+    cfg.dynamics.time_tile = tile;
+    cfg.dynamics.simd = simd;
+    Ok(cfg)
 }
 
 /// One thread against every core, timed in turns (1, 2, 1, 2, ...) so that

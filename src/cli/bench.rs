@@ -33,6 +33,10 @@ pub struct BenchArgs {
     /// Instead: the size sweep, 8 k to 3.3 M atoms, f64 and f32, one thread and every core.
     #[arg(long, conflicts_with = "interleave")]
     pub sizes: bool,
+    /// Instead: about 205 000 atoms in columns of 51 to 801 atoms, one thread, f64 and f32, every vector path
+    /// (what a column costs beyond its atoms).
+    #[arg(long, conflicts_with_all = ["interleave", "sizes", "phases"])]
+    pub columns: bool,
     /// Instead: one thread against every core in turns (1, 2, 1, 2, ...), this many pairs, on `--lattice`.
     #[arg(long, value_name = "PAIRS")]
     pub interleave: Option<usize>,
@@ -79,8 +83,12 @@ pub fn run(args: BenchArgs) -> Result<ExitCode> {
     if args.interleave == Some(0) {
         anyhow::bail!("--interleave must be at least 1");
     }
-    if args.sizes {
-        let rows = bench::sizes(args.steps, args.repeats)?;
+    if args.sizes || args.columns {
+        let rows = if args.sizes {
+            bench::sizes(args.steps, args.repeats)?
+        } else {
+            bench::columns(args.steps, args.repeats)?
+        };
         if args.json {
             println!(
                 "{}",
