@@ -30,7 +30,13 @@
 //! With periodic x, column 0 waits for the last column and moves at the end
 //! (one strip only).
 //!
-//! Files: `column.rs` (a column's step, a strip's sweep), `strips.rs` (one
+//! Where the CPU has AVX-512, a column's steps 1 and 2 are one pass over its
+//! rows (`column_pass.rs`), the same operations in the same order as the
+//! four sweeps of `column.rs` (kept for the portable path, the thermostat,
+//! the periodic column 0, and `dynamics.simd = "avx512-sweeps"`).
+//!
+//! Files: `column.rs` (a column's step, a strip's sweep), `column_pass.rs`
+//! (a column's step in one pass, AVX-512), `strips.rs` (one
 //! step of the lattice on the threads), `time_tiling.rs` (several steps per
 //! sweep), `breaking_check.rs` (the bonds against d*, the breaks),
 //! `bond_forces.rs` (a block of bonds) with its two paths `avx512.rs` and
