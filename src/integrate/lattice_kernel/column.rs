@@ -203,7 +203,7 @@ impl<T: Real> Worker<T> {
     /// [`Self::move_column`]).
     pub(super) fn column_step(&mut self, ctx: &Ctx, cols: &mut Cols<T>, c: usize) -> ColumnStep {
         #[cfg(target_arch = "x86_64")]
-        if ctx.t.simd.one_pass() && ctx.d.langevin.is_none() {
+        if ctx.t.simd.one_pass() && ctx.d.langevin.is_none() && ctx.t.lat.ny >= 2 {
             return self.one_pass(ctx, cols, c);
         }
         self.column_forces(ctx, cols, c);
