@@ -132,6 +132,54 @@ fn a_tiny_reproduction_writes_every_row_number_and_figure() {
         std::fs::read_to_string(out.join("report.md")).unwrap().lines().count(),
         md.lines().count()
     );
+    // A run stopped part way (a checkpoint, no summary) is left out of the
+    // statistics and reported as unfinished, with where it stands. The
+    // report reads only its `steps.csv`: the checkpoint's contents are
+    // tested in `tests/resume.rs`, so its last snapshot stands in for it here.
+    let seed2 = out.join("paper/seed2");
+    std::fs::remove_file(seed2.join("summary.json")).unwrap();
+    let last = std::fs::read_dir(seed2.join("snapshots"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .max()
+        .unwrap();
+    std::fs::copy(last, seed2.join("checkpoint.state")).unwrap();
+    let o = fracnet(
+        tmp.path(),
+        &[
+            "reproduce",
+            "--scale",
+            "tiny",
+            "--seeds",
+            "2",
+            "--report-only",
+            "--out",
+            "r",
+        ],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let rows = std::fs::read_to_string(seed2.join("steps.csv")).unwrap();
+    let last_step: u64 = rows.lines().last().unwrap().split(',').next().unwrap().parse().unwrap();
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(
+        md.contains(&format!("Seed 2 not finished (checkpointed; the same command goes on with it), not in the table: strain step {last_step} ")),
+        "{md}"
+    );
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    let paper = json["cells"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["scene"] == "paper")
+        .unwrap();
+    assert_eq!(paper["sigma_max"]["n_seeds"], 1);
+    assert_eq!(paper["unfinished"][0]["seed"], 2);
+    assert_eq!(paper["unfinished"][0]["strain_steps"], last_step);
+    assert_eq!(
+        paper["unfinished"][0]["t_star"].as_array().unwrap().len(),
+        rows.lines().count() - 1
+    );
 }
 
 #[test]

@@ -301,10 +301,16 @@ fn report(root: &Path, opts: &Options, plan: &[Planned]) -> Result<(PathBuf, Vec
         mine.sort_by_key(|p| p.seed);
         // Every cell has seed 1 in the plan.
         let n = mine[0].config.strain.steps_between;
+        let mut unfinished = Vec::new();
         for p in mine {
             let dir = root.join(&p.dir);
-            if status(&dir, &p.config).ok() != Some(Status::Finished) {
-                continue;
+            match status(&dir, &p.config).ok() {
+                Some(Status::Finished) => {}
+                Some(Status::Resume) => {
+                    unfinished.extend(reproduce::read_unfinished(&dir, p.seed)?);
+                    continue;
+                }
+                _ => continue,
             }
             // Cavities of 20 triangles and more, as `fracnet analyze` by default.
             let analysis = fracnet::analysis::report::analyze_run(&dir, 20);
@@ -314,9 +320,12 @@ fn report(root: &Path, opts: &Options, plan: &[Planned]) -> Result<(PathBuf, Vec
             }
             runs.push(run);
         }
-        cells.push(CellReport::of(cell, n, runs));
+        let mut report = CellReport::of(cell, n, runs);
+        report.unfinished = unfinished;
+        cells.push(report);
     }
-    let wall: f64 = cells.iter().map(|c| c.wall_seconds).sum();
+    // Summed from 0.0: an empty float sum is -0.0, which prints as "-0".
+    let wall = cells.iter().fold(0.0, |a, c| a + c.wall_seconds);
     let md = reproduce::markdown(opts.scale, &cells, wall);
     let p = out.join("report.md");
     std::fs::write(&p, md).with_context(|| format!("cannot write {}", p.display()))?;

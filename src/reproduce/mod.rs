@@ -57,7 +57,9 @@ use cells::paper;
 pub use cells::{Cell, PaperValue, CELLS};
 pub use figures::{damage_panels, read_steps, write_figures, FIGURES};
 pub use report::markdown;
-pub use statistics::{read_run, tracked_cavity, CavityStage, CellReport, RunResult, Stat, PAPER_ATOMS};
+pub use statistics::{
+    read_run, read_unfinished, tracked_cavity, CavityStage, CellReport, RunResult, Stat, Unfinished, PAPER_ATOMS,
+};
 
 /// The reduced lattice: columns, atoms per column, notch, and the divisor of N.
 pub const REDUCED: (usize, usize, usize, u64) = (256, 41, 10, 5);

@@ -10,6 +10,25 @@ fn fmt(x: f64, digits: usize) -> String {
     }
 }
 
+/// The sentence on a run not finished yet: where it stands and its T* so far.
+fn unfinished_line(u: &Unfinished) -> String {
+    // The last few strain steps: enough to see whether T* has levelled off.
+    let tail = &u.t_star[u.t_star.len().saturating_sub(5)..];
+    let t: Vec<String> = tail.iter().map(|t| fmt(*t, 1)).collect();
+    format!(
+        "Seed {} not finished (checkpointed; the same command goes on with it), not in the table: strain step {} (eps = {}, \
+         {:.2e} MD steps, {:.0} s), {} bonds broken; T* over the last {} strain steps: {}.",
+        u.seed,
+        u.strain_steps,
+        fmt(u.strain, 4),
+        u.md_steps as f64,
+        u.wall_seconds,
+        u.broken_bonds,
+        tail.len(),
+        t.join(", ")
+    )
+}
+
 /// `report.md`: Table 1 side by side with the paper, one block per cell.
 pub fn markdown(scale: Scale, cells: &[CellReport], wall_seconds: f64) -> String {
     use std::fmt::Write as _;
@@ -94,6 +113,9 @@ pub fn markdown(scale: Scale, cells: &[CellReport], wall_seconds: f64) -> String
                 "\nCavity dimension D against distance to the tip (spacings: D (cavities)), all stages of all seeds: {} (paper: 1.5 far, 1.35 closer, 1.0 just before coalescence).",
                 bins.join(", ")
             );
+        }
+        for u in &c.unfinished {
+            let _ = writeln!(md, "\n{}", unfinished_line(u));
         }
         let _ = writeln!(md);
     }

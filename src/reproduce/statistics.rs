@@ -202,6 +202,44 @@ pub struct CellReport {
     pub wall_seconds: f64,
     /// The runs.
     pub runs: Vec<RunResult>,
+    /// Runs not finished yet (checkpointed): where they stand. Not in the statistics.
+    pub unfinished: Vec<Unfinished>,
+}
+
+/// Where a run that has not finished stands, from its `steps.csv`.
+#[derive(Clone, Debug, Serialize)]
+pub struct Unfinished {
+    /// Its seed.
+    pub seed: u64,
+    /// Strain steps done.
+    pub strain_steps: u64,
+    /// MD steps done.
+    pub md_steps: u64,
+    /// Strain reached.
+    pub strain: f64,
+    /// Bonds broken so far.
+    pub broken_bonds: usize,
+    /// T* (this lattice) over each strain step's window, in order.
+    pub t_star: Vec<f64>,
+    /// Wall-clock seconds so far.
+    pub wall_seconds: f64,
+}
+
+/// Where the unfinished run in `dir` stands; `None` before its first strain step.
+pub fn read_unfinished(dir: &Path, seed: u64) -> Result<Option<Unfinished>> {
+    if !dir.join("steps.csv").is_file() {
+        return Ok(None);
+    }
+    let rows = super::read_steps(dir)?;
+    Ok(rows.last().map(|last| Unfinished {
+        seed,
+        strain_steps: last.strain_step as u64,
+        md_steps: last.md_step as u64,
+        strain: last.strain,
+        broken_bonds: last.broken_total,
+        t_star: rows.iter().map(|r| r.t_star_mean).collect(),
+        wall_seconds: last.wall_seconds,
+    }))
 }
 
 /// The runs' D-by-distance bins pooled: each bin's mean weighted by its cavities.
@@ -254,6 +292,7 @@ impl CellReport {
             wall_seconds: col("wall_seconds").iter().filter(|x| x.is_finite()).sum(),
             cavity_dimension: pooled_dimension(&runs),
             runs,
+            unfinished: Vec::new(),
         }
     }
 

@@ -123,11 +123,7 @@ impl<T: Real> Worker<T> {
             sample.bottom_force = fy[0].wide();
             sample.top_force = fy[ny - 1].wide();
         }
-        let [vb, vt] = d.clamp_velocity;
-        if vb != 0.0 || vt != 0.0 {
-            // The trapezoid rule over the ramp: the first step (a half kick) weighs half.
-            flows.clamp_work = -(fy[0].wide() * vb + fy[ny - 1].wide() * vt) * kick;
-        }
+        flows.clamp_work = ramp_clamps(ctx, cols, o, [fy[0].wide(), fy[ny - 1].wide()]);
         let m = ny - 2;
         // Damped rows next to each clamp in an undamped column (none in a damped one).
         let nb = if g == 0.0 { ctx.t.damped_rows.min(m / 2) } else { 0 };
@@ -190,11 +186,6 @@ impl<T: Real> Worker<T> {
             );
         }
         sample.kinetic_energy = v2;
-        // Clamps in a strain ramp (never removed: the notch stays clear of them).
-        if vb != 0.0 || vt != 0.0 {
-            cols.uy[o] += T::of(dt * vb);
-            cols.uy[o + ny - 1] += T::of(dt * vt);
-        }
         ColumnStep { sample, flows }
     }
 
@@ -275,12 +266,7 @@ impl<T: Real> Worker<T> {
             };
         }
         step.flows.damping = out.damping;
-        let [vb, vt] = d.clamp_velocity;
-        if vb != 0.0 || vt != 0.0 {
-            step.flows.clamp_work = -(out.clamp_fy[0] * vb + out.clamp_fy[1] * vt) * ctx.kick;
-            cols.uy[o] += T::of(d.dt * vb);
-            cols.uy[o + ny - 1] += T::of(d.dt * vt);
-        }
+        step.flows.clamp_work = ramp_clamps(ctx, cols, o, out.clamp_fy);
         step
     }
 
@@ -336,4 +322,21 @@ impl<T: Real> Worker<T> {
             }
         }
     }
+}
+
+/// The clamps of a strain ramp (`clamp_velocity`), in a column at offset `o`
+/// of `cols` whose clamp rows feel the y forces `[bottom, top]`: the clamp
+/// rows moved by this step's share of the ramp, and the work the clamps did
+/// (the trapezoid rule over the ramp: the first step, a half kick, weighs
+/// half); 0 without a ramp. The clamp rows are never kicked or removed (the
+/// notch stays clear of them), so it may run before or after the kick.
+fn ramp_clamps<T: Real>(ctx: &Ctx, cols: &mut Cols<T>, o: usize, [fb, ft]: [f64; 2]) -> f64 {
+    let [vb, vt] = ctx.d.clamp_velocity;
+    if vb == 0.0 && vt == 0.0 {
+        return 0.0;
+    }
+    let (dt, ny) = (ctx.d.dt, ctx.t.lat.ny);
+    cols.uy[o] += T::of(dt * vb);
+    cols.uy[o + ny - 1] += T::of(dt * vt);
+    -(fb * vb + ft * vt) * ctx.kick
 }

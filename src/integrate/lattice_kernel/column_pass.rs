@@ -212,13 +212,17 @@ unsafe fn step_with<L: Lanes, const MIXED: bool, const FUSE: bool, const SAMPLE:
         } else {
             let masks = Masks::at::<L>(k, ny, s1, damped);
             let f = register::<L, MIXED, FUSE, SAMPLE>(&ptrs, base, s1, p, &cst, k, masks, &mut run, &mut o, out);
-            let mut fy = [L::ZERO; 16];
-            L::storeu(L::ALL, fy.as_mut_ptr(), f[1]);
-            if k == 0 {
-                o.clamp_fy[0] = fy[0].wide();
-            }
-            if (k..k + L::N).contains(&last) {
-                o.clamp_fy[1] = fy[last - k].wide();
+            // The clamp forces, from the registers that hold rows 0 and ny - 1 only.
+            let holds_last = (k..k + L::N).contains(&last);
+            if k == 0 || holds_last {
+                let mut fy = [L::ZERO; 16];
+                L::storeu(L::ALL, fy.as_mut_ptr(), f[1]);
+                if k == 0 {
+                    o.clamp_fy[0] = fy[0].wide();
+                }
+                if holds_last {
+                    o.clamp_fy[1] = fy[last - k].wide();
+                }
             }
         }
         k += L::N;
