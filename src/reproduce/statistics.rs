@@ -234,7 +234,7 @@ pub fn read_unfinished(dir: &Path, seed: u64) -> Result<Option<Unfinished>> {
     Ok(rows.last().map(|last| Unfinished {
         seed,
         strain_steps: last.strain_step as u64,
-        md_steps: last.md_step as u64,
+        md_steps: last.md_step,
         strain: last.strain,
         broken_bonds: last.broken_total,
         t_star: rows.iter().map(|r| r.t_star_mean).collect(),
