@@ -162,7 +162,9 @@ fn a_tiny_reproduction_writes_every_row_number_and_figure() {
     let last_step: u64 = rows.lines().last().unwrap().split(',').next().unwrap().parse().unwrap();
     let md = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(
-        md.contains(&format!("Seed 2 not finished (checkpointed; the same command goes on with it), not in the table: strain step {last_step} ")),
+        md.contains(&format!(
+            "Seed 2 not finished (checkpointed; the same command goes on with it), not in the table: strain step {last_step} of at most "
+        )),
         "{md}"
     );
     let json: serde_json::Value =
@@ -176,6 +178,8 @@ fn a_tiny_reproduction_writes_every_row_number_and_figure() {
     assert_eq!(paper["sigma_max"]["n_seeds"], 1);
     assert_eq!(paper["unfinished"][0]["seed"], 2);
     assert_eq!(paper["unfinished"][0]["strain_steps"], last_step);
+    let cfg = fracnet::config::Config::from_file(&seed2.join("config.toml")).unwrap();
+    assert_eq!(paper["unfinished"][0]["max_strain_steps"], cfg.strain.steps() as u64);
     assert_eq!(
         paper["unfinished"][0]["t_star"].as_array().unwrap().len(),
         rows.lines().count() - 1

@@ -307,7 +307,7 @@ fn report(root: &Path, opts: &Options, plan: &[Planned]) -> Result<(PathBuf, Vec
             match status(&dir, &p.config).ok() {
                 Some(Status::Finished) => {}
                 Some(Status::Resume) => {
-                    unfinished.extend(reproduce::read_unfinished(&dir, p.seed)?);
+                    unfinished.extend(reproduce::read_unfinished(&dir, p.seed, &p.config)?);
                     continue;
                 }
                 _ => continue,

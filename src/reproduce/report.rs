@@ -16,16 +16,19 @@ fn unfinished_line(u: &Unfinished) -> String {
     let tail = &u.t_star[u.t_star.len().saturating_sub(5)..];
     let t: Vec<String> = tail.iter().map(|t| fmt(*t, 1)).collect();
     format!(
-        "Seed {} not finished (checkpointed; the same command goes on with it), not in the table: strain step {} (eps = {}, \
-         {:.2e} MD steps, {:.0} s), {} bonds broken; T* over the last {} strain steps: {}.",
+        "Seed {} not finished (checkpointed; the same command goes on with it), not in the table: strain step {} of at most {} \
+         (eps = {}, {:.2e} MD steps, {:.0} s), {} bonds broken; T* over the last {} strain steps: {}. At its pace so far, \
+         at most {:.1} h to go.",
         u.seed,
         u.strain_steps,
+        u.max_strain_steps,
         fmt(u.strain, 4),
         u.md_steps as f64,
         u.wall_seconds,
         u.broken_bonds,
         tail.len(),
-        t.join(", ")
+        t.join(", "),
+        u.seconds_left_at_most() / 3600.0
     )
 }
 

@@ -223,10 +223,20 @@ pub struct Unfinished {
     pub t_star: Vec<f64>,
     /// Wall-clock seconds so far.
     pub wall_seconds: f64,
+    /// Strain steps to `max_strain` (the most it runs, if no stop rule fires first).
+    pub max_strain_steps: u64,
 }
 
-/// Where the unfinished run in `dir` stands; `None` before its first strain step.
-pub fn read_unfinished(dir: &Path, seed: u64) -> Result<Option<Unfinished>> {
+impl Unfinished {
+    /// Seconds the strain steps left would take at the pace so far, if none stops it first.
+    pub fn seconds_left_at_most(&self) -> f64 {
+        let left = self.max_strain_steps.saturating_sub(self.strain_steps);
+        self.wall_seconds / self.strain_steps.max(1) as f64 * left as f64
+    }
+}
+
+/// Where the unfinished run of `cfg` in `dir` stands; `None` before its first strain step.
+pub fn read_unfinished(dir: &Path, seed: u64, cfg: &Config) -> Result<Option<Unfinished>> {
     if !dir.join("steps.csv").is_file() {
         return Ok(None);
     }
@@ -239,6 +249,7 @@ pub fn read_unfinished(dir: &Path, seed: u64) -> Result<Option<Unfinished>> {
         broken_bonds: last.broken_total,
         t_star: rows.iter().map(|r| r.t_star_mean).collect(),
         wall_seconds: last.wall_seconds,
+        max_strain_steps: cfg.strain.steps() as u64,
     }))
 }
 
