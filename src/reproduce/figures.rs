@@ -143,9 +143,29 @@ pub fn write_figures(out: &Path, cells: &[CellReport]) -> Result<()> {
     let mut broken = Vec::new();
     let mut peaks = Vec::new();
     for c in cells {
-        let Some(run) = c.runs.first() else { continue };
-        let rows = read_steps(&run.dir)?;
         let label = format!("{} (c = {}, N = {})", c.scene, c.c, c.n);
+        if let (Some(e), Some(s)) = (c.eps_at_sigma_max.paper, c.sigma_max.paper) {
+            peaks.push((e, s));
+        }
+        let Some(run) = c.runs.first() else {
+            // A cell with no finished run yet: its first unfinished one's curves so far.
+            if let Some(u) = c.unfinished.first() {
+                let rows = read_steps(&u.dir)?;
+                let label = format!("{label}, seed {} running (to eps = {:.4})", u.seed, u.strain);
+                stress.push(Series {
+                    label: label.clone(),
+                    points: rows.iter().map(|r| (r.strain, r.stress_sum_mean)).collect(),
+                    mark: Mark::Line,
+                });
+                broken.push(Series {
+                    label,
+                    points: rows.iter().map(|r| (r.strain, r.broken_total as f64)).collect(),
+                    mark: Mark::Line,
+                });
+            }
+            continue;
+        };
+        let rows = read_steps(&run.dir)?;
         stress.push(Series {
             label: label.clone(),
             points: rows.iter().map(|r| (r.strain, r.stress_sum_mean)).collect(),
@@ -156,9 +176,6 @@ pub fn write_figures(out: &Path, cells: &[CellReport]) -> Result<()> {
             points: rows.iter().map(|r| (r.strain, r.broken_total as f64)).collect(),
             mark: Mark::Line,
         });
-        if let (Some(e), Some(s)) = (c.eps_at_sigma_max.paper, c.sigma_max.paper) {
-            peaks.push((e, s));
-        }
         if let Some(img) = damage_panels(&run.dir, &rows)? {
             let p = out.join(format!("fig3_damage-{}.png", c.scene));
             img.write_png(&p)?;

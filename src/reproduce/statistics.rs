@@ -211,6 +211,8 @@ pub struct CellReport {
 pub struct Unfinished {
     /// Its seed.
     pub seed: u64,
+    /// Its run directory.
+    pub dir: PathBuf,
     /// Strain steps done.
     pub strain_steps: u64,
     /// MD steps done.
@@ -243,6 +245,7 @@ pub fn read_unfinished(dir: &Path, seed: u64, cfg: &Config) -> Result<Option<Unf
     let rows = super::read_steps(dir)?;
     Ok(rows.last().map(|last| Unfinished {
         seed,
+        dir: dir.to_path_buf(),
         strain_steps: last.strain_step as u64,
         md_steps: last.md_step,
         strain: last.strain,
