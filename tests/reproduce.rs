@@ -136,14 +136,18 @@ fn a_tiny_reproduction_writes_every_row_number_and_figure() {
     // statistics and reported as unfinished, with where it stands. The
     // report reads only its `steps.csv`: the checkpoint's contents are
     // tested in `tests/resume.rs`, so its last snapshot stands in for it here.
+    // The intact cold cell's only run too: a cell with nothing finished, whose
+    // figures draw the running run's curves.
     let seed2 = out.join("paper/seed2");
-    std::fs::remove_file(seed2.join("summary.json")).unwrap();
-    let last = std::fs::read_dir(seed2.join("snapshots"))
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .max()
-        .unwrap();
-    std::fs::copy(last, seed2.join("checkpoint.state")).unwrap();
+    for run in [&seed2, &out.join("paper-intact-cold/seed1")] {
+        std::fs::remove_file(run.join("summary.json")).unwrap();
+        let last = std::fs::read_dir(run.join("snapshots"))
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .max()
+            .unwrap();
+        std::fs::copy(last, run.join("checkpoint.state")).unwrap();
+    }
     let o = fracnet(
         tmp.path(),
         &[
