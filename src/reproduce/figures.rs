@@ -147,25 +147,17 @@ pub fn write_figures(out: &Path, cells: &[CellReport]) -> Result<()> {
         if let (Some(e), Some(s)) = (c.eps_at_sigma_max.paper, c.sigma_max.paper) {
             peaks.push((e, s));
         }
-        let Some(run) = c.runs.first() else {
-            // A cell with no finished run yet: its first unfinished one's curves so far.
-            if let Some(u) = c.unfinished.first() {
-                let rows = read_steps(&u.dir)?;
-                let label = format!("{label}, seed {} running (to eps = {:.4})", u.seed, u.strain);
-                stress.push(Series {
-                    label: label.clone(),
-                    points: rows.iter().map(|r| (r.strain, r.stress_sum_mean)).collect(),
-                    mark: Mark::Line,
-                });
-                broken.push(Series {
-                    label,
-                    points: rows.iter().map(|r| (r.strain, r.broken_total as f64)).collect(),
-                    mark: Mark::Line,
-                });
-            }
-            continue;
+        // Seed 1's curves; in a cell with no finished run yet, its first
+        // unfinished run's so far (and no other figure).
+        let (rows, label, run) = match (c.runs.first(), c.unfinished.first()) {
+            (Some(run), _) => (read_steps(&run.dir)?, label, Some(run)),
+            (None, Some(u)) => (
+                read_steps(&u.dir)?,
+                format!("{label}, seed {} running (to eps = {:.4})", u.seed, u.strain),
+                None,
+            ),
+            (None, None) => continue,
         };
-        let rows = read_steps(&run.dir)?;
         stress.push(Series {
             label: label.clone(),
             points: rows.iter().map(|r| (r.strain, r.stress_sum_mean)).collect(),
@@ -176,6 +168,7 @@ pub fn write_figures(out: &Path, cells: &[CellReport]) -> Result<()> {
             points: rows.iter().map(|r| (r.strain, r.broken_total as f64)).collect(),
             mark: Mark::Line,
         });
+        let Some(run) = run else { continue };
         if let Some(img) = damage_panels(&run.dir, &rows)? {
             let p = out.join(format!("fig3_damage-{}.png", c.scene));
             img.write_png(&p)?;
