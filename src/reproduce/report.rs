@@ -59,13 +59,15 @@ pub fn markdown(scale: Scale, cells: &[CellReport], wall_seconds: f64) -> String
     for c in cells {
         let _ = writeln!(
             md,
-            "## {} (c = {}, N = {}, paper: T* = {})\n\n{} run(s), {} atoms.{}\n",
+            "## {} (c = {}, N = {}, paper: T* = {})\n\n{}.{}\n",
             c.scene,
             c.c,
             c.n,
             c.paper_t_star,
-            c.runs.len(),
-            c.atoms,
+            match c.runs.len() {
+                0 => "No finished run yet".to_string(),
+                n => format!("{n} finished run(s), {} atoms", c.atoms),
+            },
             if c.c == 0.0 {
                 " An intact lattice has nothing random in it: one seed is the whole ensemble."
             } else {
