@@ -162,10 +162,14 @@ pub fn write_png(fig: &Figure, path: &Path, width: u32, height: u32) -> Result<(
         } else {
             (fig.x_label.clone(), fig.y_label.clone())
         };
+        let (xd, yd) = (tick_decimals(x1 - x0), tick_decimals(y1 - y0));
+        let (xf, yf) = (move |v: &f64| format!("{v:.xd$}"), move |v: &f64| format!("{v:.yd$}"));
         chart
             .configure_mesh()
             .x_desc(xl)
             .y_desc(yl)
+            .x_label_formatter(&xf)
+            .y_label_formatter(&yf)
             .label_style(("sans-serif", 14))
             .draw()
             .map_err(|e| draw_err(path, e))?;
@@ -191,6 +195,19 @@ pub fn write_png(fig: &Figure, path: &Path, width: u32, height: u32) -> Result<(
         root.present().map_err(|e| draw_err(path, e))?;
     }
     write_rgb(path, width, height, &buf)
+}
+
+/// Decimals of the tick labels of an axis spanning `range`: enough for
+/// ticks about a tenth of it apart (counts in the thousands get none, a
+/// stress of a few hundredths three).
+#[cfg(feature = "plots")]
+fn tick_decimals(range: f64) -> usize {
+    let step = range / 10.0;
+    if step.is_finite() && step > 0.0 {
+        (-step.log10().floor()).clamp(0.0, 8.0) as usize
+    } else {
+        1
+    }
 }
 
 /// Writes `rgb` (8-bit RGB, row by row from the top) as a `width` x `height` PNG.
@@ -222,5 +239,22 @@ mod legend_tests {
             matches!(corner, SeriesLabelPosition::UpperLeft | SeriesLabelPosition::LowerRight),
             "{corner:?}"
         );
+    }
+}
+
+#[cfg(all(test, feature = "plots"))]
+mod tests {
+    use super::tick_decimals;
+
+    #[test]
+    fn tick_labels_carry_the_decimals_their_spacing_needs() {
+        // Broken bonds up to 3500: whole numbers.
+        assert_eq!(tick_decimals(3500.0), 0);
+        // A stress of a few hundredths: ticks 0.005 apart.
+        assert_eq!(tick_decimals(0.045), 3);
+        // Log10 axes over two decades.
+        assert_eq!(tick_decimals(2.0), 1);
+        // A flat series: the default.
+        assert_eq!(tick_decimals(0.0), 1);
     }
 }
