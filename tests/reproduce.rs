@@ -14,22 +14,17 @@ fn fracnet(dir: &Path, args: &[&str]) -> std::process::Output {
         .expect("the fracnet binary runs")
 }
 
+/// `fracnet reproduce --scale tiny --seeds 2 EXTRA --out r` in `dir`.
+fn tiny(dir: &Path, extra: &[&str]) -> std::process::Output {
+    let mut args = vec!["reproduce", "--scale", "tiny", "--seeds", "2"];
+    args.extend_from_slice(extra);
+    args.extend_from_slice(&["--out", "r"]);
+    fracnet(dir, &args)
+}
+
 /// The tiny reproduction, two seeds, two jobs, into `dir/r`.
 fn reproduce(dir: &Path) -> std::process::Output {
-    fracnet(
-        dir,
-        &[
-            "reproduce",
-            "--scale",
-            "tiny",
-            "--seeds",
-            "2",
-            "--jobs",
-            "2",
-            "--out",
-            "r",
-        ],
-    )
+    tiny(dir, &["--jobs", "2"])
 }
 
 fn png_size(path: &Path) -> (u32, u32) {
@@ -148,19 +143,7 @@ fn a_tiny_reproduction_writes_every_row_number_and_figure() {
             .unwrap();
         std::fs::copy(last, run.join("checkpoint.state")).unwrap();
     }
-    let o = fracnet(
-        tmp.path(),
-        &[
-            "reproduce",
-            "--scale",
-            "tiny",
-            "--seeds",
-            "2",
-            "--report-only",
-            "--out",
-            "r",
-        ],
-    );
+    let o = tiny(tmp.path(), &["--report-only"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let rows = std::fs::read_to_string(seed2.join("steps.csv")).unwrap();
     let last_step: u64 = rows.lines().last().unwrap().split(',').next().unwrap().parse().unwrap();
@@ -209,21 +192,7 @@ fn a_directory_of_another_configuration_is_refused() {
 #[test]
 fn the_cost_against_error_study_sets_each_variant_against_the_f64_reference() {
     let tmp = tempfile::tempdir().unwrap();
-    let o = fracnet(
-        tmp.path(),
-        &[
-            "reproduce",
-            "--scale",
-            "tiny",
-            "--seeds",
-            "2",
-            "--cells",
-            "paper",
-            "--cost-error",
-            "--out",
-            "r",
-        ],
-    );
+    let o = tiny(tmp.path(), &["--cells", "paper", "--cost-error"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     // Only the chosen cell ran, in each variant's directory.
     for dir in ["tiny-f64", "tiny", "tiny-dt0.02", "tiny-dt0.04"] {
