@@ -58,14 +58,31 @@ fn floor_note() -> String {
         (Some(r), None) => format!("{r:.2} per ns now"),
         (None, _) => "unknown without AVX-512 (no floors)".to_string(),
     };
-    format!(
+    let mut note = format!(
         "/floor: ms/step over the compute floor of the AVX-512 path: {:.2} (f64), {:.2} (mixed), {:.2} (f32) vector FP \
          instructions per atom-step, counted in the source (src/bench.rs), at the rate one core completes independent \
          512-bit multiplies, measured after each row: {rate}",
         ops(Precision::F64),
         ops(Precision::Mixed),
         ops(Precision::F32)
-    )
+    );
+    if let Some(c) = bench::port_costs() {
+        let slots = |p| bench::port_slots_per_atom(p, &c);
+        note += &format!(
+            "\n/slots: over the floor of the port slots at that rate: {:.2} (f64), {:.2} (mixed), {:.2} (f32) per \
+             atom-step, the count above with the costs measured now in multiply slots: vrsqrt14ps {:.2}, vrsqrt14pd \
+             {:.2}, compare and kortest {:.2} (counted as 1), vptestmb {:.2} (three alive masks per register, not \
+             counted)",
+            slots(Precision::F64),
+            slots(Precision::Mixed),
+            slots(Precision::F32),
+            c.rsqrt14_ps,
+            c.rsqrt14_pd,
+            c.compare_and_test,
+            c.byte_test
+        );
+    }
+    note
 }
 
 pub fn run(args: BenchArgs) -> Result<ExitCode> {

@@ -23,7 +23,7 @@
 
 use super::avx512::{bond_forces, lanes, Lanes};
 use crate::breaking::Candidate;
-use crate::integrate::{kicked, mean_velocity};
+use crate::integrate::kicked;
 use crate::lattice::triangular::DIRECTIONS;
 use std::arch::x86_64::*;
 
@@ -339,11 +339,24 @@ unsafe fn register<L: Lanes, const MIXED: bool, const FUSE: bool, const SAMPLE: 
     }
     let mut w2 = cst.zero;
     for d in 0..2 {
+        // With no lane damped, `kicked`'s v + kick (f - 0 v) is v + kick f to
+        // the bit: f - 0 v differs from f only in the sign of a zero force,
+        // and v + kick (+-0) = v for every v but -0, which no velocity is (each
+        // starts at +0 or a drawn value and only has kicks added to it; a sum
+        // is -0 only when both terms are). Two operations per coordinate fewer.
         if SAMPLE {
-            let w = kicked(v[d], f[d], g, cst.half);
+            let w = if m.damped == 0 {
+                v[d] + cst.half * f[d]
+            } else {
+                kicked(v[d], f[d], g, cst.half)
+            };
             w2 = w2 + w * w;
         }
-        let nv = kicked(v[d], f[d], g, cst.kick);
+        let nv = if m.damped == 0 {
+            v[d] + cst.kick * f[d]
+        } else {
+            kicked(v[d], f[d], g, cst.kick)
+        };
         L::storeu(m.mobile, q.v[d].wrapping_add(k), nv);
         L::storeu(m.mobile, q.u[d].wrapping_add(k), ui[d] + cst.dt * nv);
     }
@@ -354,26 +367,41 @@ unsafe fn register<L: Lanes, const MIXED: bool, const FUSE: bool, const SAMPLE: 
 }
 
 /// Adds to `acc` the power of the damping force on the lanes `lanes`, row
-/// by row, as `move_column` sums it (f64, on the mean velocity of the step).
-/// Inlined in the pass, its scalar f64 code runs as VEX instructions, with
-/// no switch out of the AVX-512 state (a quarter of the step went to it when
-/// it was plain SSE code in a function of its own).
+/// by row, as `move_column` sums it (f64, on the mean velocity of the step):
+/// each lane's term by the same f64 operations as there, eight lanes at a
+/// time (those of the register's halves that hold damped lanes, widened to
+/// f64; no fused multiply-add), then the terms of the damped lanes added to
+/// `acc` in the order of their rows.
 ///
 /// # Safety
 /// AVX-512 F/BW/VL.
 #[inline(always)]
 unsafe fn damping_power<L: Lanes>(p: &Params, lanes: u32, v: [L::V; 2], f: [L::V; 2], acc: &mut f64) {
-    let mut a = [[L::ZERO; 16]; 4];
-    for (a, r) in a.iter_mut().zip([v[0], v[1], f[0], f[1]]) {
-        L::storeu(L::ALL, a.as_mut_ptr(), r);
-    }
-    let (g, kick) = (p.gamma, p.kick);
-    for l in (0..L::N).filter(|l| lanes & (1 << l) != 0) {
-        let (ox, oy) = (a[0][l].wide(), a[1][l].wide());
+    let (g, half) = (_mm512_set1_pd(p.gamma), _mm512_set1_pd(0.5 * p.kick));
+    let kg = _mm512_set1_pd(p.kick * p.gamma);
+    let mut terms = [0.0f64; 16];
+    for h in (0..L::N / 8).filter(|h| lanes & (0xff << (8 * h)) != 0) {
+        let (ox, oy) = (L::wide_half(v[0], h), L::wide_half(v[1], h));
         let (mx, my) = (
-            mean_velocity(ox, a[2][l].wide(), g, kick),
-            mean_velocity(oy, a[3][l].wide(), g, kick),
+            mean_velocity(ox, L::wide_half(f[0], h), g, half),
+            mean_velocity(oy, L::wide_half(f[1], h), g, half),
         );
-        *acc += kick * g * (ox * mx + oy * my);
+        let power = _mm512_add_pd(_mm512_mul_pd(ox, mx), _mm512_mul_pd(oy, my));
+        _mm512_storeu_pd(terms.as_mut_ptr().add(8 * h), _mm512_mul_pd(kg, power));
     }
+    let mut rest = lanes;
+    while rest != 0 {
+        *acc += terms[rest.trailing_zeros() as usize];
+        rest &= rest - 1;
+    }
+}
+
+/// `integrate::mean_velocity` on eight f64 lanes: `o + half (f - g o)`, half
+/// the kick.
+///
+/// # Safety
+/// AVX-512 F.
+#[inline(always)]
+unsafe fn mean_velocity(o: __m512d, f: __m512d, g: __m512d, half: __m512d) -> __m512d {
+    _mm512_add_pd(o, _mm512_mul_pd(half, _mm512_sub_pd(f, _mm512_mul_pd(g, o))))
 }
