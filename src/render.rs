@@ -27,8 +27,13 @@ impl Image {
         }
     }
 
+    /// Whether pixel (x, y) is in the image.
+    fn holds(&self, (x, y): (i64, i64)) -> bool {
+        x >= 0 && y >= 0 && (x as u32) < self.width && (y as u32) < self.height
+    }
+
     fn put(&mut self, x: i64, y: i64, c: [u8; 3]) {
-        if x >= 0 && y >= 0 && (x as u32) < self.width && (y as u32) < self.height {
+        if self.holds((x, y)) {
             let k = 3 * (y as usize * self.width as usize + x as usize);
             self.rgb[k..k + 3].copy_from_slice(&c);
         }
@@ -78,10 +83,22 @@ const CLAMP: [u8; 3] = [40, 70, 200];
 
 /// The damage map of `snap`, `width` pixels wide (the height follows the
 /// sample's aspect ratio; positions are drawn as they are, not magnified).
+///
+/// The frame holds the atoms joined by intact bonds to a clamp row (all
+/// atoms where there is none): a fragment that broke free may fly off after
+/// the sample fails, and framing it would shrink the sample to a corner of
+/// the picture. A broken bond with an end outside the frame is not drawn (it
+/// would streak across the picture to what left).
 pub fn damage_map(snap: &Snapshot, width: u32) -> Image {
     let net: &Network = &snap.net;
     let s = &snap.state;
-    let (x0, x1, y0, y1) = (0..net.atoms()).fold(
+    let n = net.atoms();
+    let mut uf = crate::connectivity::clusters(net);
+    let clamps = [uf.find(n), uf.find(n + 1)];
+    let held: Vec<bool> = (0..n).map(|i| clamps.contains(&uf.find(i))).collect();
+    let none = !held.contains(&true);
+    let framed = |i: &usize| none || held[*i];
+    let (x0, x1, y0, y1) = (0..net.atoms()).filter(framed).fold(
         (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY),
         |(a, b, c, d), i| {
             let (x, y) = (net.ref_x[i] + s.ux[i], net.ref_y[i] + s.uy[i]);
@@ -122,7 +139,11 @@ pub fn damage_map(snap: &Snapshot, width: u32) -> Image {
                 _ if clamp => CLAMP,
                 _ => INTACT,
             };
-            img.line(px(i), px(j), c);
+            let (a, b) = (px(i), px(j));
+            if pass == BondState::Broken && !(img.holds(a) && img.holds(b)) {
+                continue;
+            }
+            img.line(a, b, c);
         }
     }
     img
@@ -169,5 +190,12 @@ mod tests {
         assert!(count(&hurt, BROKEN) > 50);
         assert!(count(&hurt, INTACT) < grey - 50);
         assert_eq!((hurt.width, hurt.height), (whole.width, whole.height));
+        // The freed atom flies far off: the frame stays the sample's, and its
+        // broken bonds, which now reach out of the frame, are not drawn.
+        let mut flown = snap(&net);
+        flown.state.ux[a] += 1000.0;
+        let far = damage_map(&flown, 200);
+        assert_eq!((far.width, far.height), (whole.width, whole.height));
+        assert_eq!(count(&far, BROKEN), 0);
     }
 }

@@ -13,7 +13,7 @@ pub const FIGURES: [(&str, &str); 9] = [
         "average mass M(r) of that cavity's contour at the three stages, with the fits whose slope is D (Fig. 10)",
     ),
     ("fig10_cavity_dimension.png", "cavity dimension D against distance to the crack tip, all stages of all seeds, with the paper's 1.5 and 1.35 (Fig. 10)"),
-    ("fig3_damage-CELL.png", "damage maps of seed 1 where a quarter, a half and three quarters of its bonds had broken: intact bonds grey, broken red, porosity white (Figs. 3-4)"),
+    ("fig3_damage-CELL.png", "damage maps of seed 1 where a quarter, a half and three quarters of its bonds had broken (each saved state once: one panel where the crack crossed within a strain step): intact bonds grey, broken red, porosity white (Figs. 3-4)"),
     (
         "fig2_stress_strain.png",
         "window-averaged stress against strain, seed 1 of each cell, with the paper's peaks (Fig. 2)",
@@ -42,22 +42,28 @@ pub fn read_steps(dir: &Path) -> Result<Vec<crate::measure::Row>> {
         .map_err(|e| Error::Analysis(format!("{}: {e}", p.display())))
 }
 
-/// Three damage maps of a run, stacked: at the strain steps where the broken
-/// bonds first reach a quarter, a half and three quarters of their final
-/// count (the crack growing); `None` without breaks or snapshots.
+/// Up to three damage maps of a run, stacked: at the strain steps where the
+/// broken bonds first reach a quarter, a half and three quarters of their
+/// final count (the crack growing), each saved state once (a crack that
+/// crosses the sample within one strain step gives one panel); `None`
+/// without breaks or snapshots.
 pub fn damage_panels(run: &Path, rows: &[crate::measure::Row]) -> Result<Option<crate::render::Image>> {
     let Some(last) = rows.last().filter(|r| r.broken_total > 0) else {
         return Ok(None);
     };
+    let mut steps: Vec<usize> = [0.25, 0.5, 0.75]
+        .iter()
+        .filter_map(|q| {
+            let target = (q * last.broken_total as f64).ceil() as usize;
+            rows.iter().find(|r| r.broken_total >= target).map(|r| r.strain_step)
+        })
+        .collect();
+    steps.dedup();
     let mut img: Option<crate::render::Image> = None;
-    for q in [0.25, 0.5, 0.75] {
-        let target = (q * last.broken_total as f64).ceil() as usize;
-        let Some(r) = rows.iter().find(|r| r.broken_total >= target) else {
-            continue;
-        };
+    for step in steps {
         let p = run
             .join("snapshots")
-            .join(format!("strain-step-{:05}.state", r.strain_step));
+            .join(format!("strain-step-{step:05}.state"));
         if !p.is_file() {
             return Ok(None);
         }

@@ -119,6 +119,12 @@ pub fn markdown(scale: Scale, cells: &[CellReport], wall_seconds: f64) -> String
                 bins.join(", ")
             );
         }
+        if c.runs.first().is_some_and(|r| r.tracked_cavity.is_empty()) {
+            let _ = writeln!(
+                md,
+                "\nNo cavity of seed 1 is seen in two saved states or more, so this cell has no Figs. 9-10 (`fig9_cavity`, `fig10_cavity_mass`)."
+            );
+        }
         for u in &c.unfinished {
             let _ = writeln!(md, "\n{}", unfinished_line(u));
         }
