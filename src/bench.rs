@@ -200,6 +200,8 @@ pub struct PortCosts {
     pub compare_and_test: f64,
     /// `vptestmb` of sixteen bytes (an alive mask).
     pub byte_test: f64,
+    /// `vpermt2ps`, the lane shift of the chain and the diagonals (counted as 1).
+    pub lane_shift: f64,
 }
 
 /// [`PortCosts`] on this core now (`None` without AVX-512).
@@ -225,6 +227,7 @@ pub fn port_costs() -> Option<PortCosts> {
             rsqrt14_pd: cost(best(port_loops::rsqrt14_pd)),
             compare_and_test: cost(best(port_loops::compare_and_test)),
             byte_test: cost(best(port_loops::byte_test)),
+            lane_shift: cost(best(port_loops::lane_shift)),
         });
     }
     None
@@ -279,6 +282,10 @@ mod port_loops {
             "vcmpps k1, zmm8, zmm9, 14", "kortestw k1, k1", "vcmpps k2, zmm8, zmm9, 14", "kortestw k2, k2",
             "vcmpps k3, zmm8, zmm9, 14", "kortestw k3, k3", "vcmpps k4, zmm8, zmm9, 14", "kortestw k4, k4"
         ]
+    );
+    port_loop!(
+        lane_shift,
+        ["vpermt2ps zmm18, zmm22, zmm9", "vpermt2ps zmm19, zmm22, zmm9", "vpermt2ps zmm20, zmm22, zmm9", "vpermt2ps zmm21, zmm22, zmm9"]
     );
     port_loop!(
         byte_test,
@@ -713,13 +720,25 @@ mod tests {
         assert_eq!(vector_ops_per_atom(Precision::Mixed), 72.0 / 8.0);
         assert_eq!(vector_ops_per_atom(Precision::F32), 72.0 / 16.0);
         // Costs of one slot each and a free byte test: the slots are the count.
-        let free = PortCosts { rsqrt14_ps: 1.0, rsqrt14_pd: 1.0, compare_and_test: 1.0, byte_test: 0.0 };
+        let free = PortCosts {
+            rsqrt14_ps: 1.0,
+            rsqrt14_pd: 1.0,
+            compare_and_test: 1.0,
+            byte_test: 0.0,
+            lane_shift: 1.0,
+        };
         for p in [Precision::F64, Precision::Mixed, Precision::F32] {
             assert_eq!(port_slots_per_atom(p, &free), vector_ops_per_atom(p));
         }
         // rsqrt at 3 slots, compare and test at 2, byte tests at 1: 3 (2 + 1 + 1)
         // = 12 slots more per register of 16 f32 atoms.
-        let measured = PortCosts { rsqrt14_ps: 3.0, rsqrt14_pd: 3.0, compare_and_test: 2.0, byte_test: 1.0 };
+        let measured = PortCosts {
+            rsqrt14_ps: 3.0,
+            rsqrt14_pd: 3.0,
+            compare_and_test: 2.0,
+            byte_test: 1.0,
+            lane_shift: 1.0,
+        };
         assert_eq!(port_slots_per_atom(Precision::F32, &measured), (72.0 + 12.0) / 16.0);
     }
 }

@@ -72,14 +72,15 @@ fn floor_note() -> String {
             "\n/slots: over the floor of the port slots at that rate: {:.2} (f64), {:.2} (mixed), {:.2} (f32) per \
              atom-step, the count above with the costs measured now in multiply slots: vrsqrt14ps {:.2}, vrsqrt14pd \
              {:.2}, compare and kortest {:.2} (counted as 1), vptestmb {:.2} (three alive masks per register, not \
-             counted)",
+             counted); vpermt2ps {:.2} (counted as 1, not corrected)",
             slots(Precision::F64),
             slots(Precision::Mixed),
             slots(Precision::F32),
             c.rsqrt14_ps,
             c.rsqrt14_pd,
             c.compare_and_test,
-            c.byte_test
+            c.byte_test,
+            c.lane_shift
         );
     }
     note
