@@ -274,22 +274,54 @@ mod port_loops {
     }
 
     port_loop!(multiplies, []);
-    port_loop!(rsqrt14_ps, ["vrsqrt14ps zmm18, zmm8", "vrsqrt14ps zmm19, zmm8", "vrsqrt14ps zmm20, zmm8", "vrsqrt14ps zmm21, zmm8"]);
-    port_loop!(rsqrt14_pd, ["vrsqrt14pd zmm18, zmm8", "vrsqrt14pd zmm19, zmm8", "vrsqrt14pd zmm20, zmm8", "vrsqrt14pd zmm21, zmm8"]);
+    port_loop!(
+        rsqrt14_ps,
+        [
+            "vrsqrt14ps zmm18, zmm8",
+            "vrsqrt14ps zmm19, zmm8",
+            "vrsqrt14ps zmm20, zmm8",
+            "vrsqrt14ps zmm21, zmm8"
+        ]
+    );
+    port_loop!(
+        rsqrt14_pd,
+        [
+            "vrsqrt14pd zmm18, zmm8",
+            "vrsqrt14pd zmm19, zmm8",
+            "vrsqrt14pd zmm20, zmm8",
+            "vrsqrt14pd zmm21, zmm8"
+        ]
+    );
     port_loop!(
         compare_and_test,
         [
-            "vcmpps k1, zmm8, zmm9, 14", "kortestw k1, k1", "vcmpps k2, zmm8, zmm9, 14", "kortestw k2, k2",
-            "vcmpps k3, zmm8, zmm9, 14", "kortestw k3, k3", "vcmpps k4, zmm8, zmm9, 14", "kortestw k4, k4"
+            "vcmpps k1, zmm8, zmm9, 14",
+            "kortestw k1, k1",
+            "vcmpps k2, zmm8, zmm9, 14",
+            "kortestw k2, k2",
+            "vcmpps k3, zmm8, zmm9, 14",
+            "kortestw k3, k3",
+            "vcmpps k4, zmm8, zmm9, 14",
+            "kortestw k4, k4"
         ]
     );
     port_loop!(
         lane_shift,
-        ["vpermt2ps zmm18, zmm22, zmm9", "vpermt2ps zmm19, zmm22, zmm9", "vpermt2ps zmm20, zmm22, zmm9", "vpermt2ps zmm21, zmm22, zmm9"]
+        [
+            "vpermt2ps zmm18, zmm22, zmm9",
+            "vpermt2ps zmm19, zmm22, zmm9",
+            "vpermt2ps zmm20, zmm22, zmm9",
+            "vpermt2ps zmm21, zmm22, zmm9"
+        ]
     );
     port_loop!(
         byte_test,
-        ["vptestmb k1, xmm22, xmm22", "vptestmb k2, xmm22, xmm22", "vptestmb k3, xmm22, xmm22", "vptestmb k4, xmm22, xmm22"]
+        [
+            "vptestmb k1, xmm22, xmm22",
+            "vptestmb k2, xmm22, xmm22",
+            "vptestmb k3, xmm22, xmm22",
+            "vptestmb k4, xmm22, xmm22"
+        ]
     );
 }
 

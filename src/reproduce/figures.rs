@@ -61,9 +61,7 @@ pub fn damage_panels(run: &Path, rows: &[crate::measure::Row]) -> Result<Option<
     steps.dedup();
     let mut img: Option<crate::render::Image> = None;
     for step in steps {
-        let p = run
-            .join("snapshots")
-            .join(format!("strain-step-{step:05}.state"));
+        let p = run.join("snapshots").join(format!("strain-step-{step:05}.state"));
         if !p.is_file() {
             return Ok(None);
         }
