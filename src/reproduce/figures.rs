@@ -263,6 +263,39 @@ mod tests {
     use super::*;
 
     #[test]
+    fn a_crack_that_crosses_within_one_strain_step_is_one_panel() {
+        use crate::integrate::State;
+        use crate::lattice::Triangular;
+        let net = Triangular {
+            nx: 8,
+            ny: 6,
+            periodic_x: false,
+        }
+        .build(1);
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::create_dir(dir.path().join("snapshots")).unwrap();
+        for step in 1..=3 {
+            let p = dir.path().join(format!("snapshots/strain-step-{step:05}.state"));
+            crate::output::state::write(&p, &net, &State::at_rest(net.atoms()), 0.001 * step as f64).unwrap();
+        }
+        let rows = |broken: [usize; 3]| -> Vec<crate::measure::Row> {
+            (1..=3)
+                .map(|k| crate::measure::Row {
+                    strain_step: k,
+                    broken_total: broken[k - 1],
+                    ..Default::default()
+                })
+                .collect()
+        };
+        let height = |broken| damage_panels(dir.path(), &rows(broken)).unwrap().unwrap().height;
+        // Every bond broken in the last strain step: that state once. Broken
+        // over three strain steps: three panels, 12 rows apart, each the
+        // height of that one (three copies of one state would be 3x taller).
+        let one = height([0, 0, 40]);
+        assert_eq!(height([10, 25, 40]), 3 * one + 2 * 12);
+    }
+
+    #[test]
     fn a_followed_cavity_gets_its_two_figures() {
         // A cavity growing as a circle of radius 3, 4, 5 (40 contour points each).
         let stages: Vec<CavityStage> = (0..3)
