@@ -122,7 +122,9 @@ pub fn port_slots_per_atom(precision: Precision, c: &PortCosts) -> f64 {
         Precision::F32 => c.rsqrt14_ps,
         Precision::F64 | Precision::Mixed => c.rsqrt14_pd,
     };
-    let extra = 3.0 * ((rsqrt - 1.0) + (c.compare_and_test - 1.0) + c.byte_test);
+    // Never below the count: a measurement that a neighbour's load made
+    // noisy can put an instruction under the slot it takes at least.
+    let extra = 3.0 * ((rsqrt - 1.0).max(0.0) + (c.compare_and_test - 1.0).max(0.0) + c.byte_test.max(0.0));
     vector_ops_per_atom(precision) + extra / lanes
 }
 
@@ -772,5 +774,17 @@ mod tests {
             lane_shift: 1.0,
         };
         assert_eq!(port_slots_per_atom(Precision::F32, &measured), (72.0 + 12.0) / 16.0);
+        // Costs measured under the count (noise) leave the count as it is.
+        let noisy = PortCosts {
+            rsqrt14_ps: 0.8,
+            rsqrt14_pd: 0.8,
+            compare_and_test: 0.9,
+            byte_test: -0.1,
+            lane_shift: 0.8,
+        };
+        assert_eq!(
+            port_slots_per_atom(Precision::F64, &noisy),
+            vector_ops_per_atom(Precision::F64)
+        );
     }
 }
