@@ -62,7 +62,7 @@ pub(super) unsafe trait Lanes: Real {
     /// `acc` plus the lanes of `v` widened to f64, lane j of `v` on lane j mod 8 of `acc`.
     unsafe fn add_wide(acc: __m512d, v: Self::V) -> __m512d;
     /// Lanes `8 h..8 h + 8` of `v` widened to f64 (`h` = 0, or 1 for f32).
-    unsafe fn wide_half(v: Self::V, h: usize) -> __m512d;
+    unsafe fn wide_half(v: Self::V, h: usize) -> F64x8;
     /// `a + b` on lanes `m`, `a` elsewhere.
     unsafe fn mask_add(m: u32, a: Self::V, b: Self::V) -> Self::V;
     /// `a - b` on lanes `m`, `a` elsewhere.
@@ -178,8 +178,8 @@ unsafe impl Lanes for f64 {
         _mm512_add_pd(acc, v.0)
     }
     #[inline(always)]
-    unsafe fn wide_half(v: F64x8, _: usize) -> __m512d {
-        v.0
+    unsafe fn wide_half(v: F64x8, _: usize) -> F64x8 {
+        v
     }
     #[inline(always)]
     unsafe fn mask_add(m: u32, a: F64x8, b: F64x8) -> F64x8 {
@@ -255,15 +255,15 @@ unsafe impl Lanes for f32 {
     #[inline(always)]
     unsafe fn add_wide(acc: __m512d, v: F32x16) -> __m512d {
         // Lanes 0..8 then 8..16: row k lands on lane k mod 8 in the order of the rows.
-        _mm512_add_pd(_mm512_add_pd(acc, Self::wide_half(v, 0)), Self::wide_half(v, 1))
+        _mm512_add_pd(_mm512_add_pd(acc, Self::wide_half(v, 0).0), Self::wide_half(v, 1).0)
     }
     #[inline(always)]
-    unsafe fn wide_half(v: F32x16, h: usize) -> __m512d {
-        if h == 0 {
+    unsafe fn wide_half(v: F32x16, h: usize) -> F64x8 {
+        F64x8(if h == 0 {
             _mm512_cvtps_pd(_mm512_castps512_ps256(v.0))
         } else {
             _mm512_cvtps_pd(_mm256_castpd_ps(_mm512_extractf64x4_pd::<1>(_mm512_castps_pd(v.0))))
-        }
+        })
     }
     #[inline(always)]
     unsafe fn mask_add(m: u32, a: F32x16, b: F32x16) -> F32x16 {

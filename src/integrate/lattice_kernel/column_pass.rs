@@ -339,24 +339,11 @@ unsafe fn register<L: Lanes, const MIXED: bool, const FUSE: bool, const SAMPLE: 
     }
     let mut w2 = cst.zero;
     for d in 0..2 {
-        // With no lane damped, `kicked`'s v + kick (f - 0 v) is v + kick f to
-        // the bit: f - 0 v differs from f only in the sign of a zero force,
-        // and v + kick (+-0) = v for every v but -0, which no velocity is (each
-        // starts at +0 or a drawn value and only has kicks added to it; a sum
-        // is -0 only when both terms are). Two operations per coordinate fewer.
         if SAMPLE {
-            let w = if m.damped == 0 {
-                v[d] + cst.half * f[d]
-            } else {
-                kicked(v[d], f[d], g, cst.half)
-            };
+            let w = kick(v[d], f[d], g, cst.half, m.damped);
             w2 = w2 + w * w;
         }
-        let nv = if m.damped == 0 {
-            v[d] + cst.kick * f[d]
-        } else {
-            kicked(v[d], f[d], g, cst.kick)
-        };
+        let nv = kick(v[d], f[d], g, cst.kick, m.damped);
         L::storeu(m.mobile, q.v[d].wrapping_add(k), nv);
         L::storeu(m.mobile, q.u[d].wrapping_add(k), ui[d] + cst.dt * nv);
     }
@@ -366,42 +353,48 @@ unsafe fn register<L: Lanes, const MIXED: bool, const FUSE: bool, const SAMPLE: 
     f
 }
 
+/// `kicked(v, f, g, kick)`; with no lane damped, v + kick f, the same to the
+/// bit: f - 0 v differs from f only in the sign of a zero force, and
+/// v + kick (+-0) = v for every v but -0, which no velocity is (each starts
+/// at +0 or a drawn value and only has kicks added to it; a sum is -0 only
+/// when both terms are). Two operations per coordinate fewer.
+#[inline(always)]
+fn kick<V>(v: V, f: V, g: V, kick: V, damped: u32) -> V
+where
+    V: Copy + std::ops::Add<Output = V> + std::ops::Sub<Output = V> + std::ops::Mul<Output = V>,
+{
+    if damped == 0 {
+        v + kick * f
+    } else {
+        kicked(v, f, g, kick)
+    }
+}
+
 /// Adds to `acc` the power of the damping force on the lanes `lanes`, row
-/// by row, as `move_column` sums it (f64, on the mean velocity of the step):
-/// each lane's term by the same f64 operations as there, eight lanes at a
-/// time (those of the register's halves that hold damped lanes, widened to
-/// f64; no fused multiply-add), then the terms of the damped lanes added to
-/// `acc` in the order of their rows.
+/// by row, as `move_column` sums it (f64, on the mean velocity of the step,
+/// `mean_velocity`: a kick of half the step): each lane's term by the same
+/// f64 operations as there, eight lanes at a time (those of the register's
+/// halves that hold damped lanes, widened to f64), then the terms of the
+/// damped lanes added to `acc` in the order of their rows.
 ///
 /// # Safety
 /// AVX-512 F/BW/VL.
 #[inline(always)]
 unsafe fn damping_power<L: Lanes>(p: &Params, lanes: u32, v: [L::V; 2], f: [L::V; 2], acc: &mut f64) {
-    let (g, half) = (_mm512_set1_pd(p.gamma), _mm512_set1_pd(0.5 * p.kick));
-    let kg = _mm512_set1_pd(p.kick * p.gamma);
+    let (g, half) = (f64::splat(p.gamma), f64::splat(0.5 * p.kick));
+    let kg = f64::splat(p.kick * p.gamma);
     let mut terms = [0.0f64; 16];
     for h in (0..L::N / 8).filter(|h| lanes & (0xff << (8 * h)) != 0) {
         let (ox, oy) = (L::wide_half(v[0], h), L::wide_half(v[1], h));
         let (mx, my) = (
-            mean_velocity(ox, L::wide_half(f[0], h), g, half),
-            mean_velocity(oy, L::wide_half(f[1], h), g, half),
+            kicked(ox, L::wide_half(f[0], h), g, half),
+            kicked(oy, L::wide_half(f[1], h), g, half),
         );
-        let power = _mm512_add_pd(_mm512_mul_pd(ox, mx), _mm512_mul_pd(oy, my));
-        _mm512_storeu_pd(terms.as_mut_ptr().add(8 * h), _mm512_mul_pd(kg, power));
+        f64::storeu(f64::ALL, terms.as_mut_ptr().add(8 * h), kg * (ox * mx + oy * my));
     }
     let mut rest = lanes;
     while rest != 0 {
         *acc += terms[rest.trailing_zeros() as usize];
         rest &= rest - 1;
     }
-}
-
-/// `integrate::mean_velocity` on eight f64 lanes: `o + half (f - g o)`, half
-/// the kick.
-///
-/// # Safety
-/// AVX-512 F.
-#[inline(always)]
-unsafe fn mean_velocity(o: __m512d, f: __m512d, g: __m512d, half: __m512d) -> __m512d {
-    _mm512_add_pd(o, _mm512_mul_pd(half, _mm512_sub_pd(f, _mm512_mul_pd(g, o))))
 }
