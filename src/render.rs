@@ -98,7 +98,7 @@ pub fn damage_map(snap: &Snapshot, width: u32) -> Image {
     let held: Vec<bool> = (0..n).map(|i| clamps.contains(&uf.find(i))).collect();
     let none = !held.contains(&true);
     let framed = |i: &usize| none || held[*i];
-    let (x0, x1, y0, y1) = (0..net.atoms()).filter(framed).fold(
+    let (x0, x1, y0, y1) = (0..n).filter(framed).fold(
         (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY),
         |(a, b, c, d), i| {
             let (x, y) = (net.ref_x[i] + s.ux[i], net.ref_y[i] + s.uy[i]);
