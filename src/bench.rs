@@ -90,26 +90,29 @@ pub struct Bandwidth {
 /// registers agrees): a register of bonds costs 13 + 3 per Newton step (r:
 /// 4, r^2: 3, the breaking test's compare: 1, 1/len: 1 + 1 and 3 per Newton
 /// step, factor: 1, force: 2; two Newton steps in f64, one in `mixed` and
-/// f32), three registers of bonds per register of atoms; the chain's share
-/// of the atoms adds 6 (two lane shifts, two subtractions, two additions),
-/// the diagonals' 10 (four additions to the owners; two lane shifts and four
+/// f32), less one in f32 where r^2 is one multiply and one fused
+/// multiply-add; three registers of bonds per register of atoms, less one
+/// for the chain's r (its rest vector has no x); the chain's share of the
+/// atoms adds 6 (two lane shifts, two subtractions, two additions), the
+/// diagonals' 10 (four additions to the owners; two lane shifts and four
 /// subtractions for the partners), kick and drift 8 (no damping in the
-/// interior: v + kick f, then u + dt v); all per register of 8 (f64) or 16
-/// (f32) atoms. f64: 10.1, mixed: 9.0, f32: 4.5.
+/// interior: v + kick f, then u + dt v; 4 fused in f32); all per register
+/// of 8 (f64) or 16 (f32) atoms. f64: 10.0, mixed: 8.9, f32: 4.0.
 pub fn vector_ops_per_atom(precision: Precision) -> f64 {
     let (block, lanes) = block_and_lanes(precision);
-    (3.0 * block + 6.0 + 10.0 + 8.0) / lanes
+    let kick_drift = if precision == Precision::F32 { 4.0 } else { 8.0 };
+    (3.0 * block - 1.0 + 6.0 + 10.0 + kick_drift) / lanes
 }
 
 /// The instructions of one register of bonds ([`vector_ops_per_atom`]) and
 /// the atoms per register.
 fn block_and_lanes(precision: Precision) -> (f64, f64) {
-    let (newton, lanes) = match precision {
-        Precision::F64 => (2.0, 8.0),
-        Precision::Mixed => (1.0, 8.0),
-        Precision::F32 => (1.0, 16.0),
+    let (newton, fused, lanes) = match precision {
+        Precision::F64 => (2.0, 0.0, 8.0),
+        Precision::Mixed => (1.0, 0.0, 8.0),
+        Precision::F32 => (1.0, 1.0, 16.0),
     };
-    (13.0 + 3.0 * newton, lanes)
+    (13.0 + 3.0 * newton - fused, lanes)
 }
 
 /// The port slots per atom-step of the AVX-512 path: the instructions of
@@ -750,9 +753,9 @@ mod tests {
     fn the_counts_are_the_documented_ones_and_free_ports_add_no_slots() {
         // The per-atom counts the doc of `vector_ops_per_atom` gives (exact
         // sums of whole instructions over 8 or 16 lanes).
-        assert_eq!(vector_ops_per_atom(Precision::F64), 81.0 / 8.0);
-        assert_eq!(vector_ops_per_atom(Precision::Mixed), 72.0 / 8.0);
-        assert_eq!(vector_ops_per_atom(Precision::F32), 72.0 / 16.0);
+        assert_eq!(vector_ops_per_atom(Precision::F64), 80.0 / 8.0);
+        assert_eq!(vector_ops_per_atom(Precision::Mixed), 71.0 / 8.0);
+        assert_eq!(vector_ops_per_atom(Precision::F32), 64.0 / 16.0);
         // Costs of one slot each and a free byte test: the slots are the count.
         let free = PortCosts {
             rsqrt14_ps: 1.0,
@@ -773,7 +776,7 @@ mod tests {
             byte_test: 1.0,
             lane_shift: 1.0,
         };
-        assert_eq!(port_slots_per_atom(Precision::F32, &measured), (72.0 + 12.0) / 16.0);
+        assert_eq!(port_slots_per_atom(Precision::F32, &measured), (64.0 + 12.0) / 16.0);
         // Costs measured under the count (noise) leave the count as it is.
         let noisy = PortCosts {
             rsqrt14_ps: 0.8,

@@ -364,10 +364,12 @@ pub fn step_by_step<K: Kernel + ?Sized>(
 
 /// The bond vector `r = e + (u_j - u_i)` of a bond with rest vector `e`
 /// between atoms displaced by `u_i` and `u_j`, and its squared length
-/// `rx rx + ry ry` (no fused multiply-add). Every kernel, at every width
-/// (scalars, `wide` vectors, AVX-512 lanes), computes `r` and `r^2` by these
-/// two functions, so they round the same way everywhere: the breaking tests
-/// of all kernels (and LAMMPS's, which computes them so too) see the same bits.
+/// `rx rx + ry ry` (no fused multiply-add). Every f64 kernel, at every width
+/// (scalars, `wide` vectors, AVX-512 lanes), computes `r` and `r^2` so (by
+/// these two functions, or as the AVX-512 path spells them out), so they
+/// round the same way everywhere: the breaking tests of all f64 kernels (and
+/// LAMMPS's, which computes them so too) see the same bits. The AVX-512 f32
+/// path fuses `r^2` (see `lattice_kernel::avx512`).
 #[inline(always)]
 pub fn stretch<V>(e: [V; 2], ui: [V; 2], uj: [V; 2]) -> ([V; 2], V)
 where

@@ -8,20 +8,30 @@
 //! entry point only with a [`SimdPath`](crate::integrate::SimdPath) that
 //! found the features on this CPU.
 //!
-//! Per block of bonds: `r = e + (u_j - u_i)` and `r^2` by
-//! [`stretch`](crate::integrate::stretch), the alive mask from the bytes,
+//! Per block of bonds: `r = e + (u_j - u_i)` and `r^2` (as
+//! [`stretch`](crate::integrate::stretch); see [`Lanes::madd`]), the alive
+//! mask from the bytes,
 //! the fused breaking check, then `s = alpha (1 - y)` with `y = 1/len` from
 //! the hardware's 14-bit reciprocal square root refined by Newton steps
 //! `y <- y (3/2 - r^2 y^2 / 2)` (each doubles the correct bits: two for f64,
 //! relative error ~1e-16; one for `mixed`, ~1e-8, and for f32, ~28 bits,
 //! beyond its 24), the forces added to the atoms in the same pass. No
 //! division, no square root, no scalar tail: the last lanes are masked.
+//!
+//! **Fused multiply-add in f32 only.** The f64 lanes round every product
+//! and sum as the bond-list kernel does, so that the f64 kernels keep its
+//! bits; f32 has no such twin (its portable path takes IEEE square roots and
+//! divisions, other bits already), and there `r^2`, the kick and the drift
+//! are fused ([`Lanes::madd`], [`Lanes::kicked`], [`Lanes::kick`]): seven
+//! instructions fewer per register of sixteen atoms (`r^2` in each of the
+//! three blocks of bonds, the kick and the drift of each coordinate), one
+//! rounding fewer each.
 
 use super::bond_forces::{Block, Forces};
 use super::leapfrog::Rows;
 use super::real::Real;
 use crate::breaking::Candidate;
-use crate::integrate::{kicked, stretch};
+use crate::integrate::kicked;
 use std::arch::x86_64::*;
 use std::ops::{Add, Mul, Sub};
 
@@ -49,6 +59,15 @@ pub(super) unsafe trait Lanes: Real {
     unsafe fn storeu(m: u32, p: *mut Self, v: Self::V);
     /// `c - a b`, one rounding.
     unsafe fn fnmadd(a: Self::V, b: Self::V, c: Self::V) -> Self::V;
+    /// `a b + c`: fused in f32, two roundings in f64 (`a * b + c`, the
+    /// bond-list kernel's bits).
+    unsafe fn madd(a: Self::V, b: Self::V, c: Self::V) -> Self::V;
+    /// [`kicked`]`(v, f, g, kick)` = `v + kick (f - g v)`: in f64 as written,
+    /// in f32 fused as `fma(kick, fnma(g, v, f), v)`.
+    unsafe fn kicked(v: Self::V, f: Self::V, g: Self::V, kick: Self::V) -> Self::V;
+    /// `v + kick f`, [`Self::kicked`] with `g = 0` to the bit (see
+    /// `column_pass::kick`): in f32 `fma(kick, f, v)`.
+    unsafe fn kick(v: Self::V, f: Self::V, kick: Self::V) -> Self::V;
     /// `c - a b` on lanes `m`, zero elsewhere.
     unsafe fn maskz_fnmadd(m: u32, a: Self::V, b: Self::V, c: Self::V) -> Self::V;
     /// Reciprocal square root to 14 bits.
@@ -150,6 +169,18 @@ unsafe impl Lanes for f64 {
         F64x8(_mm512_fnmadd_pd(a.0, b.0, c.0))
     }
     #[inline(always)]
+    unsafe fn madd(a: F64x8, b: F64x8, c: F64x8) -> F64x8 {
+        a * b + c
+    }
+    #[inline(always)]
+    unsafe fn kicked(v: F64x8, f: F64x8, g: F64x8, kick: F64x8) -> F64x8 {
+        kicked(v, f, g, kick)
+    }
+    #[inline(always)]
+    unsafe fn kick(v: F64x8, f: F64x8, kick: F64x8) -> F64x8 {
+        v + kick * f
+    }
+    #[inline(always)]
     unsafe fn maskz_fnmadd(m: u32, a: F64x8, b: F64x8, c: F64x8) -> F64x8 {
         F64x8(_mm512_maskz_fnmadd_pd(m as __mmask8, a.0, b.0, c.0))
     }
@@ -227,6 +258,18 @@ unsafe impl Lanes for f32 {
     #[inline(always)]
     unsafe fn fnmadd(a: F32x16, b: F32x16, c: F32x16) -> F32x16 {
         F32x16(_mm512_fnmadd_ps(a.0, b.0, c.0))
+    }
+    #[inline(always)]
+    unsafe fn madd(a: F32x16, b: F32x16, c: F32x16) -> F32x16 {
+        F32x16(_mm512_fmadd_ps(a.0, b.0, c.0))
+    }
+    #[inline(always)]
+    unsafe fn kicked(v: F32x16, f: F32x16, g: F32x16, kick: F32x16) -> F32x16 {
+        Self::madd(kick, Self::fnmadd(g, v, f), v)
+    }
+    #[inline(always)]
+    unsafe fn kick(v: F32x16, f: F32x16, kick: F32x16) -> F32x16 {
+        Self::madd(kick, f, v)
     }
     #[inline(always)]
     unsafe fn maskz_fnmadd(m: u32, a: F32x16, b: F32x16, c: F32x16) -> F32x16 {
@@ -326,8 +369,18 @@ pub(super) unsafe fn bond_forces<L: Lanes, const MIXED: bool, const FUSE: bool>(
     fuse: Option<(f64, usize, usize)>,
     out: &mut Vec<Candidate>,
 ) -> [L::V; 2] {
-    let e = [L::splat(L::of(e[0])), L::splat(L::of(e[1]))];
-    let ([rx, ry], r2) = stretch(e, ui, uj);
+    // `stretch`'s r = e + (uj - ui), r^2 = rx^2 + ry^2, but for the chain
+    // (e = (0, 1)) rx = uj - ui: it differs from 0 + (uj - ui) only when that
+    // is -0, and then only in the sign of a zero force, which no velocity
+    // feels (`column_pass::kick`); the y forces (the clamps') are untouched.
+    let d = [uj[0] - ui[0], uj[1] - ui[1]];
+    let rx = if e[0] == 0.0 {
+        d[0]
+    } else {
+        L::splat(L::of(e[0])) + d[0]
+    };
+    let ry = L::splat(L::of(e[1])) + d[1];
+    let r2 = L::madd(ry, ry, rx * rx);
     if let Some((lim2, dir, first)) = fuse.filter(|_| FUSE) {
         let over = L::cmp_gt(live, r2, L::splat(L::of(lim2)));
         if over != 0 {
@@ -519,8 +572,9 @@ unsafe fn cross_register<L: Lanes, const MIXED: bool, const FUSE: bool, const TO
 }
 
 /// Kick and drift (see [`leapfrog`](super::leapfrog)): `v += kick (f - g v)`,
-/// then `u += dt v`, no fused multiply-add; with `sample = Some(dt / 2)`, the
-/// sum of the full-step |v + dt/2 (f - g v)|^2 of the rows, each square
+/// then `u += dt v`, fused in f32 only ([`Lanes::kicked`], [`Lanes::madd`]);
+/// with `sample = Some(dt / 2)`, the sum of the full-step
+/// |v + dt/2 (f - g v)|^2 of the rows, each square
 /// widened to f64 and summed on eight f64 lanes (row k on lane k mod 8, as
 /// in the portable path), then pairwise.
 ///
@@ -593,12 +647,12 @@ unsafe fn kick_drift_register<L: Lanes, const SAMPLE: bool>(
         let (pu, pv) = (u.as_mut_ptr().add(k), v.as_mut_ptr().add(k));
         let (vk, fk) = (L::loadu(m, pv), L::loadu(m, f.as_ptr().add(k)));
         if SAMPLE {
-            let w = kicked(vk, fk, g, half);
+            let w = L::kicked(vk, fk, g, half);
             w2 = w2 + w * w;
         }
-        let nv = kicked(vk, fk, g, kick);
+        let nv = L::kicked(vk, fk, g, kick);
         L::storeu(m, pv, nv);
-        L::storeu(m, pu, L::loadu(m, pu) + dt * nv);
+        L::storeu(m, pu, L::madd(dt, nv, L::loadu(m, pu)));
     }
     w2
 }

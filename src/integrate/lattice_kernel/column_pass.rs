@@ -340,12 +340,12 @@ unsafe fn register<L: Lanes, const MIXED: bool, const FUSE: bool, const SAMPLE: 
     let mut w2 = cst.zero;
     for d in 0..2 {
         if SAMPLE {
-            let w = kick(v[d], f[d], g, cst.half, m.damped);
+            let w = kick::<L>(v[d], f[d], g, cst.half, m.damped);
             w2 = w2 + w * w;
         }
-        let nv = kick(v[d], f[d], g, cst.kick, m.damped);
+        let nv = kick::<L>(v[d], f[d], g, cst.kick, m.damped);
         L::storeu(m.mobile, q.v[d].wrapping_add(k), nv);
-        L::storeu(m.mobile, q.u[d].wrapping_add(k), ui[d] + cst.dt * nv);
+        L::storeu(m.mobile, q.u[d].wrapping_add(k), L::madd(cst.dt, nv, ui[d]));
     }
     if SAMPLE {
         run.v2 = L::add_wide(run.v2, L::maskz_mov(m.mobile, w2));
@@ -353,20 +353,22 @@ unsafe fn register<L: Lanes, const MIXED: bool, const FUSE: bool, const SAMPLE: 
     f
 }
 
-/// `kicked(v, f, g, kick)`; with no lane damped, v + kick f, the same to the
-/// bit: f - 0 v differs from f only in the sign of a zero force, and
-/// v + kick (+-0) = v for every v but -0, which no velocity is (each starts
-/// at +0 or a drawn value and only has kicks added to it; a sum is -0 only
-/// when both terms are). Two operations per coordinate fewer.
+/// [`Lanes::kicked`]`(v, f, g, kick)`; with no lane damped, [`Lanes::kick`]
+/// (v + kick f), the same to the bit: f - 0 v (in f32 fnma(0, v, f))
+/// differs from f only in the sign of a zero force, and v + kick (+-0) = v
+/// (in f32 fma(kick, +-0, v)) for every v but -0, which no velocity is (each
+/// starts at +0 or a drawn value and only has kicks added to it; a sum is -0
+/// only when both terms are). Two operations per coordinate fewer (f64; one
+/// in f32).
+///
+/// # Safety
+/// AVX-512 F.
 #[inline(always)]
-fn kick<V>(v: V, f: V, g: V, kick: V, damped: u32) -> V
-where
-    V: Copy + std::ops::Add<Output = V> + std::ops::Sub<Output = V> + std::ops::Mul<Output = V>,
-{
+unsafe fn kick<L: Lanes>(v: L::V, f: L::V, g: L::V, kick: L::V, damped: u32) -> L::V {
     if damped == 0 {
-        v + kick * f
+        L::kick(v, f, kick)
     } else {
-        kicked(v, f, g, kick)
+        L::kicked(v, f, g, kick)
     }
 }
 

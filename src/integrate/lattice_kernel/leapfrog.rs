@@ -1,7 +1,8 @@
 //! Kick and drift of the mobile rows of a column:
 //! `v += kick (f - gamma v)`, then `u += dt v`, in this order of operations
-//! and without fused multiply-add in every path (the same bits as the
-//! bond-list kernel's update): [`avx512::kick_drift`](super::avx512) or
+//! and, in f64, without fused multiply-add in every path (the same bits as
+//! the bond-list kernel's update; the AVX-512 f32 path fuses them, see
+//! [`avx512`](super::avx512)): [`avx512::kick_drift`](super::avx512) or
 //! [`portable::kick_drift`](super::portable), dispatched by
 //! [`Real`](super::real::Real). Removed atoms have no bonds and no velocity:
 //! f = v = 0 keeps them still.
