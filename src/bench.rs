@@ -90,14 +90,15 @@ pub struct Bandwidth {
 /// registers agrees): a register of bonds costs 13 + 3 per Newton step (r:
 /// 4, r^2: 3, the breaking test's compare: 1, 1/len: 1 + 1 and 3 per Newton
 /// step, factor: 1, force: 2; two Newton steps in f64, one in `mixed` and
-/// f32), less one in f32 where r^2 is one multiply and one fused
+/// f32, where the last step folded into the factor leaves no r^2/2 to
+/// take: one less), less one in f32 where r^2 is one multiply and one fused
 /// multiply-add; three registers of bonds per register of atoms, less one
 /// for the chain's r (its rest vector has no x); the chain's share of the
 /// atoms adds 6 (two lane shifts, two subtractions, two additions), the
 /// diagonals' 10 (four additions to the owners; two lane shifts and four
 /// subtractions for the partners), kick and drift 8 (no damping in the
 /// interior: v + kick f, then u + dt v; 4 fused in f32); all per register
-/// of 8 (f64) or 16 (f32) atoms. f64: 10.0, mixed: 8.9, f32: 4.0.
+/// of 8 (f64) or 16 (f32) atoms. f64: 10.0, mixed: 8.5, f32: 3.8.
 pub fn vector_ops_per_atom(precision: Precision) -> f64 {
     let (block, lanes) = block_and_lanes(precision);
     let kick_drift = if precision == Precision::F32 { 4.0 } else { 8.0 };
@@ -112,7 +113,8 @@ fn block_and_lanes(precision: Precision) -> (f64, f64) {
         Precision::Mixed => (1.0, 0.0, 8.0),
         Precision::F32 => (1.0, 1.0, 16.0),
     };
-    (13.0 + 3.0 * newton - fused, lanes)
+    let half_r2 = if newton > 1.0 { 1.0 } else { 0.0 };
+    (12.0 + half_r2 + 3.0 * newton - fused, lanes)
 }
 
 /// The port slots per atom-step of the AVX-512 path: the instructions of
@@ -754,8 +756,8 @@ mod tests {
         // The per-atom counts the doc of `vector_ops_per_atom` gives (exact
         // sums of whole instructions over 8 or 16 lanes).
         assert_eq!(vector_ops_per_atom(Precision::F64), 80.0 / 8.0);
-        assert_eq!(vector_ops_per_atom(Precision::Mixed), 71.0 / 8.0);
-        assert_eq!(vector_ops_per_atom(Precision::F32), 64.0 / 16.0);
+        assert_eq!(vector_ops_per_atom(Precision::Mixed), 68.0 / 8.0);
+        assert_eq!(vector_ops_per_atom(Precision::F32), 61.0 / 16.0);
         // Costs of one slot each and a free byte test: the slots are the count.
         let free = PortCosts {
             rsqrt14_ps: 1.0,
@@ -776,7 +778,7 @@ mod tests {
             byte_test: 1.0,
             lane_shift: 1.0,
         };
-        assert_eq!(port_slots_per_atom(Precision::F32, &measured), (64.0 + 12.0) / 16.0);
+        assert_eq!(port_slots_per_atom(Precision::F32, &measured), (61.0 + 12.0) / 16.0);
         // Costs measured under the count (noise) leave the count as it is.
         let noisy = PortCosts {
             rsqrt14_ps: 0.8,

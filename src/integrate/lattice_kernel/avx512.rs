@@ -391,14 +391,21 @@ pub(super) unsafe fn bond_forces<L: Lanes, const MIXED: bool, const FUSE: bool>(
         }
     }
     // Masked lanes have r^2 = |e|^2 = 1: no infinities.
-    let h = L::splat(L::of(0.5)) * r2;
-    let three_halves = L::splat(L::of(1.5));
     let mut y = L::rsqrt14(r2);
-    for _ in 0..L::newton_steps(MIXED) {
-        y = y * L::fnmadd(h, y * y, three_halves);
+    let steps = L::newton_steps(MIXED);
+    if steps > 1 {
+        let (h, three_halves) = (L::splat(L::of(0.5)) * r2, L::splat(L::of(1.5)));
+        for _ in 1..steps {
+            y = y * L::fnmadd(h, y * y, three_halves);
+        }
     }
-    let a = L::splat(L::of(alpha));
-    let s = L::maskz_fnmadd(live, a, y, a);
+    // The last step doubled, w = y (3 - r^2 y^2) = 2 y (3/2 - (r^2/2) y^2),
+    // and s = alpha - (alpha/2) w: scaling by 2 is exact and commutes with
+    // rounding, so each rounded result is twice the undoubled one and s keeps
+    // every bit of alpha - alpha y', with no r^2/2 to take where this is the
+    // only step (f32, `mixed`).
+    let w = y * L::fnmadd(r2, y * y, L::splat(L::of(3.0)));
+    let s = L::maskz_fnmadd(live, L::splat(L::of(0.5 * alpha)), w, L::splat(L::of(alpha)));
     [s * rx, s * ry]
 }
 
