@@ -111,7 +111,7 @@ fn bad_input_gets_one_clear_line_and_a_non_zero_exit() {
     std::fs::write(tmp.path().join("nan.toml"), "version = 1\n[dynamics]\ndt = nan\n").unwrap();
     std::fs::write(tmp.path().join("no-version.toml"), "[lattice]\nnx = 64\n").unwrap();
     std::fs::write(tmp.path().join("not-utf8.toml"), [0xff, 0xfe, 0x00]).unwrap();
-    let cases: [(&[&str], &str); 19] = [
+    let cases: [(&[&str], &str); 21] = [
         (&["run", "--set", "lattice.porosity=1.0"], "lattice.porosity"),
         (&["run", "--set", "lattice.porosity=-0.1"], "lattice.porosity"),
         (&["run", "--set", "dynamics.dt=0"], "dynamics.dt"),
@@ -136,6 +136,12 @@ fn bad_input_gets_one_clear_line_and_a_non_zero_exit() {
         // A jump of 0.2 x 63 / 2 at the clamps, past d* - d = 0.1.
         (&["run", "--set", "strain.increment=0.2"], "break outright"),
         (&["run", "--set", "lattice.porosity=0.8"], "no path of intact bonds"),
+        // 8000 steps between strain increases (the quick scene) in samples of 3.
+        (
+            &["run", "--set", "strain.sample_every=3"],
+            "divide strain.steps_between",
+        ),
+        (&["run", "--set", "strain.sample_every=0"], "strain.sample_every"),
     ];
     for (args, needle) in cases {
         let o = fracnet(tmp.path(), args);

@@ -321,7 +321,15 @@ fn a_time_tiled_kernel_refuses_a_state_of_the_wrong_size() {
     // Half the atoms: the tile's raw pointers would run past the end.
     let mut s = State::at_rest(net.atoms() / 2);
     let mut n2 = net.clone();
-    k.advance(&mut n2, &mut s, &d, 32, false, 32, &mut Default::default());
+    k.advance(
+        &mut n2,
+        &mut s,
+        &d,
+        32,
+        false,
+        fracnet::integrate::Sampling::every_step_from(32),
+        &mut Default::default(),
+    );
 }
 
 #[test]

@@ -19,6 +19,10 @@ pub struct StrainConfig {
     pub max_strain: f64,
     /// Fraction of each interval, at its end, over which the kinetic energy and the stresses are averaged (`*_mean` columns), in (0, 1]. Default 0.5.
     pub ke_window: f64,
+    /// Steps between two samples of that window, counted back from its last
+    /// step (the measurement): 1 samples every step; it must divide
+    /// `steps_between`. Default 1.
+    pub sample_every: u64,
     /// The sample has failed when, past the peak, `stress_sum` falls to this
     /// fraction of `sigma_max` or below (a floppy path may still join the
     /// clamps), in [0, 1); 0 leaves only the connectivity test. Default 0.05.
@@ -48,6 +52,7 @@ impl Default for StrainConfig {
             steps_between: 100_000,
             max_strain: 0.06,
             ke_window: 0.5,
+            sample_every: 1,
             stop_stress_fraction: 0.05,
             ramp: false,
         }
@@ -65,6 +70,16 @@ impl StrainConfig {
         positive("strain.max_strain", s.max_strain)?;
         if !(finite("strain.ke_window", s.ke_window)? > 0.0 && s.ke_window <= 1.0) {
             return Err(Error::invalid("strain.ke_window", s.ke_window, "must lie in (0, 1]"));
+        }
+        if s.sample_every == 0 || !s.steps_between.is_multiple_of(s.sample_every) {
+            return Err(Error::invalid(
+                "strain.sample_every",
+                s.sample_every,
+                &format!(
+                    "must be at least 1 and divide strain.steps_between ({})",
+                    s.steps_between
+                ),
+            ));
         }
         if !(finite("strain.stop_stress_fraction", s.stop_stress_fraction)? >= 0.0 && s.stop_stress_fraction < 1.0) {
             return Err(Error::invalid(

@@ -234,6 +234,28 @@ pub struct StepReport {
     pub flows: EnergyFlows,
 }
 
+/// Which steps of a [`Kernel::advance`] are sampled: step k (k = 0..n)
+/// when k >= `from` and k - `from` is a multiple of `every`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Sampling {
+    /// The first sampled step.
+    pub from: u64,
+    /// Steps from one sample to the next (at least 1).
+    pub every: u64,
+}
+
+impl Sampling {
+    /// Every step from `from` on.
+    pub fn every_step_from(from: u64) -> Self {
+        Sampling { from, every: 1 }
+    }
+
+    /// Whether step `k` is sampled.
+    pub fn takes(&self, k: u64) -> bool {
+        k >= self.from && (k - self.from).is_multiple_of(self.every.max(1))
+    }
+}
+
 /// What a run of several steps did.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Advance {
@@ -277,8 +299,8 @@ pub trait Kernel: Send {
 
     /// Advances `n` steps with no measurement in between. With `kick_first`
     /// the velocities are full-step ones and the first step kicks by dt/2.
-    /// The samples ([`Sample`]) at the starting integer times of steps `k >=
-    /// sample_from` (k = 0..n) are summed, except the first step's after a
+    /// The samples ([`Sample`]) at the starting integer times of the steps k
+    /// (k = 0..n) that `sampling` takes are summed, except the first step's after a
     /// half kick (it was measured already), into `out`, which may hold
     /// earlier runs' samples: the sum goes on in step order, so that one run
     /// of n steps and several shorter ones give the same bits. The default runs
@@ -291,10 +313,10 @@ pub trait Kernel: Send {
         dynamics: &Dynamics,
         n: u64,
         kick_first: bool,
-        sample_from: u64,
+        sampling: Sampling,
         out: &mut Advance,
     ) {
-        step_by_step(self, net, state, dynamics, n, kick_first, sample_from, out)
+        step_by_step(self, net, state, dynamics, n, kick_first, sampling, out)
     }
 
     /// Re-reads the bond states of `net` (after they were changed outside the kernel).
@@ -351,13 +373,13 @@ pub fn step_by_step<K: Kernel + ?Sized>(
     d: &Dynamics,
     n: u64,
     kick_first: bool,
-    sample_from: u64,
+    sampling: Sampling,
     out: &mut Advance,
 ) {
     for k in 0..n {
         let first_half = kick_first && k == 0;
         let kick = if first_half { 0.5 * d.dt } else { d.dt };
-        let report = kernel.step(net, state, d, kick, k >= sample_from && !first_half);
+        let report = kernel.step(net, state, d, kick, sampling.takes(k) && !first_half);
         out.add(state.step, report);
     }
 }

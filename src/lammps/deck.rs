@@ -118,18 +118,31 @@ pub fn generate(cfg: &Config, net: &Network, opts: &DeckOptions) -> Deck {
         ),
         None => String::new(),
     };
+    let every = cfg.strain.sample_every;
     let averages = if opts.minimize {
         "# static limit: the state at the end of the minimisation is the average.\n\
          variable        ke_mean equal c_ke\n\
          variable        top_mean equal f_hold_top[2]\n\
          variable        bottom_mean equal f_hold_bottom[2]"
+            .to_string()
     } else {
-        "# Averages over the last ceil(window N) steps of each run, as fracnet's\n\
-         # steps.csv (kinetic_energy_mean, stress_*_mean).\n\
-         fix             window all ave/time 1 $(ceil(v_window*v_N):%.0f) ${N} c_ke f_hold_top[2] f_hold_bottom[2]\n\
-         variable        ke_mean equal f_window[1]\n\
-         variable        top_mean equal f_window[2]\n\
-         variable        bottom_mean equal f_window[3]"
+        // Every step of the window, or every `sample_every`-th counted back
+        // from its last step, as fracnet samples them.
+        let ave = if every == 1 {
+            "ave/time 1 $(ceil(v_window*v_N):%.0f) ${N}".to_string()
+        } else {
+            let n = cfg.strain.steps_between;
+            let w = ((cfg.strain.ke_window * n as f64).ceil() as u64).clamp(1, n);
+            format!("ave/time {every} {} ${{N}}", (w - 1) / every + 1)
+        };
+        format!(
+            "# Averages over the last ceil(window N) steps of each run, as fracnet's\n\
+             # steps.csv (kinetic_energy_mean, stress_*_mean).\n\
+             fix             window all {ave} c_ke f_hold_top[2] f_hold_bottom[2]\n\
+             variable        ke_mean equal f_window[1]\n\
+             variable        top_mean equal f_window[2]\n\
+             variable        bottom_mean equal f_window[3]"
+        )
     };
     let breaking_note = match cfg.dynamics.breaking {
         crate::breaking::BreakRule::Lammps => {
@@ -156,7 +169,7 @@ pub fn generate(cfg: &Config, net: &Network, opts: &DeckOptions) -> Deck {
         .replace("{{GAMMA}}", &num(cfg.dynamics.gamma))
         .replace("{{WINDOW}}", &num(cfg.strain.ke_window))
         .replace("{{BREAKING_NOTE}}", &breaking_note)
-        .replace("{{AVERAGES}}", averages)
+        .replace("{{AVERAGES}}", &averages)
         .replace("{{RMAX}}", &num(cfg.dynamics.break_length))
         .replace("{{H}}", &num(net.height))
         .replace("{{L}}", &num(net.length))

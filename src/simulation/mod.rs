@@ -42,6 +42,15 @@ pub struct BreakEvent {
 /// [`Simulation::strain_step_paused`]): a few seconds on the paper lattice.
 pub const PIECE: u64 = 10_000;
 
+/// The samples of a run of steps from integer time `a` of an interval of
+/// `n` steps, inside its averaging window: the times g >= a with n - g a
+/// multiple of `every` (counted back from the measurement at n, as LAMMPS's
+/// `fix ave/time every ...` does), as steps of that run.
+fn window_sampling(a: u64, n: u64, every: u64) -> integrate::Sampling {
+    let first = n - (n - a) / every * every;
+    integrate::Sampling { from: first - a, every }
+}
+
 /// A strain test in progress.
 pub struct Simulation {
     /// The configuration it runs.
@@ -206,13 +215,13 @@ impl Simulation {
 
     /// Runs `n` MD steps; `kick_first` gives the first one a half kick (the
     /// velocities are then full-step ones). The samples at the integer steps
-    /// k >= `sample_from` are added to (`sum`, `count`) in step order, the
+    /// that `sampling` takes are added to (`sum`, `count`) in step order, the
     /// energy exchanged to `flows`. Returns the bonds broken.
     fn advance(
         &mut self,
         n: u64,
         kick_first: bool,
-        sample_from: u64,
+        sampling: integrate::Sampling,
         (sum, count): (&mut Sample, &mut usize),
         flows: &mut EnergyFlows,
     ) -> usize {
@@ -228,7 +237,7 @@ impl Simulation {
             &self.dynamics,
             n,
             kick_first,
-            sample_from,
+            sampling,
             &mut a,
         );
         (*sum, *count, *flows) = (a.sample_sum, a.samples, a.flows);
@@ -375,12 +384,13 @@ impl Simulation {
         pause: &mut dyn FnMut() -> bool,
     ) -> Result<Option<Row>> {
         let cfg = &self.config.strain;
-        let (n, window) = (cfg.steps_between, cfg.ke_window);
+        let (n, window, every) = (cfg.steps_between, cfg.ke_window, cfg.sample_every);
         let mut iv = match self.interval.take() {
             Some(iv) => iv,
             None => self.begin_interval(),
         };
-        // Integer steps k = n - w + 1 .. n are averaged; the last one is the measurement.
+        // Integer steps k = n - w + 1 .. n are averaged, those a multiple of
+        // `sample_every` before n (all of them by default); the last one is the measurement.
         let w = ((window * n as f64).ceil() as u64).clamp(1, n);
         let first_sampled = n - w + 1;
         if self.config.dynamics.solver == Solver::QuasiStatic {
@@ -404,19 +414,20 @@ impl Simulation {
             if let Some(t) = traced_at {
                 b = b.min(t + 1);
             }
-            // Samples: the whole window, or the traced step alone before it.
-            let sample_from = if a >= first_sampled {
-                0
+            // Samples: the window's (the first from a on whose distance to n
+            // is a multiple of `every`), or the traced step alone before it.
+            let sampling = if a >= first_sampled {
+                window_sampling(a, n, every)
             } else if traced_at == Some(b - 1) {
-                b - 1 - a
+                integrate::Sampling::every_step_from(b - 1 - a)
             } else {
-                b - a
+                integrate::Sampling::every_step_from(b - a)
             };
             if a >= first_sampled {
-                iv.broken += self.advance(b - a, a == 0, sample_from, (&mut iv.sum, &mut iv.count), &mut iv.flows);
+                iv.broken += self.advance(b - a, a == 0, sampling, (&mut iv.sum, &mut iv.count), &mut iv.flows);
             } else {
                 let (mut sum, mut count) = (Sample::default(), 0);
-                iv.broken += self.advance(b - a, a == 0, sample_from, (&mut sum, &mut count), &mut iv.flows);
+                iv.broken += self.advance(b - a, a == 0, sampling, (&mut sum, &mut count), &mut iv.flows);
                 if count > 0 {
                     traced.push((b - 1, sum.kinetic_energy));
                 }
@@ -579,9 +590,40 @@ impl Simulation {
         self.advance(
             n,
             false,
-            n,
+            integrate::Sampling::every_step_from(n),
             (&mut Sample::default(), &mut 0),
             &mut EnergyFlows::default(),
         );
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_window_samples_every_kth_step_back_from_the_measurement_across_pieces() {
+        // An interval of 30 000 steps, the window its last 12 001, run in
+        // pieces of PIECE steps (the window cut at its start), every 7th step.
+        let (n, first, every) = (30_000u64, 18_000u64, 7u64);
+        let mut bounds = vec![first];
+        bounds.extend(
+            (1..)
+                .map(|k| k * PIECE)
+                .skip_while(|&b| b <= first)
+                .take_while(|&b| b < n),
+        );
+        bounds.push(n);
+        let mut taken = Vec::new();
+        for w in bounds.windows(2) {
+            let (a, b) = (w[0], w[1]);
+            let s = window_sampling(a, n, every);
+            taken.extend((0..b - a).filter(|&j| s.takes(j)).map(|j| a + j));
+        }
+        let expected: Vec<u64> = (first..n).filter(|g| (n - g) % every == 0).collect();
+        assert_eq!(taken, expected);
+        // Every step when every = 1, as before the option.
+        let s = window_sampling(first, n, 1);
+        assert!((0..n - first).all(|j| s.takes(j)));
     }
 }

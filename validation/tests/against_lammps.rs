@@ -79,6 +79,23 @@ fn validate_reports_a_missing_lammps_in_one_sentence() {
 
 #[test]
 #[ignore = "needs lmp: run with --include-ignored, as .ci/run does"]
+fn validate_passes_with_the_window_sampled_every_tenth_step() {
+    lammps();
+    // `fix ave/time 10 ...` against fracnet's `strain.sample_every = 10`: the
+    // window averages agree to 1e-8 only if both take the same steps (a
+    // shifted phase moves them by ~1e-4 on this scene).
+    let (ok, text) = validate(&[
+        "small",
+        "--set",
+        "strain.sample_every=10",
+        "--set",
+        "strain.max_strain=0.01",
+    ]);
+    assert!(ok, "{text}");
+}
+
+#[test]
+#[ignore = "needs lmp: run with --include-ignored, as .ci/run does"]
 fn validate_passes_with_the_clamp_ramp() {
     lammps();
     // `fix move linear` on the clamps against the native clamp velocity.

@@ -48,7 +48,9 @@
 // private to this module (a sealed trait).
 #![allow(private_bounds)]
 
-use super::{mean_velocity, Advance, Dynamics, EnergyFlows, Kernel, Precision, Sample, SimdPath, State, StepReport};
+use super::{
+    mean_velocity, Advance, Dynamics, EnergyFlows, Kernel, Precision, Sample, Sampling, SimdPath, State, StepReport,
+};
 use crate::breaking::{self, BreakRule, Candidate};
 use crate::lattice::triangular::DIRECTIONS;
 use crate::lattice::{role, BondState, Network, Triangular};
@@ -401,7 +403,7 @@ impl<T: Real> Kernel for Lattice<T> {
         d: &Dynamics,
         n: u64,
         kick_first: bool,
-        sample_from: u64,
+        sampling: Sampling,
         out: &mut Advance,
     ) {
         let mut buf = std::mem::take(&mut self.buf);
@@ -411,7 +413,7 @@ impl<T: Real> Kernel for Lattice<T> {
             let first_half = kick_first && j == 0;
             time_tiling::Plan {
                 kick: if first_half { 0.5 * d.dt } else { d.dt },
-                want_sample: j >= sample_from && !first_half,
+                want_sample: sampling.takes(j) && !first_half,
             }
         };
         let mut k = 0;
