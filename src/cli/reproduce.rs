@@ -36,6 +36,9 @@ pub struct ReproduceArgs {
     /// Time step, N scaled to keep the physical time of a strain step (default: the scenes' 0.01).
     #[arg(long)]
     pub dt: Option<f64>,
+    /// Sample the averaging window every K-th step (`strain.sample_every`; it must divide each cell's N).
+    #[arg(long, value_name = "K", default_value_t = 1)]
+    pub sample_every: u64,
     /// Directory of the runs and the report (default `runs/reproduce`).
     #[arg(long, default_value = "runs/reproduce")]
     pub out: PathBuf,
@@ -188,6 +191,7 @@ pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
             PrecisionArg::F64 => Precision::F64,
         },
         dt: args.dt,
+        sample_every: args.sample_every,
         cells: args.cells.clone(),
     };
     std::fs::create_dir_all(&args.out).with_context(|| format!("cannot create {}", args.out.display()))?;
@@ -334,6 +338,7 @@ fn report(root: &Path, opts: &Options, plan: &[Planned]) -> Result<(PathBuf, Vec
         "seeds": opts.seeds,
         "precision": opts.precision.name(),
         "dt": opts.dt.unwrap_or(0.01),
+        "sample_every": opts.sample_every,
         "wall_seconds": wall,
         "cells": cells,
     });

@@ -243,6 +243,7 @@ mod tests {
             seeds: 3,
             precision: Precision::F32,
             dt: None,
+            sample_every: 1,
             cells: Vec::new(),
         });
         // Reference sigma_max 1, 2, 3: mean 2, standard deviation 1.

@@ -78,6 +78,8 @@ pub struct Options {
     pub precision: Precision,
     /// Time step (N scaled to keep the physical time of a strain step); `None`: the scenes' 0.01.
     pub dt: Option<f64>,
+    /// `strain.sample_every` of every run (1: every step of the window).
+    pub sample_every: u64,
     /// Scenes of the cells to run (empty: all four).
     pub cells: Vec<String>,
 }
@@ -127,6 +129,7 @@ pub fn config_for(cell: &Cell, seed: u64, opts: &Options) -> Result<Config> {
         c.strain.steps_between = ((c.strain.steps_between as f64) * base / dt).round().max(1.0) as u64;
         c.dynamics.dt = dt;
     }
+    c.strain.sample_every = opts.sample_every;
     // Every strain step's state, for the damage maps and the cavities.
     c.output.snapshot_every = 1;
     c.validate()?;
@@ -142,6 +145,9 @@ pub fn variant_dir(opts: &Options) -> PathBuf {
     }
     if let Some(dt) = opts.dt {
         name.push_str(&format!("-dt{dt}"));
+    }
+    if opts.sample_every != 1 {
+        name.push_str(&format!("-every{}", opts.sample_every));
     }
     PathBuf::from(name)
 }
@@ -201,4 +207,32 @@ pub fn same_run(a: &Config, b: &Config) -> bool {
         c.to_toml()
     };
     norm(a) == norm(b)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sample_every_reaches_each_run_and_names_its_directory() {
+        let opts = Options {
+            scale: Scale::Full,
+            seeds: 1,
+            precision: Precision::F32,
+            dt: Some(0.04),
+            sample_every: 10,
+            cells: Vec::new(),
+        };
+        // N = 1e5 at dt 0.04: 25 000 steps per strain step, sampled every 10th.
+        let c = config_for(&CELLS[0], 1, &opts).unwrap();
+        assert_eq!((c.strain.steps_between, c.strain.sample_every), (25_000, 10));
+        assert_eq!(variant_dir(&opts), PathBuf::from("full-dt0.04-every10"));
+        // A K that does not divide a cell's N is refused, by name.
+        let odd = Options {
+            sample_every: 7,
+            ..opts
+        };
+        let e = config_for(&CELLS[0], 1, &odd).unwrap_err().to_string();
+        assert!(e.contains("strain.sample_every"), "{e}");
+    }
 }
