@@ -42,6 +42,14 @@ impl StrainConfig {
     pub fn steps(&self) -> usize {
         (self.max_strain / self.increment - 1e-9).ceil().max(0.0) as usize
     }
+
+    /// Integer steps w of an interval's averaging window, the last of them its
+    /// measurement: ceil(`ke_window` N), at least 1 and at most N. The run
+    /// loop and the LAMMPS deck both count by this.
+    pub fn window_steps(&self) -> u64 {
+        let n = self.steps_between;
+        ((self.ke_window * n as f64).ceil() as u64).clamp(1, n)
+    }
 }
 
 impl Default for StrainConfig {

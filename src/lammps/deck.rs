@@ -131,8 +131,7 @@ pub fn generate(cfg: &Config, net: &Network, opts: &DeckOptions) -> Deck {
         let ave = if every == 1 {
             "ave/time 1 $(ceil(v_window*v_N):%.0f) ${N}".to_string()
         } else {
-            let n = cfg.strain.steps_between;
-            let w = ((cfg.strain.ke_window * n as f64).ceil() as u64).clamp(1, n);
+            let w = cfg.strain.window_steps();
             format!("ave/time {every} {} ${{N}}", (w - 1) / every + 1)
         };
         format!(

@@ -384,14 +384,13 @@ impl Simulation {
         pause: &mut dyn FnMut() -> bool,
     ) -> Result<Option<Row>> {
         let cfg = &self.config.strain;
-        let (n, window, every) = (cfg.steps_between, cfg.ke_window, cfg.sample_every);
+        let (n, w, every) = (cfg.steps_between, cfg.window_steps(), cfg.sample_every);
         let mut iv = match self.interval.take() {
             Some(iv) => iv,
             None => self.begin_interval(),
         };
         // Integer steps k = n - w + 1 .. n are averaged, those a multiple of
         // `sample_every` before n (all of them by default); the last one is the measurement.
-        let w = ((window * n as f64).ceil() as u64).clamp(1, n);
         let first_sampled = n - w + 1;
         if self.config.dynamics.solver == Solver::QuasiStatic {
             let (broken, energy) = self.relax_and_break();
