@@ -195,7 +195,7 @@ fn the_cost_against_error_study_sets_each_variant_against_the_f64_reference() {
     let o = tiny(tmp.path(), &["--cells", "paper", "--cost-error"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     // Only the chosen cell ran, in each variant's directory.
-    for dir in ["tiny-f64", "tiny", "tiny-dt0.02", "tiny-dt0.04"] {
+    for dir in ["tiny-f64", "tiny", "tiny-dt0.02", "tiny-dt0.04", "tiny-dt0.04-every10"] {
         assert!(
             tmp.path()
                 .join("r")
@@ -207,11 +207,15 @@ fn the_cost_against_error_study_sets_each_variant_against_the_f64_reference() {
         assert!(!tmp.path().join("r").join(dir).join("paper-cold").exists(), "{dir}");
     }
     let md = std::fs::read_to_string(tmp.path().join("r/cost_error-tiny.md")).unwrap();
-    assert!(md.contains("| f32, dt 0.01 | f32, dt 0.02 | f32, dt 0.04 |"), "{md}");
+    assert!(
+        md.contains("| f32, dt 0.01 | f32, dt 0.02 | f32, dt 0.04 | f32, dt 0.04, every 10 |"),
+        "{md}"
+    );
     let rows: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(tmp.path().join("r/cost_error-tiny.json")).unwrap()).unwrap();
     let rows = rows.as_array().unwrap();
-    assert_eq!(rows.len(), 4);
+    assert_eq!(rows.len(), 5);
+    assert_eq!(rows[4]["sample_every"].as_u64(), Some(10));
     // The reference against itself: no shift, speed-up 1.
     assert_eq!(rows[0]["name"], "f64, dt 0.01");
     assert_eq!(rows[0]["worst_shift"].as_f64(), Some(0.0));
@@ -232,4 +236,27 @@ fn an_unknown_cell_is_named_in_one_sentence() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(!o.status.success());
     assert!(err.contains("`--cells`: papr"), "{err}");
+}
+
+#[test]
+fn the_cost_against_error_study_refuses_a_sample_every_of_its_own() {
+    // Its variants set `strain.sample_every` themselves.
+    let tmp = tempfile::tempdir().unwrap();
+    let o = fracnet(
+        tmp.path(),
+        &[
+            "reproduce",
+            "--scale",
+            "tiny",
+            "--cost-error",
+            "--sample-every",
+            "5",
+            "--out",
+            "r",
+        ],
+    );
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success());
+    assert!(err.contains("--sample-every"), "{err}");
+    assert!(!tmp.path().join("r").exists(), "nothing run, nothing written");
 }

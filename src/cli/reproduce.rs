@@ -18,7 +18,7 @@ use std::time::Instant;
 /// Arguments of `fracnet reproduce`.
 #[derive(clap::Args, Debug)]
 pub struct ReproduceArgs {
-    /// `reduced` (256 x 41, N / 5: minutes), `full` (the paper's lattice and N: hours) or `tiny` (64 x 21, N / 200: seconds, a test of the pipeline).
+    /// `reduced` (256 x 41, N / 5: minutes), `full` (the paper's lattice and N: hours) or `tiny` (64 x 21, N / 250: seconds, a test of the pipeline).
     #[arg(long, value_enum, default_value = "reduced")]
     pub scale: ScaleArg,
     /// Seeds per cell (default 5 reduced, 3 full).
@@ -46,10 +46,11 @@ pub struct ReproduceArgs {
     #[arg(long, value_delimiter = ',', value_name = "SCENES")]
     pub cells: Vec<String>,
     /// The cost-against-error study: the reproduction in f64 at dt 0.01 (the
-    /// reference) and in f32 at dt 0.01, 0.02 and 0.04, then
+    /// reference) and in f32 at dt 0.01, 0.02 and 0.04 (and 0.04 with the
+    /// window sampled every tenth step), then
     /// `OUT/cost_error-SCALE.md` (each Table 1 number's shift in units of its
     /// spread over seeds, and the wall clock).
-    #[arg(long, conflicts_with_all = ["precision", "dt"])]
+    #[arg(long, conflicts_with_all = ["precision", "dt", "sample_every"])]
     pub cost_error: bool,
     /// Write the report from the finished runs there are; run nothing.
     #[arg(long)]

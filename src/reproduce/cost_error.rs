@@ -1,7 +1,8 @@
 //! Cost against error on the observables: the same reproduction (same
 //! scale, cells and seeds) in f64 at the paper's dt = 0.01, the reference,
 //! and in f32 at dt = 0.01, 0.02 and 0.04 (N scaled to keep the physical
-//! time of a strain step). Each Table 1 number of a variant is set against
+//! time of a strain step), the last also with the averaging window sampled
+//! every tenth step (`strain.sample_every`), the fastest settings. Each Table 1 number of a variant is set against
 //! the reference's in units of the reference's spread over seeds (the
 //! standard deviation of one sample, not the standard error of the mean): a
 //! shift below 1 is an error smaller than the sample-to-sample scatter the
@@ -9,12 +10,14 @@
 
 use super::*;
 
-/// The variants of the study, the reference first: (precision, dt; `None` is the scenes' 0.01).
-pub const VARIANTS: [(Precision, Option<f64>); 4] = [
-    (Precision::F64, None),
-    (Precision::F32, None),
-    (Precision::F32, Some(0.02)),
-    (Precision::F32, Some(0.04)),
+/// The variants of the study, the reference first: (precision, dt, `strain.sample_every`;
+/// dt `None` is the scenes' 0.01).
+pub const VARIANTS: [(Precision, Option<f64>, u64); 5] = [
+    (Precision::F64, None, 1),
+    (Precision::F32, None, 1),
+    (Precision::F32, Some(0.02), 1),
+    (Precision::F32, Some(0.04), 1),
+    (Precision::F32, Some(0.04), 10),
 ];
 
 /// The row of T* on the run's own lattice: the same number as T* on the
@@ -25,17 +28,22 @@ const THIS_LATTICE: &str = "T* (this lattice)";
 pub fn variants(base: &Options) -> Vec<Options> {
     VARIANTS
         .iter()
-        .map(|&(precision, dt)| Options {
+        .map(|&(precision, dt, sample_every)| Options {
             precision,
             dt,
+            sample_every,
             ..base.clone()
         })
         .collect()
 }
 
-/// The name of a variant in the tables: "f64, dt 0.01".
+/// The name of a variant in the tables: "f64, dt 0.01", "f32, dt 0.04, every 10".
 pub fn label(opts: &Options) -> String {
-    format!("{}, dt {}", opts.precision.name(), opts.dt.unwrap_or(0.01))
+    let name = format!("{}, dt {}", opts.precision.name(), opts.dt.unwrap_or(0.01));
+    match opts.sample_every {
+        1 => name,
+        k => format!("{name}, every {k}"),
+    }
 }
 
 /// One Table 1 number of one variant against the reference.
@@ -67,6 +75,8 @@ pub struct VariantRow {
     pub precision: &'static str,
     /// Its time step.
     pub dt: f64,
+    /// Its `strain.sample_every`.
+    pub sample_every: u64,
     /// Wall-clock seconds of its finished runs, summed.
     pub wall_seconds: f64,
     /// The reference's wall clock over this one's.
@@ -144,6 +154,7 @@ pub fn compare(measured: &[(Options, Vec<CellReport>)]) -> Vec<VariantRow> {
                 name: label(opts),
                 precision: opts.precision.name(),
                 dt: opts.dt.unwrap_or(0.01),
+                sample_every: opts.sample_every,
                 wall_seconds: wall,
                 speedup: ref_wall / wall,
                 md_steps: steps(cells),

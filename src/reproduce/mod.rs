@@ -28,7 +28,7 @@ use std::path::{Path, PathBuf};
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Scale {
-    /// 64 x 21, notch 5, N / 200: the whole pipeline in seconds, for tests.
+    /// 64 x 21, notch 5, N / 250: the whole pipeline in seconds, for tests.
     Tiny,
     /// 256 x 41, N / 5 (see the module doc).
     Reduced,
@@ -65,7 +65,8 @@ pub use statistics::{
 pub const REDUCED: (usize, usize, usize, u64) = (256, 41, 10, 5);
 
 /// The tiny lattice of the tests: columns, atoms per column, notch, divisor of N.
-pub const TINY: (usize, usize, usize, u64) = (64, 21, 5, 200);
+/// (N / 250 keeps N a multiple of 10 at dt = 0.04, for the cost-against-error study's `sample_every = 10`.)
+pub const TINY: (usize, usize, usize, u64) = (64, 21, 5, 250);
 
 /// What a reproduction runs besides its scale.
 #[derive(Clone, Debug, PartialEq)]
