@@ -113,7 +113,7 @@ impl<T: Real> Worker<T> {
         let d = ctx.d;
         let g = if ctx.t.damped_column[c] { d.gamma } else { 0.0 };
         let (dt, kick) = (d.dt, ctx.kick);
-        let o = (c - cols.c0) * ny;
+        let o = (c - cols.c0) * cols.stride;
         let (lo, hi) = (o + 1, o + ny - 1);
         let [fx, fy] = f;
         let mut sample = Sample::default();
@@ -218,7 +218,7 @@ impl<T: Real> Worker<T> {
             self.fnext.iter_mut().for_each(|v| v.fill(T::ZERO));
         }
         let base = c * ny;
-        let o = (c - cols.c0) * ny;
+        let o = (c - cols.c0) * cols.stride;
         let p = Params {
             alpha: d.spring.alpha,
             lim2: ctx.fused_check.then_some(d.break_length * d.break_length),

@@ -112,7 +112,7 @@ pub struct Lattice<T: Real> {
     workers: Vec<Worker<T>>,
     /// Per strip: x and y of the column left of it, then of the column right of it.
     halos: Vec<[Vec<T>; 4]>,
-    /// The kernel's own copy of the state when `T` is not f64.
+    /// The kernel's own copy of the state (see `real.rs`).
     buf: [Vec<T>; 4],
     column_sample: Vec<ColumnStep>,
     pool: Option<rayon::ThreadPool>,
@@ -142,6 +142,9 @@ struct ColumnStep {
 #[derive(Clone, Debug)]
 struct Tables {
     lat: Triangular,
+    /// Values between two columns' starts in the state arrays the kernel
+    /// works on ([`Real::stride`]); `lat.ny` atoms each.
+    stride: usize,
     /// `alive[dir][atom]`: 1 while the bond slot holds an intact bond.
     alive: [Vec<u8>; 3],
     /// 1 for atoms the integrator moves (not clamped, not removed).
@@ -172,6 +175,8 @@ struct Cols<'a, T> {
     c0: usize,
     c1: usize,
     ny: usize,
+    /// Values between two columns' starts in `ux` .. `vy` (see [`Tables::stride`]).
+    stride: usize,
     ux: &'a mut [T],
     uy: &'a mut [T],
     vx: &'a mut [T],
@@ -186,9 +191,9 @@ impl<T> Cols<'_, T> {
     /// move, and the displacements of column `cn` (in the strip or a halo), to read.
     #[allow(clippy::type_complexity)]
     fn column_and_next(&mut self, c: usize, cn: Option<usize>) -> ([&mut [T]; 2], [&mut [T]; 2], Option<[&[T]; 2]>) {
-        let (ny, c0) = (self.ny, self.c0);
-        let o = (c - c0) * ny;
-        let inside = cn.filter(|&n| n >= c0 && n < self.c1).map(|n| (n - c0) * ny);
+        let (ny, c0, stride) = (self.ny, self.c0, self.stride);
+        let o = (c - c0) * stride;
+        let inside = cn.filter(|&n| n >= c0 && n < self.c1).map(|n| (n - c0) * stride);
         let (ox, nx) = split_column(&mut *self.ux, o, ny, inside);
         let (oy, ny_) = split_column(&mut *self.uy, o, ny, inside);
         let next = match (nx, ny_) {
@@ -206,7 +211,7 @@ impl<T> Cols<'_, T> {
     fn u(&self, c: usize) -> [&[T]; 2] {
         let ny = self.ny;
         if c >= self.c0 && c < self.c1 {
-            let o = (c - self.c0) * ny;
+            let o = (c - self.c0) * self.stride;
             [&self.ux[o..o + ny], &self.uy[o..o + ny]]
         } else if c == self.c1 {
             self.right.expect("right halo")
@@ -308,6 +313,7 @@ impl<T: Real> Lattice<T> {
         let mut k = Lattice {
             t: Tables {
                 lat,
+                stride: T::stride(ny),
                 alive: [vec![0; nx * ny], vec![0; nx * ny], vec![0; nx * ny]],
                 mobile: net.flags.iter().map(|&f| u8::from(f & role::FROZEN == 0)).collect(),
                 damped_column,
@@ -387,11 +393,12 @@ impl Tables {
 impl<T: Real> Kernel for Lattice<T> {
     fn step(&mut self, net: &mut Network, s: &mut State, d: &Dynamics, kick: f64, want_sample: bool) -> StepReport {
         let mut buf = std::mem::take(&mut self.buf);
-        T::load([&s.ux, &s.uy, &s.vx, &s.vy], &mut buf);
-        let a = T::view([&mut s.ux, &mut s.uy, &mut s.vx, &mut s.vy], &mut buf);
+        let ny = self.t.lat.ny;
+        T::load([&s.ux, &s.uy, &s.vx, &s.vy], ny, &mut buf);
+        let a = T::view(&mut buf);
         let report = self.step_arrays(net, a, s.step, d, kick, want_sample);
         s.step += 1;
-        T::store(&buf, [&mut s.ux, &mut s.uy, &mut s.vx, &mut s.vy]);
+        T::store(&buf, ny, [&mut s.ux, &mut s.uy, &mut s.vx, &mut s.vy]);
         self.buf = buf;
         report
     }
@@ -407,8 +414,9 @@ impl<T: Real> Kernel for Lattice<T> {
         out: &mut Advance,
     ) {
         let mut buf = std::mem::take(&mut self.buf);
-        T::load([&s.ux, &s.uy, &s.vx, &s.vy], &mut buf);
-        let mut a = T::view([&mut s.ux, &mut s.uy, &mut s.vx, &mut s.vy], &mut buf);
+        let ny = self.t.lat.ny;
+        T::load([&s.ux, &s.uy, &s.vx, &s.vy], ny, &mut buf);
+        let mut a = T::view(&mut buf);
         let plan = |j: u64| {
             let first_half = kick_first && j == 0;
             time_tiling::Plan {
@@ -438,7 +446,7 @@ impl<T: Real> Kernel for Lattice<T> {
                 k += 1;
             }
         }
-        T::store(&buf, [&mut s.ux, &mut s.uy, &mut s.vx, &mut s.vy]);
+        T::store(&buf, ny, [&mut s.ux, &mut s.uy, &mut s.vx, &mut s.vy]);
         self.buf = buf;
     }
 

@@ -16,7 +16,9 @@ impl<T: Real> Lattice<T> {
         kick: f64,
         want_sample: bool,
     ) -> StepReport {
-        let ny = self.t.lat.ny;
+        let (ny, stride) = (self.t.lat.ny, self.t.stride);
+        // Column c's atoms in the arrays.
+        let col = |c: usize| c * stride..c * stride + ny;
         let ctx = self.t.ctx(
             d,
             kick,
@@ -31,12 +33,12 @@ impl<T: Real> Lattice<T> {
         for (k, h) in self.halos.iter_mut().enumerate() {
             let (c0, c1) = (self.bounds[k], self.bounds[k + 1]);
             if c0 > 0 {
-                h[0].copy_from_slice(&sux[(c0 - 1) * ny..c0 * ny]);
-                h[1].copy_from_slice(&suy[(c0 - 1) * ny..c0 * ny]);
+                h[0].copy_from_slice(&sux[col(c0 - 1)]);
+                h[1].copy_from_slice(&suy[col(c0 - 1)]);
             }
             if c1 < self.t.lat.nx {
-                h[2].copy_from_slice(&sux[c1 * ny..(c1 + 1) * ny]);
-                h[3].copy_from_slice(&suy[c1 * ny..(c1 + 1) * ny]);
+                h[2].copy_from_slice(&sux[col(c1)]);
+                h[3].copy_from_slice(&suy[col(c1)]);
             }
         }
         {
@@ -45,7 +47,7 @@ impl<T: Real> Lattice<T> {
             let mut ke = &mut self.column_sample[..];
             for (k, (w, h)) in self.workers.iter_mut().zip(&self.halos).enumerate() {
                 let (c0, c1) = (self.bounds[k], self.bounds[k + 1]);
-                let len = (c1 - c0) * ny;
+                let len = (c1 - c0) * stride;
                 let (a, rest) = std::mem::take(&mut ux).split_at_mut(len);
                 ux = rest;
                 let (b, rest) = std::mem::take(&mut uy).split_at_mut(len);
@@ -74,6 +76,7 @@ impl<T: Real> Lattice<T> {
                     c0,
                     c1,
                     ny,
+                    stride,
                     ux,
                     uy,
                     vx,
@@ -91,10 +94,7 @@ impl<T: Real> Lattice<T> {
         // Bonds across strip edges: both columns have moved now.
         for k in (1..strips).filter(|_| ctx.lagged_check) {
             let c = self.bounds[k];
-            let (own, next) = (
-                [&sux[(c - 1) * ny..c * ny], &suy[(c - 1) * ny..c * ny]],
-                [&sux[c * ny..(c + 1) * ny], &suy[c * ny..(c + 1) * ny]],
-            );
+            let (own, next) = ([&sux[col(c - 1)], &suy[col(c - 1)]], [&sux[col(c)], &suy[col(c)]]);
             check_column(&ctx, c - 1, own, Some(next), &[1, 2], &mut self.candidates);
         }
         for w in self.workers.iter_mut() {

@@ -66,6 +66,8 @@ struct Shared<T> {
     vy: *mut T,
     nx: usize,
     ny: usize,
+    /// Values between two columns' starts.
+    stride: usize,
 }
 
 impl<T> Clone for Shared<T> {
@@ -88,11 +90,12 @@ impl<T> Shared<T> {
     /// No other live reference may cover these columns.
     unsafe fn cols(&self, c: usize) -> Cols<'_, T> {
         let c1 = (c + 2).min(self.nx);
-        let (o, n) = (c * self.ny, (c1 - c) * self.ny);
+        let (o, n) = (c * self.stride, (c1 - c) * self.stride);
         Cols {
             c0: c,
             c1,
             ny: self.ny,
+            stride: self.stride,
             ux: std::slice::from_raw_parts_mut(self.ux.add(o), n),
             uy: std::slice::from_raw_parts_mut(self.uy.add(o), n),
             vx: std::slice::from_raw_parts_mut(self.vx.add(o), n),
@@ -234,7 +237,7 @@ impl<T: Real> Lattice<T> {
         plans: &[Plan],
     ) -> Vec<StepReport> {
         let clock = self.phases.is_some().then(Instant::now);
-        let (nx, ny) = (self.t.lat.nx, self.t.lat.ny);
+        let (nx, ny, stride) = (self.t.lat.nx, self.t.lat.ny, self.t.stride);
         let depth = plans.len();
         let groups = self.workers.len().min(depth);
         while self.levels.len() < depth {
@@ -259,10 +262,12 @@ impl<T: Real> Lattice<T> {
         }
         let links: Vec<Link> = (0..groups).map(|_| Link::default()).collect();
         let [ux, uy, vx, vy] = a;
-        // The groups build slices of nx * ny values from these pointers: a
-        // state of another size must stop here, not be read out of bounds.
+        // The groups build slices of nx * stride values from these pointers:
+        // a state of another size must stop here, not be read out of bounds.
         assert!(
-            [ux.len(), uy.len(), vx.len(), vy.len()].iter().all(|&l| l == nx * ny),
+            [ux.len(), uy.len(), vx.len(), vy.len()]
+                .iter()
+                .all(|&l| l == nx * stride),
             "a state of {} atoms handed to the kernel of a {nx} x {ny} lattice",
             ux.len()
         );
@@ -273,6 +278,7 @@ impl<T: Real> Lattice<T> {
             vy: vy.as_mut_ptr(),
             nx,
             ny,
+            stride,
         };
         let setup_end = {
             // Steps split as evenly as they go, earlier groups taking the extra ones.
