@@ -106,6 +106,9 @@ struct Board {
     /// Work of each run (N times its strain steps so far) and an estimate of its total.
     done: Vec<f64>,
     total: Vec<f64>,
+    /// Each run's cell (index into [`CELLS`]), and whether it has finished.
+    cell: Vec<usize>,
+    ended: Vec<bool>,
     finished: usize,
     started: Instant,
     /// Work done in this invocation (not reused or resumed), for the ETA.
@@ -113,15 +116,39 @@ struct Board {
 }
 
 impl Board {
+    /// Run `k` finished with `done[k]` of work: its own total, and the guess
+    /// for the runs of its cell still going (their seeds fail, or reach
+    /// max_strain, near where it did).
+    fn finish(&mut self, k: usize) {
+        self.ended[k] = true;
+        self.finished += 1;
+        self.total[k] = self.done[k];
+        for j in 0..self.done.len() {
+            if self.cell[j] == self.cell[k] && !self.ended[j] {
+                self.total[j] = self.done[k].max(self.done[j]);
+            }
+        }
+    }
+
+    /// The work of all runs as far as it is known: the finished runs' own, the
+    /// others' guesses (an unfinished run past its guess taken to be a tenth
+    /// from its end).
+    fn expected(&self) -> f64 {
+        (0..self.done.len())
+            .map(|k| match self.ended[k] {
+                true => self.done[k],
+                false => self.total[k].max(1.1 * self.done[k]),
+            })
+            .sum()
+    }
+
     /// Redraws the progress line (on a terminal; elsewhere a line per finished run).
     fn show(&self, runs: usize, run_finished: bool) {
         let tty = std::io::stderr().is_terminal();
         if !tty && !run_finished {
             return;
         }
-        let done: f64 = self.done.iter().sum();
-        // An unfinished run past its guess is taken to be a tenth from its end.
-        let total: f64 = self.done.iter().zip(&self.total).map(|(d, t)| t.max(1.1 * d)).sum();
+        let (done, total) = (self.done.iter().sum::<f64>(), self.expected());
         let secs = self.started.elapsed().as_secs_f64();
         let eta = if self.fresh > 0.0 {
             format!("{:.0} min", secs / self.fresh * (total - done) / 60.0)
@@ -171,8 +198,7 @@ fn run_one(root: &Path, p: &Planned, threads: usize, board: &Mutex<Board>, k: us
     if ended == Ended::Finished {
         finish(&sim, &run_dir)?;
         let mut b = board.lock().expect("no thread panics holding the board");
-        b.finished += 1;
-        b.total[k] = b.done[k];
+        b.finish(k);
         b.show(runs, true);
     }
     Ok(ended)
@@ -234,21 +260,35 @@ fn execute(args: &ReproduceArgs, opts: &Options) -> Result<Option<Vec<CellReport
     let jobs = args.jobs.unwrap_or(cores).max(1).min(plan.len());
     let threads = args.threads.unwrap_or(cores / jobs).max(1);
     if !args.report_only {
-        for p in &plan {
-            status(&args.out.join(&p.dir), &p.config)?;
-        }
-        // Strain steps to failure guessed from the paper's eps_max (the ETA only).
-        let guess = |p: &Planned| {
-            let eps = CELLS[p.cell].eps_max.map_or(0.03, |v| v.value) * 1.2;
-            p.config.strain.steps_between as f64 * (eps / p.config.strain.increment).ceil()
-        };
-        let board = Mutex::new(Board {
+        // The ETA's guess of each run's work: all its strain steps to max_strain
+        // (fracnet's porous samples run there; the paper's eps_max is no guide),
+        // until a run of its cell finishes; the runs there are already, counted.
+        let mut board = Board {
             done: vec![0.0; plan.len()],
-            total: plan.iter().map(guess).collect(),
+            total: plan
+                .iter()
+                .map(|p| (p.config.strain.steps_between * p.config.strain.steps() as u64) as f64)
+                .collect(),
+            cell: plan.iter().map(|p| p.cell).collect(),
+            ended: vec![false; plan.len()],
             finished: 0,
             started: Instant::now(),
             fresh: 0.0,
-        });
+        };
+        for (k, p) in plan.iter().enumerate() {
+            let dir = args.out.join(&p.dir);
+            let st = status(&dir, &p.config)?;
+            if st != Status::Start {
+                let last = reproduce::read_steps(&dir)
+                    .ok()
+                    .and_then(|rows| rows.last().map(|r| r.strain_step));
+                board.done[k] = p.config.strain.steps_between as f64 * last.unwrap_or(0) as f64;
+            }
+            if st == Status::Finished {
+                board.finish(k);
+            }
+        }
+        let board = Mutex::new(board);
         let queue = Mutex::new((0..plan.len()).collect::<VecDeque<usize>>());
         let failures = Mutex::new(Vec::new());
         eprintln!(
@@ -347,4 +387,36 @@ fn report(root: &Path, opts: &Options, plan: &[Planned]) -> Result<(PathBuf, Vec
     fracnet::output::state::write_atomic(&p, (serde_json::to_string_pretty(&json)? + "\n").as_bytes())?;
     reproduce::write_figures(&out, &cells)?;
     Ok((out.join("report.md"), cells))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_finished_run_sets_the_guess_of_its_cells_other_runs() {
+        // Runs 0 and 1 of one cell, run 2 of another; each guessed at 100 (max_strain).
+        let mut b = Board {
+            done: vec![40.0, 10.0, 5.0],
+            total: vec![100.0; 3],
+            cell: vec![0, 0, 1],
+            ended: vec![false; 3],
+            finished: 0,
+            started: Instant::now(),
+            fresh: 0.0,
+        };
+        assert_eq!(b.expected(), 300.0);
+        b.finish(0);
+        // Run 0 is its 40; run 1 is now guessed at 40; run 2 keeps its 100.
+        assert_eq!((b.total[1], b.total[2], b.finished), (40.0, 100.0, 1));
+        assert_eq!(b.expected(), 180.0);
+        // A run past its guess: a tenth from its end.
+        b.done[1] = 50.0;
+        assert_eq!(b.expected(), 40.0 + 55.0 + 100.0);
+        b.finish(1);
+        b.done[2] = 100.0;
+        b.finish(2);
+        // All finished: the work done is the whole (100%, not 110%).
+        assert_eq!(b.expected(), b.done.iter().sum::<f64>());
+    }
 }
