@@ -16,7 +16,7 @@
 //!
 //! The state is f64 ([`LatticeKernel`]) or f32, in the kernel's own copy
 //! whose columns start on 64-byte lines (`real.rs`: column c at c times
-//! [`Real::stride`], atom index c ny + r everywhere else). Runs of steps
+//! `Real::stride`, atom index c ny + r everywhere else). Runs of steps
 //! without measurements may advance several steps per sweep, with threads
 //! sharing a sweep by steps (`time_tiling.rs`).
 //!
