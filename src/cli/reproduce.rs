@@ -109,20 +109,17 @@ struct Board {
     /// Each run's cell (index into [`CELLS`]), and whether it has finished.
     cell: Vec<usize>,
     ended: Vec<bool>,
-    finished: usize,
     started: Instant,
     /// Work done in this invocation (not reused or resumed), for the ETA.
     fresh: f64,
 }
 
 impl Board {
-    /// Run `k` finished with `done[k]` of work: its own total, and the guess
-    /// for the runs of its cell still going (their seeds fail, or reach
-    /// max_strain, near where it did).
+    /// Run `k` finished with `done[k]` of work: the guess for the runs of its
+    /// cell still going (their seeds fail, or reach max_strain, near where it
+    /// did).
     fn finish(&mut self, k: usize) {
         self.ended[k] = true;
-        self.finished += 1;
-        self.total[k] = self.done[k];
         for j in 0..self.done.len() {
             if self.cell[j] == self.cell[k] && !self.ended[j] {
                 self.total[j] = self.done[k].max(self.done[j]);
@@ -142,6 +139,10 @@ impl Board {
             .sum()
     }
 
+    fn finished(&self) -> usize {
+        self.ended.iter().filter(|&&e| e).count()
+    }
+
     /// Redraws the progress line (on a terminal; elsewhere a line per finished run).
     fn show(&self, runs: usize, run_finished: bool) {
         let tty = std::io::stderr().is_terminal();
@@ -157,7 +158,7 @@ impl Board {
         };
         let line = format!(
             "reproduce: {}/{runs} runs done, {:.0}% of the MD steps, {:.0} min so far, ETA {eta}",
-            self.finished,
+            self.finished(),
             100.0 * done / total.max(1.0),
             secs / 60.0
         );
@@ -271,7 +272,6 @@ fn execute(args: &ReproduceArgs, opts: &Options) -> Result<Option<Vec<CellReport
                 .collect(),
             cell: plan.iter().map(|p| p.cell).collect(),
             ended: vec![false; plan.len()],
-            finished: 0,
             started: Instant::now(),
             fresh: 0.0,
         };
@@ -401,14 +401,13 @@ mod tests {
             total: vec![100.0; 3],
             cell: vec![0, 0, 1],
             ended: vec![false; 3],
-            finished: 0,
             started: Instant::now(),
             fresh: 0.0,
         };
         assert_eq!(b.expected(), 300.0);
         b.finish(0);
         // Run 0 is its 40; run 1 is now guessed at 40; run 2 keeps its 100.
-        assert_eq!((b.total[1], b.total[2], b.finished), (40.0, 100.0, 1));
+        assert_eq!((b.total[1], b.total[2], b.finished()), (40.0, 100.0, 1));
         assert_eq!(b.expected(), 180.0);
         // A run past its guess: a tenth from its end.
         b.done[1] = 50.0;
