@@ -53,6 +53,8 @@ fn a_tiny_reproduction_writes_every_row_number_and_figure() {
         "stiffness",
         "stress offset",
         "broken bonds",
+        "of them at the clamps (share)",
+        "of the first tenth at the clamps",
         "zeta AWC",
         "zeta min-max",
     ] {
@@ -71,6 +73,8 @@ fn a_tiny_reproduction_writes_every_row_number_and_figure() {
             "stiffness",
             "stress_offset",
             "broken_bonds",
+            "clamp_share",
+            "first_clamp_share",
             "zeta_awc",
             "zeta_minmax",
         ] {

@@ -16,9 +16,11 @@
 //! * [`input`]: reading profile and contour files;
 //! * [`run_analysis`]: all of it on a finished run, without I/O, and
 //!   [`report`]: reading a run directory into it and writing `RUN/analysis/`;
-//! * [`estimator_accuracy`]: the estimators on profiles of known exponent.
+//! * [`estimator_accuracy`]: the estimators on profiles of known exponent;
+//! * [`break_sites`]: where the bonds broke (along the clamps, or in the sample).
 
 pub mod awc;
+pub mod break_sites;
 pub mod cavity;
 pub mod crossover;
 pub mod estimator_accuracy;

@@ -359,7 +359,7 @@ fn report(root: &Path, opts: &Options, plan: &[Planned]) -> Result<(PathBuf, Vec
             }
             // Cavities of 20 triangles and more, as `fracnet analyze` by default.
             let analysis = fracnet::analysis::report::analyze_run(&dir, 20);
-            let mut run = reproduce::read_run(&dir, p.seed, analysis.as_ref().ok())?;
+            let mut run = reproduce::read_run(&dir, p.seed, &p.config, analysis.as_ref().ok())?;
             if let Err(e) = analysis {
                 run.analysis_note = Some(format!("the analysis failed: {e}"));
             }

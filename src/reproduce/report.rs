@@ -144,13 +144,14 @@ pub fn markdown(scale: Scale, cells: &[CellReport], wall_seconds: f64) -> String
         let _ = writeln!(
             md,
             "- **{}**: {} differ. Measured with it: T* {} on the paper lattice's scale against the paper's {} (the loading chosen in \
-             docs/protocol.md), stiffness {} against {}.",
+             docs/protocol.md), stiffness {} against {}.{}",
             c.scene,
             differ.join(", "),
             fmt(c.t_star_paper_lattice.mean, 1),
             c.paper_t_star,
             fmt(c.stiffness.mean, 3),
             c.stiffness.paper.map_or("-".into(), |v| fmt(v, 2)),
+            where_it_broke(c),
         );
     }
     let _ = writeln!(md, "\n## Figures\n");
@@ -164,4 +165,51 @@ pub fn markdown(scale: Scale, cells: &[CellReport], wall_seconds: f64) -> String
         }
     }
     md
+}
+
+/// The sentence on where a cell's bonds broke: along the clamps (a tear, not
+/// the paper's crack from the notch) or in the sample.
+fn where_it_broke(c: &CellReport) -> String {
+    let (all, first) = (&c.clamp_share, &c.first_clamp_share);
+    if !all.mean.is_finite() {
+        return String::new();
+    }
+    let pct = |x: f64| format!("{:.0}%", 100.0 * x);
+    let what = if all.mean > 0.5 {
+        "the sample tears along its clamps rather than cracking from the notch, so its failure numbers and roughness are \
+         those of that tear"
+    } else if first.mean > 0.5 {
+        "the damage starts at the clamps, then grows in the sample"
+    } else {
+        "the crack grows in the sample, not along the clamps"
+    };
+    format!(
+        " {} of its broken bonds ({} of the first tenth to break) join a clamp row or the row next to it: {what}.",
+        pct(all.mean),
+        pct(first.mean)
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn where_a_cell_broke_is_told_from_its_clamp_shares() {
+        let mut c = CellReport::of(&CELLS[2], 100, Vec::new());
+        assert_eq!(where_it_broke(&c), "", "no run, no sentence");
+        let mut told = |all: f64, first: f64| {
+            c.clamp_share = Stat::of(&[all], None);
+            c.first_clamp_share = Stat::of(&[first], None);
+            where_it_broke(&c)
+        };
+        let tear = told(0.82, 1.0);
+        assert!(
+            tear.contains(" 82% of its broken bonds (100% of the first tenth"),
+            "{tear}"
+        );
+        assert!(tear.contains("tears along its clamps"), "{tear}");
+        assert!(told(0.3, 0.9).contains("starts at the clamps"));
+        assert!(told(0.01, 0.0).contains("grows in the sample"));
+    }
 }

@@ -1,6 +1,8 @@
 //! The numbers of finished runs, and their statistics over seeds per cell.
 
 use super::*;
+use crate::analysis::break_sites::BreakSites;
+use crate::lattice::triangular::Triangular;
 
 /// Mean, standard error and seed count of one quantity, with the paper's value.
 #[derive(Clone, Debug, Serialize)]
@@ -84,6 +86,8 @@ pub struct RunResult {
     pub analysis_note: Option<String>,
     /// The cavity followed longest across the saved stages, at three of them (Fig. 9).
     pub tracked_cavity: Vec<CavityStage>,
+    /// Where its bonds broke (`breaks.csv`): along the clamps or in the sample.
+    pub break_sites: BreakSites,
 }
 
 /// One cavity at one stage, for the paper's Figs. 9-10.
@@ -186,6 +190,10 @@ pub struct CellReport {
     pub stress_offset: Stat,
     /// Bonds broken at the end.
     pub broken_bonds: Stat,
+    /// Share of them joining an atom of a clamp row or of the row next to it.
+    pub clamp_share: Stat,
+    /// The same share of the first tenth to break.
+    pub first_clamp_share: Stat,
     /// AWC exponent over seeds and both surfaces.
     pub zeta_awc: Stat,
     /// Min-max exponent over seeds and both surfaces.
@@ -285,6 +293,7 @@ impl CellReport {
         let flat =
             |f: fn(&RunResult) -> &Vec<f64>| runs.iter().flat_map(|r| f(r).iter().copied()).collect::<Vec<f64>>();
         let crossover = flat(|r| &r.crossover);
+        let sites = |f: fn(&BreakSites) -> f64| runs.iter().map(|r| f(&r.break_sites)).collect::<Vec<f64>>();
         CellReport {
             scene: cell.scene,
             c: cell.c,
@@ -299,6 +308,8 @@ impl CellReport {
             stiffness: Stat::of(&col("stiffness"), cell.stiffness),
             stress_offset: Stat::of(&col("stiffness_intercept"), cell.stress_offset),
             broken_bonds: Stat::of(&col("broken_bonds"), cell.broken_bonds),
+            clamp_share: Stat::of(&sites(BreakSites::clamp_share), None),
+            first_clamp_share: Stat::of(&sites(BreakSites::first_clamp_share), None),
             zeta_awc: Stat::of(&flat(|r| &r.zeta_awc), cell.zeta_awc),
             zeta_minmax: Stat::of(&flat(|r| &r.zeta_minmax), cell.zeta_minmax),
             crossover: Stat::of(&crossover, cell.crossover),
@@ -320,7 +331,7 @@ impl CellReport {
     }
 
     /// The rows of Table 1 for this cell: (name, statistic, format precision).
-    pub fn rows(&self) -> [(&'static str, &Stat, usize); 11] {
+    pub fn rows(&self) -> [(&'static str, &Stat, usize); 13] {
         [
             ("T* (paper lattice)", &self.t_star_paper_lattice, 1),
             ("eps at sigma_max", &self.eps_at_sigma_max, 4),
@@ -329,6 +340,8 @@ impl CellReport {
             ("stiffness", &self.stiffness, 3),
             ("stress offset", &self.stress_offset, 5),
             ("broken bonds", &self.broken_bonds, 0),
+            ("of them at the clamps (share)", &self.clamp_share, 2),
+            ("of the first tenth at the clamps", &self.first_clamp_share, 2),
             ("zeta AWC", &self.zeta_awc, 2),
             ("zeta min-max", &self.zeta_minmax, 2),
             ("crossover length", &self.crossover, 0),
@@ -337,17 +350,23 @@ impl CellReport {
     }
 }
 
-/// Reads a finished run directory (its `summary.json`; the roughness and
-/// cavities from `analysis` when given).
+/// Reads a finished run directory of `cfg` (its `summary.json` and
+/// `breaks.csv`; the roughness and cavities from `analysis` when given).
 pub fn read_run(
     dir: &Path,
     seed: u64,
+    cfg: &Config,
     analysis: Option<&crate::analysis::run_analysis::RunAnalysis>,
 ) -> Result<RunResult> {
     let p = dir.join("summary.json");
     let text = std::fs::read_to_string(&p).map_err(|e| Error::io(&p, e))?;
     let summary: serde_json::Value =
         serde_json::from_str(&text).map_err(|e| Error::Analysis(format!("{}: {e}", p.display())))?;
+    let lattice = Triangular {
+        nx: cfg.lattice.nx,
+        ny: cfg.lattice.ny,
+        periodic_x: cfg.lattice.periodic_x,
+    };
     let zetas = |f: fn(&crate::analysis::run_analysis::Roughness) -> f64| {
         analysis
             .map(|a| [&a.top, &a.bottom].iter().filter_map(|r| r.as_ref().map(f)).collect())
@@ -363,6 +382,7 @@ pub fn read_run(
         dimension_by_distance: analysis.map(|a| a.dimension_by_distance.clone()).unwrap_or_default(),
         analysis_note: analysis.and_then(|a| a.profile_note.clone()),
         tracked_cavity: analysis.map(tracked_cavity).unwrap_or_default(),
+        break_sites: BreakSites::read(&dir.join("breaks.csv"), &lattice)?,
     })
 }
 
