@@ -179,9 +179,9 @@ fn where_it_broke(c: &CellReport) -> String {
         "the sample tears along its clamps rather than cracking from the notch, so its failure numbers and roughness are \
          those of that tear"
     } else if first.mean > 0.5 {
-        "the damage starts at the clamps, then grows in the sample"
+        "the damage starts at the clamps, and most of it is in the sample"
     } else {
-        "the crack grows in the sample, not along the clamps"
+        "the damage is in the sample, not along the clamps"
     };
     format!(
         " {} of its broken bonds ({} of the first tenth to break) join a clamp row or the row next to it: {what}.",
