@@ -210,6 +210,6 @@ mod tests {
         );
         assert!(tear.contains("tears along its clamps"), "{tear}");
         assert!(told(0.3, 0.9).contains("starts at the clamps"));
-        assert!(told(0.01, 0.0).contains("grows in the sample"));
+        assert!(told(0.01, 0.0).contains("is in the sample, not along the clamps"));
     }
 }
