@@ -139,6 +139,7 @@ impl Board {
             .sum()
     }
 
+    /// Runs finished so far.
     fn finished(&self) -> usize {
         self.ended.iter().filter(|&&e| e).count()
     }

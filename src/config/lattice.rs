@@ -46,6 +46,15 @@ impl Default for LatticeConfig {
 }
 
 impl LatticeConfig {
+    /// The shape of the triangular lattice it describes (not used with `file`).
+    pub fn triangular(&self) -> crate::lattice::Triangular {
+        crate::lattice::Triangular {
+            nx: self.nx,
+            ny: self.ny,
+            periodic_x: self.periodic_x,
+        }
+    }
+
     /// Checks the lattice; the first problem comes back as an error.
     pub fn validate(&self) -> Result<()> {
         let l = self;

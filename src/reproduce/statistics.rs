@@ -2,7 +2,6 @@
 
 use super::*;
 use crate::analysis::break_sites::BreakSites;
-use crate::lattice::triangular::Triangular;
 
 /// Mean, standard error and seed count of one quantity, with the paper's value.
 #[derive(Clone, Debug, Serialize)]
@@ -362,11 +361,6 @@ pub fn read_run(
     let text = std::fs::read_to_string(&p).map_err(|e| Error::io(&p, e))?;
     let summary: serde_json::Value =
         serde_json::from_str(&text).map_err(|e| Error::Analysis(format!("{}: {e}", p.display())))?;
-    let lattice = Triangular {
-        nx: cfg.lattice.nx,
-        ny: cfg.lattice.ny,
-        periodic_x: cfg.lattice.periodic_x,
-    };
     let zetas = |f: fn(&crate::analysis::run_analysis::Roughness) -> f64| {
         analysis
             .map(|a| [&a.top, &a.bottom].iter().filter_map(|r| r.as_ref().map(f)).collect())
@@ -382,7 +376,7 @@ pub fn read_run(
         dimension_by_distance: analysis.map(|a| a.dimension_by_distance.clone()).unwrap_or_default(),
         analysis_note: analysis.and_then(|a| a.profile_note.clone()),
         tracked_cavity: analysis.map(tracked_cavity).unwrap_or_default(),
-        break_sites: BreakSites::read(&dir.join("breaks.csv"), &lattice)?,
+        break_sites: BreakSites::read(&dir.join("breaks.csv"), &cfg.lattice.triangular())?,
     })
 }
 

@@ -16,7 +16,7 @@ use crate::config::{Config, KernelChoice, Solver};
 use crate::error::{Error, Result};
 use crate::failure::{self, FitRange, Outcome};
 use crate::integrate::{self, bond_list::BondListKernel, Dynamics, EnergyFlows, Kernel, Langevin, Sample, State};
-use crate::lattice::{notch, porosity, role, Network, Triangular};
+use crate::lattice::{notch, porosity, role, Network};
 use crate::measure::{self, Row};
 use crate::{bond::Harmonic, connectivity, protocol, units};
 use std::time::Instant;

@@ -11,11 +11,7 @@ pub fn build_network(cfg: &Config) -> Result<Network> {
     let mut net = match &l.file {
         Some(path) => crate::lammps::data::read(path)?,
         None => {
-            let lat = Triangular {
-                nx: l.nx,
-                ny: l.ny,
-                periodic_x: l.periodic_x,
-            };
+            let lat = l.triangular();
             let mut net = lat.build(l.damped_columns);
             lat.damp_rows(&mut net, l.damped_rows);
             net
