@@ -57,6 +57,10 @@ pub(super) unsafe trait Lanes: Real {
     unsafe fn loadu(m: u32, p: *const Self) -> Self::V;
     /// `p[0..N] = v` on lanes `m`.
     unsafe fn storeu(m: u32, p: *mut Self, v: Self::V);
+    /// [`Self::loadu`] as one masked load whatever `m` (no test of `m`).
+    unsafe fn loadu_masked(m: u32, p: *const Self) -> Self::V;
+    /// [`Self::storeu`] as one masked store whatever `m` (no test of `m`).
+    unsafe fn storeu_masked(m: u32, p: *mut Self, v: Self::V);
     /// `c - a b`, one rounding.
     unsafe fn fnmadd(a: Self::V, b: Self::V, c: Self::V) -> Self::V;
     /// `a b + c`: fused in f32, two roundings in f64 (`a * b + c`, the
@@ -82,6 +86,10 @@ pub(super) unsafe trait Lanes: Real {
     unsafe fn add_wide(acc: __m512d, v: Self::V) -> __m512d;
     /// Lanes `8 h..8 h + 8` of `v` widened to f64 (`h` = 0, or 1 for f32).
     unsafe fn wide_half(v: Self::V, h: usize) -> F64x8;
+    /// Lane `j` of `v`, widened to f64: moved to lane 0 in the register, not
+    /// stored and read back (a scalar load from a vector store just made
+    /// waits for the store).
+    unsafe fn lane(v: Self::V, j: usize) -> f64;
     /// `a + b` on lanes `m`, `a` elsewhere.
     unsafe fn mask_add(m: u32, a: Self::V, b: Self::V) -> Self::V;
     /// `a - b` on lanes `m`, `a` elsewhere.
@@ -93,6 +101,17 @@ pub(super) unsafe trait Lanes: Real {
 /// Eight f64 lanes.
 #[derive(Clone, Copy)]
 pub(super) struct F64x8(__m512d);
+
+impl F64x8 {
+    /// Lane `j`, moved to lane 0 in the register ([`Lanes::lane`]).
+    ///
+    /// # Safety
+    /// AVX-512 F.
+    #[inline(always)]
+    pub(super) unsafe fn lane(self, j: usize) -> f64 {
+        _mm512_cvtsd_f64(_mm512_permutexvar_pd(_mm512_set1_epi64(j as i64), self.0))
+    }
+}
 
 /// Sixteen f32 lanes.
 #[derive(Clone, Copy)]
@@ -165,6 +184,14 @@ unsafe impl Lanes for f64 {
         }
     }
     #[inline(always)]
+    unsafe fn loadu_masked(m: u32, p: *const f64) -> F64x8 {
+        F64x8(_mm512_maskz_loadu_pd(m as __mmask8, p))
+    }
+    #[inline(always)]
+    unsafe fn storeu_masked(m: u32, p: *mut f64, v: F64x8) {
+        _mm512_mask_storeu_pd(p, m as __mmask8, v.0)
+    }
+    #[inline(always)]
     unsafe fn fnmadd(a: F64x8, b: F64x8, c: F64x8) -> F64x8 {
         F64x8(_mm512_fnmadd_pd(a.0, b.0, c.0))
     }
@@ -213,6 +240,10 @@ unsafe impl Lanes for f64 {
         v
     }
     #[inline(always)]
+    unsafe fn lane(v: F64x8, j: usize) -> f64 {
+        v.lane(j)
+    }
+    #[inline(always)]
     unsafe fn mask_add(m: u32, a: F64x8, b: F64x8) -> F64x8 {
         F64x8(_mm512_mask_add_pd(a.0, m as __mmask8, a.0, b.0))
     }
@@ -254,6 +285,14 @@ unsafe impl Lanes for f32 {
         } else {
             _mm512_mask_storeu_ps(p, m as __mmask16, v.0)
         }
+    }
+    #[inline(always)]
+    unsafe fn loadu_masked(m: u32, p: *const f32) -> F32x16 {
+        F32x16(_mm512_maskz_loadu_ps(m as __mmask16, p))
+    }
+    #[inline(always)]
+    unsafe fn storeu_masked(m: u32, p: *mut f32, v: F32x16) {
+        _mm512_mask_storeu_ps(p, m as __mmask16, v.0)
     }
     #[inline(always)]
     unsafe fn fnmadd(a: F32x16, b: F32x16, c: F32x16) -> F32x16 {
@@ -307,6 +346,10 @@ unsafe impl Lanes for f32 {
         } else {
             _mm512_cvtps_pd(_mm256_castpd_ps(_mm512_extractf64x4_pd::<1>(_mm512_castps_pd(v.0))))
         })
+    }
+    #[inline(always)]
+    unsafe fn lane(v: F32x16, j: usize) -> f64 {
+        _mm512_cvtss_f32(_mm512_permutexvar_ps(_mm512_set1_epi32(j as i32), v.0)) as f64
     }
     #[inline(always)]
     unsafe fn mask_add(m: u32, a: F32x16, b: F32x16) -> F32x16 {

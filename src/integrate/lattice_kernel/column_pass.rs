@@ -208,21 +208,17 @@ unsafe fn step_with<L: Lanes, const MIXED: bool, const FUSE: bool, const SAMPLE:
                 mobile: L::ALL,
                 damped: 0,
             };
-            register::<L, MIXED, FUSE, SAMPLE>(&ptrs, base, s1, p, &cst, k, all, &mut run, &mut o, out);
+            register::<L, MIXED, FUSE, SAMPLE, false>(&ptrs, base, s1, p, &cst, k, all, &mut run, &mut o, out);
         } else {
             let masks = Masks::at::<L>(k, ny, s1, damped);
-            let f = register::<L, MIXED, FUSE, SAMPLE>(&ptrs, base, s1, p, &cst, k, masks, &mut run, &mut o, out);
+            let f = register::<L, MIXED, FUSE, SAMPLE, true>(&ptrs, base, s1, p, &cst, k, masks, &mut run, &mut o, out);
             // The clamp forces, from the registers that hold rows 0 and ny - 1 only.
             let holds_last = (k..k + L::N).contains(&last);
-            if k == 0 || holds_last {
-                let mut fy = [L::ZERO; 16];
-                L::storeu(L::ALL, fy.as_mut_ptr(), f[1]);
-                if k == 0 {
-                    o.clamp_fy[0] = fy[0].wide();
-                }
-                if holds_last {
-                    o.clamp_fy[1] = fy[last - k].wide();
-                }
+            if k == 0 {
+                o.clamp_fy[0] = L::lane(f[1], 0);
+            }
+            if holds_last {
+                o.clamp_fy[1] = L::lane(f[1], last - k);
             }
         }
         k += L::N;
@@ -285,7 +281,7 @@ impl<L: Lanes> Running<L> {
 /// point before or past the column (`wrapping_add`).
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-unsafe fn register<L: Lanes, const MIXED: bool, const FUSE: bool, const SAMPLE: bool>(
+unsafe fn register<L: Lanes, const MIXED: bool, const FUSE: bool, const SAMPLE: bool, const EDGE: bool>(
     q: &Ptrs<L>,
     base: usize,
     s1: usize,
@@ -300,25 +296,40 @@ unsafe fn register<L: Lanes, const MIXED: bool, const FUSE: bool, const SAMPLE: 
     let s2 = 1 - s1;
     let fuse = |dir: usize| p.lim2.filter(|_| FUSE).map(|lim2| (lim2, dir, base + k));
     let at = |p: *const L, off: usize| p.wrapping_add(k + off);
-    let ui = [L::loadu(m.rows, at(q.u[0], 0)), L::loadu(m.rows, at(q.u[1], 0))];
+    let ui = [
+        load::<L, EDGE>(m.rows, at(q.u[0], 0)),
+        load::<L, EDGE>(m.rows, at(q.u[1], 0)),
+    ];
     // Within the column (`bond_forces::chain`): its lanes past the last bond
     // exactly zero, as that sweep's masked loads make them.
     let ui0 = [L::maskz_mov(m.chain, ui[0]), L::maskz_mov(m.chain, ui[1])];
-    let uj0 = [L::loadu(m.chain, at(q.u[0], 1)), L::loadu(m.chain, at(q.u[1], 1))];
+    let uj0 = [
+        load::<L, EDGE>(m.chain, at(q.u[0], 1)),
+        load::<L, EDGE>(m.chain, at(q.u[1], 1)),
+    ];
     let live0 = L::nonzero_bytes(m.chain, q.alive[0].wrapping_add(k));
     let b0 = bond_forces::<L, MIXED, FUSE>(p.alpha, DIRECTIONS[0], ui0, uj0, live0, fuse(0), out);
     // The rows' force: what the previous column left, the chain, the diagonals.
-    let mut f = [L::loadu(m.rows, at(q.fcur[0], 0)), L::loadu(m.rows, at(q.fcur[1], 0))];
+    let mut f = [
+        load::<L, EDGE>(m.rows, at(q.fcur[0], 0)),
+        load::<L, EDGE>(m.rows, at(q.fcur[1], 0)),
+    ];
     for d in 0..2 {
         f[d] = L::mask_add(m.rows, f[d], b0[d] - L::shift_in(b0[d], run.chain[d]));
     }
     run.chain = b0;
     if let Some(next) = q.next {
-        let uj1 = [L::loadu(m.up, at(next[0], s1)), L::loadu(m.up, at(next[1], s1))];
+        let uj1 = [
+            load::<L, EDGE>(m.up, at(next[0], s1)),
+            load::<L, EDGE>(m.up, at(next[1], s1)),
+        ];
         let live1 = L::nonzero_bytes(m.up, q.alive[1].wrapping_add(k));
         let b1 = bond_forces::<L, MIXED, FUSE>(p.alpha, DIRECTIONS[1], ui, uj1, live1, fuse(1), out);
         let down = |p: *const L| p.wrapping_add(k).wrapping_sub(s2);
-        let uj2 = [L::loadu(m.down, down(next[0])), L::loadu(m.down, down(next[1]))];
+        let uj2 = [
+            load::<L, EDGE>(m.down, down(next[0])),
+            load::<L, EDGE>(m.down, down(next[1])),
+        ];
         let live2 = L::nonzero_bytes(m.down, q.alive[2].wrapping_add(k));
         let b2 = bond_forces::<L, MIXED, FUSE>(p.alpha, DIRECTIONS[2], ui, uj2, live2, fuse(2), out);
         for d in 0..2 {
@@ -327,12 +338,15 @@ unsafe fn register<L: Lanes, const MIXED: bool, const FUSE: bool, const SAMPLE: 
             // diagonal sweeps leave them on a cleared accumulator.
             let up = L::shift_in(b1[d], run.up[d]);
             let g = L::mask_sub(m.down, L::mask_sub(m.up_partner, cst.zero, up), b2[d]);
-            L::storeu(m.partner, q.fnext[d].wrapping_add(k).wrapping_sub(s2), g);
+            store::<L, EDGE>(m.partner, q.fnext[d].wrapping_add(k).wrapping_sub(s2), g);
         }
         run.up = b1;
     }
     // Kick and drift of the mobile rows (`leapfrog`), the damping per lane.
-    let v = [L::loadu(m.mobile, at(q.v[0], 0)), L::loadu(m.mobile, at(q.v[1], 0))];
+    let v = [
+        load::<L, EDGE>(m.mobile, at(q.v[0], 0)),
+        load::<L, EDGE>(m.mobile, at(q.v[1], 0)),
+    ];
     let g = L::maskz_mov(m.damped, cst.gamma);
     if m.damped != 0 {
         damping_power::<L>(p, m.damped, v, f, &mut o.damping);
@@ -344,13 +358,40 @@ unsafe fn register<L: Lanes, const MIXED: bool, const FUSE: bool, const SAMPLE: 
             w2 = w2 + w * w;
         }
         let nv = kick::<L>(v[d], f[d], g, cst.kick, m.damped);
-        L::storeu(m.mobile, q.v[d].wrapping_add(k), nv);
-        L::storeu(m.mobile, q.u[d].wrapping_add(k), L::madd(cst.dt, nv, ui[d]));
+        store::<L, EDGE>(m.mobile, q.v[d].wrapping_add(k), nv);
+        store::<L, EDGE>(m.mobile, q.u[d].wrapping_add(k), L::madd(cst.dt, nv, ui[d]));
     }
     if SAMPLE {
         run.v2 = L::add_wide(run.v2, L::maskz_mov(m.mobile, w2));
     }
     f
+}
+
+/// [`Lanes::loadu`]; in an end register (`EDGE`) one masked load whatever
+/// the mask, so that its masks, known only at run time, are not tested.
+///
+/// # Safety
+/// As [`Lanes::loadu`].
+#[inline(always)]
+unsafe fn load<L: Lanes, const EDGE: bool>(m: u32, p: *const L) -> L::V {
+    if EDGE {
+        L::loadu_masked(m, p)
+    } else {
+        L::loadu(m, p)
+    }
+}
+
+/// [`Lanes::storeu`], as [`load`].
+///
+/// # Safety
+/// As [`Lanes::storeu`].
+#[inline(always)]
+unsafe fn store<L: Lanes, const EDGE: bool>(m: u32, p: *mut L, v: L::V) {
+    if EDGE {
+        L::storeu_masked(m, p, v)
+    } else {
+        L::storeu(m, p, v)
+    }
 }
 
 /// [`Lanes::kicked`]`(v, f, g, kick)`; with no lane damped, [`Lanes::kick`]
@@ -385,18 +426,20 @@ unsafe fn kick<L: Lanes>(v: L::V, f: L::V, g: L::V, kick: L::V, damped: u32) -> 
 unsafe fn damping_power<L: Lanes>(p: &Params, lanes: u32, v: [L::V; 2], f: [L::V; 2], acc: &mut f64) {
     let (g, half) = (f64::splat(p.gamma), f64::splat(0.5 * p.kick));
     let kg = f64::splat(p.kick * p.gamma);
-    let mut terms = [0.0f64; 16];
-    for h in (0..L::N / 8).filter(|h| lanes & (0xff << (8 * h)) != 0) {
+    for h in 0..L::N / 8 {
+        let mut rest = (lanes >> (8 * h)) & 0xff;
+        if rest == 0 {
+            continue;
+        }
         let (ox, oy) = (L::wide_half(v[0], h), L::wide_half(v[1], h));
         let (mx, my) = (
             kicked(ox, L::wide_half(f[0], h), g, half),
             kicked(oy, L::wide_half(f[1], h), g, half),
         );
-        f64::storeu(f64::ALL, terms.as_mut_ptr().add(8 * h), kg * (ox * mx + oy * my));
-    }
-    let mut rest = lanes;
-    while rest != 0 {
-        *acc += terms[rest.trailing_zeros() as usize];
-        rest &= rest - 1;
+        let terms = kg * (ox * mx + oy * my);
+        while rest != 0 {
+            *acc += terms.lane(rest.trailing_zeros() as usize);
+            rest &= rest - 1;
+        }
     }
 }
