@@ -16,6 +16,8 @@ impl<T: Real> Worker<T> {
             bx: z(),
             by: z(),
             candidates: Vec::new(),
+            #[cfg(target_arch = "x86_64")]
+            ends: Default::default(),
         }
     }
 
@@ -192,22 +194,25 @@ impl<T: Real> Worker<T> {
     /// Forces of column `c` (completing those its left neighbour's bonds
     /// left in `fnext`), then its kick and drift; returns what it measured (see
     /// [`Self::move_column`]).
-    pub(super) fn column_step(&mut self, ctx: &Ctx, cols: &mut Cols<T>, c: usize) -> ColumnStep {
+    ///
+    /// Written into `step` rather than returned: a returned struct, stored
+    /// field by field and then copied with wider loads, stalled the sweep at
+    /// every column (the loads wait for the stores).
+    pub(super) fn column_step(&mut self, ctx: &Ctx, cols: &mut Cols<T>, c: usize, step: &mut ColumnStep) {
         #[cfg(target_arch = "x86_64")]
         if ctx.t.simd.one_pass() && ctx.d.langevin.is_none() && ctx.t.lat.ny >= 2 {
-            return self.one_pass(ctx, cols, c);
+            return self.one_pass(ctx, cols, c, step);
         }
         self.column_forces(ctx, cols, c);
         let mut f = std::mem::take(&mut self.fcur);
-        let ke = Self::move_column(ctx, cols, c, &mut f);
+        *step = Self::move_column(ctx, cols, c, &mut f);
         self.fcur = f;
-        ke
     }
 
     /// [`Self::column_step`] in one pass over the column's rows
     /// (`column_pass.rs`, AVX-512; no thermostat): the same bits.
     #[cfg(target_arch = "x86_64")]
-    fn one_pass(&mut self, ctx: &Ctx, cols: &mut Cols<T>, c: usize) -> ColumnStep {
+    fn one_pass(&mut self, ctx: &Ctx, cols: &mut Cols<T>, c: usize, step: &mut ColumnStep) {
         use super::column_pass::{Column, Damped, Params};
         std::mem::swap(&mut self.fcur, &mut self.fnext);
         let ny = ctx.t.lat.ny;
@@ -237,17 +242,20 @@ impl<T: Real> Worker<T> {
             fcur: [fx, fy],
             fnext: [gx, gy],
             candidates,
+            ends,
             ..
         } = self;
+        let s1 = Triangular::s1(c);
         let col = Column {
             base,
             u,
             v,
             next,
-            s1: Triangular::s1(c),
+            s1,
             alive: std::array::from_fn(|dir| &ctx.t.alive[dir][base..base + ny]),
             fcur: [&fx[..], &fy[..]],
             fnext: [&mut gx[..], &mut gy[..]],
+            ends: ends.of(64 / std::mem::size_of::<T>(), ny, s1, &p),
         };
         // SAFETY: `simd.avx512()` holds only where the CPU has AVX-512 F/BW/VL.
         let out = unsafe {
@@ -257,17 +265,27 @@ impl<T: Real> Worker<T> {
                 T::column_pass::<false>(col, &p, candidates)
             }
         };
-        let mut step = ColumnStep::default();
-        if ctx.want_sample {
-            step.sample = Sample {
-                kinetic_energy: out.v2,
-                bottom_force: out.clamp_fy[0],
-                top_force: out.clamp_fy[1],
-            };
-        }
-        step.flows.damping = out.damping;
-        step.flows.clamp_work = ramp_clamps(ctx, cols, o, out.clamp_fy);
-        step
+        // Each field read on its own, exactly its 8 bytes (volatile): the
+        // pass stores them one by one, and a wider load spanning two of those
+        // stores cannot take its value from them; it waited for them to
+        // reach the cache, at every column.
+        // SAFETY: references to initialised f64s.
+        let [v2, damping, bottom, top] =
+            [&out.v2, &out.damping, &out.clamp_fy[0], &out.clamp_fy[1]].map(|x| unsafe { std::ptr::read_volatile(x) });
+        step.sample = if ctx.want_sample {
+            Sample {
+                kinetic_energy: v2,
+                bottom_force: bottom,
+                top_force: top,
+            }
+        } else {
+            Sample::default()
+        };
+        step.flows = EnergyFlows {
+            damping,
+            clamp_work: ramp_clamps(ctx, cols, o, [bottom, top]),
+            ..EnergyFlows::default()
+        };
     }
 
     /// One step of the strip `cols`; per-column samples into `ke`.
@@ -291,7 +309,7 @@ impl<T: Real> Worker<T> {
                 std::mem::swap(&mut self.fsave, &mut self.fcur);
                 continue;
             }
-            ke[c - c0] = self.column_step(ctx, &mut cols, c);
+            self.column_step(ctx, &mut cols, c, &mut ke[c - c0]);
             if ctx.lagged_check {
                 let own = cols.u(c);
                 check_column(ctx, c, own, None, &[0], &mut self.candidates);

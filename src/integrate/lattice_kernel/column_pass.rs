@@ -21,7 +21,7 @@
 //! those one lane up, the last lane of the previous register coming in, as
 //! the chain does for its own partners.
 
-use super::avx512::{bond_forces, lanes, Lanes};
+use super::avx512::{bond_forces, Lanes};
 use crate::breaking::Candidate;
 use crate::integrate::kicked;
 use crate::lattice::triangular::DIRECTIONS;
@@ -45,6 +45,8 @@ pub(super) struct Column<'a, T> {
     pub fcur: [&'a [T]; 2],
     /// Forces of this column's diagonals on the next column (every row written).
     pub fnext: [&'a mut [T]; 2],
+    /// The column's end registers ([`EndRegisters::of`] for this column).
+    pub ends: &'a Ends,
 }
 
 /// Which rows the damping acts on.
@@ -96,7 +98,7 @@ pub(super) unsafe fn step<L: Lanes, const MIXED: bool>(c: Column<L>, p: &Params,
 }
 
 /// The lane masks of one register of rows `k..k + N`.
-#[derive(Clone, Copy)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 struct Masks {
     /// Rows of the column.
     rows: u32,
@@ -117,9 +119,13 @@ struct Masks {
 }
 
 impl Masks {
-    #[inline(always)]
-    fn at<L: Lanes>(k: usize, ny: usize, s1: usize, damped: [(usize, usize); 2]) -> Masks {
-        let (s2, lo) = (1 - s1, |n: usize| lanes::<L>(n, k));
+    /// The masks of the register of `n_lanes` lanes at row `k`.
+    fn at(n_lanes: usize, k: usize, ny: usize, s1: usize, damped: [(usize, usize); 2]) -> Masks {
+        let lo = |n: usize| match n.saturating_sub(k) {
+            r if r >= n_lanes => u32::MAX >> (32 - n_lanes),
+            r => (1u32 << r) - 1,
+        };
+        let s2 = 1 - s1;
         let between = |a: usize, b: usize| lo(b) & !lo(a);
         Masks {
             rows: lo(ny),
@@ -130,6 +136,79 @@ impl Masks {
             partner: between(s2, ny + s2),
             mobile: between(1, ny - 1),
             damped: between(damped[0].0, damped[0].1) | between(damped[1].0, damped[1].1),
+        }
+    }
+}
+
+/// The registers of a column that are not interior ones (a clamp row, a
+/// damped row, or rows past the column in them), with their masks, in the
+/// order of their rows: each column's share of the lane masks, worked out
+/// once per shape instead of at every column.
+#[derive(Clone, Debug, PartialEq)]
+pub(super) struct Ends {
+    /// Lanes per register.
+    n_lanes: usize,
+    /// Rows, `s1`, damped row ranges: what the masks depend on.
+    key: (usize, usize, [(usize, usize); 2]),
+    /// First row of each end register, and its masks.
+    regs: Vec<(usize, Masks)>,
+}
+
+impl Ends {
+    fn new(n_lanes: usize, ny: usize, s1: usize, damped: [(usize, usize); 2]) -> Ends {
+        // Registers with every row in the column and mobile, none damped.
+        let interior = |k: usize| {
+            let clear = |(a, b): (usize, usize)| a == b || k + n_lanes <= a || k >= b;
+            k >= 1 && k + n_lanes < ny && clear(damped[0]) && clear(damped[1])
+        };
+        // The partner rows run one past the owners' when s2 = 1.
+        let regs = (0..ny + 1 - s1)
+            .step_by(n_lanes)
+            .filter(|&k| !interior(k))
+            .map(|k| (k, Masks::at(n_lanes, k, ny, s1, damped)))
+            .collect();
+        Ends {
+            n_lanes,
+            key: (ny, s1, damped),
+            regs,
+        }
+    }
+}
+
+/// The [`Ends`] of the column shapes a worker meets: one slot per parity of
+/// the column (`s1`) and kind of damping (none, all rows, rows next to the
+/// clamps), each kept while its shape stays.
+#[derive(Clone, Debug, Default)]
+pub(super) struct EndRegisters([Option<Ends>; 6]);
+
+impl EndRegisters {
+    /// The end registers of a column of `ny` rows, offset `s1`, damped as
+    /// `p` says, in registers of `n_lanes` lanes.
+    pub(super) fn of(&mut self, n_lanes: usize, ny: usize, s1: usize, p: &Params) -> &Ends {
+        let damped = damped_rows(p, ny);
+        let kind = match p.damped {
+            _ if p.gamma == 0.0 => 0,
+            Damped::All => 1,
+            Damped::Rows(_) => 2,
+        };
+        let slot = &mut self.0[2 * kind + s1.min(1)];
+        let key = (ny, s1, damped);
+        match slot {
+            Some(e) if e.n_lanes == n_lanes && e.key == key => {}
+            _ => *slot = Some(Ends::new(n_lanes, ny, s1, damped)),
+        }
+        slot.as_ref().expect("just filled")
+    }
+}
+
+/// Damped row ranges of a column, as `move_column` bands them (none without damping).
+fn damped_rows(p: &Params, ny: usize) -> [(usize, usize); 2] {
+    match p.damped {
+        _ if p.gamma == 0.0 => [(0, 0), (0, 0)],
+        Damped::All => [(1, ny - 1), (0, 0)],
+        Damped::Rows(n) => {
+            let n = n.min((ny - 2) / 2);
+            [(1, 1 + n), (ny - 1 - n, ny - 1)]
         }
     }
 }
@@ -166,6 +245,7 @@ unsafe fn step_with<L: Lanes, const MIXED: bool, const FUSE: bool, const SAMPLE:
         alive,
         fcur,
         fnext: [gx, gy],
+        ends,
         ..
     } = c;
     let ptrs = Ptrs {
@@ -176,53 +256,40 @@ unsafe fn step_with<L: Lanes, const MIXED: bool, const FUSE: bool, const SAMPLE:
         fcur: [fcur[0].as_ptr(), fcur[1].as_ptr()],
         fnext: [gx.as_mut_ptr(), gy.as_mut_ptr()],
     };
-    // Damped row ranges, as `move_column` bands them (none without damping).
-    let damped = match p.damped {
-        _ if p.gamma == 0.0 => [(0, 0), (0, 0)],
-        Damped::All => [(1, ny - 1), (0, 0)],
-        Damped::Rows(n) => {
-            let n = n.min((ny - 2) / 2);
-            [(1, 1 + n), (ny - 1 - n, ny - 1)]
-        }
-    };
-    // Registers with every row in the column and mobile, none damped.
-    let interior = |k: usize| {
-        let clear = |(a, b): (usize, usize)| a == b || k + L::N <= a || k >= b;
-        k >= 1 && k + L::N < ny && clear(damped[0]) && clear(damped[1])
-    };
+    // The masks keep every load and store in the column: they must be this column's.
+    assert!(ends.n_lanes == L::N && ends.key == (ny, s1, damped_rows(p, ny)));
     let cst = Consts::<L>::new(p);
     let mut run = Running::<L>::new();
     let mut o = Out::default();
     let last = ny - 1;
+    let all = Masks {
+        rows: L::ALL,
+        chain: L::ALL,
+        up: L::ALL,
+        down: L::ALL,
+        up_partner: L::ALL,
+        partner: L::ALL,
+        mobile: L::ALL,
+        damped: 0,
+    };
     let mut k = 0;
-    // The partner rows run one past the owners' when s2 = 1.
-    while k < ny + 1 - s1 {
-        if interior(k) {
-            let all = Masks {
-                rows: L::ALL,
-                chain: L::ALL,
-                up: L::ALL,
-                down: L::ALL,
-                up_partner: L::ALL,
-                partner: L::ALL,
-                mobile: L::ALL,
-                damped: 0,
-            };
+    for &(end, masks) in &ends.regs {
+        // The interior registers before this end register.
+        while k < end {
             register::<L, MIXED, FUSE, SAMPLE, false>(&ptrs, base, s1, p, &cst, k, all, &mut run, &mut o, out);
-        } else {
-            let masks = Masks::at::<L>(k, ny, s1, damped);
-            let f = register::<L, MIXED, FUSE, SAMPLE, true>(&ptrs, base, s1, p, &cst, k, masks, &mut run, &mut o, out);
-            // The clamp forces, from the registers that hold rows 0 and ny - 1 only.
-            let holds_last = (k..k + L::N).contains(&last);
-            if k == 0 {
-                o.clamp_fy[0] = L::lane(f[1], 0);
-            }
-            if holds_last {
-                o.clamp_fy[1] = L::lane(f[1], last - k);
-            }
+            k += L::N;
+        }
+        let f = register::<L, MIXED, FUSE, SAMPLE, true>(&ptrs, base, s1, p, &cst, k, masks, &mut run, &mut o, out);
+        // The clamp forces, from the registers that hold rows 0 and ny - 1 only.
+        if k == 0 {
+            o.clamp_fy[0] = L::lane(f[1], 0);
+        }
+        if (k..k + L::N).contains(&last) {
+            o.clamp_fy[1] = L::lane(f[1], last - k);
         }
         k += L::N;
     }
+    debug_assert!(k >= ny + 1 - s1, "the last register holds an end row");
     if SAMPLE {
         let mut a = [0.0f64; 8];
         _mm512_storeu_pd(a.as_mut_ptr(), run.v2);
@@ -441,5 +508,50 @@ unsafe fn damping_power<L: Lanes>(p: &Params, lanes: u32, v: [L::V; 2], f: [L::V
             *acc += terms.lane(rest.trailing_zeros() as usize);
             rest &= rest - 1;
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn params(damped: Damped, gamma: f64) -> Params {
+        Params {
+            alpha: 1.0,
+            lim2: None,
+            gamma,
+            damped,
+            kick: 0.01,
+            dt: 0.01,
+            sample: false,
+        }
+    }
+
+    /// The cache hands out the masks of the shape asked for, also when the
+    /// shape changes under a slot (the masks bound every load and store).
+    #[test]
+    fn the_end_registers_follow_the_column_shape() {
+        let mut ends = EndRegisters::default();
+        for (ny, s1, p) in [
+            (201, 0, params(Damped::Rows(1), 1.0)),
+            (201, 1, params(Damped::Rows(1), 1.0)),
+            (41, 1, params(Damped::Rows(1), 1.0)),
+            (41, 1, params(Damped::Rows(3), 1.0)),
+            (41, 1, params(Damped::Rows(3), 0.0)),
+            (41, 0, params(Damped::All, 1.0)),
+            (201, 0, params(Damped::Rows(1), 1.0)),
+        ] {
+            for n_lanes in [8, 16] {
+                let want = Ends::new(n_lanes, ny, s1, damped_rows(&p, ny));
+                assert_eq!(ends.of(n_lanes, ny, s1, &p), &want, "ny {ny}, s1 {s1}, {:?}", p.damped);
+            }
+        }
+        // 201 rows, one damped row next to each clamp, sixteen lanes: the
+        // registers at rows 0 (clamp, damped row) and 192 (damped row 199,
+        // clamp 200, partner row 201); eight lanes: 0, 192 and 200.
+        let p = params(Damped::Rows(1), 1.0);
+        let mut rows = |n| ends.of(n, 201, 0, &p).regs.iter().map(|r| r.0).collect::<Vec<_>>();
+        assert_eq!(rows(16), [0, 192]);
+        assert_eq!(rows(8), [0, 192, 200]);
     }
 }

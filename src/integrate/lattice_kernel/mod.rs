@@ -170,6 +170,9 @@ struct Worker<T> {
     bx: Vec<T>,
     by: Vec<T>,
     candidates: Vec<Candidate>,
+    /// The one pass's end registers of the column shapes met so far.
+    #[cfg(target_arch = "x86_64")]
+    ends: column_pass::EndRegisters,
 }
 
 /// What a strip sees: its own columns (mutable) and the halo copies.

@@ -193,7 +193,7 @@ impl<T: Real> Group<'_, T> {
                 );
                 // SAFETY: the wavefront keeps every other group off columns c and c + 1 now.
                 let mut cols = unsafe { s.cols(c) };
-                self.level_sample[k][c] = w.column_step(&ctx, &mut cols, c);
+                w.column_step(&ctx, &mut cols, c, &mut self.level_sample[k][c]);
             }
             // Bonds broken at this stage: dead before the next step meets them.
             let mut ours = None;
