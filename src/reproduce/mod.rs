@@ -192,8 +192,23 @@ pub fn plan(opts: &Options) -> Result<Vec<Planned>> {
             });
         }
     }
-    runs.sort_by_key(|r| std::cmp::Reverse(r.config.strain.steps_between));
+    // Stable: runs expected to cost the same keep the cells' order.
+    runs.sort_by(|a, b| expected_cost(b).total_cmp(&expected_cost(a)));
     Ok(runs)
+}
+
+/// What a run is expected to cost, to start the longest first: its MD steps
+/// per strain step times the strain its cell fails at in the paper (at most
+/// `strain.max_strain`). At the same N the porous cells run further than
+/// the intact ones (the paper's eps_max 0.026 against 0.012 at N = 1e6;
+/// here the porous ones run to max_strain), so a long porous seed is not
+/// started last, after an intact run, on a core of its own.
+fn expected_cost(r: &Planned) -> f64 {
+    let s = &r.config.strain;
+    let eps = CELLS[r.cell]
+        .eps_max
+        .map_or(s.max_strain, |e| e.value.min(s.max_strain));
+    s.steps_between as f64 * eps
 }
 
 /// Whether two configurations run the same physics: they may differ in
@@ -235,5 +250,36 @@ mod tests {
         };
         let e = config_for(&CELLS[0], 1, &odd).unwrap_err().to_string();
         assert!(e.contains("strain.sample_every"), "{e}");
+    }
+
+    /// The three porous cold seeds come first, then the cold intact run,
+    /// then the N = 1e5 cells, porous first: so that `--jobs 3` starts the
+    /// three longest runs together.
+    #[test]
+    fn the_plan_starts_the_longest_runs_first() {
+        let opts = Options {
+            scale: Scale::Full,
+            seeds: 3,
+            precision: Precision::F32,
+            dt: Some(0.04),
+            sample_every: 10,
+            cells: Vec::new(),
+        };
+        let order: Vec<(&str, u64)> = plan(&opts)
+            .unwrap()
+            .iter()
+            .map(|r| (CELLS[r.cell].scene, r.seed))
+            .collect();
+        let want = [
+            ("paper-cold", 1),
+            ("paper-cold", 2),
+            ("paper-cold", 3),
+            ("paper-intact-cold", 1),
+            ("paper", 1),
+            ("paper", 2),
+            ("paper", 3),
+            ("paper-intact", 1),
+        ];
+        assert_eq!(order, want);
     }
 }
