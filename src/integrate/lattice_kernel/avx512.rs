@@ -172,7 +172,7 @@ unsafe impl Lanes for f64 {
         if m == Self::ALL {
             F64x8(_mm512_loadu_pd(p))
         } else {
-            F64x8(_mm512_maskz_loadu_pd(m as __mmask8, p))
+            Self::loadu_masked(m, p)
         }
     }
     #[inline(always)]
@@ -180,7 +180,7 @@ unsafe impl Lanes for f64 {
         if m == Self::ALL {
             _mm512_storeu_pd(p, v.0)
         } else {
-            _mm512_mask_storeu_pd(p, m as __mmask8, v.0)
+            Self::storeu_masked(m, p, v)
         }
     }
     #[inline(always)]
@@ -275,7 +275,7 @@ unsafe impl Lanes for f32 {
         if m == Self::ALL {
             F32x16(_mm512_loadu_ps(p))
         } else {
-            F32x16(_mm512_maskz_loadu_ps(m as __mmask16, p))
+            Self::loadu_masked(m, p)
         }
     }
     #[inline(always)]
@@ -283,7 +283,7 @@ unsafe impl Lanes for f32 {
         if m == Self::ALL {
             _mm512_storeu_ps(p, v.0)
         } else {
-            _mm512_mask_storeu_ps(p, m as __mmask16, v.0)
+            Self::storeu_masked(m, p, v)
         }
     }
     #[inline(always)]
