@@ -18,6 +18,8 @@ impl<T: Real> Worker<T> {
             candidates: Vec::new(),
             #[cfg(target_arch = "x86_64")]
             ends: Default::default(),
+            #[cfg(target_arch = "x86_64")]
+            outs: Vec::new(),
         }
     }
 
@@ -288,6 +290,78 @@ impl<T: Real> Worker<T> {
         };
     }
 
+    /// [`Self::sweep`] of the whole lattice (one strip, not periodic, no
+    /// thermostat, rule `all`) with every column's step in one pass, all in
+    /// one call ([`column_pass::sweep`](super::column_pass::sweep)): the bits
+    /// of [`Self::one_pass`] column by column, without its set-up at every
+    /// column.
+    #[cfg(target_arch = "x86_64")]
+    fn one_pass_sweep(&mut self, ctx: &Ctx, mut cols: Cols<T>, ke: &mut [ColumnStep]) {
+        use super::column_pass::{Damped, Out, Params, Strip};
+        let d = ctx.d;
+        let (nx, ny) = (ctx.t.lat.nx, ctx.t.lat.ny);
+        let p = Params {
+            alpha: d.spring.alpha,
+            lim2: ctx.fused_check.then_some(d.break_length * d.break_length),
+            gamma: d.gamma,
+            damped: Damped::Rows(ctx.t.damped_rows),
+            kick: ctx.kick,
+            dt: d.dt,
+            sample: ctx.want_sample,
+        };
+        self.outs.resize(nx, Out::default());
+        {
+            let Worker {
+                fcur: [bx, by],
+                fnext: [ax, ay],
+                candidates,
+                ends,
+                outs,
+                ..
+            } = self;
+            let strip = Strip {
+                ny,
+                stride: cols.stride,
+                u: [&mut *cols.ux, &mut *cols.uy],
+                v: [&mut *cols.vx, &mut *cols.vy],
+                alive: [&ctx.t.alive[0], &ctx.t.alive[1], &ctx.t.alive[2]],
+                damped_column: &ctx.t.damped_column,
+                f: [[&mut ax[..], &mut ay[..]], [&mut bx[..], &mut by[..]]],
+            };
+            // SAFETY: `simd.one_pass()` holds only where the CPU has AVX-512 F/BW/VL.
+            unsafe {
+                if ctx.t.mixed {
+                    T::column_pass_sweep::<true>(strip, &p, ends, candidates, outs)
+                } else {
+                    T::column_pass_sweep::<false>(strip, &p, ends, candidates, outs)
+                }
+            }
+        }
+        // Where `one_pass` column by column leaves the two buffers: the last
+        // column's incoming forces in `fcur`.
+        if nx % 2 == 1 {
+            std::mem::swap(&mut self.fcur, &mut self.fnext);
+        }
+        for (c, (step, out)) in ke.iter_mut().zip(&self.outs).enumerate() {
+            let o = c * cols.stride;
+            let [bottom, top] = out.clamp_fy;
+            step.sample = if ctx.want_sample {
+                Sample {
+                    kinetic_energy: out.v2,
+                    bottom_force: bottom,
+                    top_force: top,
+                }
+            } else {
+                Sample::default()
+            };
+            step.flows = EnergyFlows {
+                damping: out.damping,
+                clamp_work: ramp_clamps(ctx, &mut cols, o, [bottom, top]),
+                ..EnergyFlows::default()
+            };
+        }
+    }
+
     /// One step of the strip `cols`; per-column samples into `ke`.
     pub(super) fn sweep(&mut self, ctx: &Ctx, mut cols: Cols<T>, ke: &mut [ColumnStep]) {
         let nx = ctx.t.lat.nx;
@@ -295,6 +369,16 @@ impl<T: Real> Worker<T> {
         let (c0, c1) = (cols.c0, cols.c1);
         for v in self.fnext.iter_mut() {
             v.fill(T::ZERO);
+        }
+        #[cfg(target_arch = "x86_64")]
+        if ctx.t.simd.one_pass()
+            && ctx.d.langevin.is_none()
+            && ctx.t.lat.ny >= 2
+            && !periodic
+            && !ctx.lagged_check
+            && (c0, c1) == (0, nx)
+        {
+            return self.one_pass_sweep(ctx, cols, ke);
         }
         if c0 > 0 {
             // Column c0 - 1's diagonals into column c0, exactly as its own strip computes them.

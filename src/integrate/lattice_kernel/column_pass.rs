@@ -24,7 +24,7 @@
 use super::avx512::{bond_forces, Lanes};
 use crate::breaking::Candidate;
 use crate::integrate::kicked;
-use crate::lattice::triangular::DIRECTIONS;
+use crate::lattice::triangular::{Triangular, DIRECTIONS};
 use std::arch::x86_64::*;
 
 /// One column for [`step`]: `ny` rows of every slice.
@@ -94,6 +94,119 @@ pub(super) unsafe fn step<L: Lanes, const MIXED: bool>(c: Column<L>, p: &Params,
         (true, false) => step_with::<L, MIXED, true, false>(c, p, out),
         (false, true) => step_with::<L, MIXED, false, true>(c, p, out),
         (false, false) => step_with::<L, MIXED, false, false>(c, p, out),
+    }
+}
+
+/// A whole lattice for [`sweep`]: every column, none periodic, one strip.
+pub(super) struct Strip<'a, T> {
+    /// Rows per column.
+    pub ny: usize,
+    /// Values between two columns' starts in `u` and `v`.
+    pub stride: usize,
+    /// Displacements (x, y) of every column, moved by the step.
+    pub u: [&'a mut [T]; 2],
+    /// Velocities (x, y), kicked by the step.
+    pub v: [&'a mut [T]; 2],
+    /// Alive masks of the three directions, `ny` per column.
+    pub alive: [&'a [u8]; 3],
+    /// Whether each column is damped on every row.
+    pub damped_column: &'a [bool],
+    /// The two force buffers a column's step passes on (`ny` each): the first
+    /// cleared, the first column's incoming forces.
+    pub f: [[&'a mut [T]; 2]; 2],
+}
+
+/// One step of every column of `s`, in order, as [`step`] column by column
+/// would make it with the force buffers swapped between columns (the
+/// first's forces on the second, and so on): the same operations, the
+/// set-up of each column reduced to moving its pointers. `p.damped` is
+/// replaced per column (`Damped::All` where `damped_column`). Each column's
+/// results into `res`.
+///
+/// # Safety
+/// The CPU has AVX-512 F, BW and VL.
+#[target_feature(enable = "avx512f,avx512bw,avx512vl")]
+pub(super) unsafe fn sweep<L: Lanes, const MIXED: bool>(
+    s: Strip<L>,
+    p: &Params,
+    ends: &mut EndRegisters,
+    out: &mut Vec<Candidate>,
+    res: &mut [Out],
+) {
+    match (p.lim2.is_some(), p.sample) {
+        (true, true) => sweep_with::<L, MIXED, true, true>(s, p, ends, out, res),
+        (true, false) => sweep_with::<L, MIXED, true, false>(s, p, ends, out, res),
+        (false, true) => sweep_with::<L, MIXED, false, true>(s, p, ends, out, res),
+        (false, false) => sweep_with::<L, MIXED, false, false>(s, p, ends, out, res),
+    }
+}
+
+/// [`sweep`] with the fused check (`FUSE`) and the sample (`SAMPLE`) decided
+/// once for every column, whose steps are compiled into its loop.
+#[inline(always)]
+unsafe fn sweep_with<L: Lanes, const MIXED: bool, const FUSE: bool, const SAMPLE: bool>(
+    s: Strip<L>,
+    p: &Params,
+    ends: &mut EndRegisters,
+    out: &mut Vec<Candidate>,
+    res: &mut [Out],
+) {
+    let Strip {
+        ny,
+        stride,
+        u: [ux, uy],
+        v: [vx, vy],
+        alive,
+        damped_column,
+        f: [[ax, ay], [bx, by]],
+    } = s;
+    let nx = res.len();
+    assert!(
+        stride >= ny
+            && [ux.len(), uy.len(), vx.len(), vy.len()]
+                .iter()
+                .all(|&l| l == nx * stride)
+    );
+    assert!(alive.iter().all(|a| a.len() >= nx * ny) && damped_column.len() == nx);
+    assert!([ax.len(), ay.len(), bx.len(), by.len()].iter().all(|&l| l == ny));
+    let (pu, pv) = ([ux.as_mut_ptr(), uy.as_mut_ptr()], [vx.as_mut_ptr(), vy.as_mut_ptr()]);
+    let bufs = [[ax.as_mut_ptr(), ay.as_mut_ptr()], [bx.as_mut_ptr(), by.as_mut_ptr()]];
+    // SAFETY (each slice below): column c's rows [c stride, c stride + ny)
+    // of arrays of nx stride values (asserted), the next column's rows
+    // [(c + 1) stride, ...) apart from them as stride >= ny; the two force
+    // buffers are distinct arrays of ny values.
+    let col = |a: *mut L, c: usize| std::slice::from_raw_parts_mut(a.add(c * stride), ny);
+    let buf = |b: usize, d: usize| std::slice::from_raw_parts_mut(bufs[b][d], ny);
+    for (c, r) in res.iter_mut().enumerate() {
+        let (cur, nxt) = (c % 2, 1 - c % 2);
+        let next = (c + 1 < nx).then(|| [&*col(pu[0], c + 1), &*col(pu[1], c + 1)]);
+        if next.is_none() {
+            // Nothing reads it; cleared as `column_forces` leaves it.
+            buf(nxt, 0).fill(L::ZERO);
+            buf(nxt, 1).fill(L::ZERO);
+        }
+        let pc = Params {
+            damped: if damped_column[c] { Damped::All } else { p.damped },
+            ..*p
+        };
+        let s1 = Triangular::s1(c);
+        let base = c * ny;
+        let column = Column {
+            base,
+            u: [col(pu[0], c), col(pu[1], c)],
+            v: [col(pv[0], c), col(pv[1], c)],
+            next,
+            s1,
+            alive: [
+                &alive[0][base..base + ny],
+                &alive[1][base..base + ny],
+                &alive[2][base..base + ny],
+            ],
+            fcur: [&*buf(cur, 0), &*buf(cur, 1)],
+            fnext: [buf(nxt, 0), buf(nxt, 1)],
+            ends: ends.of(L::N, ny, s1, &pc),
+        };
+        *r = step_with::<L, MIXED, FUSE, SAMPLE>(column, &pc, out);
     }
 }
 
@@ -184,6 +297,7 @@ pub(super) struct EndRegisters([Option<Ends>; 6]);
 impl EndRegisters {
     /// The end registers of a column of `ny` rows, offset `s1`, damped as
     /// `p` says, in registers of `n_lanes` lanes.
+    #[inline(always)]
     pub(super) fn of(&mut self, n_lanes: usize, ny: usize, s1: usize, p: &Params) -> &Ends {
         let damped = damped_rows(p, ny);
         let kind = match p.damped {

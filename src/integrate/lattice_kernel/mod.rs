@@ -173,6 +173,9 @@ struct Worker<T> {
     /// The one pass's end registers of the column shapes met so far.
     #[cfg(target_arch = "x86_64")]
     ends: column_pass::EndRegisters,
+    /// What each column's one pass measured, in a sweep of the whole lattice.
+    #[cfg(target_arch = "x86_64")]
+    outs: Vec<column_pass::Out>,
 }
 
 /// What a strip sees: its own columns (mutable) and the halo copies.

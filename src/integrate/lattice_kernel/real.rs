@@ -79,6 +79,18 @@ pub(super) trait Real:
         p: &super::column_pass::Params,
         out: &mut Vec<Candidate>,
     ) -> super::column_pass::Out;
+    /// Every column's step in one pass each (see [`column_pass::sweep`](super::column_pass::sweep)).
+    ///
+    /// # Safety
+    /// The CPU has AVX-512 F, BW and VL.
+    #[cfg(target_arch = "x86_64")]
+    unsafe fn column_pass_sweep<const MIXED: bool>(
+        s: super::column_pass::Strip<Self>,
+        p: &super::column_pass::Params,
+        ends: &mut super::column_pass::EndRegisters,
+        out: &mut Vec<Candidate>,
+        res: &mut [super::column_pass::Out],
+    );
     /// Values between the starts of two columns in the kernel's arrays for
     /// columns of `ny` atoms: `ny` rounded up to whole 64-byte lines.
     fn stride(ny: usize) -> usize {
@@ -189,6 +201,17 @@ impl Real for f64 {
         // SAFETY: the caller's.
         unsafe { super::column_pass::step::<Self, MIXED>(c, p, out) }
     }
+    #[cfg(target_arch = "x86_64")]
+    unsafe fn column_pass_sweep<const MIXED: bool>(
+        s: super::column_pass::Strip<Self>,
+        p: &super::column_pass::Params,
+        ends: &mut super::column_pass::EndRegisters,
+        out: &mut Vec<Candidate>,
+        res: &mut [super::column_pass::Out],
+    ) {
+        // SAFETY: the caller's.
+        unsafe { super::column_pass::sweep::<Self, MIXED>(s, p, ends, out, res) }
+    }
 }
 
 impl Real for f32 {
@@ -245,6 +268,17 @@ impl Real for f32 {
     ) -> super::column_pass::Out {
         // SAFETY: the caller's.
         unsafe { super::column_pass::step::<Self, MIXED>(c, p, out) }
+    }
+    #[cfg(target_arch = "x86_64")]
+    unsafe fn column_pass_sweep<const MIXED: bool>(
+        s: super::column_pass::Strip<Self>,
+        p: &super::column_pass::Params,
+        ends: &mut super::column_pass::EndRegisters,
+        out: &mut Vec<Candidate>,
+        res: &mut [super::column_pass::Out],
+    ) {
+        // SAFETY: the caller's.
+        unsafe { super::column_pass::sweep::<Self, MIXED>(s, p, ends, out, res) }
     }
 }
 
