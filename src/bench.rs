@@ -449,6 +449,9 @@ pub fn native(name: &str, steps: Option<u64>, repeats: usize) -> Result<Vec<Benc
     for &t in &threads {
         cases.push((KernelChoice::Lattice, t, Precision::Mixed, tile, Simd::Auto));
     }
+    // One step per sweep on one thread: what a one-thread run takes (the
+    // default `dynamics.time_tile`), the whole lattice in one call.
+    cases.push((KernelChoice::Lattice, 1, Precision::F32, 1, Simd::Auto));
     for &t in &threads {
         cases.push((KernelChoice::Lattice, t, Precision::F32, tile, Simd::Auto));
     }
