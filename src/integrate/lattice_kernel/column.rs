@@ -215,10 +215,9 @@ impl<T: Real> Worker<T> {
     /// (`column_pass.rs`, AVX-512; no thermostat): the same bits.
     #[cfg(target_arch = "x86_64")]
     fn one_pass(&mut self, ctx: &Ctx, cols: &mut Cols<T>, c: usize, step: &mut ColumnStep) {
-        use super::column_pass::{Column, Damped, Params};
+        use super::column_pass::{Column, Damped};
         std::mem::swap(&mut self.fcur, &mut self.fnext);
         let ny = ctx.t.lat.ny;
-        let d = ctx.d;
         let cn = ctx.t.lat.next_column(c);
         if cn.is_none() {
             // Nothing reads it; cleared as `column_forces` leaves it.
@@ -226,19 +225,10 @@ impl<T: Real> Worker<T> {
         }
         let base = c * ny;
         let o = (c - cols.c0) * cols.stride;
-        let p = Params {
-            alpha: d.spring.alpha,
-            lim2: ctx.fused_check.then_some(d.break_length * d.break_length),
-            gamma: d.gamma,
-            damped: if ctx.t.damped_column[c] {
-                Damped::All
-            } else {
-                Damped::Rows(ctx.t.damped_rows)
-            },
-            kick: ctx.kick,
-            dt: d.dt,
-            sample: ctx.want_sample,
-        };
+        let mut p = pass_params(ctx);
+        if ctx.t.damped_column[c] {
+            p.damped = Damped::All;
+        }
         let (u, v, next) = cols.column_and_next(c, cn);
         let Worker {
             fcur: [fx, fy],
@@ -274,20 +264,7 @@ impl<T: Real> Worker<T> {
         // SAFETY: references to initialised f64s.
         let [v2, damping, bottom, top] =
             [&out.v2, &out.damping, &out.clamp_fy[0], &out.clamp_fy[1]].map(|x| unsafe { std::ptr::read_volatile(x) });
-        step.sample = if ctx.want_sample {
-            Sample {
-                kinetic_energy: v2,
-                bottom_force: bottom,
-                top_force: top,
-            }
-        } else {
-            Sample::default()
-        };
-        step.flows = EnergyFlows {
-            damping,
-            clamp_work: ramp_clamps(ctx, cols, o, [bottom, top]),
-            ..EnergyFlows::default()
-        };
+        *step = pass_step(ctx, cols, o, v2, damping, [bottom, top]);
     }
 
     /// [`Self::sweep`] of the whole lattice (one strip, not periodic, no
@@ -297,18 +274,9 @@ impl<T: Real> Worker<T> {
     /// column.
     #[cfg(target_arch = "x86_64")]
     fn one_pass_sweep(&mut self, ctx: &Ctx, mut cols: Cols<T>, ke: &mut [ColumnStep]) {
-        use super::column_pass::{Damped, Out, Params, Strip};
-        let d = ctx.d;
+        use super::column_pass::{Out, Strip};
         let (nx, ny) = (ctx.t.lat.nx, ctx.t.lat.ny);
-        let p = Params {
-            alpha: d.spring.alpha,
-            lim2: ctx.fused_check.then_some(d.break_length * d.break_length),
-            gamma: d.gamma,
-            damped: Damped::Rows(ctx.t.damped_rows),
-            kick: ctx.kick,
-            dt: d.dt,
-            sample: ctx.want_sample,
-        };
+        let p = pass_params(ctx);
         self.outs.resize(nx, Out::default());
         {
             let Worker {
@@ -342,23 +310,9 @@ impl<T: Real> Worker<T> {
         if nx % 2 == 1 {
             std::mem::swap(&mut self.fcur, &mut self.fnext);
         }
+        let stride = cols.stride;
         for (c, (step, out)) in ke.iter_mut().zip(&self.outs).enumerate() {
-            let o = c * cols.stride;
-            let [bottom, top] = out.clamp_fy;
-            step.sample = if ctx.want_sample {
-                Sample {
-                    kinetic_energy: out.v2,
-                    bottom_force: bottom,
-                    top_force: top,
-                }
-            } else {
-                Sample::default()
-            };
-            step.flows = EnergyFlows {
-                damping: out.damping,
-                clamp_work: ramp_clamps(ctx, &mut cols, o, [bottom, top]),
-                ..EnergyFlows::default()
-            };
+            *step = pass_step(ctx, &mut cols, c * stride, out.v2, out.damping, out.clamp_fy);
         }
     }
 
@@ -424,6 +378,50 @@ impl<T: Real> Worker<T> {
             }
         }
     }
+}
+
+/// The one pass's constants for a step of `ctx`, with the damping of an
+/// undamped column (a damped one sets `Damped::All`).
+#[cfg(target_arch = "x86_64")]
+fn pass_params(ctx: &Ctx) -> super::column_pass::Params {
+    let d = ctx.d;
+    super::column_pass::Params {
+        alpha: d.spring.alpha,
+        lim2: ctx.fused_check.then_some(d.break_length * d.break_length),
+        gamma: d.gamma,
+        damped: super::column_pass::Damped::Rows(ctx.t.damped_rows),
+        kick: ctx.kick,
+        dt: d.dt,
+        sample: ctx.want_sample,
+    }
+}
+
+/// A column's [`ColumnStep`] from what its one pass measured (the sample
+/// only when asked for), its clamps moved by the ramp.
+#[cfg(target_arch = "x86_64")]
+fn pass_step<T: Real>(
+    ctx: &Ctx,
+    cols: &mut Cols<T>,
+    o: usize,
+    v2: f64,
+    damping: f64,
+    clamp_fy: [f64; 2],
+) -> ColumnStep {
+    let sample = if ctx.want_sample {
+        Sample {
+            kinetic_energy: v2,
+            bottom_force: clamp_fy[0],
+            top_force: clamp_fy[1],
+        }
+    } else {
+        Sample::default()
+    };
+    let flows = EnergyFlows {
+        damping,
+        clamp_work: ramp_clamps(ctx, cols, o, clamp_fy),
+        ..EnergyFlows::default()
+    };
+    ColumnStep { sample, flows }
 }
 
 /// The clamps of a strain ramp (`clamp_velocity`), in a column at offset `o`
