@@ -146,6 +146,33 @@ fn line_offset<T>(b: &[T]) -> usize {
     (64 - p % 64) % 64 / std::mem::size_of::<T>()
 }
 
+/// The one pass's entry points of a [`Real`] that is also a
+/// [`Lanes`](super::avx512::Lanes) (f64 and f32): the same two bodies.
+macro_rules! one_pass_entry_points {
+    () => {
+        #[cfg(target_arch = "x86_64")]
+        unsafe fn column_pass<const MIXED: bool>(
+            c: super::column_pass::Column<Self>,
+            p: &super::column_pass::Params,
+            out: &mut Vec<Candidate>,
+        ) -> super::column_pass::Out {
+            // SAFETY: the caller's.
+            unsafe { super::column_pass::step::<Self, MIXED>(c, p, out) }
+        }
+        #[cfg(target_arch = "x86_64")]
+        unsafe fn column_pass_sweep<const MIXED: bool>(
+            s: super::column_pass::Strip<Self>,
+            p: &super::column_pass::Params,
+            ends: &mut super::column_pass::EndRegisters,
+            out: &mut Vec<Candidate>,
+            res: &mut [super::column_pass::Out],
+        ) {
+            // SAFETY: the caller's.
+            unsafe { super::column_pass::sweep::<Self, MIXED>(s, p, ends, out, res) }
+        }
+    };
+}
+
 impl Real for f64 {
     const ZERO: Self = 0.0;
     const PRECISION: Precision = Precision::F64;
@@ -192,26 +219,7 @@ impl Real for f64 {
             _ => portable::kick_drift(r, g, kick, dt, sample),
         }
     }
-    #[cfg(target_arch = "x86_64")]
-    unsafe fn column_pass<const MIXED: bool>(
-        c: super::column_pass::Column<Self>,
-        p: &super::column_pass::Params,
-        out: &mut Vec<Candidate>,
-    ) -> super::column_pass::Out {
-        // SAFETY: the caller's.
-        unsafe { super::column_pass::step::<Self, MIXED>(c, p, out) }
-    }
-    #[cfg(target_arch = "x86_64")]
-    unsafe fn column_pass_sweep<const MIXED: bool>(
-        s: super::column_pass::Strip<Self>,
-        p: &super::column_pass::Params,
-        ends: &mut super::column_pass::EndRegisters,
-        out: &mut Vec<Candidate>,
-        res: &mut [super::column_pass::Out],
-    ) {
-        // SAFETY: the caller's.
-        unsafe { super::column_pass::sweep::<Self, MIXED>(s, p, ends, out, res) }
-    }
+    one_pass_entry_points!();
 }
 
 impl Real for f32 {
@@ -260,26 +268,7 @@ impl Real for f32 {
             _ => portable::kick_drift(r, g, kick, dt, sample),
         }
     }
-    #[cfg(target_arch = "x86_64")]
-    unsafe fn column_pass<const MIXED: bool>(
-        c: super::column_pass::Column<Self>,
-        p: &super::column_pass::Params,
-        out: &mut Vec<Candidate>,
-    ) -> super::column_pass::Out {
-        // SAFETY: the caller's.
-        unsafe { super::column_pass::step::<Self, MIXED>(c, p, out) }
-    }
-    #[cfg(target_arch = "x86_64")]
-    unsafe fn column_pass_sweep<const MIXED: bool>(
-        s: super::column_pass::Strip<Self>,
-        p: &super::column_pass::Params,
-        ends: &mut super::column_pass::EndRegisters,
-        out: &mut Vec<Candidate>,
-        res: &mut [super::column_pass::Out],
-    ) {
-        // SAFETY: the caller's.
-        unsafe { super::column_pass::sweep::<Self, MIXED>(s, p, ends, out, res) }
-    }
+    one_pass_entry_points!();
 }
 
 #[cfg(test)]
