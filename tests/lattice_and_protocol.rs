@@ -203,6 +203,42 @@ fn results_are_bit_identical_for_any_thread_count() {
 }
 
 #[test]
+fn strips_at_one_step_per_sweep_change_no_bit() {
+    // No thermostat and the rule `all`, so that each strip's columns take the
+    // one pass (on AVX-512), one call per strip with its halos; damped rows
+    // next to the clamps for the end registers; strained until bonds break.
+    let mut cfg = small(6);
+    cfg.lattice.nx = 160;
+    cfg.lattice.damped_rows = 1;
+    // The largest jump the 24-row lattice takes (0.092 < d* - d = 0.1).
+    cfg.strain.increment = 0.008;
+    cfg.dynamics.time_tile = 1;
+    let run = |precision, threads| {
+        let mut c = cfg.clone();
+        c.dynamics.precision = precision;
+        c.dynamics.threads = threads;
+        let mut sim = Simulation::new(&c).unwrap();
+        assert_eq!(sim.kernel_threads(), threads, "160 columns hold {threads} strips of 32");
+        let rows: Vec<_> = (0..6).map(|_| sim.strain_step().unwrap()).collect();
+        (sim.state.clone(), sim.breaks.clone(), rows)
+    };
+    for precision in [Precision::F64, Precision::F32] {
+        let (s1, e1, r1) = run(precision, 1);
+        assert!(!e1.is_empty(), "the comparison should cover breaking");
+        for threads in [2, 3, 5] {
+            let (s, e, r) = run(precision, threads);
+            let what = format!("{precision:?}, {threads} threads");
+            assert_eq!(s, s1, "{what}");
+            assert_eq!(e.len(), e1.len(), "{what}: as many breaks");
+            for (x, y) in r.iter().zip(&r1) {
+                assert_eq!(x.kinetic_energy.to_bits(), y.kinetic_energy.to_bits(), "{what}");
+                assert_eq!(x.stress_sum.to_bits(), y.stress_sum.to_bits(), "{what}");
+            }
+        }
+    }
+}
+
+#[test]
 fn time_tiles_change_no_bit() {
     // Hot, breaking, with a ramp (clamps move every step) and the paper's
     // rule: everything a tile must carry from one step to the next.

@@ -267,17 +267,19 @@ impl<T: Real> Worker<T> {
         *step = pass_step(ctx, cols, o, v2, damping, [bottom, top]);
     }
 
-    /// [`Self::sweep`] of the whole lattice (one strip, not periodic, no
-    /// thermostat, rule `all`) with every column's step in one pass, all in
-    /// one call ([`column_pass::sweep`](super::column_pass::sweep)): the bits
-    /// of [`Self::one_pass`] column by column, without its set-up at every
+    /// [`Self::sweep`] of a strip (not periodic, no thermostat, rule `all`;
+    /// the left halo's diagonals already in `fnext`) with every column's step
+    /// in one pass, all in one call
+    /// ([`column_pass::sweep`](super::column_pass::sweep)): the bits of
+    /// [`Self::one_pass`] column by column, without its set-up at every
     /// column.
     #[cfg(target_arch = "x86_64")]
     fn one_pass_sweep(&mut self, ctx: &Ctx, mut cols: Cols<T>, ke: &mut [ColumnStep]) {
         use super::column_pass::{Out, Strip};
         let (nx, ny) = (ctx.t.lat.nx, ctx.t.lat.ny);
+        let n = cols.c1 - cols.c0;
         let p = pass_params(ctx);
-        self.outs.resize(nx, Out::default());
+        self.outs.resize(n, Out::default());
         {
             let Worker {
                 fcur: [bx, by],
@@ -288,10 +290,13 @@ impl<T: Real> Worker<T> {
                 ..
             } = self;
             let strip = Strip {
+                c0: cols.c0,
+                nx,
                 ny,
                 stride: cols.stride,
                 u: [&mut *cols.ux, &mut *cols.uy],
                 v: [&mut *cols.vx, &mut *cols.vy],
+                right: cols.right,
                 alive: [&ctx.t.alive[0], &ctx.t.alive[1], &ctx.t.alive[2]],
                 damped_column: &ctx.t.damped_column,
                 f: [[&mut ax[..], &mut ay[..]], [&mut bx[..], &mut by[..]]],
@@ -307,7 +312,7 @@ impl<T: Real> Worker<T> {
         }
         // Where `one_pass` column by column leaves the two buffers: the last
         // column's incoming forces in `fcur`.
-        if nx % 2 == 1 {
+        if n % 2 == 1 {
             std::mem::swap(&mut self.fcur, &mut self.fnext);
         }
         let stride = cols.stride;
@@ -324,21 +329,15 @@ impl<T: Real> Worker<T> {
         for v in self.fnext.iter_mut() {
             v.fill(T::ZERO);
         }
-        #[cfg(target_arch = "x86_64")]
-        if ctx.t.simd.one_pass()
-            && ctx.d.langevin.is_none()
-            && ctx.t.lat.ny >= 2
-            && !periodic
-            && !ctx.lagged_check
-            && (c0, c1) == (0, nx)
-        {
-            return self.one_pass_sweep(ctx, cols, ke);
-        }
         if c0 > 0 {
             // Column c0 - 1's diagonals into column c0, exactly as its own strip computes them.
             let left = cols.left.expect("left halo");
             let own = cols.u(c0);
             self.diagonals(ctx, c0 - 1, left, own, false);
+        }
+        #[cfg(target_arch = "x86_64")]
+        if ctx.t.simd.one_pass() && ctx.d.langevin.is_none() && ctx.t.lat.ny >= 2 && !periodic && !ctx.lagged_check {
+            return self.one_pass_sweep(ctx, cols, ke);
         }
         for c in c0..c1 {
             if periodic && c == 0 {

@@ -97,8 +97,13 @@ pub(super) unsafe fn step<L: Lanes, const MIXED: bool>(c: Column<L>, p: &Params,
     }
 }
 
-/// A whole lattice for [`sweep`]: every column, none periodic, one strip.
+/// A strip of a lattice that is not periodic for [`sweep`]: columns
+/// `c0..c0 + n` of `nx`, with the column after it when there is one.
 pub(super) struct Strip<'a, T> {
+    /// Global index of the strip's first column.
+    pub c0: usize,
+    /// Columns of the lattice.
+    pub nx: usize,
     /// Rows per column.
     pub ny: usize,
     /// Values between two columns' starts in `u` and `v`.
@@ -107,17 +112,20 @@ pub(super) struct Strip<'a, T> {
     pub u: [&'a mut [T]; 2],
     /// Velocities (x, y), kicked by the step.
     pub v: [&'a mut [T]; 2],
-    /// Alive masks of the three directions, `ny` per column.
+    /// Displacements (x, y) of the column after the strip, when the lattice
+    /// has one (its halo copy).
+    pub right: Option<[&'a [T]; 2]>,
+    /// Alive masks of the three directions, `ny` per column of the lattice.
     pub alive: [&'a [u8]; 3],
-    /// Whether each column is damped on every row.
+    /// Whether each column of the lattice is damped on every row.
     pub damped_column: &'a [bool],
     /// The two force buffers a column's step passes on (`ny` each): the first
-    /// cleared, the first column's incoming forces.
+    /// holds the strip's first column's incoming forces.
     pub f: [[&'a mut [T]; 2]; 2],
 }
 
-/// One step of every column of `s`, in order, as [`step`] column by column
-/// would make it with the force buffers swapped between columns (the
+/// One step of every column of the strip `s`, in order, as [`step`] column
+/// by column would make it with the force buffers swapped between columns (the
 /// first's forces on the second, and so on): the same operations, the
 /// set-up of each column reduced to moving its pointers. `p.damped` is
 /// replaced per column (`Damped::All` where `damped_column`). Each column's
@@ -152,45 +160,56 @@ unsafe fn sweep_with<L: Lanes, const MIXED: bool, const FUSE: bool, const SAMPLE
     res: &mut [Out],
 ) {
     let Strip {
+        c0,
+        nx,
         ny,
         stride,
         u: [ux, uy],
         v: [vx, vy],
+        right,
         alive,
         damped_column,
         f: [[ax, ay], [bx, by]],
     } = s;
-    let nx = res.len();
+    let n = res.len();
     assert!(
         stride >= ny
             && [ux.len(), uy.len(), vx.len(), vy.len()]
                 .iter()
-                .all(|&l| l == nx * stride)
+                .all(|&l| l == n * stride)
     );
+    assert!(c0 + n <= nx && right.is_some() == (c0 + n < nx));
+    assert!(right.is_none_or(|r| r.iter().all(|r| r.len() == ny)));
     assert!(alive.iter().all(|a| a.len() >= nx * ny) && damped_column.len() == nx);
     assert!([ax.len(), ay.len(), bx.len(), by.len()].iter().all(|&l| l == ny));
     let (pu, pv) = ([ux.as_mut_ptr(), uy.as_mut_ptr()], [vx.as_mut_ptr(), vy.as_mut_ptr()]);
     let bufs = [[ax.as_mut_ptr(), ay.as_mut_ptr()], [bx.as_mut_ptr(), by.as_mut_ptr()]];
     // SAFETY (each slice below): column c's rows [c stride, c stride + ny)
-    // of arrays of nx stride values (asserted), the next column's rows
+    // of arrays of n stride values (asserted), the next column's rows
     // [(c + 1) stride, ...) apart from them as stride >= ny; the two force
     // buffers are distinct arrays of ny values.
     let col = |a: *mut L, c: usize| std::slice::from_raw_parts_mut(a.add(c * stride), ny);
     let buf = |b: usize, d: usize| std::slice::from_raw_parts_mut(bufs[b][d], ny);
     for (c, r) in res.iter_mut().enumerate() {
         let (cur, nxt) = (c % 2, 1 - c % 2);
-        let next = (c + 1 < nx).then(|| [&*col(pu[0], c + 1), &*col(pu[1], c + 1)]);
+        let next = if c + 1 < n {
+            Some([&*col(pu[0], c + 1), &*col(pu[1], c + 1)])
+        } else {
+            right
+        };
         if next.is_none() {
             // Nothing reads it; cleared as `column_forces` leaves it.
             buf(nxt, 0).fill(L::ZERO);
             buf(nxt, 1).fill(L::ZERO);
         }
+        // The column in the lattice.
+        let g = c0 + c;
         let pc = Params {
-            damped: if damped_column[c] { Damped::All } else { p.damped },
+            damped: if damped_column[g] { Damped::All } else { p.damped },
             ..*p
         };
-        let s1 = Triangular::s1(c);
-        let base = c * ny;
+        let s1 = Triangular::s1(g);
+        let base = g * ny;
         let column = Column {
             base,
             u: [col(pu[0], c), col(pu[1], c)],
