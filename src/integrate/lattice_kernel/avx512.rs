@@ -368,8 +368,14 @@ unsafe impl Lanes for f32 {
 /// Lanes `k..k + N` that are below `n`.
 #[inline(always)]
 pub(super) fn lanes<L: Lanes>(n: usize, k: usize) -> u32 {
+    lanes_of(L::N, n, k)
+}
+
+/// Lanes `k..k + n_lanes` of a register of `n_lanes` lanes that are below `n`.
+#[inline(always)]
+pub(super) fn lanes_of(n_lanes: usize, n: usize, k: usize) -> u32 {
     match n.saturating_sub(k) {
-        r if r >= L::N => L::ALL,
+        r if r >= n_lanes => u32::MAX >> (32 - n_lanes),
         r => (1u32 << r) - 1,
     }
 }

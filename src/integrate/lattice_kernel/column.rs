@@ -215,7 +215,7 @@ impl<T: Real> Worker<T> {
     /// (`column_pass.rs`, AVX-512; no thermostat): the same bits.
     #[cfg(target_arch = "x86_64")]
     fn one_pass(&mut self, ctx: &Ctx, cols: &mut Cols<T>, c: usize, step: &mut ColumnStep) {
-        use super::column_pass::{Column, Damped};
+        use super::column_pass::Column;
         std::mem::swap(&mut self.fcur, &mut self.fnext);
         let ny = ctx.t.lat.ny;
         let cn = ctx.t.lat.next_column(c);
@@ -225,10 +225,7 @@ impl<T: Real> Worker<T> {
         }
         let base = c * ny;
         let o = (c - cols.c0) * cols.stride;
-        let mut p = pass_params(ctx);
-        if ctx.t.damped_column[c] {
-            p.damped = Damped::All;
-        }
+        let p = pass_params(ctx).for_column(ctx.t.damped_column[c]);
         let (u, v, next) = cols.column_and_next(c, cn);
         let Worker {
             fcur: [fx, fy],
@@ -380,7 +377,7 @@ impl<T: Real> Worker<T> {
 }
 
 /// The one pass's constants for a step of `ctx`, with the damping of an
-/// undamped column (a damped one sets `Damped::All`).
+/// undamped column (see [`Params::for_column`](super::column_pass::Params::for_column)).
 #[cfg(target_arch = "x86_64")]
 fn pass_params(ctx: &Ctx) -> super::column_pass::Params {
     let d = ctx.d;

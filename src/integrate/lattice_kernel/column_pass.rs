@@ -21,7 +21,7 @@
 //! those one lane up, the last lane of the previous register coming in, as
 //! the chain does for its own partners.
 
-use super::avx512::{bond_forces, Lanes};
+use super::avx512::{bond_forces, lanes_of, Lanes};
 use crate::breaking::Candidate;
 use crate::integrate::kicked;
 use crate::lattice::triangular::{Triangular, DIRECTIONS};
@@ -70,6 +70,17 @@ pub(super) struct Params {
     pub dt: f64,
     /// Whether to sum the full-step v^2.
     pub sample: bool,
+}
+
+impl Params {
+    /// These constants for a column damped on every row (`Damped::All`)
+    /// when `damped_column`, else as they are.
+    pub(super) fn for_column(&self, damped_column: bool) -> Params {
+        Params {
+            damped: if damped_column { Damped::All } else { self.damped },
+            ..*self
+        }
+    }
 }
 
 /// What a column's step measured.
@@ -127,9 +138,8 @@ pub(super) struct Strip<'a, T> {
 /// One step of every column of the strip `s`, in order, as [`step`] column
 /// by column would make it with the force buffers swapped between columns (the
 /// first's forces on the second, and so on): the same operations, the
-/// set-up of each column reduced to moving its pointers. `p.damped` is
-/// replaced per column (`Damped::All` where `damped_column`). Each column's
-/// results into `res`.
+/// set-up of each column reduced to moving its pointers. `p` is taken
+/// [`Params::for_column`] for each. Each column's results into `res`.
 ///
 /// # Safety
 /// The CPU has AVX-512 F, BW and VL.
@@ -204,10 +214,7 @@ unsafe fn sweep_with<L: Lanes, const MIXED: bool, const FUSE: bool, const SAMPLE
         }
         // The column in the lattice.
         let g = c0 + c;
-        let pc = Params {
-            damped: if damped_column[g] { Damped::All } else { p.damped },
-            ..*p
-        };
+        let pc = p.for_column(damped_column[g]);
         let s1 = Triangular::s1(g);
         let base = g * ny;
         let column = Column {
@@ -253,10 +260,7 @@ struct Masks {
 impl Masks {
     /// The masks of the register of `n_lanes` lanes at row `k`.
     fn at(n_lanes: usize, k: usize, ny: usize, s1: usize, damped: [(usize, usize); 2]) -> Masks {
-        let lo = |n: usize| match n.saturating_sub(k) {
-            r if r >= n_lanes => u32::MAX >> (32 - n_lanes),
-            r => (1u32 << r) - 1,
-        };
+        let lo = |n: usize| lanes_of(n_lanes, n, k);
         let s2 = 1 - s1;
         let between = |a: usize, b: usize| lo(b) & !lo(a);
         Masks {

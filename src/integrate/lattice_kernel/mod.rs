@@ -173,7 +173,7 @@ struct Worker<T> {
     /// The one pass's end registers of the column shapes met so far.
     #[cfg(target_arch = "x86_64")]
     ends: column_pass::EndRegisters,
-    /// What each column's one pass measured, in a sweep of the whole lattice.
+    /// What each column's one pass measured, in a sweep of a strip in one call.
     #[cfg(target_arch = "x86_64")]
     outs: Vec<column_pass::Out>,
 }
