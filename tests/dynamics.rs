@@ -473,7 +473,8 @@ fn the_one_pass_column_step_keeps_every_bit_of_the_four_sweeps() {
     // Columns of 16 k - 1, 16 k, 16 k + 1 atoms and short ones (every tail of
     // the 8- and 16-lane registers, the extra register of partner rows),
     // damped rows 0 to 3, one and three damped side columns, all precisions,
-    // both breaking rules, jumps and ramps.
+    // both breaking rules, jumps and ramps, a periodic lattice (its last
+    // column's partners are column 0's) and time tiles (a column at a time).
     for (i, &(ny, rows, cols, precision)) in [
         (31, 1, 1, Precision::F32),
         (32, 1, 1, Precision::F32),
@@ -508,6 +509,8 @@ fn the_one_pass_column_step_keeps_every_bit_of_the_four_sweeps() {
         cfg.dynamics.precision = precision;
         cfg.dynamics.kernel = KernelChoice::Lattice;
         cfg.dynamics.threads = 1;
+        cfg.lattice.periodic_x = i == 4;
+        cfg.dynamics.time_tile = if i == 2 { 8 } else { 1 };
         let run = |simd: Simd| {
             let mut cfg = cfg.clone();
             cfg.dynamics.simd = simd;

@@ -215,66 +215,22 @@ impl<T: Real> Worker<T> {
     /// (`column_pass.rs`, AVX-512; no thermostat): the same bits.
     #[cfg(target_arch = "x86_64")]
     fn one_pass(&mut self, ctx: &Ctx, cols: &mut Cols<T>, c: usize, step: &mut ColumnStep) {
-        use super::column_pass::Column;
-        std::mem::swap(&mut self.fcur, &mut self.fnext);
-        let ny = ctx.t.lat.ny;
-        let cn = ctx.t.lat.next_column(c);
-        if cn.is_none() {
-            // Nothing reads it; cleared as `column_forces` leaves it.
-            self.fnext.iter_mut().for_each(|v| v.fill(T::ZERO));
-        }
-        let base = c * ny;
-        let o = (c - cols.c0) * cols.stride;
-        let p = pass_params(ctx).for_column(ctx.t.damped_column[c]);
-        let (u, v, next) = cols.column_and_next(c, cn);
-        let Worker {
-            fcur: [fx, fy],
-            fnext: [gx, gy],
-            candidates,
-            ends,
-            ..
-        } = self;
-        let s1 = Triangular::s1(c);
-        let col = Column {
-            base,
-            u,
-            v,
-            next,
-            s1,
-            alive: std::array::from_fn(|dir| &ctx.t.alive[dir][base..base + ny]),
-            fcur: [&fx[..], &fy[..]],
-            fnext: [&mut gx[..], &mut gy[..]],
-            ends: ends.of(64 / std::mem::size_of::<T>(), ny, s1, &p),
-        };
-        // SAFETY: `simd.avx512()` holds only where the CPU has AVX-512 F/BW/VL.
-        let out = unsafe {
-            if ctx.t.mixed {
-                T::column_pass::<true>(col, &p, candidates)
-            } else {
-                T::column_pass::<false>(col, &p, candidates)
-            }
-        };
-        // Each field read on its own, exactly its 8 bytes (volatile): the
-        // pass stores them one by one, and a wider load spanning two of those
-        // stores cannot take its value from them; it waited for them to
-        // reach the cache, at every column.
-        // SAFETY: references to initialised f64s.
-        let [v2, damping, bottom, top] =
-            [&out.v2, &out.damping, &out.clamp_fy[0], &out.clamp_fy[1]].map(|x| unsafe { std::ptr::read_volatile(x) });
-        *step = pass_step(ctx, cols, o, v2, damping, [bottom, top]);
+        self.one_pass_columns(ctx, cols, c..c + 1, std::slice::from_mut(step));
     }
 
-    /// [`Self::sweep`] of a strip (not periodic, no thermostat, rule `all`;
-    /// the left halo's diagonals already in `fnext`) with every column's step
-    /// in one pass, all in one call
-    /// ([`column_pass::sweep`](super::column_pass::sweep)): the bits of
-    /// [`Self::one_pass`] column by column, without its set-up at every
-    /// column.
+    /// The step of columns `cs` of the strip `cols` (no thermostat, rule
+    /// `all`, not periodic; the incoming forces of the first in `fnext`),
+    /// every column's step in one pass, all in one call
+    /// ([`column_pass::sweep`](super::column_pass::sweep)); per-column
+    /// results into `ke`. Leaves the buffers as [`Self::column_step`] column
+    /// by column does: the last column's incoming forces in `fcur`, its
+    /// forces on the next column in `fnext`.
     #[cfg(target_arch = "x86_64")]
-    fn one_pass_sweep(&mut self, ctx: &Ctx, mut cols: Cols<T>, ke: &mut [ColumnStep]) {
+    fn one_pass_columns(&mut self, ctx: &Ctx, cols: &mut Cols<T>, cs: std::ops::Range<usize>, ke: &mut [ColumnStep]) {
         use super::column_pass::{Out, Strip};
-        let (nx, ny) = (ctx.t.lat.nx, ctx.t.lat.ny);
-        let n = cols.c1 - cols.c0;
+        let (nx, ny, stride) = (ctx.t.lat.nx, ctx.t.lat.ny, cols.stride);
+        let n = cs.len();
+        assert!(ke.len() == n);
         let p = pass_params(ctx);
         self.outs.resize(n, Out::default());
         {
@@ -286,14 +242,16 @@ impl<T: Real> Worker<T> {
                 outs,
                 ..
             } = self;
+            let cn = ctx.t.lat.next_column(cs.end - 1);
+            let (u, v, right) = cols.columns_and_next(cs.clone(), cn);
             let strip = Strip {
-                c0: cols.c0,
+                c0: cs.start,
                 nx,
                 ny,
-                stride: cols.stride,
-                u: [&mut *cols.ux, &mut *cols.uy],
-                v: [&mut *cols.vx, &mut *cols.vy],
-                right: cols.right,
+                stride,
+                u,
+                v,
+                right,
                 alive: [&ctx.t.alive[0], &ctx.t.alive[1], &ctx.t.alive[2]],
                 damped_column: &ctx.t.damped_column,
                 f: [[&mut ax[..], &mut ay[..]], [&mut bx[..], &mut by[..]]],
@@ -307,14 +265,15 @@ impl<T: Real> Worker<T> {
                 }
             }
         }
-        // Where `one_pass` column by column leaves the two buffers: the last
-        // column's incoming forces in `fcur`.
+        // The pass alternates the buffers from `fnext` on: after an odd
+        // number of columns the last one's forces on the next column are
+        // in `fcur`.
         if n % 2 == 1 {
             std::mem::swap(&mut self.fcur, &mut self.fnext);
         }
-        let stride = cols.stride;
-        for (c, (step, out)) in ke.iter_mut().zip(&self.outs).enumerate() {
-            *step = pass_step(ctx, &mut cols, c * stride, out.v2, out.damping, out.clamp_fy);
+        let o = (cs.start - cols.c0) * stride;
+        for (i, (step, out)) in ke.iter_mut().zip(&self.outs).enumerate() {
+            *step = pass_step(ctx, cols, o + i * stride, out.v2, out.damping, out.clamp_fy);
         }
     }
 
@@ -334,7 +293,7 @@ impl<T: Real> Worker<T> {
         }
         #[cfg(target_arch = "x86_64")]
         if ctx.t.simd.one_pass() && ctx.d.langevin.is_none() && ctx.t.lat.ny >= 2 && !periodic && !ctx.lagged_check {
-            return self.one_pass_sweep(ctx, cols, ke);
+            return self.one_pass_columns(ctx, &mut cols, c0..c1, ke);
         }
         for c in c0..c1 {
             if periodic && c == 0 {

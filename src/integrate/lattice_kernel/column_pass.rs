@@ -27,26 +27,26 @@ use crate::integrate::kicked;
 use crate::lattice::triangular::{Triangular, DIRECTIONS};
 use std::arch::x86_64::*;
 
-/// One column for [`step`]: `ny` rows of every slice.
-pub(super) struct Column<'a, T> {
+/// One column of a [`Strip`] for [`step_with`]: `ny` rows of every slice.
+struct Column<'a, T> {
     /// Atom index of the column's row 0.
-    pub base: usize,
+    base: usize,
     /// Displacements (x, y), moved by the step.
-    pub u: [&'a mut [T]; 2],
+    u: [&'a mut [T]; 2],
     /// Velocities (x, y), kicked by the step.
-    pub v: [&'a mut [T]; 2],
+    v: [&'a mut [T]; 2],
     /// Displacements of the next column (the diagonals' partners), if any.
-    pub next: Option<[&'a [T]; 2]>,
+    next: Option<[&'a [T]; 2]>,
     /// Row offset of the +30 deg partner (`Triangular::s1`).
-    pub s1: usize,
+    s1: usize,
     /// Alive masks of the three directions from the column's row 0 on.
-    pub alive: [&'a [u8]; 3],
+    alive: [&'a [u8]; 3],
     /// Forces the previous column's diagonals left on this column.
-    pub fcur: [&'a [T]; 2],
+    fcur: [&'a [T]; 2],
     /// Forces of this column's diagonals on the next column (every row written).
-    pub fnext: [&'a mut [T]; 2],
+    fnext: [&'a mut [T]; 2],
     /// The column's end registers ([`EndRegisters::of`] for this column).
-    pub ends: &'a Ends,
+    ends: &'a Ends,
 }
 
 /// Which rows the damping acts on.
@@ -94,22 +94,8 @@ pub(super) struct Out {
     pub clamp_fy: [f64; 2],
 }
 
-/// The step of one column (see the module doc).
-///
-/// # Safety
-/// The CPU has AVX-512 F, BW and VL.
-#[target_feature(enable = "avx512f,avx512bw,avx512vl")]
-pub(super) unsafe fn step<L: Lanes, const MIXED: bool>(c: Column<L>, p: &Params, out: &mut Vec<Candidate>) -> Out {
-    match (p.lim2.is_some(), p.sample) {
-        (true, true) => step_with::<L, MIXED, true, true>(c, p, out),
-        (true, false) => step_with::<L, MIXED, true, false>(c, p, out),
-        (false, true) => step_with::<L, MIXED, false, true>(c, p, out),
-        (false, false) => step_with::<L, MIXED, false, false>(c, p, out),
-    }
-}
-
-/// A strip of a lattice that is not periodic for [`sweep`]: columns
-/// `c0..c0 + n` of `nx`, with the column after it when there is one.
+/// Columns `c0..c0 + n` of a lattice of `nx` for [`sweep`], with the
+/// column after the last when the lattice has one.
 pub(super) struct Strip<'a, T> {
     /// Global index of the strip's first column.
     pub c0: usize,
@@ -119,12 +105,13 @@ pub(super) struct Strip<'a, T> {
     pub ny: usize,
     /// Values between two columns' starts in `u` and `v`.
     pub stride: usize,
-    /// Displacements (x, y) of every column, moved by the step.
+    /// Displacements (x, y) of every column, moved by the step:
+    /// `(n - 1) stride + ny` values from the first's row 0.
     pub u: [&'a mut [T]; 2],
-    /// Velocities (x, y), kicked by the step.
+    /// Velocities (x, y), kicked by the step, as `u`.
     pub v: [&'a mut [T]; 2],
-    /// Displacements (x, y) of the column after the strip, when the lattice
-    /// has one (its halo copy).
+    /// Displacements (x, y) of the column after the last, when the lattice
+    /// has one (column c0 + n, or column 0 after the last of a periodic one).
     pub right: Option<[&'a [T]; 2]>,
     /// Alive masks of the three directions, `ny` per column of the lattice.
     pub alive: [&'a [u8]; 3],
@@ -135,11 +122,11 @@ pub(super) struct Strip<'a, T> {
     pub f: [[&'a mut [T]; 2]; 2],
 }
 
-/// One step of every column of the strip `s`, in order, as [`step`] column
-/// by column would make it with the force buffers swapped between columns (the
-/// first's forces on the second, and so on): the same operations, the
-/// set-up of each column reduced to moving its pointers. `p` is taken
-/// [`Params::for_column`] for each. Each column's results into `res`.
+/// One step of every column of the strip `s`, in order, each column's
+/// step in one pass with the force buffers alternating between columns (the
+/// first's forces on the second, and so on), the set-up of each column
+/// reduced to moving its pointers. `p` is taken [`Params::for_column`] for
+/// each. Each column's results into `res`.
 ///
 /// # Safety
 /// The CPU has AVX-512 F, BW and VL.
@@ -183,19 +170,20 @@ unsafe fn sweep_with<L: Lanes, const MIXED: bool, const FUSE: bool, const SAMPLE
     } = s;
     let n = res.len();
     assert!(
-        stride >= ny
+        n >= 1
+            && stride >= ny
             && [ux.len(), uy.len(), vx.len(), vy.len()]
                 .iter()
-                .all(|&l| l == n * stride)
+                .all(|&l| l == (n - 1) * stride + ny)
     );
-    assert!(c0 + n <= nx && right.is_some() == (c0 + n < nx));
+    assert!(c0 + n <= nx && (right.is_some() || c0 + n == nx));
     assert!(right.is_none_or(|r| r.iter().all(|r| r.len() == ny)));
     assert!(alive.iter().all(|a| a.len() >= nx * ny) && damped_column.len() == nx);
     assert!([ax.len(), ay.len(), bx.len(), by.len()].iter().all(|&l| l == ny));
     let (pu, pv) = ([ux.as_mut_ptr(), uy.as_mut_ptr()], [vx.as_mut_ptr(), vy.as_mut_ptr()]);
     let bufs = [[ax.as_mut_ptr(), ay.as_mut_ptr()], [bx.as_mut_ptr(), by.as_mut_ptr()]];
     // SAFETY (each slice below): column c's rows [c stride, c stride + ny)
-    // of arrays of n stride values (asserted), the next column's rows
+    // of arrays of (n - 1) stride + ny values (asserted), the next column's rows
     // [(c + 1) stride, ...) apart from them as stride >= ny; the two force
     // buffers are distinct arrays of ny values.
     let col = |a: *mut L, c: usize| std::slice::from_raw_parts_mut(a.add(c * stride), ny);
@@ -360,7 +348,7 @@ struct Ptrs<L> {
     fnext: [*mut L; 2],
 }
 
-/// [`step`] with the fused check (`FUSE`) and the sample (`SAMPLE`) decided once.
+/// One column's step with the fused check (`FUSE`) and the sample (`SAMPLE`) decided once.
 #[inline(always)]
 unsafe fn step_with<L: Lanes, const MIXED: bool, const FUSE: bool, const SAMPLE: bool>(
     c: Column<L>,

@@ -195,15 +195,25 @@ struct Cols<'a, T> {
 }
 
 impl<T> Cols<'_, T> {
-    /// The displacements and velocities of column `c` (in the strip), to
-    /// move, and the displacements of column `cn` (in the strip or a halo), to read.
+    /// The displacements and velocities of columns `cs` (in the strip), to
+    /// move, `(cs.len() - 1) * stride + ny` values from the first's row 0,
+    /// and the displacements of column `cn` (in the strip or a halo), to read.
     #[allow(clippy::type_complexity)]
-    fn column_and_next(&mut self, c: usize, cn: Option<usize>) -> ([&mut [T]; 2], [&mut [T]; 2], Option<[&[T]; 2]>) {
+    fn columns_and_next(
+        &mut self,
+        cs: std::ops::Range<usize>,
+        cn: Option<usize>,
+    ) -> ([&mut [T]; 2], [&mut [T]; 2], Option<[&[T]; 2]>) {
         let (ny, c0, stride) = (self.ny, self.c0, self.stride);
-        let o = (c - c0) * stride;
-        let inside = cn.filter(|&n| n >= c0 && n < self.c1).map(|n| (n - c0) * stride);
-        let (ox, nx) = split_column(&mut *self.ux, o, ny, inside);
-        let (oy, ny_) = split_column(&mut *self.uy, o, ny, inside);
+        assert!(c0 <= cs.start && cs.start < cs.end && cs.end <= self.c1);
+        let o = (cs.start - c0) * stride;
+        let len = (cs.len() - 1) * stride + ny;
+        let inside = cn.filter(|&n| n >= c0 && n < self.c1).map(|n| {
+            assert!(!cs.contains(&n), "the next column is not one of those moved");
+            (n - c0) * stride
+        });
+        let (ox, nx) = split_column(&mut *self.ux, o, len, ny, inside);
+        let (oy, ny_) = split_column(&mut *self.uy, o, len, ny, inside);
         let next = match (nx, ny_) {
             (Some(x), Some(y)) => Some([x, y]),
             _ => match cn {
@@ -212,7 +222,7 @@ impl<T> Cols<'_, T> {
                 None => None,
             },
         };
-        let v = [&mut self.vx[o..o + ny], &mut self.vy[o..o + ny]];
+        let v = [&mut self.vx[o..o + len], &mut self.vy[o..o + len]];
         ([ox, oy], v, next)
     }
 
@@ -229,19 +239,19 @@ impl<T> Cols<'_, T> {
     }
 }
 
-/// The `ny` values from `o` of `a`, to write, and the `ny` from `other`
-/// (another column of `a`), to read.
-fn split_column<T>(a: &mut [T], o: usize, ny: usize, other: Option<usize>) -> (&mut [T], Option<&[T]>) {
+/// The `len` values from `o` of `a`, to write, and the `ny` from `other`
+/// (another column of `a`, outside them), to read.
+fn split_column<T>(a: &mut [T], o: usize, len: usize, ny: usize, other: Option<usize>) -> (&mut [T], Option<&[T]>) {
     match other {
         Some(p) if p > o => {
-            let (own, rest) = a[o..].split_at_mut(ny);
-            (own, Some(&rest[p - o - ny..p - o]))
+            let (own, rest) = a[o..].split_at_mut(len);
+            (own, Some(&rest[p - o - len..p - o - len + ny]))
         }
         Some(p) => {
             let (before, rest) = a.split_at_mut(o);
-            (&mut rest[..ny], Some(&before[p..p + ny]))
+            (&mut rest[..len], Some(&before[p..p + ny]))
         }
-        None => (&mut a[o..o + ny], None),
+        None => (&mut a[o..o + len], None),
     }
 }
 

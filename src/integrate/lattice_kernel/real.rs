@@ -69,16 +69,6 @@ pub(super) trait Real:
     /// with `sample = Some(dt / 2)`, also the sum over rows of the full-step
     /// |v(t)|^2 (0 without).
     fn kick_drift(simd: SimdPath, r: Rows<Self>, g: Self, kick: Self, dt: Self, sample: Option<Self>) -> f64;
-    /// One column's whole step in one pass (see [`column_pass`](super::column_pass)).
-    ///
-    /// # Safety
-    /// The CPU has AVX-512 F, BW and VL.
-    #[cfg(target_arch = "x86_64")]
-    unsafe fn column_pass<const MIXED: bool>(
-        c: super::column_pass::Column<Self>,
-        p: &super::column_pass::Params,
-        out: &mut Vec<Candidate>,
-    ) -> super::column_pass::Out;
     /// Every column's step in one pass each (see [`column_pass::sweep`](super::column_pass::sweep)).
     ///
     /// # Safety
@@ -146,19 +136,10 @@ fn line_offset<T>(b: &[T]) -> usize {
     (64 - p % 64) % 64 / std::mem::size_of::<T>()
 }
 
-/// The one pass's entry points of a [`Real`] that is also a
-/// [`Lanes`](super::avx512::Lanes) (f64 and f32): the same two bodies.
-macro_rules! one_pass_entry_points {
+/// The one pass's entry point of a [`Real`] that is also a
+/// [`Lanes`](super::avx512::Lanes) (f64 and f32): the same body.
+macro_rules! one_pass_entry_point {
     () => {
-        #[cfg(target_arch = "x86_64")]
-        unsafe fn column_pass<const MIXED: bool>(
-            c: super::column_pass::Column<Self>,
-            p: &super::column_pass::Params,
-            out: &mut Vec<Candidate>,
-        ) -> super::column_pass::Out {
-            // SAFETY: the caller's.
-            unsafe { super::column_pass::step::<Self, MIXED>(c, p, out) }
-        }
         #[cfg(target_arch = "x86_64")]
         unsafe fn column_pass_sweep<const MIXED: bool>(
             s: super::column_pass::Strip<Self>,
@@ -219,7 +200,7 @@ impl Real for f64 {
             _ => portable::kick_drift(r, g, kick, dt, sample),
         }
     }
-    one_pass_entry_points!();
+    one_pass_entry_point!();
 }
 
 impl Real for f32 {
@@ -268,7 +249,7 @@ impl Real for f32 {
             _ => portable::kick_drift(r, g, kick, dt, sample),
         }
     }
-    one_pass_entry_points!();
+    one_pass_entry_point!();
 }
 
 #[cfg(test)]
