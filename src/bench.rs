@@ -442,18 +442,19 @@ pub fn native(name: &str, steps: Option<u64>, repeats: usize) -> Result<Vec<Benc
     let mut cases = Vec::new();
     let tile = crate::integrate::lattice_kernel::DEFAULT_DEPTH;
     let threads = if cores > 1 { vec![1, cores] } else { vec![1] };
-    for &t in &threads {
-        cases.push((KernelChoice::Lattice, t, Precision::F64, 1, Simd::Auto));
-        cases.push((KernelChoice::Lattice, t, Precision::F64, tile, Simd::Auto));
-    }
-    for &t in &threads {
-        cases.push((KernelChoice::Lattice, t, Precision::Mixed, tile, Simd::Auto));
-    }
-    // One step per sweep on one thread: what a one-thread run takes (the
-    // default `dynamics.time_tile`), the whole lattice in one call.
-    cases.push((KernelChoice::Lattice, 1, Precision::F32, 1, Simd::Auto));
-    for &t in &threads {
-        cases.push((KernelChoice::Lattice, t, Precision::F32, tile, Simd::Auto));
+    // One step per sweep (the whole strip in one call) and time tiles, on
+    // one thread and on every core; `mixed` at the default `time_tile`.
+    for precision in [Precision::F64, Precision::Mixed, Precision::F32] {
+        let tiles: &[usize] = if precision == Precision::Mixed {
+            &[0]
+        } else {
+            &[1, tile]
+        };
+        for &t in &threads {
+            for &depth in tiles {
+                cases.push((KernelChoice::Lattice, t, precision, depth, Simd::Auto));
+            }
+        }
     }
     if Simd::Auto.resolve()?.avx512() {
         // Each column's step in four sweeps, as before the one pass: the same bits.
@@ -674,7 +675,7 @@ pub struct Interleaved {
 }
 
 /// [`Interleaved`] for f64 and f32 on lattice `name`: `pairs` pairs of runs
-/// of `repeats` repeats each, at the default time tile.
+/// of `repeats` repeats each, at the default time tile (what a run takes).
 pub fn interleaved(name: &str, pairs: usize, steps: Option<u64>, repeats: usize) -> Result<Vec<Interleaved>> {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let mut out = Vec::new();
@@ -684,7 +685,7 @@ pub fn interleaved(name: &str, pairs: usize, steps: Option<u64>, repeats: usize)
             c.dynamics.kernel = KernelChoice::Lattice;
             c.dynamics.precision = precision;
             c.dynamics.threads = threads;
-            c.dynamics.time_tile = crate::integrate::lattice_kernel::DEFAULT_DEPTH;
+            c.dynamics.time_tile = 0;
             Ok(c)
         };
         let (one, many) = (cfg(1)?, cfg(cores)?);

@@ -167,16 +167,27 @@ fn the_langevin_thermostat_holds_the_asked_temperature() {
 
 #[test]
 fn results_are_bit_identical_for_any_thread_count() {
-    // Wide enough for several strips (32 columns each), hot enough to break bonds.
+    // Wide enough for several strips (32 columns each), hot enough to break
+    // bonds; under both rules (the paper's checks the bonds across strip
+    // edges after the strips have moved).
+    for rule in [fracnet::breaking::BreakRule::All, fracnet::breaking::BreakRule::Lammps] {
+        bit_identical_for_any_thread_count(rule);
+    }
+}
+
+fn bit_identical_for_any_thread_count(rule: fracnet::breaking::BreakRule) {
     let mut cfg = small(6);
     cfg.lattice.nx = 160;
-    cfg.strain.increment = 0.005;
+    // The largest jump the 24-row lattice takes (0.092 < d* - d = 0.1), so
+    // that the crack reaches the strip edges within the steps run.
+    cfg.strain.increment = 0.008;
     cfg.thermostat.t_star = Some(30.0);
+    cfg.dynamics.breaking = rule;
     let run = |threads| {
         let mut c = cfg.clone();
         c.dynamics.threads = threads;
         let mut sim = Simulation::new(&c).unwrap();
-        let rows: Vec<_> = (0..4).map(|_| sim.strain_step().unwrap()).collect();
+        let rows: Vec<_> = (0..6).map(|_| sim.strain_step().unwrap()).collect();
         (
             sim.kernel_threads(),
             sim.state.clone(),
@@ -186,15 +197,23 @@ fn results_are_bit_identical_for_any_thread_count() {
     };
     let (t1, s1, b1, r1) = run(1);
     assert_eq!(t1, 1);
-    assert!(
-        r1.last().unwrap().broken_total > 0,
-        "the comparison should cover breaking"
-    );
+    // Broken diagonals from column m - 1 to m: bonds across an edge of the
+    // five strips (edges at columns 32, 64, 96, 128).
+    let ny = cfg.lattice.ny;
+    let across = b1
+        .iter()
+        .enumerate()
+        .filter(|&(b, st)| {
+            let c = b / 3 / ny + 1;
+            *st == BondState::Broken && b % 3 != 0 && c.is_multiple_of(32)
+        })
+        .count();
+    assert!(across > 0, "the comparison should cover breaking across strip edges");
     for threads in [2, 3, 5] {
         let (t, s, b, r) = run(threads);
         assert_eq!(t, threads, "160 columns hold {threads} strips of 32");
-        assert_eq!(s, s1, "{threads} threads");
-        assert_eq!(b, b1);
+        assert_eq!(s, s1, "{threads} threads, rule {rule:?}");
+        assert_eq!(b, b1, "{threads} threads, rule {rule:?}");
         for (x, y) in r.iter().zip(&r1) {
             assert_eq!(x.kinetic_energy.to_bits(), y.kinetic_energy.to_bits());
             assert_eq!(x.stress_sum.to_bits(), y.stress_sum.to_bits());

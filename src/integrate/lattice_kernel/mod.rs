@@ -21,7 +21,8 @@
 //! sharing a sweep by steps (`time_tiling.rs`).
 //!
 //! **Threads, one step per sweep.** The columns are cut into strips, one per
-//! thread. A strip reads copies of the positions of its two neighbouring
+//! thread, on threads that stay for a run of steps and meet between steps
+//! (`strips.rs`). A strip reads copies of the positions of its two neighbouring
 //! columns taken before the step (halos), recomputes the diagonal bonds from
 //! the column on its left exactly as the serial sweep does (same operations,
 //! same order, hence the same bits), and leaves the check of the bonds that
@@ -38,8 +39,8 @@
 //! the periodic column 0, and `dynamics.simd = "avx512-sweeps"`).
 //!
 //! Files: `column.rs` (a column's step, a strip's sweep), `column_pass.rs`
-//! (a column's step in one pass, AVX-512), `strips.rs` (one
-//! step of the lattice on the threads), `time_tiling.rs` (several steps per
+//! (a column's step in one pass, AVX-512), `strips.rs` (steps
+//! of the lattice at one step per sweep, on the threads), `time_tiling.rs` (several steps per
 //! sweep), `breaking_check.rs` (the bonds against d*, the breaks),
 //! `bond_forces.rs` (a block of bonds) with its two paths `avx512.rs` and
 //! `portable.rs`, `leapfrog.rs` (kick and drift), `real.rs` (f64 or f32
@@ -58,7 +59,6 @@ use crate::lattice::triangular::DIRECTIONS;
 use crate::lattice::{role, BondState, Network, Triangular};
 use bond_forces::{Block, Fuse};
 use breaking_check::{apply_breaks, check_column, fuses_check, rows};
-use rayon::prelude::*;
 use real::{Arrays, Real};
 use strips::{reborrow, report};
 
@@ -79,7 +79,18 @@ mod time_tiling;
 const MIN_STRIP: usize = 32;
 /// Smallest strip the automatic thread count hands to a thread, in atoms.
 const AUTO_STRIP_ATOMS: usize = 50_000;
-/// Steps per sweep of memory by default on two threads or more. Measured on
+/// Steps at one step per sweep that one start of the strips' threads runs
+/// (at most): a start costs about what a step of a small lattice does.
+const STRIP_RUN: u64 = 4096;
+/// Smallest lattice, in atoms, that time tiles by default on two threads or
+/// more. On two threads, the strips at one step per sweep against tiles of
+/// 64 steps, ms/step (two rounds in turns, the paper's aspect and porosity):
+/// f64 0.30 against 0.35-0.52 at 205 k atoms, 1.10-1.14 against 1.21-1.25 at
+/// 816 k, 6.4-6.6 against 5.6-5.8 at 3.26 M; f32 0.14 against 0.17-0.18,
+/// 0.50 against 0.54-0.59, 2.4-2.6 against 2.3-2.4: one step per sweep is
+/// faster up to 816 k atoms, the tiles at 3.26 M.
+pub const TILE_ATOMS: usize = 2_000_000;
+/// Steps per sweep of memory where the lattice tiles by default. Measured on
 /// the paper lattice, two threads, ms/step in two runs: f32 0.317 and 0.308
 /// with 32 steps, 0.295 and 0.299 with 64, 0.296 and 0.290 with 128, 0.312
 /// and 0.300 with 256; f64 0.511 and 0.519 (32), 0.505 and 0.515 (64), 0.528
@@ -117,7 +128,6 @@ pub struct Lattice<T: Real> {
     /// The kernel's own copy of the state (see `real.rs`).
     buf: [Vec<T>; 4],
     column_sample: Vec<ColumnStep>,
-    pool: Option<rayon::ThreadPool>,
     candidates: Vec<Candidate>,
     scratch: breaking::Scratch,
     /// Steps per sweep of memory (see `time_tiling.rs`); 1: one at a time.
@@ -325,9 +335,6 @@ impl<T: Real> Lattice<T> {
             threads.min(nx / MIN_STRIP).max(1)
         };
         let bounds: Vec<usize> = (0..=strips).map(|k| k * nx / strips).collect();
-        let pool = (strips > 1)
-            .then(|| rayon::ThreadPoolBuilder::new().num_threads(strips).build().ok())
-            .flatten();
         let mut k = Lattice {
             t: Tables {
                 lat,
@@ -353,7 +360,6 @@ impl<T: Real> Lattice<T> {
                 .collect(),
             bounds,
             column_sample: vec![ColumnStep::default(); nx],
-            pool,
             candidates: Vec::new(),
             scratch: breaking::Scratch::default(),
             depth: 1,
@@ -368,11 +374,11 @@ impl<T: Real> Lattice<T> {
 
     /// Sets how many steps one sweep of memory advances (see
     /// `time_tiling.rs`; 1 turns the tiling off, 0 picks [`DEFAULT_DEPTH`]
-    /// on two threads or more and 1 on one: a single core is compute-bound
-    /// either way, and untiled its work space stays in L1).
+    /// on two threads or more for lattices of [`TILE_ATOMS`] atoms or more,
+    /// and 1 otherwise).
     pub fn with_depth(mut self, depth: usize) -> Self {
         self.depth = match depth {
-            0 if self.workers.len() > 1 => DEFAULT_DEPTH,
+            0 if self.workers.len() > 1 && self.t.lat.nx * self.t.lat.ny >= TILE_ATOMS => DEFAULT_DEPTH,
             0 => 1,
             d => d,
         };
@@ -457,11 +463,14 @@ impl<T: Real> Kernel for Lattice<T> {
                 s.step += plans.len() as u64;
                 k += plans.len() as u64;
             } else {
-                let p = plan(k);
-                let r = self.step_arrays(net, reborrow(&mut a), step0, d, p.kick, p.want_sample);
-                s.step += 1;
-                out.add(s.step, r);
-                k += 1;
+                let plans: Vec<time_tiling::Plan> = (k..n.min(k + STRIP_RUN)).map(plan).collect();
+                let mut step = step0;
+                self.run_strips(net, reborrow(&mut a), step0, d, &plans, |r| {
+                    step += 1;
+                    out.add(step, r);
+                });
+                s.step += plans.len() as u64;
+                k += plans.len() as u64;
             }
         }
         T::store(&buf, ny, [&mut s.ux, &mut s.uy, &mut s.vx, &mut s.vy]);

@@ -1,9 +1,98 @@
-//! One step of the whole lattice: the strips swept side by side on the
-//! thread pool (halos of their edge columns taken before the step), the
-//! bonds across strip edges checked after, and the step's report summed in
-//! column order, so the bits do not depend on the thread count.
+//! Steps of the whole lattice at one step per sweep: the strips swept side
+//! by side, one thread each, on threads that stay for the whole run of
+//! steps. Between two steps all threads meet: the first thread alone does
+//! the step's serial part (the halos of the next step, the bonds across
+//! strip edges, the breaks, the report summed in column order) while the
+//! others wait, spinning, for the next step. So a step costs its work and two
+//! hand-overs between cores, not a thread pool's wake-up and sleep; and the
+//! bits do not depend on the thread count.
 
+use super::time_tiling::Plan;
 use super::*;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Mutex, MutexGuard, RwLock};
+
+/// What one strip's thread works on: its columns of the state, its work
+/// space, its columns' measurements and its halos.
+struct StripState<'a, T> {
+    w: &'a mut Worker<T>,
+    /// Its columns `c0..c1`.
+    c0: usize,
+    c1: usize,
+    /// ux, uy, vx, vy of its columns.
+    a: [&'a mut [T]; 4],
+    /// What each of its columns measured in the last step.
+    ke: &'a mut [ColumnStep],
+    /// x and y of the column left of it, then of the column right of it,
+    /// before the step.
+    halo: &'a mut [Vec<T>; 4],
+}
+
+impl<T: Real> StripState<'_, T> {
+    /// One step of the strip.
+    fn sweep(&mut self, ctx: &Ctx, stride: usize) {
+        let (nx, ny) = (ctx.t.lat.nx, ctx.t.lat.ny);
+        let StripState {
+            w,
+            c0,
+            c1,
+            a: [ux, uy, vx, vy],
+            ke,
+            halo,
+        } = self;
+        let cols = Cols {
+            c0: *c0,
+            c1: *c1,
+            ny,
+            stride,
+            ux,
+            uy,
+            vx,
+            vy,
+            left: (*c0 > 0).then(|| [&halo[0][..], &halo[1][..]]),
+            right: (*c1 < nx).then(|| [&halo[2][..], &halo[3][..]]),
+        };
+        w.sweep(ctx, cols, ke);
+    }
+}
+
+/// How far the run has got: the steps the first thread has released, and
+/// those each strip's thread has finished (`usize::MAX` once a thread has
+/// failed, so that no other one waits for it forever).
+struct Progress {
+    released: AtomicUsize,
+    finished: Vec<AtomicUsize>,
+}
+
+/// Marks `0` as failed if its thread unwinds.
+struct Abandon<'a>(&'a AtomicUsize);
+
+impl Drop for Abandon<'_> {
+    fn drop(&mut self) {
+        if std::thread::panicking() {
+            self.0.store(usize::MAX, Ordering::Release);
+        }
+    }
+}
+
+/// Waits until `a` reaches `need`: spinning first (a step is a fraction of
+/// a millisecond), then yielding the core.
+pub(super) fn wait_for(a: &AtomicUsize, need: usize, failed: &str) {
+    let mut spins = 0u32;
+    loop {
+        let v = a.load(Ordering::Acquire);
+        assert!(v != usize::MAX, "{failed}");
+        if v >= need {
+            return;
+        }
+        spins += 1;
+        if spins < 1 << 12 {
+            std::hint::spin_loop();
+        } else {
+            std::thread::yield_now();
+        }
+    }
+}
 
 impl<T: Real> Lattice<T> {
     /// One step of the arrays `a` (ux, uy, vx, vy) from integer time `step`.
@@ -16,98 +105,154 @@ impl<T: Real> Lattice<T> {
         kick: f64,
         want_sample: bool,
     ) -> StepReport {
-        let (ny, stride) = (self.t.lat.ny, self.t.stride);
-        // Column c's atoms in the arrays.
+        let mut out = None;
+        self.run_strips(net, a, step, d, &[Plan { kick, want_sample }], |r| out = Some(r));
+        out.expect("one report per step")
+    }
+
+    /// The steps `plans` of the arrays `a` from integer time `step0`, one
+    /// sweep each, the strips on threads of their own for all of them; each
+    /// step's report to `emit`, in order.
+    pub(super) fn run_strips(
+        &mut self,
+        net: &mut Network,
+        a: Arrays<T>,
+        step0: u64,
+        d: &Dynamics,
+        plans: &[Plan],
+        mut emit: impl FnMut(StepReport),
+    ) {
+        let (nx, ny, stride) = (self.t.lat.nx, self.t.lat.ny, self.t.stride);
         let col = |c: usize| c * stride..c * stride + ny;
-        let ctx = self.t.ctx(
-            d,
-            kick,
-            want_sample,
-            step,
-            fuses_check(d, kick),
-            d.rule == BreakRule::Lammps,
-        );
         let [sux, suy, svx, svy] = a;
-        let strips = self.workers.len();
-        // Halos: the positions of each strip's neighbour columns before the step.
+        // Halos: the positions of each strip's neighbour columns before the first step.
         for (k, h) in self.halos.iter_mut().enumerate() {
             let (c0, c1) = (self.bounds[k], self.bounds[k + 1]);
             if c0 > 0 {
                 h[0].copy_from_slice(&sux[col(c0 - 1)]);
                 h[1].copy_from_slice(&suy[col(c0 - 1)]);
             }
-            if c1 < self.t.lat.nx {
+            if c1 < nx {
                 h[2].copy_from_slice(&sux[col(c1)]);
                 h[3].copy_from_slice(&suy[col(c1)]);
             }
         }
-        {
-            let mut jobs = Vec::with_capacity(strips);
-            let (mut ux, mut uy, mut vx, mut vy) = (&mut sux[..], &mut suy[..], &mut svx[..], &mut svy[..]);
-            let mut ke = &mut self.column_sample[..];
-            for (k, (w, h)) in self.workers.iter_mut().zip(&self.halos).enumerate() {
-                let (c0, c1) = (self.bounds[k], self.bounds[k + 1]);
-                let len = (c1 - c0) * stride;
-                let (a, rest) = std::mem::take(&mut ux).split_at_mut(len);
-                ux = rest;
-                let (b, rest) = std::mem::take(&mut uy).split_at_mut(len);
-                uy = rest;
-                let (e, rest) = std::mem::take(&mut vx).split_at_mut(len);
-                vx = rest;
-                let (f, rest) = std::mem::take(&mut vy).split_at_mut(len);
-                vy = rest;
+        let Lattice {
+            t,
+            bounds,
+            workers,
+            halos,
+            column_sample,
+            candidates,
+            scratch,
+            ..
+        } = self;
+        let strips: Vec<Mutex<StripState<T>>> = {
+            let mut a = [sux, suy, svx, svy];
+            let mut ke = &mut column_sample[..];
+            let mut states = Vec::with_capacity(workers.len());
+            for (k, (w, halo)) in workers.iter_mut().zip(halos.iter_mut()).enumerate() {
+                let (c0, c1) = (bounds[k], bounds[k + 1]);
+                let own = a.each_mut().map(|x| {
+                    let (own, rest) = std::mem::take(x).split_at_mut((c1 - c0) * stride);
+                    *x = rest;
+                    own
+                });
                 let (kk, rest) = std::mem::take(&mut ke).split_at_mut(c1 - c0);
                 ke = rest;
-                jobs.push((w, c0, c1, a, b, e, f, kk, h));
-            }
-            type Job<'a, T> = (
-                &'a mut Worker<T>,
-                usize,
-                usize,
-                &'a mut [T],
-                &'a mut [T],
-                &'a mut [T],
-                &'a mut [T],
-                &'a mut [ColumnStep],
-                &'a [Vec<T>; 4],
-            );
-            let run = |(w, c0, c1, ux, uy, vx, vy, ke, h): Job<T>| {
-                let cols = Cols {
+                states.push(Mutex::new(StripState {
+                    w,
                     c0,
                     c1,
-                    ny,
-                    stride,
-                    ux,
-                    uy,
-                    vx,
-                    vy,
-                    left: (c0 > 0).then(|| [&h[0][..], &h[1][..]]),
-                    right: (c1 < ctx.t.lat.nx).then(|| [&h[2][..], &h[3][..]]),
-                };
-                w.sweep(&ctx, cols, ke);
-            };
-            match &self.pool {
-                Some(pool) => pool.install(|| jobs.into_par_iter().for_each(run)),
-                None => jobs.into_iter().for_each(run),
+                    a: own,
+                    ke: kk,
+                    halo,
+                }));
             }
-        }
-        // Bonds across strip edges: both columns have moved now.
-        for k in (1..strips).filter(|_| ctx.lagged_check) {
-            let c = self.bounds[k];
-            let (own, next) = ([&sux[col(c - 1)], &suy[col(c - 1)]], [&sux[col(c)], &suy[col(c)]]);
-            check_column(&ctx, c - 1, own, Some(next), &[1, 2], &mut self.candidates);
-        }
-        for w in self.workers.iter_mut() {
-            self.candidates.append(&mut w.candidates);
-        }
-        let (broken, energy) = apply_breaks(&mut self.t.alive, net, &mut self.candidates, d, &mut self.scratch);
-        report(broken, energy, want_sample, &self.column_sample)
+            states
+        };
+        let tables = RwLock::new(t);
+        let progress = Progress {
+            released: AtomicUsize::new(0),
+            finished: strips.iter().map(|_| AtomicUsize::new(0)).collect(),
+        };
+        let sweep = |k: usize, j: usize| {
+            let t = tables.read().expect("no strip's thread panics holding the tables");
+            let ctx = step_ctx(&t, d, plans[j], step0 + j as u64);
+            strips[k]
+                .lock()
+                .expect("no strip's thread panics in its sweep")
+                .sweep(&ctx, stride);
+        };
+        std::thread::scope(|scope| {
+            for k in 1..strips.len() {
+                let (progress, sweep) = (&progress, &sweep);
+                scope.spawn(move || {
+                    let _abandon = Abandon(&progress.finished[k]);
+                    for j in 0..plans.len() {
+                        wait_for(&progress.released, j + 1, "the run's first thread failed");
+                        sweep(k, j);
+                        progress.finished[k].store(j + 1, Ordering::Release);
+                    }
+                });
+            }
+            let _abandon = Abandon(&progress.released);
+            for (j, p) in plans.iter().enumerate() {
+                progress.released.store(j + 1, Ordering::Release);
+                sweep(0, j);
+                for f in &progress.finished[1..] {
+                    wait_for(f, j + 1, "a strip's thread failed");
+                }
+                let mut s: Vec<MutexGuard<StripState<T>>> = strips
+                    .iter()
+                    .map(|s| s.lock().expect("every strip's thread is waiting"))
+                    .collect();
+                let mut t = tables.write().expect("every strip's thread is waiting");
+                for k in 1..s.len() {
+                    let (before, after) = s.split_at_mut(k);
+                    let (l, r) = (&mut before[k - 1], &mut after[0]);
+                    // The next step's halos: both columns have moved now.
+                    let last = (l.c1 - l.c0 - 1) * stride;
+                    for x in 0..2 {
+                        r.halo[x].copy_from_slice(&l.a[x][last..last + ny]);
+                        l.halo[2 + x].copy_from_slice(&r.a[x][..ny]);
+                    }
+                    // Bonds across strip edges, from those copies.
+                    let ctx = step_ctx(&t, d, plans[j], step0 + j as u64);
+                    if ctx.lagged_check {
+                        let (own, next) = ([&r.halo[0][..], &r.halo[1][..]], [&l.halo[2][..], &l.halo[3][..]]);
+                        check_column(&ctx, r.c0 - 1, own, Some(next), &[1, 2], candidates);
+                    }
+                }
+                for st in s.iter_mut() {
+                    candidates.append(&mut st.w.candidates);
+                }
+                let (broken, energy) = apply_breaks(&mut t.alive, net, candidates, d, scratch);
+                emit(report(
+                    broken,
+                    energy,
+                    p.want_sample,
+                    s.iter().flat_map(|st| st.ke.iter()),
+                ));
+            }
+        });
     }
+}
+
+/// The inputs of a step of `plan` at integer time `step`.
+fn step_ctx<'a>(t: &'a Tables, d: &'a Dynamics, plan: Plan, step: u64) -> Ctx<'a> {
+    let fused = fuses_check(d, plan.kick);
+    t.ctx(d, plan.kick, plan.want_sample, step, fused, d.rule == BreakRule::Lammps)
 }
 
 /// The report of a step from its bonds broken (and their `energy`) and its
 /// columns' measurements, summed in column order whatever the thread count.
-pub(super) fn report(broken: Vec<u32>, energy: f64, want_sample: bool, columns: &[ColumnStep]) -> StepReport {
+pub(super) fn report<'a>(
+    broken: Vec<u32>,
+    energy: f64,
+    want_sample: bool,
+    columns: impl IntoIterator<Item = &'a ColumnStep>,
+) -> StepReport {
     let (mut sample, mut flows) = (Sample::default(), EnergyFlows::default());
     for c in columns {
         sample += c.sample;
