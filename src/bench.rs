@@ -531,19 +531,24 @@ fn time_simulation(name: &str, sim: &mut Simulation, steps: Option<u64>, repeats
     }
 }
 
-/// Where the time of the time-tiled lattice kernel goes on lattice `name`:
-/// f64 and f32, on one thread and on every core, tiles of the default depth;
-/// `steps` MD steps (default: about 2 s of work) after one strain step.
+/// Where the time of the lattice kernel's threads goes on lattice `name`:
+/// f64 and f32, on one thread and on every core, at one step per sweep and
+/// in tiles of [`DEFAULT_DEPTH`](crate::integrate::lattice_kernel::DEFAULT_DEPTH)
+/// steps; `steps` MD steps (default: about 2 s of work) after one strain step.
 pub fn phases(name: &str, steps: Option<u64>) -> Result<Vec<(BenchRow, crate::integrate::PhaseTimes)>> {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let mut out = Vec::new();
+    let threads = if cores > 1 { vec![1, cores] } else { vec![1] };
+    let cases = [1, crate::integrate::lattice_kernel::DEFAULT_DEPTH]
+        .into_iter()
+        .flat_map(|tile| threads.iter().map(move |&t| (t, tile)));
     for precision in [Precision::F64, Precision::F32] {
-        for threads in if cores > 1 { vec![1, cores] } else { vec![1] } {
+        for (threads, tile) in cases.clone() {
             let mut cfg = lattice_config(name)?;
             cfg.dynamics.kernel = KernelChoice::Lattice;
             cfg.dynamics.threads = threads;
             cfg.dynamics.precision = precision;
-            cfg.dynamics.time_tile = crate::integrate::lattice_kernel::DEFAULT_DEPTH;
+            cfg.dynamics.time_tile = tile;
             let mut sim = Simulation::new(&cfg)?;
             sim.strain_step()?;
             // 64 steps for the row's description and a first estimate of the cost.
@@ -569,7 +574,7 @@ pub fn phases(name: &str, steps: Option<u64>) -> Result<Vec<(BenchRow, crate::in
 /// and each thread's work and wait.
 pub fn phase_table(rows: &[(BenchRow, crate::integrate::PhaseTimes)]) -> String {
     let mut s = String::from(
-        "prec  threads   steps  ms/step   setup  parallel  serial   per thread: work / wait (share of the parallel part)\n",
+        "prec  threads  tile   steps  ms/step   setup  parallel  serial   per thread: work / wait (share of the parallel part)\n",
     );
     for (r, p) in rows {
         let total = p.setup + p.parallel + p.serial;
@@ -581,9 +586,10 @@ pub fn phase_table(rows: &[(BenchRow, crate::integrate::PhaseTimes)]) -> String 
             .map(|(w, q)| format!("{:.1}% / {:.1}%", 100.0 * w / p.parallel, 100.0 * q / p.parallel))
             .collect();
         s.push_str(&format!(
-            "{:<5} {:>7} {:>7} {:>8.3}  {}  {}  {}   {}\n",
+            "{:<5} {:>7} {:>5} {:>7} {:>8.3}  {}  {}  {}   {}\n",
             r.precision,
             r.threads,
+            r.time_tile,
             r.steps,
             r.ms_per_step,
             pct(p.setup),

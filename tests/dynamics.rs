@@ -423,7 +423,7 @@ fn simd() -> fracnet::integrate::SimdPath {
 }
 
 #[test]
-fn the_phase_times_account_for_every_tile_and_leave_the_bits_alone() {
+fn the_phase_times_account_for_every_tile_and_step_and_leave_the_bits_alone() {
     // 64 columns: two strips of the smallest width, so two threads really run.
     let mut cfg = Config::scene("quick").unwrap();
     cfg.lattice.nx = 64;
@@ -432,29 +432,44 @@ fn the_phase_times_account_for_every_tile_and_leave_the_bits_alone() {
     cfg.strain.steps_between = 100;
     cfg.dynamics.kernel = KernelChoice::Lattice;
     cfg.dynamics.threads = 2;
-    cfg.dynamics.time_tile = 16;
-    let run = |timed: bool| {
+    let run = |tile: usize, timed: bool| {
+        let mut cfg = cfg.clone();
+        cfg.dynamics.time_tile = tile;
         let mut sim = Simulation::new(&cfg).unwrap();
         sim.strain_step().unwrap();
         sim.time_phases(timed);
         sim.advance_plain(100);
         (sim.state.clone(), sim.phase_times())
     };
-    let (plain, none) = run(false);
-    assert!(none.is_none(), "no times unless asked for");
-    let (timed, phases) = run(true);
-    assert_eq!(plain, timed, "timing changes no bit");
-    let p = phases.expect("a tiled two-thread kernel times its tiles");
-    // 100 steps in tiles of 16: seven tiles (the last of 4 steps).
-    assert_eq!(p.tiles, 7);
-    assert_eq!((p.work.len(), p.wait.len()), (2, 2));
-    assert_eq!(p.wait[0], 0.0, "the first thread waits for no one");
-    for (w, q) in p.work.iter().zip(&p.wait) {
-        // A thread's work and waits lie within the threads' part (plus a
-        // microsecond of clock reads per tile).
-        assert!(w + q <= p.parallel + 7e-6, "{p:?}");
+    for tile in [16, 1] {
+        let (plain, none) = run(tile, false);
+        assert!(none.is_none(), "no times unless asked for");
+        let (timed, phases) = run(tile, true);
+        assert_eq!(plain, timed, "timing changes no bit (tile {tile})");
+        let p = phases.expect("a two-thread kernel times its threads");
+        assert_eq!((p.work.len(), p.wait.len()), (2, 2));
+        if tile == 16 {
+            // 100 steps in tiles of 16: seven tiles (the last of 4 steps).
+            assert_eq!((p.tiles, p.steps), (7, 0));
+            assert_eq!(p.wait[0], 0.0, "the first thread waits for no one");
+            for (w, q) in p.work.iter().zip(&p.wait) {
+                // A thread's work and waits lie within the threads' part (plus a
+                // microsecond of clock reads per tile).
+                assert!(w + q <= p.parallel + 7e-6, "{p:?}");
+            }
+        } else {
+            // One step per sweep: the first thread's work and waits are the
+            // threads' part of every step, read off the same clock reads
+            // (1e-9 s: the rounding of the sums in seconds); the second one's
+            // lie within the run (its waits span the serial parts), up to the
+            // gaps between one step's last clock read and the next one's first
+            // (a microsecond per step at most).
+            assert_eq!((p.tiles, p.steps), (0, 100));
+            assert!((p.work[0] + p.wait[0] - p.parallel).abs() <= 1e-9, "{p:?}");
+            assert!(p.work[1] + p.wait[1] <= p.parallel + p.serial + p.setup + 1e-4, "{p:?}");
+        }
+        assert!(p.setup >= 0.0 && p.serial >= 0.0 && p.parallel > 0.0, "{p:?}");
     }
-    assert!(p.setup >= 0.0 && p.serial >= 0.0 && p.parallel > 0.0, "{p:?}");
 }
 
 #[test]

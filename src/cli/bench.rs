@@ -40,8 +40,8 @@ pub struct BenchArgs {
     /// Instead: one thread against every core in turns (1, 2, 1, 2, ...), this many pairs, on `--lattice`.
     #[arg(long, value_name = "PAIRS")]
     pub interleave: Option<usize>,
-    /// Instead: where the time-tiled kernel's time goes (set-up, threads, serial part; each thread's work and
-    /// wait), f64 and f32, one thread and every core, on `--lattice`.
+    /// Instead: where the kernel's time goes (set-up, threads, serial part; each thread's work and wait), f64
+    /// and f32, one thread and every core, at one step per sweep and in time tiles, on `--lattice`.
     #[arg(long, conflicts_with_all = ["interleave", "sizes"])]
     pub phases: bool,
 }

@@ -27,23 +27,34 @@ pub mod simd;
 
 pub use simd::{Simd, SimdPath};
 
-/// Where the time of a kernel's time tiles went (see
-/// [`Kernel::time_phases`]; `fracnet bench --phases`). Seconds.
+/// Where the time of a kernel's threads went (see [`Kernel::time_phases`];
+/// `fracnet bench --phases`): in time tiles, or at one step per sweep with
+/// the strips on threads that meet between steps. Seconds.
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
 pub struct PhaseTimes {
     /// Tiles timed.
     pub tiles: u64,
-    /// Before the threads start: the tables copied for each thread, work space cleared.
+    /// Steps timed at one step per sweep.
+    pub steps: u64,
+    /// Before the threads start: the tables copied for each thread, work
+    /// space cleared (tiles); the halos taken and the strips' threads
+    /// started (steps).
     pub setup: f64,
-    /// The threads' part, from their start to the last one's end.
+    /// The threads' part, from their start to the last one's end (tiles;
+    /// steps: of every step).
     pub parallel: f64,
-    /// After it: the bonds each step broke applied to the network, the reports summed.
+    /// After it: the bonds each step broke applied to the network, the
+    /// reports summed (and at one step per sweep the next step's halos, the
+    /// bonds across strip edges).
     pub serial: f64,
     /// Per thread (the first is the calling one): time in its columns.
     pub work: Vec<f64>,
-    /// Per thread: time spent waiting for the thread before it. What is
-    /// left of `parallel` beside a thread's work and wait, it was not in its
-    /// tile: started late (a thread is started per tile) or done early.
+    /// Per thread: time spent waiting: in a tile, for the thread before it
+    /// (what is left of `parallel` beside a thread's work and wait, it was
+    /// not in its tile: started late, a thread is started per tile, or done
+    /// early); at one step per sweep, the first thread for the others to
+    /// finish the step, the others for the next step (the serial part
+    /// included).
     pub wait: Vec<f64>,
 }
 

@@ -492,7 +492,7 @@ impl<T: Real> Kernel for Lattice<T> {
     }
 
     fn phase_times(&self) -> Option<crate::integrate::PhaseTimes> {
-        self.phases.clone().filter(|p| p.tiles > 0)
+        self.phases.clone().filter(|p| p.tiles > 0 || p.steps > 0)
     }
 
     fn simd(&self) -> SimdPath {

@@ -9,8 +9,10 @@
 
 use super::time_tiling::Plan;
 use super::*;
+use std::sync::atomic::AtomicU64;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Mutex, MutexGuard, RwLock};
+use std::time::Instant;
 
 /// What one strip's thread works on: its columns of the state, its work
 /// space, its columns' measurements and its halos.
@@ -62,6 +64,15 @@ impl<T: Real> StripState<'_, T> {
 struct Progress {
     released: AtomicUsize,
     finished: Vec<AtomicUsize>,
+    /// Per strip's thread after the first, when timed: nanoseconds in its
+    /// sweeps, and waiting for the steps to be released.
+    work_ns: Vec<AtomicU64>,
+    wait_ns: Vec<AtomicU64>,
+}
+
+/// Nanoseconds from `a` to `b`, when timed.
+fn ns(a: Option<Instant>, b: Option<Instant>) -> u64 {
+    a.zip(b).map_or(0, |(a, b)| (b - a).as_nanos() as u64)
 }
 
 /// Marks `0` as failed if its thread unwinds.
@@ -122,6 +133,9 @@ impl<T: Real> Lattice<T> {
         plans: &[Plan],
         mut emit: impl FnMut(StepReport),
     ) {
+        let timed = self.phases.is_some();
+        let now = || timed.then(Instant::now);
+        let start = now();
         let (nx, ny, stride) = (self.t.lat.nx, self.t.lat.ny, self.t.stride);
         let col = |c: usize| c * stride..c * stride + ny;
         let [sux, suy, svx, svy] = a;
@@ -145,6 +159,7 @@ impl<T: Real> Lattice<T> {
             column_sample,
             candidates,
             scratch,
+            phases,
             ..
         } = self;
         let strips: Vec<Mutex<StripState<T>>> = {
@@ -175,7 +190,12 @@ impl<T: Real> Lattice<T> {
         let progress = Progress {
             released: AtomicUsize::new(0),
             finished: strips.iter().map(|_| AtomicUsize::new(0)).collect(),
+            work_ns: strips.iter().map(|_| AtomicU64::new(0)).collect(),
+            wait_ns: strips.iter().map(|_| AtomicU64::new(0)).collect(),
         };
+        // The first thread's times, when timed (ns): set-up, the threads'
+        // part and the serial part of every step, its work and its waits.
+        let (mut setup, mut parallel, mut serial, mut work, mut wait) = (0, 0, 0, 0, 0);
         let sweep = |k: usize, j: usize| {
             let t = tables.read().expect("no strip's thread panics holding the tables");
             let ctx = step_ctx(&t, d, plans[j], step0 + j as u64);
@@ -189,20 +209,30 @@ impl<T: Real> Lattice<T> {
                 let (progress, sweep) = (&progress, &sweep);
                 scope.spawn(move || {
                     let _abandon = Abandon(&progress.finished[k]);
+                    let (mut work, mut wait) = (0, 0);
                     for j in 0..plans.len() {
+                        let t0 = now();
                         wait_for(&progress.released, j + 1, "the run's first thread failed");
+                        let t1 = now();
                         sweep(k, j);
+                        (wait, work) = (wait + ns(t0, t1), work + ns(t1, now()));
                         progress.finished[k].store(j + 1, Ordering::Release);
                     }
+                    progress.work_ns[k].store(work, Ordering::Relaxed);
+                    progress.wait_ns[k].store(wait, Ordering::Relaxed);
                 });
             }
             let _abandon = Abandon(&progress.released);
+            setup = ns(start, now());
             for (j, p) in plans.iter().enumerate() {
+                let t0 = now();
                 progress.released.store(j + 1, Ordering::Release);
                 sweep(0, j);
+                let t1 = now();
                 for f in &progress.finished[1..] {
                     wait_for(f, j + 1, "a strip's thread failed");
                 }
+                let t2 = now();
                 let mut s: Vec<MutexGuard<StripState<T>>> = strips
                     .iter()
                     .map(|s| s.lock().expect("every strip's thread is waiting"))
@@ -234,8 +264,26 @@ impl<T: Real> Lattice<T> {
                     p.want_sample,
                     s.iter().flat_map(|st| st.ke.iter()),
                 ));
+                (work, wait) = (work + ns(t0, t1), wait + ns(t1, t2));
+                (parallel, serial) = (parallel + ns(t0, t2), serial + ns(t2, now()));
             }
         });
+        if let Some(ph) = phases.as_mut() {
+            let secs = |ns: u64| ns as f64 * 1e-9;
+            ph.steps += plans.len() as u64;
+            ph.setup += secs(setup);
+            ph.parallel += secs(parallel);
+            ph.serial += secs(serial);
+            let n = strips.len();
+            ph.work.resize(n.max(ph.work.len()), 0.0);
+            ph.wait.resize(n.max(ph.wait.len()), 0.0);
+            ph.work[0] += secs(work);
+            ph.wait[0] += secs(wait);
+            for k in 1..n {
+                ph.work[k] += secs(progress.work_ns[k].load(Ordering::Relaxed));
+                ph.wait[k] += secs(progress.wait_ns[k].load(Ordering::Relaxed));
+            }
+        }
     }
 }
 
