@@ -37,7 +37,7 @@ pub struct BenchArgs {
     /// (what a column costs beyond its atoms).
     #[arg(long, conflicts_with_all = ["interleave", "sizes", "phases"])]
     pub columns: bool,
-    /// Instead: one thread against every core in turns (1, 2, 1, 2, ...), this many pairs, on `--lattice`.
+    /// Instead: one thread against every core in turns (1, 2, 1, 2, ...), this many pairs, at the default `time_tile`, on `--lattice`.
     #[arg(long, value_name = "PAIRS")]
     pub interleave: Option<usize>,
     /// Instead: where the kernel's time goes (set-up, threads, serial part; each thread's work and wait), f64
