@@ -25,13 +25,13 @@ pub struct DynamicsConfig {
     pub breaking: BreakRule,
     /// Kernel: "auto", "lattice" (fused, triangular only) or "bond-list". Default "auto".
     pub kernel: KernelChoice,
-    /// Threads of the lattice kernel (0: all cores); results do not depend on it. Default 0.
+    /// Threads of the lattice kernel (0: all cores, a thread per 4 000 atoms at most); results do not depend on it. Default 0.
     pub threads: usize,
     /// Arithmetic of the lattice kernel: "f64", "mixed" (f64 state, force factor at f32 precision) or "f32" (state and arithmetic in f32). Default "f64".
     pub precision: crate::integrate::Precision,
     /// Vector instructions of the lattice kernel: "auto" (AVX-512 where the CPU has it, else portable; the environment variable FRACNET_SIMD overrides it), "portable", "avx512" or "avx512-sweeps" (AVX-512 with each column's step in four sweeps instead of one pass: the same bits, slower, for comparison). Default "auto".
     pub simd: crate::integrate::Simd,
-    /// Steps the lattice kernel advances per sweep of memory (0: automatic, 64 with two threads or more and 1 with one; 1 to 256: that many); results do not depend on it. Default 0.
+    /// Steps the lattice kernel advances per sweep of memory (0: automatic, 64 with two threads or more on lattices of 2 M atoms or more, else 1; 1 to 256: that many); results do not depend on it. Default 0.
     pub time_tile: usize,
     /// "md" (leap-frog, N steps per strain step) or "quasi-static" (energy
     /// minimisation per strain step: the T* -> 0 limit; N is then unused). Default "md".

@@ -78,7 +78,12 @@ mod time_tiling;
 /// Narrowest strip, in columns.
 const MIN_STRIP: usize = 32;
 /// Smallest strip the automatic thread count hands to a thread, in atoms.
-const AUTO_STRIP_ATOMS: usize = 50_000;
+/// Two threads against one at one step per sweep, f64, ms/step in two runs
+/// each: 0.0070 and 0.0068 against 0.0083 and 0.0075 at 2 012 atoms (64 x
+/// 32), 0.0108 and 0.0114 against 0.0137 and 0.0139 at 4 045 (100 x 41),
+/// 0.0190 and 0.0195 against 0.0236 and 0.0239 at 8 056 (128 x 64); the
+/// quick scene's whole run 4.9-5.3 s against 6.9 s.
+const AUTO_STRIP_ATOMS: usize = 4_000;
 /// Steps at one step per sweep that one start of the strips' threads runs
 /// (at most): a start costs about what a step of a small lattice does.
 const STRIP_RUN: u64 = 4096;
@@ -321,8 +326,7 @@ impl<T: Real> Lattice<T> {
             damped_column[c] = d;
         }
         // Automatic: a thread per core, but only for strips of at least
-        // AUTO_STRIP_ATOMS atoms (below that, handing work to a pool costs more
-        // than it saves: measured on the 8 000-atom quick lattice).
+        // AUTO_STRIP_ATOMS atoms.
         let threads = if threads == 0 {
             let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
             cores.min((nx * ny / AUTO_STRIP_ATOMS).max(1))
