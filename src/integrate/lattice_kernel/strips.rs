@@ -233,11 +233,12 @@ impl<T: Real> Lattice<T> {
                     wait_for(f, j + 1, "a strip's thread failed");
                 }
                 let t2 = now();
+                // The tables first, then the strips, in the order each sweep takes them.
+                let mut t = tables.write().expect("every strip's thread is waiting");
                 let mut s: Vec<MutexGuard<StripState<T>>> = strips
                     .iter()
                     .map(|s| s.lock().expect("every strip's thread is waiting"))
                     .collect();
-                let mut t = tables.write().expect("every strip's thread is waiting");
                 for k in 1..s.len() {
                     let (before, after) = s.split_at_mut(k);
                     let (l, r) = (&mut before[k - 1], &mut after[0]);
