@@ -75,8 +75,9 @@ fn ns(a: Option<Instant>, b: Option<Instant>) -> u64 {
     a.zip(b).map_or(0, |(a, b)| (b - a).as_nanos() as u64)
 }
 
-/// Marks `0` as failed if its thread unwinds.
-struct Abandon<'a>(&'a AtomicUsize);
+/// Marks its counter as failed (`usize::MAX`) if its thread unwinds, so
+/// that the threads waiting on it fail too instead of spinning.
+pub(super) struct Abandon<'a>(pub(super) &'a AtomicUsize);
 
 impl Drop for Abandon<'_> {
     fn drop(&mut self) {

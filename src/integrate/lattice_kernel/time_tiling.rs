@@ -26,6 +26,7 @@
 //! cases step one sweep at a time.
 
 use super::real::{Arrays, Real};
+use super::strips::{wait_for, Abandon};
 use super::{apply_breaks, fuses_check, report, Cols, ColumnStep, Lattice, Tables, Worker};
 use crate::breaking::BreakRule;
 use crate::integrate::{Dynamics, StepReport};
@@ -121,21 +122,11 @@ struct Group<'a, T> {
     timed: bool,
 }
 
-/// Marks a group's link as abandoned if the group unwinds, so that the
-/// groups after it stop waiting for it (and fail too) instead of spinning.
-struct Abandon<'a>(&'a Link);
-
-impl Drop for Abandon<'_> {
-    fn drop(&mut self) {
-        if std::thread::panicking() {
-            self.0.done.store(usize::MAX, Ordering::Release);
-        }
-    }
-}
-
 impl<T: Real> Group<'_, T> {
     fn run(self, s: Shared<T>, d: &Dynamics, step0: u64) {
-        let _abandon = Abandon(self.mine);
+        // If the group unwinds, the groups after it stop waiting for it
+        // (and fail too) instead of spinning.
+        let _abandon = Abandon(&self.mine.done);
         let (nx, n) = (s.nx, self.plans.len());
         let mut seen = 0;
         let mut found = vec![0; n];
@@ -146,22 +137,9 @@ impl<T: Real> Group<'_, T> {
                 // Our first step moves column p: the group before must have
                 // finished p and p + 1 (it reads p + 1 while it moves p).
                 let need = (p + 2).min(nx);
-                let mut spins = 0u32;
                 // The clock is read only when there is a wait to time.
                 let wait_start = (self.timed && before.done.load(Ordering::Acquire) < need).then(Instant::now);
-                loop {
-                    let done = before.done.load(Ordering::Acquire);
-                    assert!(done != usize::MAX, "the thread before this one in the tile failed");
-                    if done >= need {
-                        break;
-                    }
-                    spins += 1;
-                    if spins < 1 << 12 {
-                        std::hint::spin_loop();
-                    } else {
-                        std::thread::yield_now();
-                    }
-                }
+                wait_for(&before.done, need, "the thread before this one in the tile failed");
                 if let Some(t) = wait_start {
                     waited += t.elapsed().as_nanos() as u64;
                 }
