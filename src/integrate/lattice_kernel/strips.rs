@@ -136,21 +136,7 @@ impl<T: Real> Lattice<T> {
         let timed = self.phases.is_some();
         let now = || timed.then(Instant::now);
         let start = now();
-        let (nx, ny, stride) = (self.t.lat.nx, self.t.lat.ny, self.t.stride);
-        let col = |c: usize| c * stride..c * stride + ny;
-        let [sux, suy, svx, svy] = a;
-        // Halos: the positions of each strip's neighbour columns before the first step.
-        for (k, h) in self.halos.iter_mut().enumerate() {
-            let (c0, c1) = (self.bounds[k], self.bounds[k + 1]);
-            if c0 > 0 {
-                h[0].copy_from_slice(&sux[col(c0 - 1)]);
-                h[1].copy_from_slice(&suy[col(c0 - 1)]);
-            }
-            if c1 < nx {
-                h[2].copy_from_slice(&sux[col(c1)]);
-                h[3].copy_from_slice(&suy[col(c1)]);
-            }
-        }
+        let (ny, stride) = (self.t.lat.ny, self.t.stride);
         let Lattice {
             t,
             bounds,
@@ -163,7 +149,7 @@ impl<T: Real> Lattice<T> {
             ..
         } = self;
         let strips: Vec<Mutex<StripState<T>>> = {
-            let mut a = [sux, suy, svx, svy];
+            let mut a = a;
             let mut ke = &mut column_sample[..];
             let mut states = Vec::with_capacity(workers.len());
             for (k, (w, halo)) in workers.iter_mut().zip(halos.iter_mut()).enumerate() {
@@ -175,16 +161,18 @@ impl<T: Real> Lattice<T> {
                 });
                 let (kk, rest) = std::mem::take(&mut ke).split_at_mut(c1 - c0);
                 ke = rest;
-                states.push(Mutex::new(StripState {
+                states.push(StripState {
                     w,
                     c0,
                     c1,
                     a: own,
                     ke: kk,
                     halo,
-                }));
+                });
             }
-            states
+            // The halos of the first step.
+            take_halos(&mut states.iter_mut().collect::<Vec<_>>(), ny, stride);
+            states.into_iter().map(Mutex::new).collect()
         };
         let tables = RwLock::new(t);
         let progress = Progress {
@@ -239,21 +227,14 @@ impl<T: Real> Lattice<T> {
                     .iter()
                     .map(|s| s.lock().expect("every strip's thread is waiting"))
                     .collect();
-                for k in 1..s.len() {
-                    let (before, after) = s.split_at_mut(k);
-                    let (l, r) = (&mut before[k - 1], &mut after[0]);
-                    // The next step's halos: both columns have moved now.
-                    let last = (l.c1 - l.c0 - 1) * stride;
-                    for x in 0..2 {
-                        r.halo[x].copy_from_slice(&l.a[x][last..last + ny]);
-                        l.halo[2 + x].copy_from_slice(&r.a[x][..ny]);
-                    }
-                    // Bonds across strip edges, from those copies.
-                    let ctx = step_ctx(&t, d, plans[j], step0 + j as u64);
-                    if ctx.lagged_check {
-                        let (own, next) = ([&r.halo[0][..], &r.halo[1][..]], [&l.halo[2][..], &l.halo[3][..]]);
-                        check_column(&ctx, r.c0 - 1, own, Some(next), &[1, 2], candidates);
-                    }
+                // The next step's halos: both columns of each edge have moved now.
+                take_halos(&mut s, ny, stride);
+                // Bonds across strip edges, from those copies.
+                let ctx = step_ctx(&t, d, *p, step0 + j as u64);
+                for e in s.windows(2).filter(|_| ctx.lagged_check) {
+                    let (l, r) = (&e[0], &e[1]);
+                    let (own, next) = ([&r.halo[0][..], &r.halo[1][..]], [&l.halo[2][..], &l.halo[3][..]]);
+                    check_column(&ctx, r.c0 - 1, own, Some(next), &[1, 2], candidates);
                 }
                 for st in s.iter_mut() {
                     candidates.append(&mut st.w.candidates);
@@ -284,6 +265,23 @@ impl<T: Real> Lattice<T> {
                 ph.work[k] += secs(progress.work_ns[k].load(Ordering::Relaxed));
                 ph.wait[k] += secs(progress.wait_ns[k].load(Ordering::Relaxed));
             }
+        }
+    }
+}
+
+/// Each strip's halos from its neighbours' edge columns as they are now:
+/// the left neighbour's last column, the right neighbour's first.
+fn take_halos<'a, T: Copy + 'a, S>(s: &mut [S], ny: usize, stride: usize)
+where
+    S: std::ops::DerefMut<Target = StripState<'a, T>>,
+{
+    for k in 1..s.len() {
+        let (before, after) = s.split_at_mut(k);
+        let (l, r) = (&mut *before[k - 1], &mut *after[0]);
+        let last = (l.c1 - l.c0 - 1) * stride;
+        for x in 0..2 {
+            r.halo[x].copy_from_slice(&l.a[x][last..last + ny]);
+            l.halo[2 + x].copy_from_slice(&r.a[x][..ny]);
         }
     }
 }
