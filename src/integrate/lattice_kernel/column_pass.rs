@@ -401,7 +401,9 @@ unsafe fn step_with<L: Lanes, const MIXED: bool, const FUSE: bool, const SAMPLE:
     for &(end, masks) in &ends.regs {
         // The interior registers before this end register.
         while k < end {
+            loop_model_marker::<L, MIXED, FUSE, SAMPLE, true>();
             register::<L, MIXED, FUSE, SAMPLE, false>(&ptrs, base, s1, p, &cst, k, all, &mut run, &mut o, out);
+            loop_model_marker::<L, MIXED, FUSE, SAMPLE, false>();
             k += L::N;
         }
         let f = register::<L, MIXED, FUSE, SAMPLE, true>(&ptrs, base, s1, p, &cst, k, masks, &mut run, &mut o, out);
@@ -421,6 +423,31 @@ unsafe fn step_with<L: Lanes, const MIXED: bool, const FUSE: bool, const SAMPLE:
         o.v2 = super::portable::lane_sum(&a);
     }
     o
+}
+
+/// With the feature `loop-model`, an assembly comment that opens (`begin`)
+/// or closes an interior register's step for `llvm-mca`
+/// (`benches/loop_model.sh`): the region `interior_<lanes>_<mixed><fuse><sample>`.
+/// Without it, nothing.
+#[inline(always)]
+fn loop_model_marker<L: Lanes, const MIXED: bool, const FUSE: bool, const SAMPLE: bool, const BEGIN: bool>() {
+    #[cfg(feature = "loop-model")]
+    // SAFETY: a comment: no instruction.
+    unsafe {
+        if BEGIN {
+            std::arch::asm!(
+                "# LLVM-MCA-BEGIN interior_{n}_{m}{f}{s}",
+                n = const L::N, m = const MIXED as u8, f = const FUSE as u8, s = const SAMPLE as u8,
+                options(nomem, nostack, preserves_flags)
+            );
+        } else {
+            std::arch::asm!(
+                "# LLVM-MCA-END interior_{n}_{m}{f}{s}",
+                n = const L::N, m = const MIXED as u8, f = const FUSE as u8, s = const SAMPLE as u8,
+                options(nomem, nostack, preserves_flags)
+            );
+        }
+    }
 }
 
 /// Registers of the constants.
