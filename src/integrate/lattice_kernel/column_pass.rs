@@ -427,7 +427,7 @@ unsafe fn step_with<L: Lanes, const MIXED: bool, const FUSE: bool, const SAMPLE:
 
 /// With the feature `loop-model`, an assembly comment that opens (`begin`)
 /// or closes an interior register's step for `llvm-mca`
-/// (`benches/loop_model.sh`): the region `interior_<lanes>_<mixed><fuse><sample>`.
+/// (`benches/loop_model.py`): the region `interior_<lanes>_<mixed><fuse><sample>`.
 /// Without it, nothing.
 #[inline(always)]
 fn loop_model_marker<L: Lanes, const MIXED: bool, const FUSE: bool, const SAMPLE: bool, const BEGIN: bool>() {
