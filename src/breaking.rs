@@ -56,6 +56,10 @@ pub fn select(
     if candidates.is_empty() {
         return Vec::new();
     }
+    // Grip bonds stretch past d* without breaking.
+    if !net.unbreakable.is_empty() {
+        candidates.retain(|c| net.breakable(c.bond as usize));
+    }
     candidates.sort_unstable_by_key(|c| c.bond);
     // A kernel may find a bond twice (threads recompute the bonds at strip edges).
     candidates.dedup_by_key(|c| c.bond);

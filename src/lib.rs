@@ -40,6 +40,7 @@ pub mod accuracy;
 pub mod analysis;
 pub mod bench;
 pub mod bond;
+pub mod break_study;
 pub mod breaking;
 pub mod calibration;
 pub mod config;

@@ -39,6 +39,46 @@ pub enum StrainMode {
     Affine,
 }
 
+/// How the paper's strain and stress map onto fracnet's (SPEC section 1,
+/// "Stress and strain: two readings"). fracnet always measures the strain
+/// as the clamps' separation over H and `stress_sum` as the sum of both
+/// clamps' reactions per unit length; the convention says which numbers of
+/// the paper those are to be compared with (the reproduction's paper
+/// columns are converted into fracnet's units), and so which real strain
+/// step the paper's de = 0.000725 is. The intact stiffness 2.5 is the same
+/// under both.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum Convention {
+    /// Reading 1: the paper's strain is the clamps' separation over H and its
+    /// stress the sum of both reactions: its numbers are fracnet's as they stand.
+    #[default]
+    Separation,
+    /// Reading 2: the paper's strain is each clamp's displacement over H and
+    /// its stress the reaction on one clamp: in fracnet's units every strain
+    /// and stress of the paper is doubled (and its de is a real step of 0.00145).
+    PerClamp,
+}
+
+impl Convention {
+    /// What a strain or a stress of the paper is multiplied by to be in
+    /// fracnet's units (the stiffness, their ratio, is unchanged).
+    pub fn paper_factor(self) -> f64 {
+        match self {
+            Convention::Separation => 1.0,
+            Convention::PerClamp => 2.0,
+        }
+    }
+
+    /// The name used in configuration files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Convention::Separation => "separation",
+            Convention::PerClamp => "per-clamp",
+        }
+    }
+}
+
 /// Fraction of `de H` that an affine strain step gives each atom:
 /// `(y_a - y_mid) / H`, with `y_mid = y_0 + H/2` and y_0 the lowest reference
 /// height of a bottom clamp.

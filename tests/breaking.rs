@@ -19,6 +19,7 @@ fn chain(n: usize) -> Network {
         bond_rest: vec![[1.0, 0.0]; n - 1],
         rest_length: vec![1.0; n - 1],
         bond_state: vec![BondState::Intact; n - 1],
+        unbreakable: Vec::new(),
         lattice: None,
         length: 1.0,
         height: 1.0,

@@ -320,3 +320,51 @@ fn a_ramp_moves_the_clamps_by_the_whole_increment_over_the_interval() {
         .to_string()
         .contains("strain.ramp"));
 }
+
+/// Grips: the bonds among the clamp row and the `grip_rows` rows next to it
+/// are spared by the porosity and never break, on both kernels' paths and in
+/// the data file (bond type 2); every other bond may.
+#[test]
+fn grip_bonds_are_spared_by_the_porosity_never_break_and_are_type_2_in_the_data_file() {
+    let mut cfg = small(3);
+    cfg.lattice.grip_rows = 2;
+    cfg.strain.increment = 0.01;
+    cfg.strain.max_strain = 0.3;
+    let ny = cfg.lattice.ny;
+    let in_grip = |a: u32| {
+        let r = a as usize % ny;
+        r <= 2 || r + 2 >= ny - 1
+    };
+    let mut sim = Simulation::new(&cfg).unwrap();
+    let net = &sim.net;
+    let grips: Vec<usize> = (0..net.slots()).filter(|&b| !net.breakable(b)).collect();
+    assert!(!grips.is_empty());
+    for b in 0..net.slots() {
+        let both = in_grip(net.bond_i[b]) && in_grip(net.bond_j[b]) && net.bond_state[b] != BondState::Absent;
+        assert_eq!(!net.breakable(b), both, "bond {b}");
+        if both {
+            assert_eq!(net.bond_state[b], BondState::Intact, "the porosity took grip bond {b}");
+        }
+    }
+    // Strain steps of 0.01 (a clamp jump of 0.115) until the sample fails:
+    // the grips' bonds are stretched past d* at every jump, and stay.
+    let rows = sim.run_to_end(|_| {}).unwrap();
+    assert!(rows.last().unwrap().broken_total > 0, "the test should cover breaking");
+    for &b in &grips {
+        assert_eq!(sim.net.bond_state[b], BondState::Intact, "grip bond {b} broke");
+    }
+    let text = fracnet::lammps::data::write_string(&sim.net, &sim.state, "grips");
+    assert!(text.contains("\n2 bond types\n") && text.contains("\n2 0.5 1.0\n"));
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("grips.data");
+    std::fs::write(&path, &text).unwrap();
+    let back = fracnet::lammps::data::read(&path).unwrap();
+    let intact: Vec<usize> = (0..sim.net.slots())
+        .filter(|&b| sim.net.bond_state[b] == BondState::Intact)
+        .collect();
+    // The file holds the intact bonds in slot order, each with its type.
+    assert_eq!(back.slots(), intact.len());
+    for (k, &b) in intact.iter().enumerate() {
+        assert_eq!(back.breakable(k), sim.net.breakable(b), "bond {b}");
+    }
+}

@@ -30,9 +30,17 @@ pub struct BreakSites {
 impl BreakSites {
     /// The sites of the bonds `pairs` (atom indices, in the order they broke) on `lat`.
     pub fn of(lat: &Triangular, pairs: &[(usize, usize)]) -> BreakSites {
+        BreakSites::with_grips(lat, pairs, 0)
+    }
+
+    /// As [`BreakSites::of`] on a lattice with grips `grip_rows` deep: the
+    /// grip band is part of the clamp, so "at the clamps" is an atom of a
+    /// clamp row, of its grip rows, or of the row next to them (a tear along
+    /// a grip's edge is a tear at the clamps).
+    pub fn with_grips(lat: &Triangular, pairs: &[(usize, usize)], grip_rows: usize) -> BreakSites {
         let near_clamp = |a: usize| {
             let r = lat.column_row(a).1;
-            r <= 1 || r + 2 >= lat.ny
+            r <= 1 + grip_rows || r + 2 + grip_rows >= lat.ny
         };
         let at = |p: &[(usize, usize)]| p.iter().filter(|&&(i, j)| near_clamp(i) || near_clamp(j)).count();
         let first = pairs.len().div_ceil(10);
@@ -56,6 +64,13 @@ impl BreakSites {
 
     /// Reads `breaks.csv` of a run on `lat`.
     pub fn read(path: &Path, lat: &Triangular) -> Result<BreakSites> {
+        Ok(BreakSites::of(lat, &read_pairs(path, lat)?))
+    }
+}
+
+/// The atoms of the broken bonds in `breaks.csv` of a run on `lat`, in the order they broke.
+pub fn read_pairs(path: &Path, lat: &Triangular) -> Result<Vec<(usize, usize)>> {
+    {
         #[derive(Deserialize)]
         struct Row {
             atom_i: usize,
@@ -77,7 +92,7 @@ impl BreakSites {
             }
             pairs.push((row.atom_i, row.atom_j));
         }
-        Ok(BreakSites::of(lat, &pairs))
+        Ok(pairs)
     }
 }
 

@@ -4,9 +4,11 @@
 mod accuracy;
 mod analyze;
 mod bench;
+mod break_study;
 mod calibrate;
 mod export;
 mod lammps;
+mod modulus;
 mod render;
 mod reproduce;
 mod run;
@@ -72,6 +74,10 @@ enum Command {
     Lammps(lammps::LammpsArgs),
     /// The loading-protocol study: which loading gives the paper's temperature (docs/protocol.md).
     Calibrate(calibrate::CalibrateArgs),
+    /// Where the paper's lattice breaks under each candidate loading, and the rule that chooses the `paper*` scenes (docs/break_study.md).
+    BreakStudy(break_study::BreakStudyArgs),
+    /// The exact linear-elastic (static) modulus of a scene's network, from one sparse solve.
+    Modulus(modulus::ModulusArgs),
     /// Table 1 and the figures of the paper: the four cells over seeds, resumable, and the report.
     Reproduce(reproduce::ReproduceArgs),
     /// Draw a saved state (a run's final state or a snapshot) as a damage map PNG.
@@ -100,6 +106,8 @@ pub fn main() -> Result<ExitCode> {
         Command::Analyze(args) => analyze::run(args),
         Command::Accuracy(args) => accuracy::run(args),
         Command::Calibrate(args) => calibrate::run(args),
+        Command::BreakStudy(args) => break_study::run(args),
+        Command::Modulus(args) => modulus::run(args),
         Command::Reproduce(args) => reproduce::run(args),
         Command::Render(args) => render::run(args),
         Command::Export(args) => export::run(args),

@@ -347,6 +347,7 @@ fn report(root: &Path, opts: &Options, plan: &[Planned]) -> Result<(PathBuf, Vec
         mine.sort_by_key(|p| p.seed);
         // Every cell has seed 1 in the plan.
         let n = mine[0].config.strain.steps_between;
+        let convention = mine[0].config.strain.convention;
         let mut unfinished = Vec::new();
         for p in mine {
             let dir = root.join(&p.dir);
@@ -366,7 +367,9 @@ fn report(root: &Path, opts: &Options, plan: &[Planned]) -> Result<(PathBuf, Vec
             }
             runs.push(run);
         }
-        let mut report = CellReport::of(cell, n, runs);
+        // The paper's columns in the convention the cell's scene reads it by.
+        let mut report = CellReport::of(&cell.in_convention(convention), n, runs);
+        report.convention = convention.name();
         report.unfinished = unfinished;
         cells.push(report);
     }

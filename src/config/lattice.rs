@@ -15,6 +15,13 @@ pub struct LatticeConfig {
     pub ny: usize,
     /// Fraction c of bonds removed at random, in [0, 1). Default 0.3.
     pub porosity: f64,
+    /// What the porosity removes: "bonds" (each bond with probability c,
+    /// default), "sites" (atoms with their bonds, until c of the bonds are
+    /// gone) or "pores" (discs of radius `pore_radius` of missing bonds, until
+    /// c of the bonds are gone). See `src/lattice/porosity.rs`.
+    pub porosity_kind: crate::lattice::porosity::PorosityKind,
+    /// Radius of the pores of `porosity_kind = "pores"`, in spacings. Default 3.
+    pub pore_radius: f64,
     /// Side of the triangular notch in atom spacings (0: no notch). Default 50.
     pub notch: usize,
     /// Number of damped border columns on each side. Default 1.
@@ -22,6 +29,10 @@ pub struct LatticeConfig {
     /// Number of damped rows next to each clamped row (not in the paper,
     /// whose damping is on the side borders only; see `docs/protocol.md`). Default 0.
     pub damped_rows: usize,
+    /// Grips: the rows next to each clamped row whose bonds (among
+    /// themselves and to the clamp) never break and are spared by the
+    /// porosity; LAMMPS bond type 2, outside `fix bond/break`. Default 0.
+    pub grip_rows: usize,
     /// Periodic along x (no border, no damping; for elastic checks). Default false.
     pub periodic_x: bool,
     /// A LAMMPS data file holding the network instead of the lattice (atom
@@ -36,9 +47,12 @@ impl Default for LatticeConfig {
             nx: 1024,
             ny: 201,
             porosity: 0.3,
+            porosity_kind: crate::lattice::porosity::PorosityKind::Bonds,
+            pore_radius: 3.0,
             notch: 50,
             damped_columns: 1,
             damped_rows: 0,
+            grip_rows: 0,
             periodic_x: false,
             file: None,
         }
@@ -97,6 +111,13 @@ impl LatticeConfig {
                     "more damped rows than the lattice has mobile rows",
                 ));
             }
+            if 2 * l.grip_rows > l.ny - 2 {
+                return Err(Error::invalid(
+                    "lattice.grip_rows",
+                    l.grip_rows,
+                    "more grip rows than the lattice has mobile rows",
+                ));
+            }
             if 2 * l.damped_columns > l.nx {
                 return Err(Error::invalid(
                     "lattice.damped_columns",
@@ -104,6 +125,20 @@ impl LatticeConfig {
                     "more damped columns than the lattice has",
                 ));
             }
+        }
+        if !(finite("lattice.pore_radius", l.pore_radius)? >= 0.5) {
+            return Err(Error::invalid(
+                "lattice.pore_radius",
+                l.pore_radius,
+                "must be at least 0.5 spacings (a pore holds at least one bond's midpoint)",
+            ));
+        }
+        if l.porosity_kind != crate::lattice::porosity::PorosityKind::Bonds && l.porosity > 0.6 {
+            return Err(Error::invalid(
+                "lattice.porosity",
+                l.porosity,
+                "sites and pores remove at most 0.6 of the bonds (past it no network spans the sample)",
+            ));
         }
         if !(finite("lattice.porosity", l.porosity)? >= 0.0 && l.porosity < 1.0) {
             return Err(Error::invalid("lattice.porosity", l.porosity, "must lie in [0, 1)"));

@@ -2,7 +2,7 @@
 
 use super::{finite, positive};
 use crate::error::{Error, Result};
-use crate::protocol::StrainMode;
+use crate::protocol::{Convention, StrainMode};
 use serde::{Deserialize, Serialize};
 
 /// The loading protocol.
@@ -30,6 +30,13 @@ pub struct StrainConfig {
     /// Move the clamps at constant speed over the whole interval instead of
     /// in one jump at its start (`boundary` and `top` modes, MD only). Default false.
     pub ramp: bool,
+    /// How the paper's strain and stress are read: "separation" (its strain
+    /// is the clamps' separation over H, its stress the sum of both clamps'
+    /// reactions; default) or "per-clamp" (each clamp's displacement over H,
+    /// one clamp's reaction: its numbers are half fracnet's). It changes no
+    /// physics: the reproduction's paper columns are converted by it, and a
+    /// scene read so takes the paper's de as a real step of 2 de.
+    pub convention: Convention,
 }
 
 impl StrainConfig {
@@ -63,6 +70,7 @@ impl Default for StrainConfig {
             sample_every: 1,
             stop_stress_fraction: 0.05,
             ramp: false,
+            convention: Convention::Separation,
         }
     }
 }

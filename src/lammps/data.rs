@@ -3,13 +3,15 @@
 //!
 //! Written files hold the present atoms (ids 1.. in native index order), the
 //! intact bonds (ids 1.. in slot order), 4 atom types (see
-//! [`super::atom_type`]) and one bond type. The title line starts with
+//! [`super::atom_type`]) and one bond type, or two when the network has grip
+//! bonds (type 2: never broken, outside `fix bond/break`). The title line starts with
 //! `fracnet` and carries `periodic_x` when x is periodic.
 //!
 //! Read files need an `Atoms` section (`id mol type x y [z ...]`, types 1-4 as
 //! above) and a `Bonds` section (`id type i j`); `Masses`, `Velocities` and
 //! other sections are skipped, and `Bond Coeffs` (`type K r0`) sets the rest
-//! lengths (otherwise the initial distances). A bond that is longer than half
+//! lengths (otherwise the initial distances); bonds of type 2 are grips,
+//! bonds that never break. A bond that is longer than half
 //! the box in x is taken across the periodic boundary when the title says
 //! `periodic_x`.
 
@@ -55,6 +57,7 @@ pub fn write_string(net: &Network, state: &State, title: &str) -> String {
     let ids = atom_ids(net);
     let atoms = ids.iter().filter(|&&i| i > 0).count();
     let bonds = net.count(BondState::Intact);
+    let grips = !net.unbreakable.is_empty();
     let xs = (0..net.atoms())
         .filter(|&a| ids[a] > 0)
         .map(|a| net.ref_x[a] + state.ux[a]);
@@ -73,13 +76,21 @@ pub fn write_string(net: &Network, state: &State, title: &str) -> String {
     let mut s = String::with_capacity(64 * (atoms + bonds) + 512);
     let periodic = if net.periodic_x.is_some() { " periodic_x" } else { "" };
     let _ = writeln!(s, "fracnet {title}{periodic}\n");
-    let _ = writeln!(s, "{atoms} atoms\n{bonds} bonds\n4 atom types\n1 bond types\n");
+    let bond_types = if grips { 2 } else { 1 };
+    let _ = writeln!(
+        s,
+        "{atoms} atoms\n{bonds} bonds\n4 atom types\n{bond_types} bond types\n"
+    );
     let _ = writeln!(s, "{xlo:.17e} {xhi:.17e} xlo xhi");
     let _ = writeln!(s, "{:.17e} {:.17e} ylo yhi", ymin - 1.0, ymax + 1.0);
     let _ = writeln!(s, "-0.5 0.5 zlo zhi\n");
     let _ = writeln!(s, "Masses\n\n1 1.0\n2 1.0\n3 1.0\n4 1.0\n");
     let _ = writeln!(s, "Bond Coeffs # harmonic\n");
-    let _ = writeln!(s, "1 0.5 1.0\n");
+    let _ = writeln!(s, "1 0.5 1.0");
+    if grips {
+        let _ = writeln!(s, "2 0.5 1.0");
+    }
+    let _ = writeln!(s);
     let _ = writeln!(s, "Atoms # bond\n");
     for a in 0..net.atoms() {
         if ids[a] == 0 {
@@ -103,8 +114,10 @@ pub fn write_string(net: &Network, state: &State, title: &str) -> String {
         id += 1;
         let _ = writeln!(
             s,
-            "{id} 1 {} {}",
-            ids[net.bond_i[b] as usize], ids[net.bond_j[b] as usize]
+            "{id} {} {} {}",
+            if net.breakable(b) { 1 } else { 2 },
+            ids[net.bond_i[b] as usize],
+            ids[net.bond_j[b] as usize]
         );
     }
     s
@@ -181,6 +194,7 @@ pub fn parse(text: &str, path: &Path) -> Result<Network> {
     let n_bonds = n_bonds.unwrap_or(0);
     let mut atoms: Vec<(u64, u32, f64, f64, usize)> = Vec::with_capacity(n_atoms);
     let mut bonds: Vec<(u64, u64, usize)> = Vec::with_capacity(n_bonds);
+    let mut grip = Vec::with_capacity(n_bonds);
     let mut rest_of_type: HashMap<u64, f64> = HashMap::new();
     let mut section = String::new();
     while k < lines.len() {
@@ -230,6 +244,7 @@ pub fn parse(text: &str, path: &Path) -> Result<Network> {
                     return Err(err(path, line_no, "a bond line needs `id type atom1 atom2`"));
                 }
                 bonds.push((int(w[2])?, int(w[3])?, line_no));
+                grip.push(int(w[1])? == 2);
             }
             "Bond Coeffs" => {
                 if w.len() < 3 {
@@ -290,6 +305,7 @@ pub fn parse(text: &str, path: &Path) -> Result<Network> {
         bond_rest: Vec::with_capacity(n_bonds),
         rest_length: Vec::with_capacity(n_bonds),
         bond_state: vec![BondState::Intact; n_bonds],
+        unbreakable: if grip.contains(&true) { grip } else { Vec::new() },
         lattice: None,
         length: 0.0,
         height: 0.0,

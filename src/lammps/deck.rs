@@ -156,6 +156,15 @@ pub fn generate(cfg: &Config, net: &Network, opts: &DeckOptions) -> Deck {
                 .to_string()
         }
     };
+    // Grip bonds are type 2: the same spring, never passed to fix bond/break.
+    let grip_coeff = if net.unbreakable.is_empty() {
+        String::new()
+    } else {
+        format!(
+            "# Grips: the bonds next to the clamps (type 2) never break.\nbond_coeff      2 {} 1.0\n",
+            num(0.5 * cfg.dynamics.alpha)
+        )
+    };
     let input = TEMPLATE
         .replace("{{VERSION}}", crate::VERSION)
         .replace("{{SCENE}}", &cfg.name)
@@ -173,6 +182,7 @@ pub fn generate(cfg: &Config, net: &Network, opts: &DeckOptions) -> Deck {
         .replace("{{H}}", &num(net.height))
         .replace("{{L}}", &num(net.length))
         .replace("{{BOUNDARY}}", boundary)
+        .replace("{{GRIP_COEFF}}", &grip_coeff)
         .replace("{{K}}", &num(0.5 * cfg.dynamics.alpha))
         .replace("{{THERMOSTAT}}", thermostat.trim_end())
         .replace("{{STRAIN_SETUP}}", &strain_setup)

@@ -82,6 +82,9 @@ pub struct Network {
     pub rest_length: Vec<f64>,
     /// State of each bond slot.
     pub bond_state: Vec<BondState>,
+    /// Bonds that never break (the grips next to the clamps, LAMMPS bond
+    /// type 2), one flag per slot; empty when every bond may break.
+    pub unbreakable: Vec<bool>,
     /// The regular lattice this network was built from, if any.
     pub lattice: Option<Triangular>,
     /// Sample length used to turn reaction forces into stress (force per unit length).
@@ -116,6 +119,12 @@ impl Network {
     /// Number of atoms with a given role bit.
     pub fn count_role(&self, bit: u8) -> usize {
         self.flags.iter().filter(|&&f| f & bit != 0).count()
+    }
+
+    /// Whether bond slot `b` may break (it is not a grip bond).
+    #[inline]
+    pub fn breakable(&self, b: usize) -> bool {
+        self.unbreakable.get(b).is_none_or(|&u| !u)
     }
 
     /// Bonds that existed before loading (intact or broken since).

@@ -117,6 +117,7 @@ impl Triangular {
             bond_rest: Vec::with_capacity(3 * n),
             rest_length: vec![1.0; 3 * n],
             bond_state: Vec::with_capacity(3 * n),
+            unbreakable: Vec::new(),
             lattice: Some(*self),
             length: self.length(),
             height: (ny - 1) as f64,
@@ -166,6 +167,24 @@ impl Triangular {
                 net.flags[self.index(c, r)] |= role::DAMPED;
             }
         }
+    }
+
+    /// Grips: every bond whose two atoms lie in a clamped row or in the
+    /// `rows` rows next to it is made unbreakable (and the porosity, drawn
+    /// after this, spares it). The clamp's pull then reaches the sample
+    /// through an intact band `rows` deep; 0 leaves every bond breakable.
+    pub fn grip_rows(&self, net: &mut Network, rows: usize) {
+        if rows == 0 {
+            return;
+        }
+        let ny = self.ny;
+        let in_grip = |a: u32| {
+            let r = a as usize % ny;
+            r <= rows || r + rows >= ny - 1
+        };
+        net.unbreakable = (0..net.slots())
+            .map(|b| net.bond_state[b] != BondState::Absent && in_grip(net.bond_i[b]) && in_grip(net.bond_j[b]))
+            .collect();
     }
 }
 

@@ -298,6 +298,7 @@ pub fn read(path: &Path) -> Result<Snapshot> {
         bond_rest,
         rest_length,
         bond_state,
+        unbreakable: Vec::new(),
         lattice,
         length: h.length,
         height: h.height,

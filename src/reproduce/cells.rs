@@ -119,3 +119,25 @@ pub const CELLS: [Cell; 4] = [
         crossover: paper(100.0),
     },
 ];
+
+impl Cell {
+    /// The paper's values in fracnet's units under `convention`: strains
+    /// and stresses (the stress offset too) times its factor; the stiffness,
+    /// counts, exponents and lengths unchanged.
+    pub fn in_convention(&self, convention: crate::protocol::Convention) -> Cell {
+        let k = convention.paper_factor();
+        let scale = |v: Option<PaperValue>| {
+            v.map(|p| PaperValue {
+                value: p.value * k,
+                spread: p.spread.map(|s| s * k),
+            })
+        };
+        Cell {
+            eps_at_sigma_max: scale(self.eps_at_sigma_max),
+            sigma_max: scale(self.sigma_max),
+            eps_max: scale(self.eps_max),
+            stress_offset: scale(self.stress_offset),
+            ..*self
+        }
+    }
+}

@@ -59,7 +59,7 @@ pub fn markdown(scale: Scale, cells: &[CellReport], wall_seconds: f64) -> String
     for c in cells {
         let _ = writeln!(
             md,
-            "## {} (c = {}, N = {}, paper: T* = {})\n\n{}.{}\n",
+            "## {} (c = {}, N = {}, paper: T* = {})\n\n{}. The paper's strains and stresses read as `{}` (`strain.convention`), in fracnet's units.{}\n",
             c.scene,
             c.c,
             c.n,
@@ -68,6 +68,7 @@ pub fn markdown(scale: Scale, cells: &[CellReport], wall_seconds: f64) -> String
                 0 => "No finished run yet".to_string(),
                 n => format!("{n} finished run(s), {} atoms", c.atoms),
             },
+            c.convention,
             if c.c == 0.0 {
                 " An intact lattice has nothing random in it: one seed is the whole ensemble."
             } else {

@@ -165,6 +165,9 @@ impl RunResult {
 pub struct CellReport {
     /// Its scene.
     pub scene: &'static str,
+    /// The reading of the paper's strain and stress its paper columns are
+    /// converted by (`strain.convention` of its runs).
+    pub convention: &'static str,
     /// Porosity.
     pub c: f64,
     /// MD steps per strain step of these runs.
@@ -295,6 +298,7 @@ impl CellReport {
         let sites = |f: fn(&BreakSites) -> f64| runs.iter().map(|r| f(&r.break_sites)).collect::<Vec<f64>>();
         CellReport {
             scene: cell.scene,
+            convention: crate::protocol::Convention::Separation.name(),
             c: cell.c,
             n,
             atoms: atoms as usize,

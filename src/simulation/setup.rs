@@ -14,10 +14,11 @@ pub fn build_network(cfg: &Config) -> Result<Network> {
             let lat = l.triangular();
             let mut net = lat.build(l.damped_columns);
             lat.damp_rows(&mut net, l.damped_rows);
+            lat.grip_rows(&mut net, l.grip_rows);
             net
         }
     };
-    porosity::apply(&mut net, l.porosity, cfg.seed);
+    porosity::apply_kind(&mut net, l.porosity_kind, l.porosity, l.pore_radius, cfg.seed);
     if let (Some(lat), None) = (net.lattice, &l.file) {
         notch::carve(&mut net, &lat, l.notch);
     }
@@ -65,7 +66,8 @@ pub fn check_stability(cfg: &Config, net: &Network) -> Result<()> {
 /// Refuses a test that cannot measure anything: a network whose clamps no
 /// path of intact bonds joins before loading (porosity past the connectivity
 /// threshold c_p = 0.653, a notch across the sample), or a strain step whose
-/// jump of the clamps stretches their bonds past the breaking length at once.
+/// jump of the clamps stretches their bonds past the breaking length at once
+/// (unless grips hold them).
 pub fn check_loading(cfg: &Config, net: &Network) -> Result<()> {
     if !connectivity::spans(net) {
         return Err(Error::invalid(
@@ -82,7 +84,8 @@ pub fn check_loading(cfg: &Config, net: &Network) -> Result<()> {
         protocol::StrainMode::Affine => s.increment,
     };
     let room = cfg.dynamics.break_length - 1.0;
-    if !s.ramp && cfg.dynamics.solver == Solver::Md && jump >= room {
+    // Grips take the jump on bonds that never break.
+    if !s.ramp && cfg.dynamics.solver == Solver::Md && jump >= room && net.unbreakable.is_empty() {
         return Err(Error::invalid(
             "strain.increment",
             s.increment,

@@ -1,0 +1,382 @@
+//! Where the sample breaks (`fracnet break-study`, `docs/break_study.md`):
+//! which loading, under which reading of the paper's strain and stress,
+//! cracks the paper's lattice from its notch, and how close that comes to
+//! Table 1.
+//!
+//! Each [`Candidate`] is a loading (clamp jumps, affine steps, the ramp, with
+//! or without damped rows next to the clamps, with or without grips) and a
+//! [`Convention`]: under `per-clamp` the paper's de = 0.000725 is a real step
+//! of 0.00145. One run per (candidate, porosity) on the full lattice, to
+//! failure, is a plain `fracnet run` directory; [`measure`] reads it.
+//!
+//! The rule that chooses among them is fixed before any run is looked at
+//! ([`passes`], [`distance`]):
+//! (a) in every run at most 5% of all broken bonds, and of the first tenth,
+//!     join a clamp row or the row next to it (with grips: a clamp row, its
+//!     grip rows or the row next to them), and the sample fails (by
+//!     connectivity or fallen stress) before twice the paper's eps_max in
+//!     the candidate's convention;
+//! (b) then the smallest mean |ln(fracnet / paper)| over the paper's eps at
+//!     sigma_max, sigma_max and eps_max of every cell run, and the
+//!     stiffnesses.
+
+use crate::analysis::break_sites::{read_pairs, BreakSites};
+use crate::error::{Error, Result};
+use crate::lattice::{notch, Triangular};
+use crate::protocol::Convention;
+use crate::reproduce::{Cell, CELLS};
+use serde::Serialize;
+use std::path::Path;
+
+/// A loading to try.
+pub struct Candidate {
+    /// Short name (the run directories' prefix).
+    pub name: &'static str,
+    /// What it does and why it is tried.
+    pub why: &'static str,
+    /// The reading of the paper's strain and stress it is compared under.
+    pub convention: Convention,
+    /// Its `--set` overrides of the `paper` scene (the convention's strain
+    /// step included).
+    pub sets: &'static [&'static str],
+}
+
+const STEP2: &str = "strain.increment=0.00145";
+
+/// The candidates, in the order of the study.
+pub const CANDIDATES: [Candidate; 12] = [
+    Candidate {
+        name: "jumprows1",
+        why: "the clamps jump apart by de H/2 per step, the rows next to them damped: the `paper-literal` scenes",
+        convention: Convention::Separation,
+        // It tears along its clamps well before 0.06 (the full-scale
+        // reproduction); 0.06 halves its cost and cannot change rule (a).
+        sets: &["lattice.damped_rows=1", "strain.max_strain=0.06"],
+    },
+    Candidate {
+        name: "grip1jump1",
+        why: "the jump, no damped rows, the row next to each clamp a grip (bonds unbreakable, no porosity)",
+        convention: Convention::Separation,
+        sets: &["lattice.damped_rows=0", "lattice.grip_rows=1"],
+    },
+    Candidate {
+        name: "grip2jump1",
+        why: "the jump with grips two rows deep",
+        convention: Convention::Separation,
+        sets: &["lattice.damped_rows=0", "lattice.grip_rows=2"],
+    },
+    Candidate {
+        name: "grip3jump1",
+        why: "the jump with grips three rows deep",
+        convention: Convention::Separation,
+        sets: &["lattice.damped_rows=0", "lattice.grip_rows=3"],
+    },
+    Candidate {
+        name: "affine1",
+        why: "every atom follows the affine strain at each step ('a deformation of each spring, hence into atoms motion'), no damped rows",
+        convention: Convention::Separation,
+        sets: &["strain.mode=affine", "lattice.damped_rows=0"],
+    },
+    Candidate {
+        name: "affinerows1",
+        why: "affine steps with the rows next to the clamps damped",
+        convention: Convention::Separation,
+        sets: &["strain.mode=affine", "lattice.damped_rows=1"],
+    },
+    Candidate {
+        name: "ramp1",
+        why: "the clamps move at constant speed over each interval, no damped rows",
+        convention: Convention::Separation,
+        sets: &["strain.ramp=true", "lattice.damped_rows=0"],
+    },
+    Candidate {
+        name: "ramprows1",
+        why: "the ramp with the rows next to the clamps damped",
+        convention: Convention::Separation,
+        sets: &["strain.ramp=true", "lattice.damped_rows=1"],
+    },
+    Candidate {
+        name: "affine2",
+        why: "affine steps, read per clamp: the paper's de is a real step of 0.00145 (a jump of that size would break the clamp bonds outright)",
+        convention: Convention::PerClamp,
+        sets: &["strain.mode=affine", "lattice.damped_rows=0", STEP2],
+    },
+    Candidate {
+        name: "affinerows2",
+        why: "affine steps of 0.00145 with the rows next to the clamps damped",
+        convention: Convention::PerClamp,
+        sets: &["strain.mode=affine", "lattice.damped_rows=1", STEP2],
+    },
+    Candidate {
+        name: "ramp2",
+        why: "the ramp, read per clamp (0.00145 per interval)",
+        convention: Convention::PerClamp,
+        sets: &["strain.ramp=true", "lattice.damped_rows=0", STEP2],
+    },
+    Candidate {
+        name: "ramprows2",
+        why: "the ramp of 0.00145 per interval with the rows next to the clamps damped",
+        convention: Convention::PerClamp,
+        sets: &["strain.ramp=true", "lattice.damped_rows=1", STEP2],
+    },
+];
+
+/// The candidate called `name`.
+pub fn candidate(name: &str) -> Result<&'static Candidate> {
+    CANDIDATES.iter().find(|c| c.name == name).ok_or_else(|| {
+        let names: Vec<&str> = CANDIDATES.iter().map(|c| c.name).collect();
+        Error::invalid(
+            "candidate",
+            name,
+            &format!("is not a candidate of the study; they are {}", names.join(", ")),
+        )
+    })
+}
+
+/// What one run of the study measured.
+#[derive(Clone, Debug, Serialize)]
+pub struct RunMetrics {
+    /// Porosity c.
+    pub c: f64,
+    /// MD steps per strain step.
+    pub n: u64,
+    /// The real strain step.
+    pub increment: f64,
+    /// Where the bonds broke.
+    pub sites: BreakSites,
+    /// Median distance of the first tenth of the broken bonds (their
+    /// midpoints, reference positions) to the notch tip, in spacings.
+    pub first_tenth_notch_distance: f64,
+    /// Whether the run failed (connectivity or fallen stress) before its max_strain.
+    pub failed: bool,
+    /// How it ended.
+    pub stop_reason: String,
+    /// Strain at sigma_max.
+    pub eps_at_sigma_max: f64,
+    /// sigma_max (`stress_sum_mean`).
+    pub sigma_max: f64,
+    /// Strain at the end.
+    pub eps_max: f64,
+    /// Bonds broken.
+    pub broken_bonds: f64,
+    /// Stiffness of the linear part.
+    pub stiffness: f64,
+    /// T* (window means): the mean over the test, the mean over the strain
+    /// steps before the first bond broke, and the largest.
+    pub t_star: [f64; 3],
+}
+
+/// Reads the finished run in `dir` of a lattice `lat` with notch side `notch_side`.
+pub fn measure(dir: &Path, lat: &Triangular, notch_side: usize) -> Result<RunMetrics> {
+    let text = std::fs::read_to_string(dir.join("summary.json")).map_err(|e| {
+        Error::Analysis(format!(
+            "{}: no summary.json ({e}): the run has not finished",
+            dir.display()
+        ))
+    })?;
+    let s: serde_json::Value =
+        serde_json::from_str(&text).map_err(|e| Error::Analysis(format!("{}/summary.json: {e}", dir.display())))?;
+    let num = |k: &str| s.get(k).and_then(|v| v.as_f64()).unwrap_or(f64::NAN);
+    let cfg = crate::config::Config::from_file(&dir.join("config.toml"))?;
+    let pairs = read_pairs(&dir.join("breaks.csv"), lat)?;
+    let sites = BreakSites::with_grips(lat, &pairs, cfg.lattice.grip_rows);
+    let tip = [notch_side as f64 * crate::units::COLUMN_SPACING, notch::centre(lat)];
+    let mut d: Vec<f64> = pairs[..sites.first]
+        .iter()
+        .map(|&(i, j)| {
+            let (pi, pj) = (site(lat, i), site(lat, j));
+            let (x, y) = (0.5 * (pi[0] + pj[0]), 0.5 * (pi[1] + pj[1]));
+            ((x - tip[0]).powi(2) + (y - tip[1]).powi(2)).sqrt()
+        })
+        .collect();
+    d.sort_by(f64::total_cmp);
+    let median = if d.is_empty() { f64::NAN } else { d[d.len() / 2] };
+    let t = read_t_star(&dir.join("steps.csv"))?;
+    let stop = s.get("stop_reason").and_then(|v| v.as_str()).unwrap_or("").to_string();
+    Ok(RunMetrics {
+        c: cfg.lattice.porosity,
+        n: cfg.strain.steps_between,
+        increment: cfg.strain.increment,
+        sites,
+        first_tenth_notch_distance: median,
+        failed: s.get("failed").and_then(|v| v.as_bool()).unwrap_or(false),
+        stop_reason: stop,
+        eps_at_sigma_max: num("eps_at_sigma_max"),
+        sigma_max: num("sigma_max"),
+        eps_max: num("eps_max"),
+        broken_bonds: num("broken_bonds"),
+        stiffness: num("stiffness"),
+        t_star: t,
+    })
+}
+
+fn site(lat: &Triangular, a: usize) -> [f64; 2] {
+    let (c, r) = lat.column_row(a);
+    lat.site(c, r)
+}
+
+fn read_t_star(path: &Path) -> Result<[f64; 3]> {
+    let bad = |e: csv::Error| Error::Analysis(format!("{}: {e}", path.display()));
+    let mut r = csv::Reader::from_path(path).map_err(bad)?;
+    let headers = r.headers().map_err(bad)?.clone();
+    let col = |name: &str| {
+        headers
+            .iter()
+            .position(|h| h == name)
+            .ok_or_else(|| Error::Analysis(format!("{}: no {name} column", path.display())))
+    };
+    let (t_col, b_col) = (col("t_star_mean")?, col("broken_total")?);
+    let (mut all, mut intact) = (Vec::new(), Vec::new());
+    for rec in r.records() {
+        let rec = rec.map_err(bad)?;
+        let num = |k: usize| rec.get(k).and_then(|v| v.parse::<f64>().ok()).unwrap_or(f64::NAN);
+        all.push(num(t_col));
+        if num(b_col) == 0.0 {
+            intact.push(num(t_col));
+        }
+    }
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    let hi = all.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    Ok([mean(&all), mean(&intact), hi])
+}
+
+/// The cell of Table 1 a run stands for: its porosity and N (the hot N
+/// 1e5 at dt 0.01, i.e. N dt = 1000; the cold one N dt = 10 000).
+pub fn cell_of(m: &RunMetrics, dt: f64) -> Option<&'static Cell> {
+    let time = m.n as f64 * dt;
+    CELLS
+        .iter()
+        .find(|c| c.c == m.c && (c.n as f64 * 0.01 - time).abs() < 1e-6 * time)
+}
+
+/// Most broken bonds, over all and over the first tenth, that may join a
+/// clamp row or its neighbour in a run that cracks from the notch.
+pub const MAX_CLAMP_SHARE: f64 = 0.05;
+
+/// Rule (a) for one run under `convention`: at most [`MAX_CLAMP_SHARE`] at
+/// the clamps (all and first tenth), and failed before twice the paper's
+/// eps_max of its cell. The reason when not.
+pub fn passes(m: &RunMetrics, cell: &Cell, convention: Convention) -> std::result::Result<(), String> {
+    let paper = cell.in_convention(convention);
+    let limit = 2.0 * paper.eps_max.map_or(f64::INFINITY, |p| p.value);
+    if !(m.sites.clamp_share() <= MAX_CLAMP_SHARE) {
+        return Err(format!(
+            "{:.0}% of the broken bonds at the clamps",
+            100.0 * m.sites.clamp_share()
+        ));
+    }
+    if !(m.sites.first_clamp_share() <= MAX_CLAMP_SHARE) {
+        return Err(format!(
+            "{:.0}% of the first tenth at the clamps",
+            100.0 * m.sites.first_clamp_share()
+        ));
+    }
+    if !m.failed || !(m.eps_max < limit) {
+        return Err(format!(
+            "not failed before 2 x the paper's eps_max = {limit:.4} (ended at {:.4}, {})",
+            m.eps_max, m.stop_reason
+        ));
+    }
+    Ok(())
+}
+
+/// The terms of rule (b) for one run: |ln(fracnet / paper)| for eps at
+/// sigma_max, sigma_max, eps_max and the stiffness (NaN where a value is
+/// missing or not positive).
+pub fn log_distances(m: &RunMetrics, cell: &Cell, convention: Convention) -> [f64; 4] {
+    let paper = cell.in_convention(convention);
+    let term = |ours: f64, theirs: Option<crate::reproduce::PaperValue>| match theirs {
+        Some(p) if ours > 0.0 && p.value > 0.0 => (ours / p.value).ln().abs(),
+        _ => f64::NAN,
+    };
+    [
+        term(m.eps_at_sigma_max, paper.eps_at_sigma_max),
+        term(m.sigma_max, paper.sigma_max),
+        term(m.eps_max, paper.eps_max),
+        term(m.stiffness, paper.stiffness),
+    ]
+}
+
+/// Rule (b) over a candidate's runs: the mean of the failure terms of every
+/// run and of one stiffness term per porosity (the paper's stiffness does not
+/// depend on T*: the hot run's, or the only one's). NaN terms count as
+/// missing and make the distance NaN, so that a candidate with a number
+/// missing is not preferred for it.
+pub fn distance(runs: &[(&RunMetrics, &Cell)], convention: Convention) -> f64 {
+    let mut terms = Vec::new();
+    let mut stiff_seen: Vec<f64> = Vec::new();
+    for (m, cell) in runs {
+        let t = log_distances(m, cell, convention);
+        terms.extend_from_slice(&t[..3]);
+        if !stiff_seen.contains(&m.c) {
+            stiff_seen.push(m.c);
+            terms.push(t[3]);
+        }
+    }
+    if terms.is_empty() {
+        return f64::NAN;
+    }
+    terms.iter().sum::<f64>() / terms.len() as f64
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn metrics(c: f64, at_clamps: usize, first_at: usize, eps_max: f64) -> RunMetrics {
+        RunMetrics {
+            c,
+            n: 25_000,
+            increment: 0.00145,
+            sites: BreakSites {
+                total: 100,
+                at_clamps,
+                first: 10,
+                first_at_clamps: first_at,
+            },
+            first_tenth_notch_distance: 3.0,
+            failed: true,
+            stop_reason: "connectivity".into(),
+            eps_at_sigma_max: 0.046,
+            sigma_max: 0.034,
+            eps_max,
+            broken_bonds: 100.0,
+            stiffness: 0.70,
+            t_star: [80.0; 3],
+        }
+    }
+
+    #[test]
+    fn the_rule_refuses_a_tear_at_the_clamps_and_a_sample_that_does_not_fail() {
+        let hot = &CELLS[2];
+        assert!(passes(&metrics(0.3, 5, 0, 0.058), hot, Convention::PerClamp).is_ok());
+        assert!(passes(&metrics(0.3, 6, 0, 0.058), hot, Convention::PerClamp).is_err());
+        assert!(passes(&metrics(0.3, 0, 1, 0.058), hot, Convention::PerClamp).is_err());
+        // Twice the paper's eps_max: 0.116 per clamp, 0.058 by separation.
+        assert!(passes(&metrics(0.3, 0, 0, 0.1), hot, Convention::PerClamp).is_ok());
+        assert!(passes(&metrics(0.3, 0, 0, 0.1), hot, Convention::Separation).is_err());
+    }
+
+    #[test]
+    fn a_run_equal_to_the_paper_in_its_convention_is_at_distance_zero() {
+        // The paper's hot porous cell read per clamp, in fracnet's units.
+        let m = metrics(0.3, 0, 0, 0.058);
+        let d = distance(&[(&m, &CELLS[2])], Convention::PerClamp);
+        assert!(d.abs() < 1e-12, "{d}");
+        // Read by separation every failure number is twice the paper's:
+        // three terms of ln 2 and a stiffness term of 0 over four.
+        let d = distance(&[(&m, &CELLS[2])], Convention::Separation);
+        assert!((d - 0.75 * 2f64.ln()).abs() < 1e-12, "{d}");
+    }
+
+    #[test]
+    fn the_hot_cells_are_found_by_their_physical_time() {
+        let m = metrics(0.3, 0, 0, 0.058);
+        assert_eq!(cell_of(&m, 0.04).unwrap().scene, "paper");
+        assert_eq!(
+            cell_of(&RunMetrics { c: 0.0, ..m.clone() }, 0.04).unwrap().scene,
+            "paper-intact"
+        );
+        assert!(cell_of(&m, 0.01).is_none());
+    }
+}
