@@ -188,9 +188,10 @@ fn damping_removes_energy_only_through_the_border_atoms() {
     assert_eq!(s1, s2, "damping acted on an atom outside the border");
 }
 
-fn kernels_agree(rule: fracnet::breaking::BreakRule, damped_rows: usize) {
+fn kernels_agree(rule: fracnet::breaking::BreakRule, damped_rows: usize, grip_rows: usize) {
     let mut cfg = Config::scene("quick").unwrap();
     cfg.lattice.damped_rows = damped_rows;
+    cfg.lattice.grip_rows = grip_rows;
     cfg.lattice.nx = 48;
     cfg.lattice.ny = 30;
     cfg.lattice.notch = 10;
@@ -198,6 +199,10 @@ fn kernels_agree(rule: fracnet::breaking::BreakRule, damped_rows: usize) {
     // Jumps of 0.0068 x 29 / 2 = 0.0986 at the clamps, just below d* - d:
     // bonds break within the four strain steps.
     cfg.strain.increment = 0.0068;
+    if grip_rows > 0 {
+        // Jumps of 0.116: every grip bond at the clamps goes past d* and keeps its force.
+        cfg.strain.increment = 0.008;
+    }
     cfg.dynamics.breaking = rule;
     let run = |kernel| {
         let mut c = cfg.clone();
@@ -236,10 +241,13 @@ fn kernels_agree(rule: fracnet::breaking::BreakRule, damped_rows: usize) {
 fn lattice_and_bond_list_kernels_agree_to_rounding() {
     // The LAMMPS rule (lagged check in the lattice kernel) and the paper's
     // rule (check fused into the force pass): both must match the plain kernel.
-    kernels_agree(fracnet::breaking::BreakRule::Lammps, 0);
-    kernels_agree(fracnet::breaking::BreakRule::All, 0);
+    kernels_agree(fracnet::breaking::BreakRule::Lammps, 0, 0);
+    kernels_agree(fracnet::breaking::BreakRule::All, 0, 0);
     // Damped rows next to the clamps: bands of one damping per column in the lattice kernel.
-    kernels_agree(fracnet::breaking::BreakRule::All, 2);
+    kernels_agree(fracnet::breaking::BreakRule::All, 2, 0);
+    // Grips: bonds past d* that never break (the check runs lagged, for both rules).
+    kernels_agree(fracnet::breaking::BreakRule::All, 0, 2);
+    kernels_agree(fracnet::breaking::BreakRule::Lammps, 0, 2);
 }
 
 /// Three strain steps of a 48 x 30 lattice in f64 and in `precision`: the

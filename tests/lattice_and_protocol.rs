@@ -350,6 +350,18 @@ fn grip_bonds_are_spared_by_the_porosity_never_break_and_are_type_2_in_the_data_
     // the grips' bonds are stretched past d* at every jump, and stay.
     let rows = sim.run_to_end(|_| {}).unwrap();
     assert!(rows.last().unwrap().broken_total > 0, "the test should cover breaking");
+    // A grip bond over d* keeps its force: the kinetic energy never exceeds
+    // the work the clamps did (a kernel that dropped its force as if it
+    // broke, and kept the bond, pumped energy in without bound).
+    for r in &rows {
+        assert!(
+            r.kinetic_energy.is_finite() && r.kinetic_energy <= r.work_clamps,
+            "strain step {}: kinetic energy {} against the clamps' work {}",
+            r.strain_step,
+            r.kinetic_energy,
+            r.work_clamps
+        );
+    }
     for &b in &grips {
         assert_eq!(sim.net.bond_state[b], BondState::Intact, "grip bond {b} broke");
     }

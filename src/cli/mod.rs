@@ -43,6 +43,16 @@ pub struct SceneArgs {
     pub lattice: Option<PathBuf>,
 }
 
+/// Arguments of `fracnet show`.
+#[derive(clap::Args, Debug)]
+pub struct ShowArgs {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// Print every configuration key with its default and meaning (the text of `docs/config.md`) instead.
+    #[arg(long)]
+    pub keys: bool,
+}
+
 impl SceneArgs {
     /// The resolved, validated configuration.
     pub fn resolve(&self) -> Result<Config> {
@@ -63,7 +73,7 @@ enum Command {
     /// List the built-in scenes.
     Scenes,
     /// Print a scene's resolved configuration as TOML.
-    Show(SceneArgs),
+    Show(ShowArgs),
     /// Time MD steps of the native kernels.
     Bench(bench::BenchArgs),
     /// The speed-against-error report (dt sweep, precisions, kernels, quasi-static).
@@ -98,7 +108,11 @@ pub fn main() -> Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
         Command::Show(args) => {
-            print!("{}", args.resolve()?.to_toml());
+            if args.keys {
+                print!("{}", config::keys::markdown());
+            } else {
+                print!("{}", args.scene.resolve()?.to_toml());
+            }
             Ok(ExitCode::SUCCESS)
         }
         Command::Bench(args) => bench::run(args),

@@ -18,6 +18,7 @@
 //! ```
 
 mod dynamics;
+pub mod keys;
 mod lattice;
 mod measure;
 mod output;
@@ -91,12 +92,42 @@ fn finite(key: &str, v: f64) -> Result<f64> {
     }
 }
 
+/// A number as a message prints it: as written for ordinary sizes, in
+/// scientific notation past 1e6 or under 1e-4 (1e300 is not 301 digits).
+pub fn show_number(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && !(1e-4..1e6).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
+/// Line and column (1-based) of byte `at` in `text`.
+fn line_column(text: &str, at: usize) -> (usize, usize) {
+    let before = &text[..at.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, col)
+}
+
+/// The parser's message with the place it points at.
+fn toml_message(e: &toml::de::Error, text: &str) -> String {
+    match e.span() {
+        Some(span) => {
+            let (line, col) = line_column(text, span.start);
+            let source = text.lines().nth(line - 1).unwrap_or("").trim();
+            format!("line {line}, column {col} (`{source}`): {}", e.message().trim())
+        }
+        None => e.message().trim().to_string(),
+    }
+}
+
 /// Ok if `v` is a finite number above 0, else the error naming `key`.
 fn positive(key: &str, v: f64) -> Result<()> {
     if finite(key, v)? > 0.0 {
         Ok(())
     } else {
-        Err(Error::invalid(key, v, "must be greater than 0"))
+        Err(Error::invalid(key, show_number(v), "must be greater than 0"))
     }
 }
 
@@ -110,13 +141,13 @@ impl Config {
     pub fn from_toml(text: &str, origin: &str) -> Result<Config> {
         let cfg: Config = toml::from_str(text).map_err(|e| Error::Config {
             origin: origin.to_string(),
-            message: e.message().to_string(),
+            message: toml_message(&e, text),
         })?;
         // Every other key has a default; the version does not, so that a
         // file of another format is refused instead of read as this one.
         let table: toml::Table = toml::from_str(text).map_err(|e| Error::Config {
             origin: origin.to_string(),
-            message: e.message().to_string(),
+            message: toml_message(&e, text),
         })?;
         if !table.contains_key("version") {
             return Err(Error::Config {

@@ -63,6 +63,12 @@ pub fn apply_overrides(cfg: &Config, sets: &[String]) -> Result<Config> {
                 .ok_or_else(|| bad(format!("`{p}` is not a section")))?;
         }
         table.insert(last.to_string(), value);
+        // Read back after each override, so that a wrong key or value is
+        // named by the override that brought it.
+        let text = toml::to_string(&root).expect("a table always serialises");
+        if let Err(e) = toml::from_str::<Config>(&text) {
+            return Err(bad(format!("`{key}`: {}", e.message().trim())));
+        }
     }
     let text = toml::to_string(&root).expect("a table always serialises");
     Config::from_toml(&text, "after --set overrides")
@@ -95,5 +101,21 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(err.contains("lattice.porosity") && err.contains("[0, 1)"), "{err}");
+        let err = apply_overrides(&base, &["seed=3".into(), "lattice.nx=abc".into()])
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("lattice.nx") && err.contains("abc"), "{err}");
+    }
+
+    #[test]
+    fn a_malformed_file_is_refused_with_its_line_and_column() {
+        let err = Config::from_toml("version = 1\n[lattice]\nnx = = 3\n", "my.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("my.toml") && err.contains("line 3"), "{err}");
+        let err = Config::from_toml("version = 1\n[lattice]\nnx = \"abc\"\n", "my.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("line 3") && err.contains("nx"), "{err}");
     }
 }

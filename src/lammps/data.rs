@@ -167,17 +167,17 @@ pub fn parse(text: &str, path: &Path) -> Result<Network> {
                 .map_err(|_| err(path, k + 1, format!("`{w}` is not a number")))
         };
         // Counts are integers, and no larger than the file could hold (one line each).
-        let count = |w: &str| {
-            w.parse::<usize>().ok().filter(|&n| n <= lines.len()).ok_or_else(|| {
-                err(
-                    path,
-                    k + 1,
-                    format!(
-                        "`{w}` is not a count of lines this file could hold ({} lines)",
-                        lines.len()
-                    ),
-                )
-            })
+        let count = |w: &str| match w.parse::<usize>() {
+            Ok(n) if n <= lines.len() => Ok(n),
+            Ok(n) => Err(err(
+                path,
+                k + 1,
+                format!(
+                    "the header announces {n} but the file has only {} lines: it looks truncated",
+                    lines.len()
+                ),
+            )),
+            Err(_) => Err(err(path, k + 1, format!("`{w}` is not a count (a whole number)"))),
         };
         match &words[1..] {
             ["atoms"] => n_atoms = Some(count(words[0])?),

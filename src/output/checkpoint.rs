@@ -33,6 +33,9 @@ pub fn write(dir: &Path, sim: &Simulation) -> Result<()> {
 /// count in `config.toml`): the results are bit-identical for any count, so
 /// a run started on one thread may go on on two.
 pub fn resume(dir: &Path, threads: Option<usize>) -> Result<Simulation> {
+    if !dir.is_dir() {
+        return Err(Error::io(dir, std::io::Error::other("no such run directory to resume")));
+    }
     let mut cfg = Config::from_file(&dir.join("config.toml"))?;
     if let Some(t) = threads {
         cfg.dynamics.threads = t;

@@ -88,9 +88,10 @@ pub fn check_loading(cfg: &Config, net: &Network) -> Result<()> {
     if !s.ramp && cfg.dynamics.solver == Solver::Md && jump >= room && net.unbreakable.is_empty() {
         return Err(Error::invalid(
             "strain.increment",
-            s.increment,
+            crate::config::show_number(s.increment),
             &format!(
-                "each strain step moves the clamps by {jump:.4} at once, at or past the breaking stretch d* - d = {room:.4}: their bonds would break outright"
+                "each strain step moves the clamps by {} at once, at or past the breaking stretch d* - d = {room:.4}: their bonds would break outright",
+                crate::config::show_number((jump * 1e4).round() / 1e4)
             ),
         ));
     }

@@ -174,6 +174,10 @@ struct Tables {
     mixed: bool,
     /// The vector instructions the passes use.
     simd: SimdPath,
+    /// The network has grip bonds, which never break: the check may not be
+    /// fused into the force pass (that drops an over-threshold bond's force
+    /// at once, as a bond about to break), so it runs lagged, for either rule.
+    grips: bool,
 }
 
 /// Work space of one strip.
@@ -349,6 +353,7 @@ impl<T: Real> Lattice<T> {
                 damped_rows: band,
                 mixed: precision == Precision::Mixed && T::PRECISION == Precision::F64,
                 simd,
+                grips: !net.unbreakable.is_empty(),
             },
             buf: Default::default(),
             workers: (0..strips).map(|_| Worker::new(ny)).collect(),
