@@ -264,3 +264,114 @@ fn the_cost_against_error_study_refuses_a_sample_every_of_its_own() {
     assert!(err.contains("--sample-every"), "{err}");
     assert!(!tmp.path().join("r").exists(), "nothing run, nothing written");
 }
+
+/// A JSON value with every wall-clock field (`wall_seconds`, anywhere) removed.
+fn without_wall_clock(v: &mut serde_json::Value) {
+    match v {
+        serde_json::Value::Object(m) => {
+            m.retain(|k, _| !k.contains("wall"));
+            m.values_mut().for_each(without_wall_clock);
+        }
+        serde_json::Value::Array(a) => a.iter_mut().for_each(without_wall_clock),
+        _ => {}
+    }
+}
+
+#[test]
+fn a_plan_run_by_xargs_in_shuffled_order_gives_the_in_process_report() {
+    let tmp = tempfile::tempdir().unwrap();
+    // The in-process reproduction into a/r, the planned one into b/r (the
+    // reports name the run directories as given).
+    let (inproc, d) = (tmp.path().join("a"), tmp.path().join("b"));
+    std::fs::create_dir_all(&inproc).unwrap();
+    std::fs::create_dir_all(&d).unwrap();
+    let d = d.as_path();
+    let o = reproduce(&inproc);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // The plan of the same selection, into p, for runs under q.
+    let o = fracnet(
+        d,
+        &[
+            "reproduce",
+            "--scale",
+            "tiny",
+            "--seeds",
+            "2",
+            "--out",
+            "r",
+            "--plan",
+            "p",
+        ],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(!d.join("r/tiny").exists(), "a plan runs nothing");
+    let jobs = std::fs::read_to_string(d.join("p/jobs.txt")).unwrap();
+    let mut lines: Vec<&str> = jobs.lines().collect();
+    // Two porous cells of two seeds and two intact cells of one.
+    assert_eq!(lines.len(), 6);
+    assert!(lines
+        .iter()
+        .all(|l| l.contains(" run --config ") && l.contains(" --continue")));
+    let sbatch = std::fs::read_to_string(d.join("p/slurm.sbatch")).unwrap();
+    assert!(sbatch.contains("#SBATCH --array=1-6\n"), "{sbatch}");
+    assert!(
+        sbatch.contains("SLURM_ARRAY_TASK_ID") && sbatch.contains("jobs.txt"),
+        "{sbatch}"
+    );
+    assert!(
+        sbatch.contains("#SBATCH --time=") && sbatch.contains("#SBATCH --requeue"),
+        "{sbatch}"
+    );
+    let readme = std::fs::read_to_string(d.join("p/README.txt")).unwrap();
+    assert!(
+        readme.contains("--report-only") && readme.contains("sbatch"),
+        "{readme}"
+    );
+    // Shuffled: the last first, the first last (any order must do).
+    lines.reverse();
+    lines.swap(1, 3);
+    std::fs::write(d.join("shuffled.txt"), lines.join("\n") + "\n").unwrap();
+    let st = Command::new("sh")
+        .arg("-c")
+        .arg("xargs -P 2 -I{} sh -c {} < shuffled.txt")
+        .current_dir(d)
+        .status()
+        .unwrap();
+    assert!(st.success());
+    // A job run again does nothing (requeue-safe).
+    let st = Command::new("sh")
+        .arg("-c")
+        .arg(lines[0])
+        .current_dir(d)
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let o = fracnet(
+        d,
+        &[
+            "reproduce",
+            "--scale",
+            "tiny",
+            "--seeds",
+            "2",
+            "--out",
+            "r",
+            "--report-only",
+        ],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let read = |p: &Path| -> serde_json::Value {
+        let mut v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap();
+        without_wall_clock(&mut v);
+        v
+    };
+    let (a, b) = (
+        read(&inproc.join("r/tiny/report.json")),
+        read(&d.join("r/tiny/report.json")),
+    );
+    assert!(a == b, "the planned runs' report differs from the in-process one");
+    // And an in-process reproduction over the planned runs reuses them all.
+    let o = fracnet(d, &["reproduce", "--scale", "tiny", "--seeds", "2", "--out", "r"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(read(&d.join("r/tiny/report.json")), b);
+}

@@ -28,7 +28,7 @@ struct Cli {
 }
 
 /// Where a configuration comes from: a scene name or a file, plus overrides.
-#[derive(clap::Args, Debug, Clone)]
+#[derive(clap::Args, Debug, Clone, Default)]
 pub struct SceneArgs {
     /// Built-in scene (see `fracnet scenes`); default `quick`.
     pub scene: Option<String>,

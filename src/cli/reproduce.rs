@@ -55,6 +55,12 @@ pub struct ReproduceArgs {
     /// Write the report from the finished runs there are; run nothing.
     #[arg(long)]
     pub report_only: bool,
+    /// Run nothing: write a job plan into DIR for a cluster's scheduler
+    /// (`jobs.txt`, one requeue-safe `fracnet run` a line, longest first;
+    /// `slurm.sbatch`, a job array over it; `README.txt`). The jobs write the
+    /// very run directories under `--out` that this command would.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["report_only", "cost_error"])]
+    pub plan: Option<PathBuf>,
 }
 
 /// `--scale`.
@@ -224,6 +230,10 @@ pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
         cells: args.cells.clone(),
     };
     std::fs::create_dir_all(&args.out).with_context(|| format!("cannot create {}", args.out.display()))?;
+    if let Some(dir) = &args.plan {
+        write_plan(dir, &args.out, &opts)?;
+        return Ok(ExitCode::SUCCESS);
+    }
     catch_signals();
     if !args.cost_error {
         return Ok(match execute(&args, &opts)? {
@@ -422,4 +432,147 @@ mod tests {
         // All finished: the work done is the whole (100%, not 110%).
         assert_eq!(b.expected(), b.done.iter().sum::<f64>());
     }
+}
+
+/// MD steps timed per cell to measure a plan's pace.
+const PACE_STEPS: u64 = 200;
+
+/// Writes the job plan of `opts` into `dir`: one configuration file and one
+/// `fracnet run --continue` line per run (longest first, as the in-process
+/// queue), a Slurm job array over the lines, and how to use them.
+fn write_plan(dir: &Path, out: &Path, opts: &Options) -> Result<()> {
+    let plan = reproduce::plan(opts)?;
+    let configs = dir.join("configs");
+    std::fs::create_dir_all(&configs).with_context(|| format!("cannot create {}", configs.display()))?;
+    std::fs::create_dir_all(dir.join("logs")).with_context(|| format!("cannot create {}/logs", dir.display()))?;
+    let abs = |p: &Path| std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
+    let exe = abs(&std::env::current_exe().context("cannot find the fracnet executable")?);
+    let quote = |p: &Path| {
+        let s = p.display().to_string();
+        if s.chars().all(|c| c.is_ascii_alphanumeric() || "-_=./,+:".contains(c)) {
+            s
+        } else {
+            format!("'{}'", s.replace('\'', "'\\''"))
+        }
+    };
+    // The pace of each cell's lattice, one thread, in seconds per MD step.
+    let mut pace: Vec<Option<f64>> = vec![None; CELLS.len()];
+    let mut jobs = String::new();
+    let mut hours = Vec::new();
+    for p in &plan {
+        let seconds_per_step = match pace[p.cell] {
+            Some(s) => s,
+            None => {
+                let mut cfg = p.config.clone();
+                cfg.dynamics.threads = 1;
+                let mut sim = Simulation::new(&cfg)?;
+                sim.advance_plain(10);
+                let t = Instant::now();
+                sim.advance_plain(PACE_STEPS);
+                let s = t.elapsed().as_secs_f64() / PACE_STEPS as f64;
+                pace[p.cell] = Some(s);
+                s
+            }
+        };
+        let md_steps = p.config.strain.steps_between * p.config.strain.steps() as u64;
+        hours.push(seconds_per_step * md_steps as f64 / 3600.0);
+        let name = format!("{}-seed{}.toml", CELLS[p.cell].scene, p.seed);
+        let cfg_path = configs.join(&name);
+        let mut cfg = p.config.clone();
+        cfg.dynamics.threads = 1;
+        std::fs::write(&cfg_path, cfg.to_toml()).with_context(|| format!("cannot write {}", cfg_path.display()))?;
+        let run_dir = abs(&out.join(&p.dir));
+        let log = abs(&dir.join("logs").join(name.replace(".toml", ".log")));
+        jobs.push_str(&format!(
+            "{} run --config {} --out {} --continue --quiet --threads 1 > {} 2>&1\n",
+            quote(&exe),
+            quote(&abs(&cfg_path)),
+            quote(&run_dir),
+            quote(&log)
+        ));
+    }
+    let jobs_path = dir.join("jobs.txt");
+    std::fs::write(&jobs_path, &jobs).with_context(|| format!("cannot write {}", jobs_path.display()))?;
+    // One time limit for the whole array: the longest run's estimate to
+    // max_strain at the measured pace, with room for a slower node (x 1.5),
+    // whole minutes, at least 10.
+    let longest = hours.iter().copied().fold(0.0, f64::max);
+    let minutes = ((longest * 60.0 * 1.5).ceil() as u64).max(10);
+    let core_hours: f64 = hours.iter().sum();
+    let n = plan.len();
+    let sbatch = format!(
+        "#!/bin/bash\n\
+         # Table 1 of fracnet reproduce ({scale}), {n} runs: a job array over jobs.txt, one line a task.\n\
+         # Requeue-safe: a task that finds its run's checkpoint goes on from it; a finished run is left alone.\n\
+         #SBATCH --job-name=fracnet-table1\n\
+         #SBATCH --array=1-{n}\n\
+         #SBATCH --ntasks=1\n\
+         #SBATCH --cpus-per-task=1\n\
+         #SBATCH --time={h}:{m:02}:00\n\
+         #SBATCH --requeue\n\
+         #SBATCH --signal=TERM@120\n\
+         #SBATCH --output={logs}/slurm-%A_%a.out\n\
+         line=$(sed -n \"${{SLURM_ARRAY_TASK_ID}}p\" {jobs})\n\
+         exec bash -c \"$line\"\n",
+        scale = opts.scale.name(),
+        h = minutes / 60,
+        m = minutes % 60,
+        logs = quote(&abs(&dir.join("logs"))),
+        jobs = quote(&abs(&jobs_path)),
+    );
+    std::fs::write(dir.join("slurm.sbatch"), sbatch)
+        .with_context(|| format!("cannot write {}/slurm.sbatch", dir.display()))?;
+    let flags = plan_flags(opts);
+    let readme = format!(
+        "fracnet reproduce plan: {n} runs at {scale} scale, {core_hours:.2} core-hours estimated\n\
+         (each run to max_strain at the pace measured when the plan was written: {pace}).\n\n\
+         Submit (Slurm):      sbatch {dir}/slurm.sbatch\n\
+         Or any machine(s):   xargs -P CORES -I{{}} sh -c {{}} < {dir}/jobs.txt\n\
+         Or GNU parallel:     parallel -j CORES < {dir}/jobs.txt\n\n\
+         Each line is one run; the lines may run in any order, on any machines that share {out}.\n\
+         A line run again goes on from its run's checkpoint (Ctrl-C, SIGTERM, a time limit, a lost node)\n\
+         or does nothing if the run has finished. Logs: {dir}/logs/.\n\n\
+         Watch or gather, at any moment (the report covers the runs finished so far):\n\
+         \x20   fracnet reproduce{flags} --out {out} --report-only\n\
+         The same command without --report-only reuses every finished run and runs what is left here.\n\n\
+         The fracnet binary of the lines is {exe}: on another machine, put fracnet there\n\
+         or edit the path (the same version: its run directories must match this plan's configurations).\n",
+        scale = opts.scale.name(),
+        pace = CELLS
+            .iter()
+            .zip(&pace)
+            .filter_map(|(c, p)| p.map(|s| format!("{} {:.3} ms/step", c.scene, 1e3 * s)))
+            .collect::<Vec<_>>()
+            .join(", "),
+        dir = quote(&abs(dir)),
+        out = quote(&abs(out)),
+        exe = exe.display(),
+    );
+    std::fs::write(dir.join("README.txt"), readme)
+        .with_context(|| format!("cannot write {}/README.txt", dir.display()))?;
+    eprintln!(
+        "reproduce: a plan of {n} runs in {} ({core_hours:.2} core-hours estimated; the longest {longest:.2} h, array time limit {}:{:02}); nothing run",
+        dir.display(),
+        minutes / 60,
+        minutes % 60
+    );
+    Ok(())
+}
+
+/// The selection flags of `opts` as a command line writes them.
+fn plan_flags(opts: &Options) -> String {
+    let mut f = format!(" --scale {} --seeds {}", opts.scale.name(), opts.seeds);
+    if opts.precision != Precision::F32 {
+        f.push_str(&format!(" --precision {}", opts.precision.name()));
+    }
+    if let Some(dt) = opts.dt {
+        f.push_str(&format!(" --dt {dt}"));
+    }
+    if opts.sample_every != 1 {
+        f.push_str(&format!(" --sample-every {}", opts.sample_every));
+    }
+    if !opts.cells.is_empty() {
+        f.push_str(&format!(" --cells {}", opts.cells.join(",")));
+    }
+    f
 }

@@ -32,6 +32,12 @@ pub struct RunArgs {
     /// No progress bar, no final report.
     #[arg(long, short)]
     pub quiet: bool,
+    /// Requeue-safe: with `--out DIR`, go on with the run in DIR if it holds
+    /// this configuration's checkpoint, do nothing if it holds this
+    /// configuration's finished run, start it otherwise (a job of a
+    /// `fracnet reproduce --plan`); a run of another configuration is refused.
+    #[arg(long = "continue", requires = "out", conflicts_with_all = ["force", "resume"])]
+    pub continue_run: bool,
 }
 
 /// Set by SIGINT or SIGTERM.
@@ -57,7 +63,35 @@ pub(super) fn catch_signals() {
     }
 }
 
-pub fn run(args: RunArgs) -> Result<ExitCode> {
+pub fn run(mut args: RunArgs) -> Result<ExitCode> {
+    if args.continue_run {
+        let out = args.out.clone().expect("clap requires --out with --continue");
+        let stored = out.join("config.toml");
+        if stored.is_file() {
+            let mut cfg = args.scene.resolve()?;
+            if let Some(t) = args.threads {
+                cfg.dynamics.threads = t;
+            }
+            let there = fracnet::config::Config::from_file(&stored)?;
+            if !fracnet::reproduce::same_run(&there, &cfg) {
+                anyhow::bail!(
+                    "{} holds a run of another configuration: move it away or choose another --out",
+                    out.display()
+                );
+            }
+            if checkpoint::path(&out).is_file() {
+                args.resume = Some(out);
+                args.out = None;
+                args.scene = super::SceneArgs::default();
+            } else if out.join("summary.json").is_file() {
+                eprintln!("fracnet: {} is finished; nothing to do", out.display());
+                return Ok(ExitCode::SUCCESS);
+            } else {
+                // Begun, but stopped before its first checkpoint: start again.
+                args.force = true;
+            }
+        }
+    }
     let (mut sim, mut dir) = match &args.resume {
         Some(path) => {
             let sim = checkpoint::resume(path, args.threads)?;
