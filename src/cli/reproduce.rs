@@ -403,37 +403,6 @@ fn report(root: &Path, opts: &Options, plan: &[Planned]) -> Result<(PathBuf, Vec
     Ok((out.join("report.md"), cells))
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_finished_run_sets_the_guess_of_its_cells_other_runs() {
-        // Runs 0 and 1 of one cell, run 2 of another; each guessed at 100 (max_strain).
-        let mut b = Board {
-            done: vec![40.0, 10.0, 5.0],
-            total: vec![100.0; 3],
-            cell: vec![0, 0, 1],
-            ended: vec![false; 3],
-            started: Instant::now(),
-            fresh: 0.0,
-        };
-        assert_eq!(b.expected(), 300.0);
-        b.finish(0);
-        // Run 0 is its 40; run 1 is now guessed at 40; run 2 keeps its 100.
-        assert_eq!((b.total[1], b.total[2], b.finished()), (40.0, 100.0, 1));
-        assert_eq!(b.expected(), 180.0);
-        // A run past its guess: a tenth from its end.
-        b.done[1] = 50.0;
-        assert_eq!(b.expected(), 40.0 + 55.0 + 100.0);
-        b.finish(1);
-        b.done[2] = 100.0;
-        b.finish(2);
-        // All finished: the work done is the whole (100%, not 110%).
-        assert_eq!(b.expected(), b.done.iter().sum::<f64>());
-    }
-}
-
 /// MD steps timed per cell to measure a plan's pace.
 const PACE_STEPS: u64 = 200;
 
@@ -575,4 +544,35 @@ fn plan_flags(opts: &Options) -> String {
         f.push_str(&format!(" --cells {}", opts.cells.join(",")));
     }
     f
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_finished_run_sets_the_guess_of_its_cells_other_runs() {
+        // Runs 0 and 1 of one cell, run 2 of another; each guessed at 100 (max_strain).
+        let mut b = Board {
+            done: vec![40.0, 10.0, 5.0],
+            total: vec![100.0; 3],
+            cell: vec![0, 0, 1],
+            ended: vec![false; 3],
+            started: Instant::now(),
+            fresh: 0.0,
+        };
+        assert_eq!(b.expected(), 300.0);
+        b.finish(0);
+        // Run 0 is its 40; run 1 is now guessed at 40; run 2 keeps its 100.
+        assert_eq!((b.total[1], b.total[2], b.finished()), (40.0, 100.0, 1));
+        assert_eq!(b.expected(), 180.0);
+        // A run past its guess: a tenth from its end.
+        b.done[1] = 50.0;
+        assert_eq!(b.expected(), 40.0 + 55.0 + 100.0);
+        b.finish(1);
+        b.done[2] = 100.0;
+        b.finish(2);
+        // All finished: the work done is the whole (100%, not 110%).
+        assert_eq!(b.expected(), b.done.iter().sum::<f64>());
+    }
 }
