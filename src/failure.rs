@@ -138,16 +138,6 @@ pub struct Outcome {
     pub floppy: bool,
 }
 
-fn mean_std(v: impl Iterator<Item = f64> + Clone) -> (f64, f64) {
-    let n = v.clone().count() as f64;
-    if n == 0.0 {
-        return (f64::NAN, f64::NAN);
-    }
-    let m = v.clone().sum::<f64>() / n;
-    let var = v.map(|a| (a - m) * (a - m)).sum::<f64>() / n;
-    (m, var.sqrt())
-}
-
 /// Index of the first row at which the sample has failed, and the rule: no
 /// intact path joins the clamps, or, once bonds have broken and past the
 /// peak, `stress_sum_mean <= stop_fraction * peak` (without the breaking
@@ -201,8 +191,9 @@ pub fn outcome(rows: &[Row], range: FitRange, stop_fraction: f64, strain_steps: 
     let xs: Vec<f64> = used.iter().map(|r| r.strain).collect();
     let ys: Vec<f64> = used.iter().map(|r| r.stress_sum_mean).collect();
     let fit = fit_line(&xs, &ys);
-    let (t_mean, t_std) = mean_std(rows.iter().map(|r| r.t_star));
-    let (tw_mean, _) = mean_std(rows.iter().map(|r| r.t_star_mean));
+    let t = crate::statistics::Summary::of(rows.iter().map(|r| r.t_star));
+    let (t_mean, t_std) = (t.mean, t.std);
+    let tw_mean = crate::statistics::Summary::of(rows.iter().map(|r| r.t_star_mean)).mean;
     let initial_stiffness = first.stress_sum_mean / first.strain;
     let floppy = !(initial_stiffness > 0.0) || fit.is_some_and(|f| !(f.slope > 2.0 * f.slope_stderr));
     Some(Outcome {

@@ -61,6 +61,7 @@ pub mod reproduce;
 pub mod run_loop;
 pub mod simulation;
 pub mod static_modulus;
+pub mod statistics;
 pub mod units;
 
 pub use error::{Error, Result};

@@ -140,7 +140,17 @@ pub fn damage_map(snap: &Snapshot, width: u32) -> Image {
                 _ => INTACT,
             };
             let (a, b) = (px(i), px(j));
-            if pass == BondState::Broken && !(img.holds(a) && img.holds(b)) {
+            // A broken bond of an atom that broke free (no intact path to a
+            // clamp) and left its place would streak across the picture to
+            // wherever the atom went: drawn only while it spans 2 spacings or less.
+            let len2 = {
+                let dx = net.ref_x[j] + s.ux[j] - net.ref_x[i] - s.ux[i];
+                let dy = net.ref_y[j] + s.uy[j] - net.ref_y[i] - s.uy[i];
+                dx * dx + dy * dy
+            };
+            let far = !(len2 <= 4.0);
+            let freed = far && !(framed(&i) && framed(&j));
+            if pass == BondState::Broken && (freed || !(img.holds(a) && img.holds(b))) {
                 continue;
             }
             img.line(a, b, c);
@@ -197,5 +207,15 @@ mod tests {
         let far = damage_map(&flown, 200);
         assert_eq!((far.width, far.height), (whole.width, whole.height));
         assert_eq!(count(&far, BROKEN), 0);
+        // Moved 4 spacings along x, inside the frame: its bonds span more than 2, not drawn either.
+        let mut moved = snap(&net);
+        moved.state.ux[a] += 4.0;
+        let img = damage_map(&moved, 200);
+        assert_eq!((img.width, img.height), (whole.width, whole.height));
+        assert_eq!(
+            count(&img, BROKEN),
+            0,
+            "the bonds of a freed atom that left its place are drawn"
+        );
     }
 }

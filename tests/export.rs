@@ -103,7 +103,15 @@ fn the_trajectory_holds_every_state_and_its_intact_bonds() {
     let loaded = final_state.net.count(fracnet::lattice::BondState::Intact)
         + final_state.net.count(fracnet::lattice::BondState::Broken);
     assert_eq!(topo.count(fracnet::lattice::BondState::Intact), loaded);
-    fracnet(tmp.path(), &["export", "r", "--format", "extxyz"]);
+    // A second export into the same directory needs --force (like `run`).
+    let again = Command::new(env!("CARGO_BIN_EXE_fracnet"))
+        .args(["export", "r", "--format", "extxyz"])
+        .current_dir(tmp.path())
+        .output()
+        .unwrap();
+    assert!(!again.status.success());
+    assert!(String::from_utf8_lossy(&again.stderr).contains("--force"));
+    fracnet(tmp.path(), &["export", "r", "--format", "extxyz", "--force"]);
     let xyz = std::fs::read_to_string(run.join("export/trajectory.extxyz")).unwrap();
     assert_eq!(xyz.matches("Properties=species:S:1:pos:R:3").count(), files.len());
 }

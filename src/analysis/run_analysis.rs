@@ -120,7 +120,9 @@ pub fn analyze(
                 roughness(&s.bottom[skip..], dx, &s.bottom_contour),
             ) {
                 (Ok(t), Ok(b)) => (top, bottom) = (Some(t), Some(b)),
-                (Err(e), _) | (_, Err(e)) => note = Some(format!("profiles written, but no roughness: {e}")),
+                (Err(e), _) | (_, Err(e)) => note = Some(format!(
+                    "the crack profiles are written (profiles.csv, profiles.png), but {e}; a lattice of 512 columns or more has room for the fits (e.g. the paper scenes)"
+                )),
             }
             Some(s)
         }

@@ -118,7 +118,7 @@ pub fn run(a: AnalyzeArgs) -> Result<ExitCode> {
         } else {
             match (&r.zeta_awc, &r.zeta_minmax) {
                 (Some(z), Some(m)) => println!("roughness: zeta AWC {z:.3}, min-max {m:.3} (mean of both surfaces)"),
-                _ => println!("no crack profile: {}", r.profile_note.clone().unwrap_or_default()),
+                _ => println!("no roughness exponent: {}", r.profile_note.clone().unwrap_or_default()),
             }
             for (side, surface) in [("top", &r.top), ("bottom", &r.bottom)] {
                 if let Some(c) = surface.as_ref().and_then(|s| s.crossover.as_ref()) {

@@ -16,6 +16,9 @@ pub struct ExportArgs {
     /// Output directory (default `RUN/export`).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Overwrite an output directory that already holds files.
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// `--format`.
@@ -31,6 +34,13 @@ pub fn run(args: ExportArgs) -> Result<ExitCode> {
         FormatArg::Extxyz => Format::Extxyz,
     };
     let out = args.out.unwrap_or_else(|| args.run.join("export"));
+    let taken = std::fs::read_dir(&out).is_ok_and(|mut d| d.next().is_some());
+    if taken && !args.force {
+        anyhow::bail!(
+            "{} already holds files: add --force to overwrite them, or choose another --out",
+            out.display()
+        );
+    }
     for p in export::export(&args.run, format, &out)? {
         println!("{}", p.display());
     }

@@ -90,7 +90,7 @@ enum Command {
     Modulus(modulus::ModulusArgs),
     /// Table 1 and the figures of the paper: the four cells over seeds, resumable, and the report.
     Reproduce(reproduce::ReproduceArgs),
-    /// Draw a saved state (a run's final state or a snapshot) as a damage map PNG.
+    /// Draw a saved state (a run's final state or a snapshot) as a damage map PNG: intact bonds grey, broken ones red, clamp rows blue.
     Render(render::RenderArgs),
     /// Write a run's snapshots as a trajectory (LAMMPS dump + bonds, or extended XYZ) for OVITO.
     Export(export::ExportArgs),

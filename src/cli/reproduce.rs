@@ -18,7 +18,7 @@ use std::time::Instant;
 /// Arguments of `fracnet reproduce`.
 #[derive(clap::Args, Debug)]
 pub struct ReproduceArgs {
-    /// `reduced` (256 x 41, N / 5: minutes), `full` (the paper's lattice and N: hours) or `tiny` (64 x 21, N / 250: seconds, a test of the pipeline).
+    /// `reduced` (256 x 41, N / 5: about an hour on two cores), `full` (the paper's lattice and N: a day and more; see `--plan` for a cluster) or `tiny` (64 x 21, N / 250: seconds, a test of the pipeline).
     #[arg(long, value_enum, default_value = "reduced")]
     pub scale: ScaleArg,
     /// Seeds per cell (default 5 reduced, 3 full).
@@ -118,6 +118,8 @@ struct Board {
     started: Instant,
     /// Work done in this invocation (not reused or resumed), for the ETA.
     fresh: f64,
+    /// When the last line went to a log (stderr not a terminal).
+    logged: Option<Instant>,
 }
 
 impl Board {
@@ -151,10 +153,14 @@ impl Board {
     }
 
     /// Redraws the progress line (on a terminal; elsewhere a line per finished run).
-    fn show(&self, runs: usize, run_finished: bool) {
+    fn show(&mut self, runs: usize, run_finished: bool) {
         let tty = std::io::stderr().is_terminal();
-        if !tty && !run_finished {
+        // To a log: a line when a run finishes, and at most one a minute between.
+        if !tty && !run_finished && self.logged.is_some_and(|t| t.elapsed().as_secs() < 60) {
             return;
+        }
+        if !tty {
+            self.logged = Some(Instant::now());
         }
         let (done, total) = (self.done.iter().sum::<f64>(), self.expected());
         let secs = self.started.elapsed().as_secs_f64();
@@ -285,6 +291,7 @@ fn execute(args: &ReproduceArgs, opts: &Options) -> Result<Option<Vec<CellReport
             ended: vec![false; plan.len()],
             started: Instant::now(),
             fresh: 0.0,
+            logged: None,
         };
         for (k, p) in plan.iter().enumerate() {
             let dir = args.out.join(&p.dir);
@@ -385,7 +392,27 @@ fn report(root: &Path, opts: &Options, plan: &[Planned]) -> Result<(PathBuf, Vec
     }
     // Summed from 0.0: an empty float sum is -0.0, which prints as "-0".
     let wall = cells.iter().fold(0.0, |a, c| a + c.wall_seconds);
-    let md = reproduce::markdown(opts.scale, &cells, wall);
+    reproduce::write_figures(&out, &cells)?;
+    // The figure list names only the figures this report has.
+    let scenes: Vec<&str> = cells.iter().map(|c| c.scene).collect();
+    let md: String = reproduce::markdown(opts.scale, &cells, wall)
+        .lines()
+        .filter(|l| {
+            let Some(file) = l
+                .strip_prefix("- `")
+                .and_then(|r| r.split('`').next())
+                .filter(|f| f.ends_with(".png"))
+            else {
+                return true;
+            };
+            if file.contains("CELL") {
+                scenes.iter().any(|s| out.join(file.replace("CELL", s)).is_file())
+            } else {
+                out.join(file).is_file()
+            }
+        })
+        .map(|l| format!("{l}\n"))
+        .collect();
     let p = out.join("report.md");
     std::fs::write(&p, md).with_context(|| format!("cannot write {}", p.display()))?;
     let json = serde_json::json!({
@@ -399,7 +426,6 @@ fn report(root: &Path, opts: &Options, plan: &[Planned]) -> Result<(PathBuf, Vec
     });
     let p = out.join("report.json");
     fracnet::output::state::write_atomic(&p, (serde_json::to_string_pretty(&json)? + "\n").as_bytes())?;
-    reproduce::write_figures(&out, &cells)?;
     Ok((out.join("report.md"), cells))
 }
 
@@ -560,6 +586,7 @@ mod tests {
             ended: vec![false; 3],
             started: Instant::now(),
             fresh: 0.0,
+            logged: None,
         };
         assert_eq!(b.expected(), 300.0);
         b.finish(0);

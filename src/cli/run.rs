@@ -156,9 +156,10 @@ pub fn run(mut args: RunArgs) -> Result<ExitCode> {
             sim.unconverged
         );
     }
+    // The report is the command's result: stdout (progress and notes go to stderr).
     if !args.quiet {
         if let Some(s) = &summary {
-            eprintln!(
+            println!(
                 "{}: {} atoms, {} bonds, {} MD steps in {:.1} s ({})",
                 dir.path().display(),
                 s.atoms,
@@ -171,7 +172,7 @@ pub fn run(mut args: RunArgs) -> Result<ExitCode> {
                 Some(v) => format!("sigma_max {v:.5} at eps {:.5}", s.outcome.eps_at_sigma_max),
                 None => "no positive stress: no strength".to_string(),
             };
-            eprintln!(
+            println!(
                 "{strength}; eps_max {:.5} ({}); stiffness {:.4}; T* {:.2} +- {:.2}; broken bonds {}",
                 s.outcome.eps_max,
                 s.outcome.stop_reason.name(),
@@ -184,13 +185,18 @@ pub fn run(mut args: RunArgs) -> Result<ExitCode> {
                 eprintln!("fracnet: note: the network is floppy (stiffness within two standard errors of zero, or an initial stiffness <= 0): sigma_max is no strength");
             }
         }
-        eprintln!(
-            "files: {0}/steps.csv, {0}/summary.json, {0}/stress_strain.png, {0}/breaks.csv, {0}/final.state",
+        let snapshots = if dir.path().join("snapshots").is_dir() {
+            format!(", {}/snapshots/", dir.path().display())
+        } else {
+            String::new()
+        };
+        println!(
+            "files: {0}/steps.csv, {0}/summary.json, {0}/stress_strain.png, {0}/breaks.csv, {0}/final.state{snapshots}",
             dir.path().display()
         );
         if let Some(r) = sim.rows.last().filter(|r| r.work_clamps > 0.0) {
             let pc = |x: f64| 100.0 * x / r.work_clamps;
-            eprintln!(
+            println!(
                 "energy: the clamps did {:.4e}; now elastic {:.1}%, kinetic {:.1}%; taken out by damping {:.1}%, thermostat {:.1}%, broken bonds {:.1}%; unbalanced {:.1e}%",
                 r.work_clamps,
                 pc(r.energy_elastic),

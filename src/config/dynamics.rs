@@ -25,7 +25,7 @@ pub struct DynamicsConfig {
     pub breaking: BreakRule,
     /// Kernel: "auto", "lattice" (fused, triangular only) or "bond-list". Default "auto".
     pub kernel: KernelChoice,
-    /// Threads of the lattice kernel (0: all cores, a thread per 4 000 atoms at most); results do not depend on it. Default 0.
+    /// Threads of the lattice kernel (0: all cores, a thread per 16 000 atoms at most: one on the quick scene, two on the paper lattice); results do not depend on it. Default 0.
     pub threads: usize,
     /// Arithmetic of the lattice kernel: "f64", "mixed" (f64 state, force factor at f32 precision) or "f32" (state and arithmetic in f32). Default "f64".
     pub precision: crate::integrate::Precision,

@@ -162,7 +162,16 @@ impl Config {
     /// Reads and validates a TOML file.
     pub fn from_file(path: &Path) -> Result<Config> {
         let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-        Self::from_toml(&text, &path.display().to_string())
+        let mut cfg = Self::from_toml(&text, &path.display().to_string())?;
+        // A file without a `name` is named after itself (its runs go to
+        // runs/STEM, not to runs/paper).
+        let named = toml::from_str::<toml::Table>(&text).is_ok_and(|t| t.contains_key("name"));
+        if !named {
+            if let Some(stem) = path.file_stem().and_then(|s| s.to_str()) {
+                cfg.name = stem.to_string();
+            }
+        }
+        Ok(cfg)
     }
 
     /// The configuration as TOML text.

@@ -12,7 +12,7 @@ use crate::error::{Error, Result};
 pub const SCENES: [(&str, &str); 7] = [
     (
         "quick",
-        "128 x 64 porous (c = 0.1) notched lattice, de = 0.0015, N = 8000: fails in about 20 s (default)",
+        "128 x 64 porous (c = 0.1) notched lattice, de = 0.0015, N = 8000: fails in about 15 s on one core (default)",
     ),
     (
         "small",

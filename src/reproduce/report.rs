@@ -48,6 +48,13 @@ pub fn markdown(scale: Scale, cells: &[CellReport], wall_seconds: f64) -> String
          The paper's values are single samples. Wall clock of the runs, summed: {:.0} s.\n",
         wall_seconds
     );
+    if scale == Scale::Tiny {
+        let _ = writeln!(
+            md,
+            "**Tiny scale: a test of the pipeline, not of the paper.** A lattice this small, with strain steps this large, \
+             says nothing about Table 1; run `--scale reduced` or `--scale full` for numbers.\n"
+        );
+    }
     if scale == Scale::Reduced {
         let (nx, ny, notch, d) = REDUCED;
         let _ = writeln!(

@@ -24,19 +24,7 @@ pub struct Stat {
 impl Stat {
     /// The statistics of `values` (NaN ones left out) against `paper`.
     pub fn of(values: &[f64], paper: Option<PaperValue>) -> Stat {
-        let v: Vec<f64> = values.iter().copied().filter(|x| x.is_finite()).collect();
-        let n = v.len();
-        let mean = if n == 0 {
-            f64::NAN
-        } else {
-            v.iter().sum::<f64>() / n as f64
-        };
-        let stderr = if n < 2 {
-            f64::NAN
-        } else {
-            let var = v.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / (n - 1) as f64;
-            (var / n as f64).sqrt()
-        };
+        let crate::statistics::Summary { n, mean, stderr, .. } = crate::statistics::Summary::of(values.iter().copied());
         let verdict = match paper {
             _ if n == 0 => "not measured",
             None => "no paper value",

@@ -76,13 +76,23 @@ fn run(args: Args) -> Result<bool> {
     for c in &checks {
         println!(
             "{:<4} {:<70} {:>11.3e} <= {:.3e}",
-            if c.passed { "ok" } else { "FAIL" },
+            if c.undecided {
+                "??"
+            } else if c.passed {
+                "ok"
+            } else {
+                "FAIL"
+            },
             c.name,
             c.figure,
             c.tolerance
         );
     }
     let passed = checks.iter().all(|c| c.passed);
+    let undecided = checks.iter().filter(|c| c.undecided).count();
+    if undecided > 0 {
+        println!("{undecided} check(s) undecided: statistics of one seed past the first break (run --seeds 3 or more to decide them)");
+    }
     println!(
         "{}: {} ({})",
         if passed { "PASS" } else { "FAIL" },

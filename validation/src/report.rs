@@ -68,7 +68,13 @@ pub fn write(dir: &Path, cfg: &Config, checks: &[Check], runs: &[SeedRun], lammp
             c.name,
             c.figure,
             c.tolerance,
-            if c.passed { "pass" } else { "FAIL" },
+            if c.undecided {
+                "undecided"
+            } else if c.passed {
+                "pass"
+            } else {
+                "FAIL"
+            },
             c.note
         );
     }

@@ -78,12 +78,16 @@ mod time_tiling;
 /// Narrowest strip, in columns.
 const MIN_STRIP: usize = 32;
 /// Smallest strip the automatic thread count hands to a thread, in atoms.
-/// Two threads against one at one step per sweep, f64, ms/step in two runs
-/// each: 0.0070 and 0.0068 against 0.0083 and 0.0075 at 2 012 atoms (64 x
-/// 32), 0.0108 and 0.0114 against 0.0137 and 0.0139 at 4 045 (100 x 41),
-/// 0.0190 and 0.0195 against 0.0236 and 0.0239 at 8 056 (128 x 64); the
-/// quick scene's whole run 4.9-5.3 s against 6.9 s.
-const AUTO_STRIP_ATOMS: usize = 4_000;
+/// Threads that meet at every step lose when a neighbour takes CPU time from
+/// one of them, which on a shared machine is the common case: `fracnet bench
+/// --interleave 5` with two other runs on the cores (Intel Xeon, 2 cores),
+/// two threads over one on the quick lattice (8 192 atoms) 0.78x (f64) and
+/// 0.64x (f32), on the paper lattice (205 k) 1.19x and 1.42x; whole `quick`
+/// runs 14.9 and 13.5 s on one thread against 22.3 and 18.2 s on two. On a
+/// quiet machine two threads won from 2 000 atoms on (64 x 32: 0.0070 against
+/// 0.0083 ms/step), but a default that is 1.3x slow when quiet beats one that
+/// is 1.5x slow when busy. Two threads from 32 000 atoms on.
+const AUTO_STRIP_ATOMS: usize = 16_000;
 /// Steps at one step per sweep that one start of the strips' threads runs
 /// (at most): a start costs about what a step of a small lattice does.
 const STRIP_RUN: u64 = 4096;
