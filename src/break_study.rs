@@ -380,3 +380,32 @@ mod tests {
         assert!(cell_of(&m, 0.01).is_none());
     }
 }
+
+/// The Griffith estimate of a long edge crack in a strip held by its clamps
+/// (fixed grips): the energy a unit of crack advance releases is the strain
+/// energy density far ahead times the height, `G = (C / 2) eps^2 H`, and it
+/// must pay for the bonds it cuts, `2 gamma = n_cut (1 - c) eps_c_bond`, with
+/// `n_cut = 4 / sqrt(3)` bonds crossing a unit length of a line along x of
+/// the triangular lattice and `eps_c_bond = alpha (d* - 1)^2 / 2`. `C` is the
+/// per-clamp modulus (half the `stress_sum` stiffness). Returns the strain
+/// and the `stress_sum` (both clamps, fracnet's units) at which G = 2 gamma.
+pub fn griffith_strip(height: f64, porosity: f64, stiffness_sum: f64, alpha: f64, break_length: f64) -> (f64, f64) {
+    let n_cut = 4.0 / 3f64.sqrt();
+    let two_gamma = n_cut * (1.0 - porosity) * crate::units::breaking_energy(alpha, break_length);
+    let c = 0.5 * stiffness_sum;
+    let eps = (2.0 * two_gamma / (c * height)).sqrt();
+    (eps, stiffness_sum * eps)
+}
+
+#[cfg(test)]
+mod griffith_tests {
+    #[test]
+    fn the_intact_paper_strip_cracks_at_a_strain_of_0_0094_by_griffith() {
+        // C = 1.299 (C22 = 3 sqrt(3) / 4 alpha), H = 200: eps_c = sqrt(4 gamma / (C H)).
+        let c22 = 3.0 * 3f64.sqrt() / 4.0;
+        let (eps, sigma) = super::griffith_strip(200.0, 0.0, 2.0 * c22, 1.0, 1.1);
+        let want = (2.0 * 4.0 / 3f64.sqrt() * 0.005 / (c22 * 200.0)).sqrt();
+        assert!((eps - want).abs() < 1e-15 && (eps - 0.009428).abs() < 1e-6, "{eps}");
+        assert!((sigma - 2.0 * c22 * eps).abs() < 1e-15);
+    }
+}

@@ -389,7 +389,27 @@ fn report(out: &Path, planned: &[Planned]) -> Result<()> {
     if !missing.is_empty() {
         let _ = writeln!(md, "Not finished yet: {}.\n", missing.join(", "));
     }
-    md.push_str("Damage maps of the final states: `maps/RUN.png`.\n");
+    // The T* -> 0 references: Griffith for the notch, and the quasi-static
+    // runs (`runs-qs/qs-cC`, `dynamics.solver = "quasi-static"`) where they are.
+    md.push_str("\n## The T* -> 0 references\n\n| c | Griffith (long edge crack, fixed grips, the runs' mean stiffness): eps_c / stress_sum | quasi-static run: eps at sigma_max / sigma_max / eps_max / broken / stiffness |\n|---|---|---|\n");
+    let mut cs: Vec<f64> = rows.iter().map(|(_, m, _)| m.c).collect();
+    cs.sort_by(f64::total_cmp);
+    cs.dedup();
+    for c in cs {
+        let k = fracnet::statistics::Summary::of(rows.iter().filter(|(_, m, _)| m.c == c).map(|(_, m, _)| m.stiffness)).mean;
+        let (eps, sigma) = break_study::griffith_strip(200.0, c, k, 1.0, 1.1);
+        let qs_dir = out.join("runs-qs").join(format!("qs-c{c}"));
+        let lat = planned[0].config.lattice.triangular();
+        let qs = match break_study::measure(&qs_dir, &lat, planned[0].config.lattice.notch) {
+            Ok(m) => format!(
+                "{:.4} / {:.4} / {:.4} ({}) / {:.0} / {:.3}",
+                m.eps_at_sigma_max, m.sigma_max, m.eps_max, m.stop_reason, m.broken_bonds, m.stiffness
+            ),
+            Err(_) => format!("not run (`{}`)", qs_dir.display()),
+        };
+        let _ = writeln!(md, "| {c} | {eps:.4} / {sigma:.4} (stiffness {k:.3}) | {qs} |");
+    }
+    md.push_str("\nDamage maps of the final states: `maps/RUN.png`.\n");
     std::fs::write(out.join("report.md"), &md).with_context(|| format!("cannot write {}", out.display()))?;
     let text = serde_json::to_string_pretty(&json).expect("numbers serialise");
     std::fs::write(out.join("report.json"), text)?;
