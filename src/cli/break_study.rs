@@ -56,7 +56,6 @@ const DT: f64 = 0.04;
 struct Planned {
     cand: &'static Candidate,
     dir: PathBuf,
-    sets: Vec<String>,
     config: Config,
 }
 
@@ -82,20 +81,14 @@ fn plan(a: &BreakStudyArgs) -> Result<Vec<Planned>> {
                 sets.push(format!("lattice.porosity={c}"));
                 sets.extend(cand.sets.iter().map(|s| s.to_string()));
                 sets.push(format!("strain.convention={}", cand.convention.name()));
-                let config = fracnet::config::Source {
-                    scene: Some("paper"),
-                    file: None,
-                    lattice: None,
-                    sets: &sets,
-                }
-                .resolve("paper")?;
+                // The paper lattice with the defaults' loading; each candidate sets its own.
+                let base = Config {
+                    name: "paper".into(),
+                    ..Config::default()
+                };
+                let config = fracnet::config::apply_overrides(&base, &sets)?;
                 let dir = a.out.join("runs").join(format!("{}-c{c}{suffix}", cand.name));
-                out.push(Planned {
-                    cand,
-                    dir,
-                    sets,
-                    config,
-                });
+                out.push(Planned { cand, dir, config });
             }
         }
     }
@@ -138,21 +131,22 @@ fn run_args(p: &Planned, st: &Status) -> Vec<String> {
             p.dir.display().to_string(),
             "--quiet".into(),
         ],
-        _ => {
-            let mut v = vec!["run".into(), "paper".into()];
-            for s in &p.sets {
-                v.push("--set".into());
-                v.push(s.clone());
-            }
-            v.extend([
-                "--out".into(),
-                p.dir.display().to_string(),
-                "--force".into(),
-                "--quiet".into(),
-            ]);
-            v
-        }
+        _ => vec![
+            "run".into(),
+            "--config".into(),
+            beside(&p.dir, "toml").display().to_string(),
+            "--out".into(),
+            p.dir.display().to_string(),
+            "--force".into(),
+            "--quiet".into(),
+        ],
     }
+}
+
+/// `DIR.ext` beside a run directory (its name holds a dot: `c0.3`, so no
+/// `with_extension`).
+fn beside(dir: &Path, ext: &str) -> PathBuf {
+    PathBuf::from(format!("{}.{ext}", dir.display()))
 }
 
 fn shell_quote(s: &str) -> String {
@@ -180,6 +174,9 @@ pub fn run(a: BreakStudyArgs) -> Result<ExitCode> {
     for p in &planned {
         let st = status(p)?;
         if !matches!(st, Status::Finished) {
+            // Each run's configuration beside its directory, for its command line.
+            let file = beside(&p.dir, "toml");
+            std::fs::write(&file, p.config.to_toml()).with_context(|| format!("cannot write {}", file.display()))?;
             todo.push((p, run_args(p, &st)));
         }
     }
@@ -212,7 +209,7 @@ pub fn run(a: BreakStudyArgs) -> Result<ExitCode> {
                     let next = queue.lock().expect("no thread panicked").next();
                     let Some((p, args)) = next else { break };
                     eprintln!("break-study: {} ...", p.dir.display());
-                    let log = p.dir.with_extension("log");
+                    let log = beside(&p.dir, "log");
                     let ok = std::fs::File::create(&log).ok().and_then(|f| {
                         let f2 = f.try_clone().ok()?;
                         Command::new(&exe).args(args).stdout(f).stderr(f2).status().ok()
@@ -396,7 +393,8 @@ fn report(out: &Path, planned: &[Planned]) -> Result<()> {
     cs.sort_by(f64::total_cmp);
     cs.dedup();
     for c in cs {
-        let k = fracnet::statistics::Summary::of(rows.iter().filter(|(_, m, _)| m.c == c).map(|(_, m, _)| m.stiffness)).mean;
+        let k = fracnet::statistics::Summary::of(rows.iter().filter(|(_, m, _)| m.c == c).map(|(_, m, _)| m.stiffness))
+            .mean;
         let (eps, sigma) = break_study::griffith_strip(200.0, c, k, 1.0, 1.1);
         let qs_dir = out.join("runs-qs").join(format!("qs-c{c}"));
         let lat = planned[0].config.lattice.triangular();

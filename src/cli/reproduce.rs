@@ -461,7 +461,8 @@ fn write_plan(dir: &Path, out: &Path, opts: &Options) -> Result<()> {
                 let mut cfg = p.config.clone();
                 cfg.dynamics.threads = 1;
                 let mut sim = Simulation::new(&cfg)?;
-                sim.advance_plain(10);
+                // Warm: the first steps pay for the pages and the caches.
+                sim.advance_plain(50);
                 let t = Instant::now();
                 sim.advance_plain(PACE_STEPS);
                 let s = t.elapsed().as_secs_f64() / PACE_STEPS as f64;

@@ -10,6 +10,7 @@ use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 
 /// Arguments of `fracnet run`.
 #[derive(clap::Args, Debug)]
@@ -41,26 +42,26 @@ pub struct RunArgs {
 }
 
 /// Set by SIGINT or SIGTERM.
-static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+static INTERRUPTED: std::sync::LazyLock<Arc<AtomicBool>> =
+    std::sync::LazyLock::new(|| Arc::new(AtomicBool::new(false)));
 
-#[cfg(unix)]
-extern "C" fn on_signal(sig: libc::c_int) {
-    INTERRUPTED.store(true, Ordering::SeqCst);
-    // A second signal ends the process at once.
-    // SAFETY: signal() is async-signal-safe.
-    unsafe {
-        libc::signal(sig, libc::SIG_DFL);
-    }
-}
-
+/// The first SIGINT or SIGTERM sets [`INTERRUPTED`] (the run writes a
+/// checkpoint and stops at the next step); a second one ends the process at
+/// once (exit status 128 + the signal), as signal-hook's conditional
+/// shutdown does when registered before the flag.
 pub(super) fn catch_signals() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
     #[cfg(unix)]
-    // SAFETY: the handler only stores to an atomic and resets its disposition.
-    unsafe {
-        let h = on_signal as extern "C" fn(libc::c_int) as libc::sighandler_t;
-        libc::signal(libc::SIGINT, h);
-        libc::signal(libc::SIGTERM, h);
-    }
+    ONCE.call_once(|| {
+        use signal_hook::consts::{SIGINT, SIGTERM};
+        for sig in [SIGINT, SIGTERM] {
+            let armed = signal_hook::flag::register_conditional_shutdown(sig, 128 + sig, Arc::clone(&INTERRUPTED))
+                .and_then(|_| signal_hook::flag::register(sig, Arc::clone(&INTERRUPTED)));
+            if let Err(e) = armed {
+                eprintln!("fracnet: note: cannot catch signal {sig} ({e}): Ctrl-C will not write a checkpoint");
+            }
+        }
+    });
 }
 
 pub fn run(mut args: RunArgs) -> Result<ExitCode> {

@@ -86,6 +86,8 @@ mod tests {
             &[
                 "seed=7".into(),
                 "strain.steps_between=20000".into(),
+                // The paper scenes ramp the clamps; affine steps replace the ramp.
+                "strain.ramp=false".into(),
                 "strain.mode=affine".into(),
             ],
         )

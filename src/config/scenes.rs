@@ -3,13 +3,22 @@
 use super::Config;
 use crate::error::{Error, Result};
 
+/// The loading of the `paper*` scenes: the candidate of the loading study
+/// (`fracnet break-study`, `docs/break_study.md`) that its rule, fixed before
+/// the runs, chose. Its `--set` overrides are applied to the paper lattice.
+pub const PAPER_LOADING: &str = "affinerows2";
+
+/// The loading of the `paper-literal*` scenes: the paper's text read
+/// literally (clamp jumps of de H / 2, de = 0.000725 the real step, the rows
+/// next to the clamps damped), the `paper*` scenes before the study; their
+/// porous samples tear along the clamps.
+pub const LITERAL_LOADING: &str = "jumprows1";
+
 /// Name and one-line description of each built-in scene. The `paper*`
 /// scenes are the four cells of the paper's Table 1 on its 1024 x 201
-/// lattice (notch 50), with the loading chosen in `docs/protocol.md`: the
-/// clamps jump apart at each increase, the side columns and the row next to
-/// each clamp are damped (gamma = 1). The T* quoted is what that loading gave
-/// over its first strain steps (`fracnet calibrate`), not the paper's.
-pub const SCENES: [(&str, &str); 7] = [
+/// lattice (notch 50) under [`PAPER_LOADING`]; the `paper-literal*` ones the
+/// same cells under [`LITERAL_LOADING`].
+pub const SCENES: [(&str, &str); 11] = [
     (
         "quick",
         "128 x 64 porous (c = 0.1) notched lattice, de = 0.0015, N = 8000: fails in about 15 s on one core (default)",
@@ -21,20 +30,18 @@ pub const SCENES: [(&str, &str); 7] = [
     ("small-porous", "as small with c = 0.2: the cross-check over seeds"),
     (
         "paper",
-        "Table 1, c = 0.3, N = 1e5 (paper: T* = 80); measured T* 25, 44, 59, 75 over the first strain steps, still rising (docs/protocol.md)",
+        "Table 1, c = 0.3, N = 1e5 (paper: T* = 80): affine strain steps of 0.00145 (the paper's strain read per clamp), the rows next to the clamps damped; the crack grows from the notch (docs/break_study.md)",
     ),
+    ("paper-cold", "as paper with N = 1e6 (paper: T* = 8)"),
+    ("paper-intact", "as paper with c = 0"),
+    ("paper-intact-cold", "as paper with c = 0 and N = 1e6"),
     (
-        "paper-cold",
-        "Table 1, c = 0.3, N = 1e6 (paper: T* = 8); measured T* 8.6, 12.9 over the first strain steps, rising (docs/protocol.md)",
+        "paper-literal",
+        "Table 1, c = 0.3, N = 1e5, the loading read literally: clamp jumps of de H / 2 (de = 0.000725), the rows next to the clamps damped; the sample tears along its clamps (docs/break_study.md)",
     ),
-    (
-        "paper-intact",
-        "Table 1, c = 0, N = 1e5 (paper: T* = 80); measured T* 72, 108, 144, 198 over the first strain steps, still rising (docs/protocol.md)",
-    ),
-    (
-        "paper-intact-cold",
-        "Table 1, c = 0, N = 1e6 (paper: T* = 8); measured T* 8.96 after the first strain step (docs/protocol.md)",
-    ),
+    ("paper-literal-cold", "as paper-literal with N = 1e6"),
+    ("paper-literal-intact", "as paper-literal with c = 0"),
+    ("paper-literal-intact-cold", "as paper-literal with c = 0 and N = 1e6"),
 ];
 
 /// The names of the built-in scenes.
@@ -68,12 +75,23 @@ pub(super) fn build(name: &str) -> Result<Config> {
             c.strain.max_strain = 0.08;
             c.measure.fit_start = 0.004;
         }
-        "paper" | "paper-cold" | "paper-intact" | "paper-intact-cold" => {
-            c.lattice.damped_rows = 1;
+        _ if name.starts_with("paper") && scene_names().contains(&name) => {
+            let loading = if name.starts_with("paper-literal") {
+                LITERAL_LOADING
+            } else {
+                PAPER_LOADING
+            };
+            let cand = crate::break_study::candidate(loading)?;
+            let sets: Vec<String> = cand.sets.iter().map(|s| s.to_string()).collect();
+            c = super::apply_overrides(&c, &sets)?;
+            c.strain.convention = cand.convention;
+            // Every sample fails before this (the study: by 0.07 under the
+            // chosen loading); the literal loading's porous ones do not.
+            c.strain.max_strain = 0.12;
             if name.ends_with("cold") {
                 c.strain.steps_between = 1_000_000;
             }
-            if name.starts_with("paper-intact") {
+            if name.contains("intact") {
                 c.lattice.porosity = 0.0;
             }
         }

@@ -165,17 +165,25 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
-    let tmp = path.with_file_name(format!(".{name}.tmp"));
-    let mut f = std::fs::File::create(&tmp).map_err(|e| Error::io(&tmp, e))?;
-    f.write_all(bytes)
-        .and_then(|_| f.sync_all())
-        .map_err(|e| Error::io(&tmp, e))?;
-    std::fs::rename(&tmp, path).map_err(|e| Error::io(path, e))?;
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        // Best effort: some file systems cannot open a directory to flush it.
-        if let Ok(d) = std::fs::File::open(dir) {
-            let _ = d.sync_all();
-        }
+    let dir = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    // A temporary file of a known name beside the target (same file system,
+    // so the rename is atomic; one name, so a crash leaves at most one
+    // behind, replaced by the next write), owned by tempfile's `TempPath`: it
+    // is removed if anything below fails, and `persist` renames it.
+    let tmp_path = path.with_file_name(format!(".{name}.tmp"));
+    let file = std::fs::File::create(&tmp_path).map_err(|e| Error::io(&tmp_path, e))?;
+    let owned = tempfile::TempPath::try_from_path(&tmp_path).map_err(|e| Error::io(&tmp_path, e))?;
+    let mut tmp = tempfile::NamedTempFile::from_parts(file, owned);
+    tmp.write_all(bytes)
+        .and_then(|_| tmp.as_file().sync_all())
+        .map_err(|e| Error::io(&tmp_path, e))?;
+    tmp.persist(path).map_err(|e| Error::io(path, e.error))?;
+    // Best effort: some file systems cannot open a directory to flush it.
+    if let Ok(d) = std::fs::File::open(dir) {
+        let _ = d.sync_all();
     }
     Ok(())
 }
