@@ -182,6 +182,12 @@ pub fn run(mut args: RunArgs) -> Result<ExitCode> {
                 s.outcome.t_star_std,
                 s.outcome.broken_bonds
             );
+            if s.outcome.fit_points < 3 {
+                eprintln!(
+                    "fracnet: note: the stiffness is a fit of {} point(s) (strain {:.5} to {:.5}): too few for a slope with an error; lower measure.fit_start or the strain step",
+                    s.outcome.fit_points, s.outcome.fit_range[0], s.outcome.fit_range[1]
+                );
+            }
             if s.outcome.floppy {
                 eprintln!("fracnet: note: the network is floppy (stiffness within two standard errors of zero, or an initial stiffness <= 0): sigma_max is no strength");
             }
