@@ -423,6 +423,17 @@ fn the_vector_kernel_matches_the_plain_one_for_every_column_length() {
     }
 }
 
+/// A check of the AVX-512 path on a CPU without it: said, not passed in
+/// silence; and a failure where `FRACNET_REQUIRE_AVX512=1` (CI, whose
+/// machines have AVX-512) says the path must have been checked.
+fn no_avx512(what: &str) {
+    assert!(
+        std::env::var("FRACNET_REQUIRE_AVX512").as_deref() != Ok("1"),
+        "FRACNET_REQUIRE_AVX512=1 but this CPU has no AVX-512: {what} went unchecked"
+    );
+    eprintln!("SKIPPED on this CPU (no AVX-512): {what}");
+}
+
 /// The kernels' vector path: this CPU's fastest, or `FRACNET_SIMD`'s.
 fn simd() -> fracnet::integrate::SimdPath {
     fracnet::integrate::Simd::Auto
@@ -487,6 +498,7 @@ fn the_one_pass_column_step_keeps_every_bit_of_the_four_sweeps() {
     if !fracnet::integrate::simd::avx512_available() {
         let e = Simd::Avx512Sweeps.resolve().unwrap_err().to_string();
         assert!(e.contains("dynamics.simd"), "{e}");
+        no_avx512("the one pass keeps the four sweeps' bits");
         return;
     }
     use fracnet::breaking::BreakRule;
