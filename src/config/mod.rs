@@ -32,7 +32,7 @@ pub use lattice::LatticeConfig;
 pub use measure::MeasureConfig;
 pub use output::OutputConfig;
 pub use overrides::{apply_overrides, Source};
-pub use scenes::{scene_names, SCENES};
+pub use scenes::{scene_names, LITERAL_LOADING, PAPER_LOADING, SCENES};
 pub use strain::StrainConfig;
 pub use thermostat::ThermostatConfig;
 
