@@ -44,7 +44,7 @@ pub struct Candidate {
 const STEP2: &str = "strain.increment=0.00145";
 
 /// The candidates, in the order of the study.
-pub const CANDIDATES: [Candidate; 12] = [
+pub const CANDIDATES: [Candidate; 14] = [
     Candidate {
         name: "jumprows1",
         why: "the clamps jump apart by de H/2 per step, the rows next to them damped: the `paper-literal` scenes",
@@ -118,6 +118,29 @@ pub const CANDIDATES: [Candidate; 12] = [
         why: "the ramp of 0.00145 per interval with the rows next to the clamps damped",
         convention: Convention::PerClamp,
         sets: &["strain.ramp=true", "lattice.damped_rows=1", STEP2],
+    },
+    Candidate {
+        name: "pores5affinerows2",
+        why: "affinerows2 with the porosity read as discs of missing bonds of radius 5 (the reading whose MD stiffness is the paper's 0.70)",
+        convention: Convention::PerClamp,
+        sets: &[
+            "strain.mode=affine",
+            "lattice.damped_rows=1",
+            STEP2,
+            "lattice.porosity_kind=pores",
+            "lattice.pore_radius=5",
+        ],
+    },
+    Candidate {
+        name: "pores5affinerows1",
+        why: "affinerows1 with the porosity read as discs of missing bonds of radius 5",
+        convention: Convention::Separation,
+        sets: &[
+            "strain.mode=affine",
+            "lattice.damped_rows=1",
+            "lattice.porosity_kind=pores",
+            "lattice.pore_radius=5",
+        ],
     },
 ];
 

@@ -86,8 +86,19 @@ fn plan(a: &BreakStudyArgs) -> Result<Vec<Planned>> {
                     name: "paper".into(),
                     ..Config::default()
                 };
-                let config = fracnet::config::apply_overrides(&base, &sets)?;
-                let dir = a.out.join("runs").join(format!("{}-c{c}{suffix}", cand.name));
+                let mut config = fracnet::config::apply_overrides(&base, &sets)?;
+                if c == 0.0 {
+                    // No porosity: how it would be read changes nothing.
+                    config.lattice.porosity_kind = Default::default();
+                    config.lattice.pore_radius = Config::default().lattice.pore_radius;
+                }
+                // A candidate whose run of this cell is another's (the same
+                // physics: the intact runs of the porosity readings) shares it.
+                let shared = out
+                    .iter()
+                    .find(|p: &&Planned| fracnet::reproduce::same_run(&p.config, &config))
+                    .map(|p| p.dir.clone());
+                let dir = shared.unwrap_or_else(|| a.out.join("runs").join(format!("{}-c{c}{suffix}", cand.name)));
                 out.push(Planned { cand, dir, config });
             }
         }
@@ -171,7 +182,11 @@ pub fn run(a: BreakStudyArgs) -> Result<ExitCode> {
     std::fs::create_dir_all(a.out.join("runs")).with_context(|| format!("cannot create {}", a.out.display()))?;
     let exe = std::env::current_exe().context("cannot find the fracnet executable")?;
     let mut todo = Vec::new();
+    let mut seen = std::collections::HashSet::new();
     for p in &planned {
+        if !seen.insert(p.dir.clone()) {
+            continue;
+        }
         let st = status(p)?;
         if !matches!(st, Status::Finished) {
             // Each run's configuration beside its directory, for its command line.
