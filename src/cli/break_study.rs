@@ -418,6 +418,7 @@ fn report(out: &Path, planned: &[Planned]) -> Result<()> {
                 "{:.4} / {:.4} / {:.4} ({}) / {:.0} / {:.3}",
                 m.eps_at_sigma_max, m.sigma_max, m.eps_max, m.stop_reason, m.broken_bonds, m.stiffness
             ),
+            Err(_) if qs_dir.join("config.toml").is_file() => format!("not finished (`{}`)", qs_dir.display()),
             Err(_) => format!("not run (`{}`)", qs_dir.display()),
         };
         let _ = writeln!(md, "| {c} | {eps:.4} / {sigma:.4} (stiffness {k:.3}) | {qs} |");
