@@ -340,3 +340,29 @@ fn an_unwritable_directory_is_a_clear_error() {
     assert_eq!(err.trim().lines().count(), 1, "one line: {err}");
     assert!(err.contains("/proc/fracnet-run"), "{err}");
 }
+
+/// `run --continue`: a finished run of the same configuration is left
+/// alone; one of another configuration is refused in one sentence.
+#[test]
+fn run_continue_skips_a_finished_run_and_refuses_another_configuration() {
+    let tmp = tempfile::tempdir().unwrap();
+    let mut args = vec!["run", "quick", "--out", "r", "--quiet"];
+    args.extend(TINY);
+    assert!(fracnet(tmp.path(), &args).status.success());
+    let summary = std::fs::read(tmp.path().join("r/summary.json")).unwrap();
+    let mut again = vec!["run", "quick", "--out", "r", "--continue", "--quiet"];
+    again.extend(TINY);
+    let o = fracnet(tmp.path(), &again);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("finished"), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read(tmp.path().join("r/summary.json")).unwrap(),
+        summary,
+        "a finished run was rerun"
+    );
+    let mut other = again.clone();
+    other.extend(["--set", "seed=2"]);
+    let o = fracnet(tmp.path(), &other);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("another configuration"), "{}", stderr(&o));
+}
