@@ -258,7 +258,7 @@ fn read_t_star(path: &Path) -> Result<[f64; 3]> {
             intact.push(num(t_col));
         }
     }
-    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    let mean = |v: &[f64]| crate::statistics::Summary::of(v.iter().copied()).mean;
     let hi = all.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     Ok([mean(&all), mean(&intact), hi])
 }

@@ -288,21 +288,8 @@ fn a_plan_run_by_xargs_in_shuffled_order_gives_the_in_process_report() {
     let d = d.as_path();
     let o = reproduce(&inproc);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    // The plan of the same selection, into p, for runs under q.
-    let o = fracnet(
-        d,
-        &[
-            "reproduce",
-            "--scale",
-            "tiny",
-            "--seeds",
-            "2",
-            "--out",
-            "r",
-            "--plan",
-            "p",
-        ],
-    );
+    // The plan of the same selection, into p, for runs under r.
+    let o = tiny(d, &["--plan", "p"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(!d.join("r/tiny").exists(), "a plan runs nothing");
     let jobs = std::fs::read_to_string(d.join("p/jobs.txt")).unwrap();
@@ -346,19 +333,7 @@ fn a_plan_run_by_xargs_in_shuffled_order_gives_the_in_process_report() {
         .status()
         .unwrap();
     assert!(st.success());
-    let o = fracnet(
-        d,
-        &[
-            "reproduce",
-            "--scale",
-            "tiny",
-            "--seeds",
-            "2",
-            "--out",
-            "r",
-            "--report-only",
-        ],
-    );
+    let o = tiny(d, &["--report-only"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let read = |p: &Path| -> serde_json::Value {
         let mut v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap();
@@ -371,7 +346,7 @@ fn a_plan_run_by_xargs_in_shuffled_order_gives_the_in_process_report() {
     );
     assert!(a == b, "the planned runs' report differs from the in-process one");
     // And an in-process reproduction over the planned runs reuses them all.
-    let o = fracnet(d, &["reproduce", "--scale", "tiny", "--seeds", "2", "--out", "r"]);
+    let o = tiny(d, &[]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert_eq!(read(&d.join("r/tiny/report.json")), b);
 }

@@ -70,30 +70,28 @@ impl BreakSites {
 
 /// The atoms of the broken bonds in `breaks.csv` of a run on `lat`, in the order they broke.
 pub fn read_pairs(path: &Path, lat: &Triangular) -> Result<Vec<(usize, usize)>> {
-    {
-        #[derive(Deserialize)]
-        struct Row {
-            atom_i: usize,
-            atom_j: usize,
-        }
-        let bad = |e: csv::Error| Error::Analysis(format!("{}: {e}", path.display()));
-        let mut r = csv::Reader::from_path(path).map_err(bad)?;
-        let atoms = lat.nx * lat.ny;
-        let mut pairs = Vec::new();
-        for row in r.deserialize::<Row>() {
-            let row = row.map_err(bad)?;
-            if row.atom_i >= atoms || row.atom_j >= atoms {
-                return Err(Error::Analysis(format!(
-                    "{}: bond {}-{} names an atom past the lattice's {atoms}",
-                    path.display(),
-                    row.atom_i,
-                    row.atom_j
-                )));
-            }
-            pairs.push((row.atom_i, row.atom_j));
-        }
-        Ok(pairs)
+    #[derive(Deserialize)]
+    struct Row {
+        atom_i: usize,
+        atom_j: usize,
     }
+    let bad = |e: csv::Error| Error::Analysis(format!("{}: {e}", path.display()));
+    let mut r = csv::Reader::from_path(path).map_err(bad)?;
+    let atoms = lat.nx * lat.ny;
+    let mut pairs = Vec::new();
+    for row in r.deserialize::<Row>() {
+        let row = row.map_err(bad)?;
+        if row.atom_i >= atoms || row.atom_j >= atoms {
+            return Err(Error::Analysis(format!(
+                "{}: bond {}-{} names an atom past the lattice's {atoms}",
+                path.display(),
+                row.atom_i,
+                row.atom_j
+            )));
+        }
+        pairs.push((row.atom_i, row.atom_j));
+    }
+    Ok(pairs)
 }
 
 fn share(part: usize, whole: usize) -> f64 {

@@ -1,6 +1,7 @@
 //! `fracnet break-study`: where the paper's lattice breaks under each
 //! candidate loading (`docs/break_study.md`).
 
+use super::shell_quote;
 use anyhow::{bail, Context, Result};
 use fracnet::break_study::{self, Candidate, RunMetrics, CANDIDATES};
 use fracnet::config::Config;
@@ -158,14 +159,6 @@ fn run_args(p: &Planned, st: &Status) -> Vec<String> {
 /// `with_extension`).
 fn beside(dir: &Path, ext: &str) -> PathBuf {
     PathBuf::from(format!("{}.{ext}", dir.display()))
-}
-
-fn shell_quote(s: &str) -> String {
-    if s.chars().all(|c| c.is_ascii_alphanumeric() || "-_=./,+:".contains(c)) {
-        s.to_string()
-    } else {
-        format!("'{}'", s.replace('\'', "'\\''"))
-    }
 }
 
 pub fn run(a: BreakStudyArgs) -> Result<ExitCode> {
@@ -403,13 +396,19 @@ fn report(out: &Path, planned: &[Planned]) -> Result<()> {
     }
     // The T* -> 0 references: Griffith for the notch, and the quasi-static
     // runs (`runs-qs/qs-cC`, `dynamics.solver = "quasi-static"`) where they are.
-    md.push_str("\n## The T* -> 0 references\n\n| c | Griffith (long edge crack, fixed grips, the runs' mean stiffness): eps_c / stress_sum | quasi-static run: eps at sigma_max / sigma_max / eps_max / broken / stiffness |\n|---|---|---|\n");
+    md.push_str("\n## The T* -> 0 references\n\n| c | Griffith (long edge crack, fixed grips, the bond-dilution runs' mean stiffness): eps_c / stress_sum | quasi-static run: eps at sigma_max / sigma_max / eps_max / broken / stiffness |\n|---|---|---|\n");
     let mut cs: Vec<f64> = rows.iter().map(|(_, m, _)| m.c).collect();
     cs.sort_by(f64::total_cmp);
     cs.dedup();
     for c in cs {
-        let k = fracnet::statistics::Summary::of(rows.iter().filter(|(_, m, _)| m.c == c).map(|(_, m, _)| m.stiffness))
-            .mean;
+        // Random bond dilution's runs only: the pores' readings are stiffer.
+        let bonds = |p: &Planned| p.config.lattice.porosity_kind == fracnet::lattice::porosity::PorosityKind::Bonds;
+        let k = fracnet::statistics::Summary::of(
+            rows.iter()
+                .filter(|(p, m, _)| m.c == c && bonds(p))
+                .map(|(_, m, _)| m.stiffness),
+        )
+        .mean;
         let (eps, sigma) = break_study::griffith_strip(200.0, c, k, 1.0, 1.1);
         let qs_dir = out.join("runs-qs").join(format!("qs-c{c}"));
         let lat = planned[0].config.lattice.triangular();

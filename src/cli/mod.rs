@@ -43,6 +43,17 @@ pub struct SceneArgs {
     pub lattice: Option<PathBuf>,
 }
 
+/// `s` as one shell word: as it stands when it holds only characters no
+/// shell reads specially, else in single quotes (a quote inside closed,
+/// escaped and reopened). For the command lines the plans write.
+pub(crate) fn shell_quote(s: &str) -> String {
+    if s.chars().all(|c| c.is_ascii_alphanumeric() || "-_=./,+:".contains(c)) {
+        s.to_string()
+    } else {
+        format!("'{}'", s.replace('\'', "'\\''"))
+    }
+}
+
 /// Arguments of `fracnet show`.
 #[derive(clap::Args, Debug)]
 pub struct ShowArgs {

@@ -442,14 +442,7 @@ fn write_plan(dir: &Path, out: &Path, opts: &Options) -> Result<()> {
     std::fs::create_dir_all(dir.join("logs")).with_context(|| format!("cannot create {}/logs", dir.display()))?;
     let abs = |p: &Path| std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
     let exe = abs(&std::env::current_exe().context("cannot find the fracnet executable")?);
-    let quote = |p: &Path| {
-        let s = p.display().to_string();
-        if s.chars().all(|c| c.is_ascii_alphanumeric() || "-_=./,+:".contains(c)) {
-            s
-        } else {
-            format!("'{}'", s.replace('\'', "'\\''"))
-        }
-    };
+    let quote = |p: &Path| super::shell_quote(&p.display().to_string());
     // The pace of each cell's lattice, one thread, in seconds per MD step.
     let mut pace: Vec<Option<f64>> = vec![None; CELLS.len()];
     let mut jobs = String::new();
