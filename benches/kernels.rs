@@ -20,7 +20,7 @@ fn sim(scene: &str, kernel: KernelChoice, precision: Precision, threads: usize) 
     cfg.dynamics.kernel = kernel;
     cfg.dynamics.precision = precision;
     cfg.dynamics.threads = threads;
-    let mut s = Simulation::new(&cfg).expect("valid");
+    let mut s = fracnet::build::simulation(&cfg).expect("valid");
     s.strain_step().unwrap();
     s.advance_plain(5);
     s

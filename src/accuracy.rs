@@ -22,7 +22,6 @@ use crate::error::Result;
 use crate::integrate::{self, Precision, State};
 use crate::lattice::{role, Triangular};
 use crate::plot::{Figure, Mark, Series};
-use crate::simulation::Simulation;
 use rand::{RngExt, SeedableRng};
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -121,17 +120,17 @@ fn base() -> Config {
 /// ends it with [`crate::error::Error::BlowUp`], and a kinetic energy above
 /// 1e6 (thousands of times what the loading puts in) counts as one too.
 fn run(cfg: &Config) -> (Vec<crate::measure::Row>, f64, bool) {
-    let Ok(mut sim) = Simulation::new(cfg) else {
+    let Ok(mut sim) = crate::build::simulation(cfg) else {
         return (Vec::new(), 0.0, false);
     };
     let t = Instant::now();
     while !sim.finished() {
         match sim.strain_step() {
             Ok(r) if r.kinetic_energy <= 1e6 => {}
-            _ => return (sim.rows.clone(), t.elapsed().as_secs_f64(), false),
+            _ => return (sim.rows().to_vec(), t.elapsed().as_secs_f64(), false),
         }
     }
-    (sim.rows.clone(), t.elapsed().as_secs_f64(), true)
+    (sim.rows().to_vec(), t.elapsed().as_secs_f64(), true)
 }
 
 fn drift(dt: f64, precision: Precision) -> f64 {
@@ -152,11 +151,11 @@ fn drift(dt: f64, precision: Precision) -> f64 {
     }
     let mut cfg = base();
     cfg.dynamics.dt = dt;
-    let mut d = crate::simulation::dynamics(&cfg, net.atoms());
+    let mut d = crate::build::dynamics(&cfg, &net);
     d.gamma = 0.0;
     d.break_length = 1e9;
     // The path of a default run (a bad FRACNET_SIMD fails the run's own check first).
-    let simd = cfg.dynamics.simd.resolve().unwrap_or(integrate::SimdPath::PORTABLE);
+    let simd = crate::build::simd(cfg.dynamics.simd).unwrap_or(integrate::SimdPath::PORTABLE);
     let mut k = integrate::best_kernel(&net, 1, precision, 1, simd);
     let spring = d.spring;
     let energy = |s: &State, net: &crate::lattice::Network, k: &mut Box<dyn integrate::Kernel>| {

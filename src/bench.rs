@@ -388,7 +388,7 @@ pub fn lammps(name: &str, steps: u64) -> Result<Option<BenchRow>> {
     };
     let mut cfg = lattice_config(name)?;
     cfg.strain.steps_between = steps;
-    let net = crate::simulation::build_network(&cfg)?;
+    let net = crate::build::network(&cfg)?;
     let dir = std::env::temp_dir().join(format!("fracnet-bench-{}-{name}", std::process::id()));
     let deck = crate::lammps::deck::generate(
         &cfg,
@@ -456,7 +456,7 @@ pub fn native(name: &str, steps: Option<u64>, repeats: usize) -> Result<Vec<Benc
             }
         }
     }
-    if Simd::Auto.resolve()?.avx512() {
+    if crate::build::simd(Simd::Auto)?.avx512() {
         // Each column's step in four sweeps, as before the one pass: the same bits.
         cases.push((KernelChoice::Lattice, 1, Precision::F64, 1, Simd::Avx512Sweeps));
         cases.push((KernelChoice::Lattice, 1, Precision::F32, tile, Simd::Avx512Sweeps));
@@ -481,15 +481,15 @@ pub fn native(name: &str, steps: Option<u64>, repeats: usize) -> Result<Vec<Benc
 /// the lattice is stressed and moving, then `repeats` runs of `steps` MD
 /// steps (default: about 0.5 s of work each); the row holds their median.
 pub fn time_config(name: &str, cfg: &Config, steps: Option<u64>, repeats: usize) -> Result<BenchRow> {
-    let mut sim = Simulation::new(cfg)?;
+    let mut sim = crate::build::simulation(cfg)?;
     sim.strain_step()?;
     Ok(time_simulation(name, &mut sim, steps, repeats))
 }
 
 /// [`time_config`] on a simulation already built and strained.
 fn time_simulation(name: &str, sim: &mut Simulation, steps: Option<u64>, repeats: usize) -> BenchRow {
-    let atoms = sim.net.present_atoms();
-    let bonds = sim.net.count(BondState::Intact);
+    let atoms = sim.net().present_atoms();
+    let bonds = sim.net().count(BondState::Intact);
     let n = steps.unwrap_or_else(|| ((2.5e8 / (bonds.max(1) as f64)) as u64).clamp(10, 100_000));
     let mut times = Vec::with_capacity(repeats);
     sim.advance_plain(n.min(20));
@@ -549,7 +549,7 @@ pub fn phases(name: &str, steps: Option<u64>) -> Result<Vec<(BenchRow, crate::in
             cfg.dynamics.threads = threads;
             cfg.dynamics.precision = precision;
             cfg.dynamics.time_tile = tile;
-            let mut sim = Simulation::new(&cfg)?;
+            let mut sim = crate::build::simulation(&cfg)?;
             sim.strain_step()?;
             // 64 steps for the row's description and a first estimate of the cost.
             let mut row = time_simulation(name, &mut sim, Some(64), 1);
@@ -631,7 +631,7 @@ pub const COLUMN_SHAPES: [(usize, usize); 5] = [(4096, 51), (2048, 101), (1024, 
 /// column costs beyond its atoms.
 pub fn columns(steps: Option<u64>, repeats: usize) -> Result<Vec<BenchRow>> {
     let mut paths = vec![Simd::Portable];
-    if Simd::Auto.resolve()?.avx512() {
+    if crate::build::simd(Simd::Auto)?.avx512() {
         paths = vec![Simd::Avx512, Simd::Avx512Sweeps, Simd::Portable];
     }
     let mut rows = Vec::new();

@@ -205,7 +205,7 @@ pub fn configure(base: &Config, cand: &Candidate, porosity: f64, n: u64, strain_
 /// per-atom kinetic energy at the end (0 for atoms that are not present).
 pub fn run(cfg: &Config, cand: &Candidate, on_row: &mut dyn FnMut(&Row)) -> Result<(StudyRun, Vec<f64>)> {
     let started = std::time::Instant::now();
-    let mut sim = Simulation::new(cfg)?;
+    let mut sim = crate::build::simulation(cfg)?;
     let n = cfg.strain.steps_between;
     let (first, decay) = sim.strain_step_traced(&trace_points(n))?;
     on_row(&first);
@@ -223,19 +223,19 @@ pub fn run(cfg: &Config, cand: &Candidate, on_row: &mut dyn FnMut(&Row)) -> Resu
         &late.iter().map(|d| d.1.ln()).collect::<Vec<_>>(),
     )
     .map_or(f64::NAN, |f| f.slope);
-    let ke: Vec<f64> = (0..sim.net.atoms())
-        .map(|a| 0.5 * (sim.state.vx[a].powi(2) + sim.state.vy[a].powi(2)))
+    let ke: Vec<f64> = (0..sim.net().atoms())
+        .map(|a| 0.5 * (sim.state().vx[a].powi(2) + sim.state().vy[a].powi(2)))
         .collect();
     let places = places(&sim, &ke);
-    let xs: Vec<f64> = sim.rows.iter().map(|r| r.strain).collect();
-    let ys: Vec<f64> = sim.rows.iter().map(|r| r.stress_sum_mean).collect();
+    let xs: Vec<f64> = sim.rows().iter().map(|r| r.strain).collect();
+    let ys: Vec<f64> = sim.rows().iter().map(|r| r.stress_sum_mean).collect();
     let fit = fit_line(&xs, &ys);
     Ok((
         StudyRun {
             candidate: cand.name.to_string(),
             porosity: cfg.lattice.porosity,
             steps_between: n,
-            rows: sim.rows.clone(),
+            rows: sim.rows().to_vec(),
             decay,
             e_in,
             half_life,
@@ -251,7 +251,7 @@ pub fn run(cfg: &Config, cand: &Candidate, on_row: &mut dyn FnMut(&Row)) -> Resu
 
 fn places(sim: &Simulation, ke: &[f64]) -> EnergyPlaces {
     const BAND: usize = 10;
-    let Some(lat) = sim.net.lattice else {
+    let Some(lat) = sim.net().lattice else {
         return EnergyPlaces {
             side_bands: f64::NAN,
             clamp_bands: f64::NAN,

@@ -60,5 +60,23 @@ impl Error {
     }
 }
 
+impl From<fracnet_core::Error> for Error {
+    fn from(e: fracnet_core::Error) -> Self {
+        match e {
+            fracnet_core::Error::InvalidValue { key, value, reason } => Error::InvalidValue { key, value, reason },
+            fracnet_core::Error::Analysis(m) => Error::Analysis(m),
+            fracnet_core::Error::BlowUp { md_step, what } => Error::BlowUp { md_step, what },
+        }
+    }
+}
+
+impl From<fracnet_analysis::Error> for Error {
+    fn from(e: fracnet_analysis::Error) -> Self {
+        match e {
+            fracnet_analysis::Error::Analysis(m) => Error::Analysis(m),
+        }
+    }
+}
+
 /// The library's result type.
 pub type Result<T> = std::result::Result<T, Error>;

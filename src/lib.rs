@@ -5,7 +5,8 @@
 //! their rest length, made porous, notched and pulled apart in small strain
 //! steps), as a library.
 //!
-//! The physics core knows nothing of files or command lines:
+//! The physics is the crate `fracnet-core` (re-exported here under the same
+//! paths); it knows nothing of files, configurations or command lines:
 //!
 //! * [`lattice`]: the network (sites, roles, bond states), with the
 //!   [`lattice::porosity`] and the [`lattice::notch`];
@@ -18,12 +19,12 @@
 //! * [`failure`]: peak stress, failure strain, stiffness fit;
 //! * [`simulation`]: the strain test that ties them together.
 //!
-//! Around it: [`config`] (versioned TOML scenes) and [`output`] (run
-//! directories).
+//! Around it: [`config`] (versioned TOML scenes), [`build`] (a scene into a
+//! simulation), [`output`] (run directories), [`lammps`] (decks and data
+//! files), [`analysis`] (cracks and cavities of a run) and the studies.
 //!
 //! ```
 //! use fracnet::config::Config;
-//! use fracnet::simulation::Simulation;
 //!
 //! let mut cfg = Config::scene("quick").unwrap();
 //! cfg.lattice.nx = 16;
@@ -31,7 +32,7 @@
 //! cfg.lattice.notch = 0;
 //! cfg.strain.steps_between = 50;
 //! cfg.strain.max_strain = 0.002;
-//! let mut sim = Simulation::new(&cfg).unwrap();
+//! let mut sim = fracnet::build::simulation(&cfg).unwrap();
 //! let rows = sim.run_to_end(|_| {}).unwrap();
 //! assert!(rows.last().unwrap().stress_sum > 0.0);
 //! ```
@@ -39,30 +40,24 @@
 pub mod accuracy;
 pub mod analysis;
 pub mod bench;
-pub mod bond;
 pub mod break_study;
-pub mod breaking;
+pub mod build;
 pub mod calibration;
 pub mod config;
-pub mod connectivity;
 pub mod error;
 pub mod export;
-pub mod failure;
-pub mod integrate;
 pub mod lammps;
-pub mod lattice;
-pub mod measure;
 pub mod output;
 pub mod plot;
-pub mod protocol;
-pub mod quasistatic;
 pub mod render;
 pub mod reproduce;
-pub mod run_loop;
-pub mod simulation;
-pub mod static_modulus;
-pub mod statistics;
-pub mod units;
+
+// The physics, from `fracnet-core`, under the paths it has always had here.
+pub use fracnet_core::simulation::run_loop;
+pub use fracnet_core::{
+    bond, breaking, connectivity, failure, integrate, lattice, measure, protocol, quasistatic, simulation,
+    static_modulus, statistics, units,
+};
 
 pub use error::{Error, Result};
 

@@ -6,7 +6,9 @@
 //! directories have no `stress_strain.png`. [`write_rgb`] (damage maps)
 //! needs only the `png` crate.
 
+use crate::analysis::fit::PowerLaw;
 use crate::error::{Error, Result};
+
 #[cfg(feature = "plots")]
 use plotters::prelude::*;
 use std::path::Path;
@@ -219,6 +221,29 @@ pub fn write_rgb(path: &Path, width: u32, height: u32, rgb: &[u8]) -> Result<()>
     let mut w = enc.write_header().map_err(|e| draw_err(path, e))?;
     w.write_image_data(rgb).map_err(|e| draw_err(path, e))?;
     Ok(())
+}
+
+/// The points (marked `label`) and the fitted line over its range, for
+/// a log-log plot: the one drawing of a fit, in `fracnet analyze`, the
+/// run analysis and the reproduction's figures.
+pub fn power_law_series(fit: &PowerLaw, label: &str) -> Vec<Series> {
+    let line = fit
+        .range
+        .iter()
+        .map(|&x| (x, 10f64.powf(fit.intercept + fit.slope * x.log10())))
+        .collect();
+    vec![
+        Series {
+            label: label.to_string(),
+            points: fit.points.iter().map(|p| (p[0], p[1])).collect(),
+            mark: Mark::Points,
+        },
+        Series {
+            label: format!("{label} fit, slope {:.3} +- {:.3}", fit.slope, fit.slope_stderr),
+            points: line,
+            mark: Mark::Line,
+        },
+    ]
 }
 
 #[cfg(all(test, feature = "plots"))]

@@ -2,10 +2,10 @@
 //! bond per atom per step.
 
 use fracnet::breaking::{select, BreakRule, Candidate, Scratch};
+use fracnet::build::dynamics;
 use fracnet::config::Config;
 use fracnet::integrate::{bond_list::BondListKernel, lattice_kernel::LatticeKernel, Kernel, State};
 use fracnet::lattice::{role, BondState, Network, Triangular};
-use fracnet::simulation::dynamics;
 
 /// A chain of `n` atoms along x with unit bonds; the first atom is a bottom
 /// clamp and the last a top clamp (so it is a valid network).
@@ -31,7 +31,7 @@ fn chain(n: usize) -> Network {
 }
 
 fn dyn_with(rule: BreakRule) -> fracnet::integrate::Dynamics {
-    let mut d = dynamics(&Config::scene("quick").unwrap(), 1);
+    let mut d = dynamics(&Config::scene("quick").unwrap(), &chain(2));
     d.rule = rule;
     d.gamma = 0.0;
     d
@@ -153,7 +153,5 @@ fn lammps_rule_prefers_the_longest_candidate() {
 
 /// The kernels' vector path: this CPU's fastest, or `FRACNET_SIMD`'s.
 fn simd() -> fracnet::integrate::SimdPath {
-    fracnet::integrate::Simd::Auto
-        .resolve()
-        .expect("FRACNET_SIMD is auto, portable or avx512")
+    fracnet::build::simd(fracnet::integrate::Simd::Auto).expect("FRACNET_SIMD is auto, portable or avx512")
 }

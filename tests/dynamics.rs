@@ -4,6 +4,7 @@
 
 use approx::{assert_abs_diff_eq, assert_relative_eq};
 use fracnet::bond::Harmonic;
+use fracnet::build::dynamics;
 use fracnet::config::{Config, KernelChoice};
 use fracnet::integrate::Simd;
 use fracnet::integrate::{
@@ -11,7 +12,6 @@ use fracnet::integrate::{
 };
 use fracnet::lattice::{porosity, role, Network, Triangular};
 use fracnet::measure::Row;
-use fracnet::simulation::{dynamics, Simulation};
 use rand::{RngExt, SeedableRng};
 
 const SPRING: Harmonic = Harmonic { alpha: 1.0 };
@@ -105,7 +105,7 @@ fn total_energy(net: &Network, s: &State, k: &mut dyn Kernel, d: &Dynamics, net_
 fn energy_is_conserved_without_damping_or_loading() {
     let (mut net, mut s) = jiggled(32, 24, 0.1, 7);
     let cfg = Config::scene("quick").unwrap();
-    let mut d = dynamics(&cfg, net.atoms());
+    let mut d = dynamics(&cfg, &net);
     undamped(&mut d);
     let mut k = LatticeKernel::new(&net, 1, fracnet::integrate::Precision::F64, simd()).unwrap();
     let mut net2 = net.clone();
@@ -133,7 +133,7 @@ fn energy_is_conserved_without_damping_or_loading() {
 fn damping_removes_energy_only_through_the_border_atoms() {
     let (mut net, mut s) = jiggled(32, 24, 0.1, 9);
     let cfg = Config::scene("quick").unwrap();
-    let mut d = dynamics(&cfg, net.atoms());
+    let mut d = dynamics(&cfg, &net);
     d.break_length = 1e9;
     d.gamma = 0.5;
     let mut k = BondListKernel::new(&net);
@@ -207,7 +207,7 @@ fn kernels_agree(rule: fracnet::breaking::BreakRule, damped_rows: usize, grip_ro
     let run = |kernel| {
         let mut c = cfg.clone();
         c.dynamics.kernel = kernel;
-        let mut sim = Simulation::new(&c).unwrap();
+        let mut sim = fracnet::build::simulation(&c).unwrap();
         let row = (0..4).map(|_| sim.strain_step().unwrap()).last().unwrap();
         (sim, row)
     };
@@ -216,11 +216,11 @@ fn kernels_agree(rule: fracnet::breaking::BreakRule, damped_rows: usize, grip_ro
     assert_eq!(a.kernel_name(), "lattice");
     assert_eq!(b.kernel_name(), "bond-list");
     let dev = a
-        .state
+        .state()
         .ux
         .iter()
-        .zip(&b.state.ux)
-        .chain(a.state.uy.iter().zip(&b.state.uy))
+        .zip(&b.state().ux)
+        .chain(a.state().uy.iter().zip(&b.state().uy))
         .map(|(p, q)| (p - q).abs())
         .fold(0.0, f64::max);
     // Same arithmetic per bond, different summation order of the forces on an
@@ -234,7 +234,7 @@ fn kernels_agree(rule: fracnet::breaking::BreakRule, damped_rows: usize, grip_ro
     // The window averages sum the kernels' samples (the same bound).
     assert_abs_diff_eq!(ra.stress_sum_mean, rb.stress_sum_mean, epsilon = 1e-10);
     assert_relative_eq!(ra.kinetic_energy_mean, rb.kinetic_energy_mean, max_relative = 1e-10);
-    assert_eq!(a.net.bond_state, b.net.bond_state);
+    assert_eq!(a.net().bond_state, b.net().bond_state);
 }
 
 #[test]
@@ -263,7 +263,7 @@ fn against_f64(precision: fracnet::integrate::Precision) -> (f64, Vec<Row>, Vec<
     let run = |p| {
         let mut c = cfg.clone();
         c.dynamics.precision = p;
-        let mut sim = Simulation::new(&c).unwrap();
+        let mut sim = fracnet::build::simulation(&c).unwrap();
         assert_eq!(sim.kernel_precision(), p);
         let rows: Vec<_> = (0..3).map(|_| sim.strain_step().unwrap()).collect();
         (sim, rows)
@@ -271,10 +271,10 @@ fn against_f64(precision: fracnet::integrate::Precision) -> (f64, Vec<Row>, Vec<
     let (a, ra) = run(fracnet::integrate::Precision::F64);
     let (b, rb) = run(precision);
     let dev = a
-        .state
+        .state()
         .uy
         .iter()
-        .zip(&b.state.uy)
+        .zip(&b.state().uy)
         .map(|(p, q)| (p - q).abs())
         .fold(0.0, f64::max);
     (dev, ra, rb)
@@ -323,7 +323,7 @@ fn a_time_tiled_kernel_refuses_a_state_of_the_wrong_size() {
     }
     .build(1);
     let cfg = Config::scene("quick").unwrap();
-    let d = dynamics(&cfg, net.atoms());
+    let d = dynamics(&cfg, &net);
     let mut k =
         fracnet::integrate::lattice_kernel::build(&net, 2, fracnet::integrate::Precision::F64, 16, simd()).unwrap();
     // Half the atoms: the tile's raw pointers would run past the end.
@@ -345,7 +345,7 @@ fn the_vector_kernel_matches_the_plain_one_for_every_column_length() {
     // Without AVX-512 only the portable path runs; asking for the other is
     // then the one clear error, not a crash.
     if !fracnet::integrate::simd::avx512_available() {
-        let e = Simd::Avx512.resolve().unwrap_err().to_string();
+        let e = Simd::Avx512.resolve(None).unwrap_err().to_string();
         assert!(e.contains("dynamics.simd"), "{e}");
     }
     // Columns of 3 to 20 atoms: 1 to 18 mobile rows and 2 to 19 bonds per
@@ -356,7 +356,7 @@ fn the_vector_kernel_matches_the_plain_one_for_every_column_length() {
         let (net, s0) = jiggled(6, ny, 0.05, ny as u64);
         let mut cfg = Config::scene("quick").unwrap();
         cfg.lattice.damped_rows = 1;
-        let mut d = dynamics(&cfg, net.atoms());
+        let mut d = dynamics(&cfg, &net);
         d.break_length = 1e9; // nothing breaks: the same network throughout
         let mut net = net;
         if ny >= 4 {
@@ -388,7 +388,7 @@ fn the_vector_kernel_matches_the_plain_one_for_every_column_length() {
         // Both paths this CPU runs, whatever FRACNET_SIMD says.
         for path in [Simd::Portable, Simd::Avx512]
             .into_iter()
-            .filter_map(|c| c.resolve().ok())
+            .filter_map(|c| c.resolve(None).ok())
         {
             let (mut n2, mut n3) = (net.clone(), net.clone());
             let name = path.name();
@@ -436,9 +436,7 @@ fn no_avx512(what: &str) {
 
 /// The kernels' vector path: this CPU's fastest, or `FRACNET_SIMD`'s.
 fn simd() -> fracnet::integrate::SimdPath {
-    fracnet::integrate::Simd::Auto
-        .resolve()
-        .expect("FRACNET_SIMD is auto, portable or avx512")
+    fracnet::build::simd(fracnet::integrate::Simd::Auto).expect("FRACNET_SIMD is auto, portable or avx512")
 }
 
 #[test]
@@ -454,11 +452,11 @@ fn the_phase_times_account_for_every_tile_and_step_and_leave_the_bits_alone() {
     let run = |tile: usize, timed: bool| {
         let mut cfg = cfg.clone();
         cfg.dynamics.time_tile = tile;
-        let mut sim = Simulation::new(&cfg).unwrap();
+        let mut sim = fracnet::build::simulation(&cfg).unwrap();
         sim.strain_step().unwrap();
         sim.time_phases(timed);
         sim.advance_plain(100);
-        (sim.state.clone(), sim.phase_times())
+        (sim.state().clone(), sim.phase_times())
     };
     for tile in [16, 1] {
         let (plain, none) = run(tile, false);
@@ -496,7 +494,7 @@ fn the_one_pass_column_step_keeps_every_bit_of_the_four_sweeps() {
     // The one pass is AVX-512 code; without AVX-512 neither path exists here
     // and asking for the sweeps is the one clear error.
     if !fracnet::integrate::simd::avx512_available() {
-        let e = Simd::Avx512Sweeps.resolve().unwrap_err().to_string();
+        let e = Simd::Avx512Sweeps.resolve(None).unwrap_err().to_string();
         assert!(e.contains("dynamics.simd"), "{e}");
         no_avx512("the one pass keeps the four sweeps' bits");
         return;
@@ -549,9 +547,9 @@ fn the_one_pass_column_step_keeps_every_bit_of_the_four_sweeps() {
         let run = |simd: Simd| {
             let mut cfg = cfg.clone();
             cfg.dynamics.simd = simd;
-            let mut s = Simulation::new(&cfg).unwrap();
+            let mut s = fracnet::build::simulation(&cfg).unwrap();
             let rows: Vec<Row> = (0..12).map(|_| s.strain_step().unwrap()).collect();
-            (s.state.clone(), rows)
+            (s.state().clone(), rows)
         };
         let (one, one_rows) = run(Simd::Avx512);
         let (sweeps, sweep_rows) = run(Simd::Avx512Sweeps);

@@ -11,7 +11,6 @@ use fracnet::lattice::Triangular;
 use fracnet::measure::clamp_reactions;
 use fracnet::protocol::{apply_strain, strain_weights, StrainMode};
 use fracnet::quasistatic::{relax, Fire};
-use fracnet::simulation::Simulation;
 
 const C22: f64 = 1.299_038_105_676_658; // 3 sqrt(3) / 4
 const FREE_128X48_TOP: f64 = 1.2513;
@@ -88,7 +87,7 @@ fn periodic_lattice_relaxes_to_c22_from_a_boundary_step() {
     cfg.dynamics.gamma = 0.3;
     cfg.strain.increment = 1e-4;
     cfg.strain.steps_between = 20_000;
-    let mut sim = Simulation::with_network(&cfg, net).unwrap();
+    let mut sim = fracnet::build::simulation_with_network(&cfg, net).unwrap();
     let row = sim.strain_step().unwrap();
     // The slowest mode (wavelength 40, omega ~ 0.17) decays in ~20 time units
     // under gamma = 0.3; 200 time units leave e^-10 of it, far below 1e-4.
@@ -137,7 +136,7 @@ fn free_sided_128x48_damped_md_slope_matches_the_linear_solve() {
     cfg.dynamics.gamma = 0.15;
     cfg.strain.increment = 1e-4;
     cfg.strain.steps_between = 40_000;
-    let mut sim = Simulation::new(&cfg).unwrap();
+    let mut sim = fracnet::build::simulation(&cfg).unwrap();
     let row = sim.strain_step().unwrap();
     // gamma = 0.15 is near critical for the slowest stretching mode
     // (omega ~ 0.07); 400 time units leave its amplitude below 1e-3.
@@ -167,7 +166,10 @@ fn the_quasi_static_solver_matches_slow_damped_md() {
     md.lattice.damped_columns = 24;
     md.dynamics.gamma = 0.2;
     md.strain.steps_between = 30_000;
-    let (mut a, mut b) = (Simulation::new(&qs).unwrap(), Simulation::new(&md).unwrap());
+    let (mut a, mut b) = (
+        fracnet::build::simulation(&qs).unwrap(),
+        fracnet::build::simulation(&md).unwrap(),
+    );
     for _ in 0..2 {
         let (ra, rb) = (a.strain_step().unwrap(), b.strain_step().unwrap());
         assert_eq!(ra.kinetic_energy, 0.0);
@@ -191,9 +193,9 @@ fn small_stiffness(edit: impl Fn(&mut Config)) -> f64 {
     cfg.measure.fit_start = 0.002;
     cfg.measure.fit_end = Some(0.012);
     edit(&mut cfg);
-    let mut sim = Simulation::new(&cfg).unwrap();
+    let mut sim = fracnet::build::simulation(&cfg).unwrap();
     sim.run_to_end(|_| {}).unwrap();
-    sim.outcome().unwrap().stiffness
+    sim.outcome(fracnet::build::fit_range(&cfg)).unwrap().stiffness
 }
 
 #[test]
@@ -252,16 +254,16 @@ fn the_exact_static_modulus_is_the_analytic_one_and_the_limit_of_the_solvers() {
     let mut cfg = Config::scene("small").unwrap();
     cfg.lattice.porosity = 0.2;
     cfg.dynamics.break_length = 2.0;
-    let net = fracnet::simulation::build_network(&cfg).unwrap();
+    let net = fracnet::build::network(&cfg).unwrap();
     let exact = static_modulus(&net, cfg.strain.mode, 1.0).unwrap();
     assert!(exact.modulus > 0.0 && exact.residual < 1e-12, "{exact:?}");
     let mut qs = cfg.clone();
     qs.dynamics.solver = fracnet::config::Solver::QuasiStatic;
     qs.strain.increment = 1e-5;
     qs.strain.max_strain = qs.strain.increment;
-    let mut sim = Simulation::new(&qs).unwrap();
+    let mut sim = fracnet::build::simulation(&qs).unwrap();
     sim.run_to_end(|_| {}).unwrap();
-    let first = sim.outcome().unwrap().initial_stiffness;
+    let first = sim.outcome(fracnet::build::fit_range(&qs)).unwrap().initial_stiffness;
     // A small strain step: the secant departs from the tangent at 0 by the
     // network's nonlinearity, measured ~7 de relative here (at the scene's
     // de = 0.000725 the secant is 0.9483 against 0.9436, +0.5%: the porous

@@ -7,7 +7,6 @@
 use fracnet::config::{Config, KernelChoice, Solver};
 use fracnet::integrate::Precision;
 use fracnet::measure::Row;
-use fracnet::simulation::Simulation;
 
 /// A 48 x 24 porous notched lattice, damped side columns and clamp rows,
 /// `steps` strain steps at time step `dt` (N scaled to the same physical time).
@@ -23,7 +22,7 @@ fn lattice(dt: f64, steps: usize, edit: impl Fn(&mut Config)) -> Vec<Row> {
     c.strain.increment = 0.0015;
     edit(&mut c);
     c.strain.max_strain = c.strain.increment * steps as f64;
-    let mut sim = Simulation::new(&c).unwrap();
+    let mut sim = fracnet::build::simulation(&c).unwrap();
     sim.run_to_end(|_| {}).unwrap()
 }
 

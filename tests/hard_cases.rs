@@ -21,10 +21,10 @@ fn small(edit: impl Fn(&mut Config)) -> Config {
 }
 
 fn finite(sim: &Simulation) -> bool {
-    sim.rows
+    sim.rows()
         .iter()
         .all(|r| r.stress_sum.is_finite() && r.stress_sum_mean.is_finite() && r.kinetic_energy.is_finite())
-        && sim.state.ux.iter().chain(&sim.state.uy).all(|u| u.is_finite())
+        && sim.state().ux.iter().chain(&sim.state().uy).all(|u| u.is_finite())
 }
 
 #[test]
@@ -33,15 +33,15 @@ fn a_two_column_lattice_runs_to_the_end() {
         c.lattice.nx = 2;
         c.lattice.notch = 0;
     });
-    let mut sim = Simulation::new(&cfg).unwrap();
+    let mut sim = fracnet::build::simulation(&cfg).unwrap();
     sim.run_to_end(|_| {}).unwrap();
-    assert!(!sim.rows.is_empty() && finite(&sim));
+    assert!(!sim.rows().is_empty() && finite(&sim));
 }
 
 #[test]
 fn a_notch_as_large_as_the_sample_is_refused() {
     let cfg = small(|c| c.lattice.notch = 20);
-    let err = Simulation::new(&cfg).err().expect("refused").to_string();
+    let err = fracnet::build::simulation(&cfg).err().expect("refused").to_string();
     assert!(err.contains("lattice.notch"), "{err}");
 }
 
@@ -49,21 +49,21 @@ fn a_notch_as_large_as_the_sample_is_refused() {
 fn one_md_step_per_strain_step_runs() {
     // N = 1: the half kick and the measurement only; the window is that step.
     let cfg = small(|c| c.strain.steps_between = 1);
-    let mut sim = Simulation::new(&cfg).unwrap();
+    let mut sim = fracnet::build::simulation(&cfg).unwrap();
     sim.run_to_end(|_| {}).unwrap();
-    assert_eq!(sim.rows.len(), 10);
-    assert_eq!(sim.state.step, 10);
+    assert_eq!(sim.rows().len(), 10);
+    assert_eq!(sim.state().step, 10);
     assert!(finite(&sim));
 }
 
 #[test]
 fn a_max_strain_below_one_increment_runs_one_strain_step() {
     let cfg = small(|c| c.strain.max_strain = 0.0005);
-    let mut sim = Simulation::new(&cfg).unwrap();
+    let mut sim = fracnet::build::simulation(&cfg).unwrap();
     sim.run_to_end(|_| {}).unwrap();
-    assert_eq!(sim.rows.len(), 1);
+    assert_eq!(sim.rows().len(), 1);
     assert_eq!(
-        sim.outcome().unwrap().stop_reason,
+        sim.outcome(fracnet::build::fit_range(&cfg)).unwrap().stop_reason,
         fracnet::failure::StopReason::MaxStrain
     );
 }
@@ -78,9 +78,9 @@ fn an_avalanche_breaks_hundreds_of_bonds_in_one_step_and_stays_finite() {
         c.strain.max_strain = 0.15;
         c.strain.stop_stress_fraction = 0.0;
     });
-    let mut sim = Simulation::new(&cfg).unwrap();
+    let mut sim = fracnet::build::simulation(&cfg).unwrap();
     sim.run_to_end(|_| {}).unwrap();
-    let most = sim.rows.iter().map(|r| r.broken_step).max().unwrap();
+    let most = sim.rows().iter().map(|r| r.broken_step).max().unwrap();
     assert!(most > 100, "largest avalanche {most} bonds");
     assert!(finite(&sim));
 }
@@ -98,9 +98,12 @@ fn near_and_past_rigidity_the_static_modulus_falls_toward_zero_and_says_so() {
             k.strain.increment = 1e-4;
             k.strain.max_strain = 1e-4;
         });
-        let mut sim = Simulation::new(&cfg).unwrap();
+        let mut sim = fracnet::build::simulation(&cfg).unwrap();
         sim.run_to_end(|_| {}).unwrap();
-        (sim.outcome().unwrap().initial_stiffness, sim.unconverged)
+        (
+            sim.outcome(fracnet::build::fit_range(&cfg)).unwrap().initial_stiffness,
+            sim.unconverged(),
+        )
     };
     let (k0, u0) = modulus(0.0);
     let (k3, _) = modulus(0.3);
@@ -123,16 +126,18 @@ fn an_atom_that_loses_every_bond_flies_at_constant_speed() {
         c.strain.max_strain = 0.002;
         c.dynamics.threads = 1;
     });
-    let mut sim = Simulation::new(&cfg).unwrap();
-    let lat = sim.net.lattice.unwrap();
+    let mut sim = fracnet::build::simulation(&cfg).unwrap();
+    let lat = sim.net().lattice.unwrap();
     let a = lat.index(16, 8);
-    let mut bond_state = sim.net.bond_state.clone();
-    for b in 0..sim.net.slots() {
-        if (sim.net.bond_i[b] as usize == a || sim.net.bond_j[b] as usize == a) && bond_state[b] == BondState::Intact {
+    let mut bond_state = sim.net().bond_state.clone();
+    for b in 0..sim.net().slots() {
+        if (sim.net().bond_i[b] as usize == a || sim.net().bond_j[b] as usize == a)
+            && bond_state[b] == BondState::Intact
+        {
             bond_state[b] = BondState::Broken;
         }
     }
-    let mut state = sim.state.clone();
+    let mut state = sim.state().clone();
     state.vx[a] = 0.3;
     state.vy[a] = -0.2;
     let progress = sim.progress();
@@ -140,15 +145,15 @@ fn an_atom_that_loses_every_bond_flies_at_constant_speed() {
     let row = sim.strain_step().unwrap();
     // No force, no damping (an interior atom): x = N dt v, to rounding of 500 additions.
     let t = 500.0 * 0.01;
-    assert_abs_diff_eq!(sim.state.ux[a], 0.3 * t, epsilon = 1e-12);
-    assert!((sim.state.uy[a] + 0.2 * t).abs() < 1e-12, "{}", sim.state.uy[a]);
+    assert_abs_diff_eq!(sim.state().ux[a], 0.3 * t, epsilon = 1e-12);
+    assert!((sim.state().uy[a] + 0.2 * t).abs() < 1e-12, "{}", sim.state().uy[a]);
     assert!(row.kinetic_energy.is_finite() && row.kinetic_energy >= 0.5 * (0.09 + 0.04));
-    assert!(sim.net.flags[a] & role::FROZEN == 0);
+    assert!(sim.net().flags[a] & role::FROZEN == 0);
 }
 
 #[test]
 fn a_porosity_past_connectivity_is_refused() {
     let cfg = small(|c| c.lattice.porosity = 0.7);
-    let err = Simulation::new(&cfg).err().expect("refused").to_string();
+    let err = fracnet::build::simulation(&cfg).err().expect("refused").to_string();
     assert!(err.contains("no path of intact bonds"), "{err}");
 }

@@ -2,10 +2,10 @@
 //! into the native engine, and malformed data files are refused with the line.
 
 use approx::assert_relative_eq;
+use fracnet::build::network as build_network;
 use fracnet::config::Config;
 use fracnet::integrate::State;
 use fracnet::lammps::{data, deck};
-use fracnet::simulation::{build_network, Simulation};
 use std::path::{Path, PathBuf};
 
 fn golden_dirs() -> Vec<PathBuf> {
@@ -90,8 +90,8 @@ fn a_data_file_runs_on_the_native_engine_as_the_lattice_does() {
     assert!((read.length - net.length).abs() < 1e-12 && (read.height - net.height).abs() < 1e-12);
     let mut file_cfg = cfg.clone();
     file_cfg.lattice.porosity = 0.0;
-    let mut a = Simulation::new(&cfg).unwrap();
-    let mut b = Simulation::with_network(&file_cfg, read).unwrap();
+    let mut a = fracnet::build::simulation(&cfg).unwrap();
+    let mut b = fracnet::build::simulation_with_network(&file_cfg, read).unwrap();
     assert_eq!(b.kernel_name(), "bond-list");
     for _ in 0..4 {
         let (ra, rb) = (a.strain_step().unwrap(), b.strain_step().unwrap());
@@ -105,7 +105,7 @@ fn a_data_file_runs_on_the_native_engine_as_the_lattice_does() {
         assert_eq!(ra.broken_total, rb.broken_total);
     }
     assert!(
-        a.rows.last().unwrap().broken_total > 0,
+        a.rows().last().unwrap().broken_total > 0,
         "the comparison should cover breaking"
     );
 }

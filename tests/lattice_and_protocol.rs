@@ -3,11 +3,11 @@
 //! reproducibility.
 
 use approx::assert_relative_eq;
+use fracnet::build::network as build_network;
 use fracnet::config::Config;
 use fracnet::integrate::Precision;
 use fracnet::lattice::{porosity, role, BondState, Triangular};
 use fracnet::protocol::StrainMode;
-use fracnet::simulation::{build_network, Simulation};
 
 #[test]
 fn porosity_removes_the_asked_fraction_within_statistical_bounds() {
@@ -60,9 +60,9 @@ fn the_same_seed_gives_the_same_bits() {
     let mut cfg = small(5);
     cfg.strain.increment = 0.005;
     let run = || {
-        let mut sim = Simulation::new(&cfg).unwrap();
+        let mut sim = fracnet::build::simulation(&cfg).unwrap();
         let rows: Vec<_> = (0..6).map(|_| sim.strain_step().unwrap()).collect();
-        (sim.state.clone(), sim.net.bond_state.clone(), rows)
+        (sim.state().clone(), sim.net().bond_state.clone(), rows)
     };
     let (s1, b1, r1) = run();
     let (s2, b2, r2) = run();
@@ -82,24 +82,24 @@ fn the_same_seed_gives_the_same_bits() {
 /// Runs `steps` strain steps and, after each, checks every clamp: no motion
 /// along x, no velocity, and `uy = expected(flags, ref_y, eps, H)` within `tol`.
 fn check_clamps(cfg: &Config, steps: usize, tol: f64, expected: impl Fn(u8, f64, f64, f64) -> f64) {
-    let mut sim = Simulation::new(cfg).unwrap();
-    let h = sim.net.height;
+    let mut sim = fracnet::build::simulation(cfg).unwrap();
+    let h = sim.net().height;
     for k in 1..=steps {
         sim.strain_step().unwrap();
         let eps = k as f64 * cfg.strain.increment;
-        for a in 0..sim.net.atoms() {
-            let f = sim.net.flags[a];
+        for a in 0..sim.net().atoms() {
+            let f = sim.net().flags[a];
             if f & role::CLAMPED == 0 {
                 continue;
             }
-            assert_eq!(sim.state.ux[a], 0.0, "a clamp moved along x");
-            assert_eq!((sim.state.vx[a], sim.state.vy[a]), (0.0, 0.0));
-            let want = expected(f, sim.net.ref_y[a], eps, h);
+            assert_eq!(sim.state().ux[a], 0.0, "a clamp moved along x");
+            assert_eq!((sim.state().vx[a], sim.state().vy[a]), (0.0, 0.0));
+            let want = expected(f, sim.net().ref_y[a], eps, h);
             assert!(
-                (sim.state.uy[a] - want).abs() < tol,
+                (sim.state().uy[a] - want).abs() < tol,
                 "{:?} atom {a}: {} vs {want}",
                 cfg.strain.mode,
-                sim.state.uy[a]
+                sim.state().uy[a]
             );
         }
     }
@@ -138,7 +138,7 @@ fn the_lammps_rule_and_langevin_runs_are_reproducible_too() {
     cfg.dynamics.breaking = fracnet::breaking::BreakRule::Lammps;
     cfg.thermostat.t_star = Some(50.0);
     let run = || {
-        let mut sim = Simulation::new(&cfg).unwrap();
+        let mut sim = fracnet::build::simulation(&cfg).unwrap();
         (0..3)
             .map(|_| sim.strain_step().unwrap().kinetic_energy.to_bits())
             .collect::<Vec<_>>()
@@ -155,7 +155,7 @@ fn the_langevin_thermostat_holds_the_asked_temperature() {
     cfg.strain.steps_between = 2000;
     cfg.thermostat.t_star = Some(40.0);
     cfg.thermostat.damp = 0.5;
-    let mut sim = Simulation::new(&cfg).unwrap();
+    let mut sim = fracnet::build::simulation(&cfg).unwrap();
     sim.strain_step().unwrap(); // equilibrate (20 time units = 40 damping times)
     let t: Vec<f64> = (0..10).map(|_| sim.strain_step().unwrap().t_star_mean).collect();
     let mean = t.iter().sum::<f64>() / t.len() as f64;
@@ -186,12 +186,12 @@ fn bit_identical_for_any_thread_count(rule: fracnet::breaking::BreakRule) {
     let run = |threads| {
         let mut c = cfg.clone();
         c.dynamics.threads = threads;
-        let mut sim = Simulation::new(&c).unwrap();
+        let mut sim = fracnet::build::simulation(&c).unwrap();
         let rows: Vec<_> = (0..6).map(|_| sim.strain_step().unwrap()).collect();
         (
             sim.kernel_threads(),
-            sim.state.clone(),
-            sim.net.bond_state.clone(),
+            sim.state().clone(),
+            sim.net().bond_state.clone(),
             rows,
         )
     };
@@ -236,10 +236,10 @@ fn strips_at_one_step_per_sweep_change_no_bit() {
         let mut c = cfg.clone();
         c.dynamics.precision = precision;
         c.dynamics.threads = threads;
-        let mut sim = Simulation::new(&c).unwrap();
+        let mut sim = fracnet::build::simulation(&c).unwrap();
         assert_eq!(sim.kernel_threads(), threads, "160 columns hold {threads} strips of 32");
         let rows: Vec<_> = (0..6).map(|_| sim.strain_step().unwrap()).collect();
-        (sim.state.clone(), sim.breaks.clone(), rows)
+        (sim.state().clone(), sim.breaks().to_vec(), rows)
     };
     for precision in [Precision::F64, Precision::F32] {
         let (s1, e1, r1) = run(precision, 1);
@@ -271,10 +271,15 @@ fn time_tiles_change_no_bit() {
         c.dynamics.precision = precision;
         c.dynamics.time_tile = tile;
         c.dynamics.threads = threads;
-        let mut sim = Simulation::new(&c).unwrap();
+        let mut sim = fracnet::build::simulation(&c).unwrap();
         assert_eq!(sim.kernel_precision(), precision);
         let rows: Vec<_> = (0..4).map(|_| sim.strain_step().unwrap()).collect();
-        (sim.state.clone(), sim.net.bond_state.clone(), sim.breaks.clone(), rows)
+        (
+            sim.state().clone(),
+            sim.net().bond_state.clone(),
+            sim.breaks().to_vec(),
+            rows,
+        )
     };
     // 300 steps per strain step: 16 and 7 leave partial tiles, 64 is the
     // largest; threads share a tile by steps (3 threads on a tile of 7 give
@@ -314,7 +319,7 @@ fn a_ramp_moves_the_clamps_by_the_whole_increment_over_the_interval() {
     let mut bad = small(3);
     bad.strain.ramp = true;
     bad.strain.mode = StrainMode::Affine;
-    assert!(Simulation::new(&bad)
+    assert!(fracnet::build::simulation(&bad)
         .err()
         .expect("ramp with affine is refused")
         .to_string()
@@ -335,8 +340,8 @@ fn grip_bonds_are_spared_by_the_porosity_never_break_and_are_type_2_in_the_data_
         let r = a as usize % ny;
         r <= 2 || r + 2 >= ny - 1
     };
-    let mut sim = Simulation::new(&cfg).unwrap();
-    let net = &sim.net;
+    let mut sim = fracnet::build::simulation(&cfg).unwrap();
+    let net = &sim.net();
     let grips: Vec<usize> = (0..net.slots()).filter(|&b| !net.breakable(b)).collect();
     assert!(!grips.is_empty());
     for b in 0..net.slots() {
@@ -363,20 +368,20 @@ fn grip_bonds_are_spared_by_the_porosity_never_break_and_are_type_2_in_the_data_
         );
     }
     for &b in &grips {
-        assert_eq!(sim.net.bond_state[b], BondState::Intact, "grip bond {b} broke");
+        assert_eq!(sim.net().bond_state[b], BondState::Intact, "grip bond {b} broke");
     }
-    let text = fracnet::lammps::data::write_string(&sim.net, &sim.state, "grips");
+    let text = fracnet::lammps::data::write_string(sim.net(), sim.state(), "grips");
     assert!(text.contains("\n2 bond types\n") && text.contains("\n2 0.5 1.0\n"));
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("grips.data");
     std::fs::write(&path, &text).unwrap();
     let back = fracnet::lammps::data::read(&path).unwrap();
-    let intact: Vec<usize> = (0..sim.net.slots())
-        .filter(|&b| sim.net.bond_state[b] == BondState::Intact)
+    let intact: Vec<usize> = (0..sim.net().slots())
+        .filter(|&b| sim.net().bond_state[b] == BondState::Intact)
         .collect();
     // The file holds the intact bonds in slot order, each with its type.
     assert_eq!(back.slots(), intact.len());
     for (k, &b) in intact.iter().enumerate() {
-        assert_eq!(back.breakable(k), sim.net.breakable(b), "bond {b}");
+        assert_eq!(back.breakable(k), sim.net().breakable(b), "bond {b}");
     }
 }

@@ -25,21 +25,21 @@ fn config(threads: usize) -> Config {
 }
 
 fn run_through(cfg: &Config) -> Simulation {
-    let mut sim = Simulation::new(cfg).unwrap();
+    let mut sim = fracnet::build::simulation(cfg).unwrap();
     sim.run_to_end(|_| {}).unwrap();
     sim
 }
 
 fn assert_same(a: &Simulation, b: &Simulation) {
-    assert_eq!(a.rows.len(), b.rows.len());
-    for (x, y) in a.rows.iter().zip(&b.rows) {
+    assert_eq!(a.rows().len(), b.rows().len());
+    for (x, y) in a.rows().iter().zip(b.rows()) {
         let (mut x, mut y) = (x.clone(), y.clone());
         (x.wall_seconds, y.wall_seconds) = (0.0, 0.0);
         assert_eq!(x, y, "rows differ");
     }
-    assert_eq!(a.breaks, b.breaks);
-    assert_eq!(a.net.bond_state, b.net.bond_state);
-    assert_eq!(a.state, b.state, "positions or velocities differ");
+    assert_eq!(a.breaks(), b.breaks());
+    assert_eq!(a.net().bond_state, b.net().bond_state);
+    assert_eq!(a.state(), b.state(), "positions or velocities differ");
 }
 
 #[test]
@@ -47,11 +47,14 @@ fn a_run_paused_and_resumed_from_its_checkpoint_file_is_bit_identical() {
     for threads in [1, 2] {
         let cfg = config(threads);
         let whole = run_through(&cfg);
-        assert!(whole.rows.last().unwrap().broken_total > 0, "the test must break bonds");
+        assert!(
+            whole.rows().last().unwrap().broken_total > 0,
+            "the test must break bonds"
+        );
         // Stop at every fifth pause point, save, and go on in a new simulation read from the file.
         let dir = tempfile::tempdir().unwrap();
         std::fs::write(dir.path().join("config.toml"), cfg.to_toml()).unwrap();
-        let mut sim = Simulation::new(&cfg).unwrap();
+        let mut sim = fracnet::build::simulation(&cfg).unwrap();
         let mut asked = 0;
         let mut resumes = 0;
         while !sim.finished() {
@@ -67,7 +70,7 @@ fn a_run_paused_and_resumed_from_its_checkpoint_file_is_bit_identical() {
                 checkpoint::write(dir.path(), &sim).unwrap();
                 // Alternate the thread count: a run may go on on another number of threads.
                 let other = if resumes % 2 == 0 { 3 - threads } else { threads };
-                sim = checkpoint::resume(dir.path(), Some(other)).unwrap();
+                sim = checkpoint::resume(dir.path(), Some(other)).unwrap().0;
                 assert_eq!(sim.kernel_threads(), other);
                 resumes += 1;
             }

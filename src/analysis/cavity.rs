@@ -14,11 +14,11 @@
 //! earlier ones records their merger.
 
 use super::mass;
-use super::profile::order_chain;
 use crate::connectivity::UnionFind;
 use crate::error::{Error, Result};
 use crate::integrate::State;
 use crate::lattice::{BondState, Network, Triangular};
+use fracnet_analysis::contour::order_chain;
 use serde::Serialize;
 use std::collections::HashMap;
 

@@ -1,4 +1,6 @@
-//! Crack and cavity analysis (SPEC section 3).
+//! Crack and cavity analysis (SPEC section 3): the estimators on profiles and
+//! contours are the crate `fracnet-analysis` (re-exported here); this module
+//! takes the profiles and contours out of a run.
 //!
 //! * [`profile`]: the two fracture surfaces of a failed sample, as
 //!   single-valued profiles z(x) and as ordered contours with overhangs;
@@ -19,17 +21,12 @@
 //! * [`estimator_accuracy`]: the estimators on profiles of known exponent;
 //! * [`break_sites`]: where the bonds broke (along the clamps, or in the sample).
 
-pub mod awc;
+// The analyses of any profile or contour, from `fracnet-analysis`.
+pub use fracnet_analysis::{awc, contour, crossover, estimator_accuracy, fit, mass, minmax, synthetic, wavelet};
+
 pub mod break_sites;
 pub mod cavity;
-pub mod crossover;
-pub mod estimator_accuracy;
-pub mod fit;
 pub mod input;
-pub mod mass;
-pub mod minmax;
 pub mod profile;
 pub mod report;
 pub mod run_analysis;
-pub mod synthetic;
-pub mod wavelet;

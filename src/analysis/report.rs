@@ -100,8 +100,8 @@ fn write_fits(out: &Path, t: &Roughness, b: &Roughness) -> Result<()> {
                 r.minmax.fit.clone()
             }
         };
-        let mut series = fit(t).plot_series("top");
-        series.extend(fit(b).plot_series("bottom"));
+        let mut series = plot::power_law_series(&fit(t), "top");
+        series.extend(plot::power_law_series(&fit(b), "bottom"));
         let fig = Figure {
             title: title.into(),
             x_label: "scale".into(),
@@ -144,7 +144,7 @@ fn write_cavities(out: &Path, result: &RunAnalysis) -> Result<()> {
         .and_then(|s| s.cavities.iter().find(|c| !c.is_crack && c.dimension.is_some()))
     {
         if let Ok(m) = mass::estimate(&c.contour, None, None) {
-            let series = m.fit.plot_series(&format!("cavity {} ({} triangles)", c.id, c.size));
+            let series = plot::power_law_series(&m.fit, &format!("cavity {} ({} triangles)", c.id, c.size));
             let fig = Figure {
                 title: "average mass: <N(r)> ~ r^D".into(),
                 x_label: "r".into(),

@@ -82,7 +82,7 @@ pub struct AnalyzeArgs {
 }
 
 fn fit_plot(path: &std::path::Path, title: &str, f: &fracnet::analysis::fit::PowerLaw) -> Result<()> {
-    let series = f.plot_series("data");
+    let series = fracnet::plot::power_law_series(f, "data");
     plot::write_png(
         &Figure {
             title: title.into(),

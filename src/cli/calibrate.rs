@@ -91,7 +91,7 @@ pub fn run(mut a: CalibrateArgs) -> Result<ExitCode> {
                         r.strain_step, r.strain, r.t_star, r.stress_sum_mean, r.broken_total
                     )
                 })?;
-                let net = fracnet::simulation::build_network(&cfg)?;
+                let net = fracnet::build::network(&cfg)?;
                 calibration::write_energy_map(&net, &ke, &runs_dir.join(format!("{}-energy.png", cfg.name)))?;
                 let text = serde_json::to_string_pretty(&(cfg.to_toml(), &run)).expect("a run serialises");
                 fracnet::output::state::write_atomic(&file, text.as_bytes())?;

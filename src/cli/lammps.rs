@@ -2,8 +2,8 @@
 
 use super::SceneArgs;
 use anyhow::Result;
+use fracnet::build::network as build_network;
 use fracnet::lammps::deck::{self, DeckOptions};
-use fracnet::simulation::build_network;
 use std::path::PathBuf;
 use std::process::ExitCode;
 

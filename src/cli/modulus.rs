@@ -14,7 +14,7 @@ pub struct ModulusArgs {
 
 pub fn run(a: ModulusArgs) -> Result<ExitCode> {
     let cfg = a.scene.resolve()?;
-    let net = fracnet::simulation::build_network(&cfg)?;
+    let net = fracnet::build::network(&cfg)?;
     let loaded = net.loaded_bonds();
     let porous = net.count(BondState::Porous);
     let t = std::time::Instant::now();

@@ -7,7 +7,6 @@ use fracnet::integrate::Precision;
 use fracnet::output::{checkpoint, RunDir};
 use fracnet::reproduce::{self, CellReport, Options, Planned, Scale, CELLS};
 use fracnet::run_loop::Ended;
-use fracnet::simulation::Simulation;
 use std::collections::VecDeque;
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
@@ -187,30 +186,30 @@ impl Board {
 /// Runs one planned run to its end (or to an interruption) in `root`.
 fn run_one(root: &Path, p: &Planned, threads: usize, board: &Mutex<Board>, k: usize, runs: usize) -> Result<Ended> {
     let dir = root.join(&p.dir);
-    let (mut sim, mut run_dir) = match status(&dir, &p.config)? {
+    let (mut sim, mut run_dir, cfg) = match status(&dir, &p.config)? {
         Status::Finished => return Ok(Ended::Finished),
         Status::Resume => {
-            let sim = checkpoint::resume(&dir, Some(threads))?;
-            let run_dir = RunDir::reopen(&dir, &sim.rows)?;
-            (sim, run_dir)
+            let (sim, cfg) = checkpoint::resume(&dir, Some(threads))?;
+            let run_dir = RunDir::reopen(&dir, sim.rows())?;
+            (sim, run_dir, cfg)
         }
         Status::Start => {
             let mut cfg = p.config.clone();
             cfg.dynamics.threads = threads;
-            let sim = Simulation::new(&cfg)?;
+            let sim = fracnet::build::simulation(&cfg)?;
             let run_dir = RunDir::create(&dir, true, &cfg.to_toml())?;
-            (sim, run_dir)
+            (sim, run_dir, cfg)
         }
     };
     let n = p.config.strain.steps_between as f64;
-    let ended = drive(&mut sim, &mut run_dir, |row| {
+    let ended = drive(&mut sim, &cfg, &mut run_dir, |row| {
         let mut b = board.lock().expect("no thread panics holding the board");
         b.done[k] = n * row.strain_step as f64;
         b.fresh += n;
         b.show(runs, false);
     })?;
     if ended == Ended::Finished {
-        finish(&sim, &run_dir)?;
+        finish(&sim, &cfg, &run_dir)?;
         let mut b = board.lock().expect("no thread panics holding the board");
         b.finish(k);
         b.show(runs, true);
@@ -453,7 +452,7 @@ fn write_plan(dir: &Path, out: &Path, opts: &Options) -> Result<()> {
             None => {
                 let mut cfg = p.config.clone();
                 cfg.dynamics.threads = 1;
-                let mut sim = Simulation::new(&cfg)?;
+                let mut sim = fracnet::build::simulation(&cfg)?;
                 // Warm: the first steps pay for the pages and the caches.
                 sim.advance_plain(50);
                 let t = Instant::now();

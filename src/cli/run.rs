@@ -2,6 +2,7 @@
 
 use super::SceneArgs;
 use anyhow::{Context, Result};
+use fracnet::config::Config;
 use fracnet::output::{self, checkpoint, Recorder, RunDir, Summary};
 use fracnet::run_loop::{self, Ended};
 use fracnet::simulation::Simulation;
@@ -93,11 +94,11 @@ pub fn run(mut args: RunArgs) -> Result<ExitCode> {
             }
         }
     }
-    let (mut sim, mut dir) = match &args.resume {
+    let (mut sim, mut dir, cfg) = match &args.resume {
         Some(path) => {
-            let sim = checkpoint::resume(path, args.threads)?;
-            let dir = RunDir::reopen(path, &sim.rows)?;
-            (sim, dir)
+            let (sim, cfg) = checkpoint::resume(path, args.threads)?;
+            let dir = RunDir::reopen(path, sim.rows())?;
+            (sim, dir, cfg)
         }
         None => {
             let mut cfg = args.scene.resolve()?;
@@ -108,20 +109,20 @@ pub fn run(mut args: RunArgs) -> Result<ExitCode> {
                 Some(p) => p.clone(),
                 None => output::fresh_path(&PathBuf::from("runs").join(&cfg.name)),
             };
-            let sim = Simulation::new(&cfg)?;
+            let sim = fracnet::build::simulation(&cfg)?;
             let c_r = fracnet::lattice::porosity::RIGIDITY_THRESHOLD;
-            if sim.net.lattice.is_some() && cfg.lattice.porosity >= c_r {
+            if sim.net().lattice.is_some() && cfg.lattice.porosity >= c_r {
                 eprintln!(
                     "fracnet: note: porosity {} is past rigidity percolation (c_r = {c_r}): a large network is floppy, and this one's stiffness and strength are finite-size residues",
                     cfg.lattice.porosity
                 );
             }
             let dir = RunDir::create(&out, args.force, &cfg.to_toml())?;
-            (sim, dir)
+            (sim, dir, cfg)
         }
     };
     catch_signals();
-    let total = sim.config.strain.steps() as u64;
+    let total = sim.loading().strain_steps as u64;
     let bar = if args.quiet || !std::io::stderr().is_terminal() {
         ProgressBar::hidden()
     } else {
@@ -130,10 +131,10 @@ pub fn run(mut args: RunArgs) -> Result<ExitCode> {
             ProgressStyle::with_template("{bar:30} {pos}/{len} strain steps  {msg}  ETA {eta}")
                 .expect("the template is valid"),
         );
-        b.set_position(sim.rows.len() as u64);
+        b.set_position(sim.rows().len() as u64);
         b
     };
-    let ended = drive(&mut sim, &mut dir, |row| {
+    let ended = drive(&mut sim, &cfg, &mut dir, |row| {
         bar.set_position(row.strain_step as u64);
         bar.set_message(format!(
             "eps {:.5}  T* {:.1}  broken {}",
@@ -144,17 +145,17 @@ pub fn run(mut args: RunArgs) -> Result<ExitCode> {
     if ended == Ended::Stopped {
         eprintln!(
             "fracnet: interrupted at MD step {}: checkpoint written; go on with: fracnet run --resume {}",
-            sim.state.step,
+            sim.state().step,
             dir.path().display()
         );
         return Ok(ExitCode::from(130));
     }
-    let summary = finish(&sim, &dir)?;
+    let summary = finish(&sim, &cfg, &dir)?;
     let wall = sim.elapsed_seconds();
-    if sim.unconverged > 0 {
+    if sim.unconverged() > 0 {
         eprintln!(
             "fracnet: note: {} energy minimisations stopped before their force tolerance (a floppy network?); see unconverged_minimisations in summary.json",
-            sim.unconverged
+            sim.unconverged()
         );
     }
     // The report is the command's result: stdout (progress and notes go to stderr).
@@ -201,7 +202,7 @@ pub fn run(mut args: RunArgs) -> Result<ExitCode> {
             "files: {0}/steps.csv, {0}/summary.json, {0}/stress_strain.png, {0}/breaks.csv, {0}/final.state{snapshots}",
             dir.path().display()
         );
-        if let Some(r) = sim.rows.last().filter(|r| r.work_clamps > 0.0) {
+        if let Some(r) = sim.rows().last().filter(|r| r.work_clamps > 0.0) {
             let pc = |x: f64| 100.0 * x / r.work_clamps;
             println!(
                 "energy: the clamps did {:.4e}; now elastic {:.1}%, kinetic {:.1}%; taken out by damping {:.1}%, thermostat {:.1}%, broken bonds {:.1}%; unbalanced {:.1e}%",
@@ -227,18 +228,19 @@ pub(super) fn interrupted() -> bool {
 /// with a checkpoint on SIGINT or SIGTERM.
 pub(super) fn drive(
     sim: &mut Simulation,
+    cfg: &Config,
     dir: &mut RunDir,
     mut on_row: impl FnMut(&fracnet::measure::Row),
 ) -> Result<Ended> {
-    let mut recorder = Recorder::new(sim, dir, &interrupted, &mut on_row);
+    let mut recorder = Recorder::new(sim, &cfg.output, dir, &interrupted, &mut on_row);
     Ok(run_loop::run(sim, &mut recorder)?)
 }
 
 /// Writes the final files of a finished run (`summary.json`, `breaks.csv`,
 /// `final.state`, `stress_strain.png`) and removes its checkpoint.
-pub(super) fn finish(sim: &Simulation, dir: &RunDir) -> Result<Option<Summary>> {
-    let summary = Summary::of(sim, sim.elapsed_seconds());
-    dir.finish(sim, summary.as_ref())
+pub(super) fn finish(sim: &Simulation, cfg: &Config, dir: &RunDir) -> Result<Option<Summary>> {
+    let summary = Summary::of(sim, cfg, sim.elapsed_seconds());
+    dir.finish(sim, &cfg.name, summary.as_ref())
         .context("cannot write the final files")?;
     // Finished: nothing left to resume.
     let ckpt = checkpoint::path(dir.path());

@@ -38,27 +38,8 @@ pub struct DynamicsConfig {
     pub solver: Solver,
 }
 
-/// How a strain step is resolved.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Solver {
-    /// Molecular dynamics.
-    Md,
-    /// Energy minimisation (FIRE) and breaking until no bond is over threshold.
-    QuasiStatic,
-}
-
-/// Which integrator kernel runs the dynamics.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum KernelChoice {
-    /// The fastest that handles the network.
-    Auto,
-    /// The fused triangular-lattice kernel.
-    Lattice,
-    /// The general bond-list kernel.
-    BondList,
-}
+pub use crate::integrate::KernelChoice;
+pub use crate::protocol::Solver;
 
 impl Default for DynamicsConfig {
     fn default() -> Self {

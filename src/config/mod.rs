@@ -92,15 +92,7 @@ fn finite(key: &str, v: f64) -> Result<f64> {
     }
 }
 
-/// A number as a message prints it: as written for ordinary sizes, in
-/// scientific notation past 1e6 or under 1e-4 (1e300 is not 301 digits).
-pub fn show_number(v: f64) -> String {
-    if v != 0.0 && v.is_finite() && !(1e-4..1e6).contains(&v.abs()) {
-        format!("{v:e}")
-    } else {
-        format!("{v}")
-    }
-}
+pub use crate::units::show_number;
 
 /// Line and column (1-based) of byte `at` in `text`.
 fn line_column(text: &str, at: usize) -> (usize, usize) {

@@ -25,14 +25,14 @@ pub fn path(dir: &Path) -> PathBuf {
 /// Saves `sim` into `dir`.
 pub fn write(dir: &Path, sim: &Simulation) -> Result<()> {
     let progress = serde_json::to_value(sim.progress()).expect("progress always serialises");
-    state::write_with(&path(dir), &sim.net, &sim.state, sim.strain(), Some(progress))
+    state::write_with(&path(dir), sim.net(), sim.state(), sim.strain(), Some(progress))
 }
 
-/// The simulation of run directory `dir` (its `config.toml`), put back where
-/// its checkpoint left it, on `threads` kernel threads if given (else the
+/// The simulation of run directory `dir` and its configuration (its
+/// `config.toml`), put back where its checkpoint left it, on `threads` kernel threads if given (else the
 /// count in `config.toml`): the results are bit-identical for any count, so
 /// a run started on one thread may go on on two.
-pub fn resume(dir: &Path, threads: Option<usize>) -> Result<Simulation> {
+pub fn resume(dir: &Path, threads: Option<usize>) -> Result<(Simulation, Config)> {
     if !dir.is_dir() {
         return Err(Error::io(dir, std::io::Error::other("no such run directory to resume")));
     }
@@ -57,10 +57,10 @@ pub fn resume(dir: &Path, threads: Option<usize>) -> Result<Simulation> {
         Some(v) => serde_json::from_value(v).map_err(|e| bad(&format!("the progress record is damaged ({e})")))?,
         None => return Err(bad("a state file without a progress record, not a checkpoint")),
     };
-    let mut sim = Simulation::new(&cfg)?;
-    if snap.net.flags != sim.net.flags || snap.net.bond_i != sim.net.bond_i || snap.net.bond_j != sim.net.bond_j {
+    let mut sim = crate::build::simulation(&cfg)?;
+    if snap.net.flags != sim.net().flags || snap.net.bond_i != sim.net().bond_i || snap.net.bond_j != sim.net().bond_j {
         return Err(bad("the checkpoint's network is not the one config.toml builds"));
     }
     sim.resume(&snap.net.bond_state, snap.state, progress)?;
-    Ok(sim)
+    Ok((sim, cfg))
 }

@@ -20,6 +20,7 @@ pub mod state;
 
 pub use recorder::Recorder;
 
+use crate::config::Config;
 use crate::error::{Error, Result};
 use crate::failure::Outcome;
 use crate::measure::Row;
@@ -78,28 +79,28 @@ pub struct Summary {
 }
 
 impl Summary {
-    /// The summary of a finished (or stopped) simulation; `None` before the first strain step.
-    pub fn of(sim: &Simulation, wall_seconds: f64) -> Option<Summary> {
-        let outcome = sim.outcome()?;
+    /// The summary of a finished (or stopped) simulation of `cfg`; `None` before the first strain step.
+    pub fn of(sim: &Simulation, cfg: &Config, wall_seconds: f64) -> Option<Summary> {
+        let outcome = sim.outcome(crate::build::fit_range(cfg))?;
         Some(Summary {
             version: crate::VERSION.to_string(),
-            scene: sim.config.name.clone(),
-            seed: sim.config.seed,
+            scene: cfg.name.clone(),
+            seed: cfg.seed,
             kernel: sim.kernel_name().to_string(),
             simd: sim.kernel_simd().name().to_string(),
-            strain_mode: sim.config.strain.mode,
-            strain_ramp: sim.config.strain.ramp,
-            damped_columns: sim.config.lattice.damped_columns,
-            damped_rows: sim.config.lattice.damped_rows,
-            gamma: sim.config.dynamics.gamma,
-            unconverged_minimisations: sim.unconverged,
-            breaking: sim.config.dynamics.breaking,
+            strain_mode: cfg.strain.mode,
+            strain_ramp: cfg.strain.ramp,
+            damped_columns: cfg.lattice.damped_columns,
+            damped_rows: cfg.lattice.damped_rows,
+            gamma: cfg.dynamics.gamma,
+            unconverged_minimisations: sim.unconverged(),
+            breaking: cfg.dynamics.breaking,
             stress_convention: "sum of top and bottom reactions per unit length",
-            atoms: sim.net.present_atoms(),
-            bonds: sim.net.loaded_bonds(),
-            porous_bonds: sim.net.count(crate::lattice::BondState::Porous),
-            md_steps: sim.state.step,
-            strain_steps: sim.rows.len(),
+            atoms: sim.net().present_atoms(),
+            bonds: sim.net().loaded_bonds(),
+            porous_bonds: sim.net().count(crate::lattice::BondState::Porous),
+            md_steps: sim.state().step,
+            strain_steps: sim.rows().len(),
             wall_seconds,
             outcome,
         })
@@ -197,18 +198,20 @@ impl RunDir {
     pub fn write_snapshot(&self, sim: &Simulation) -> Result<PathBuf> {
         let dir = self.path.join("snapshots");
         std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
-        let p = dir.join(format!("strain-step-{:05}.state", sim.rows.len()));
-        state::write(&p, &sim.net, &sim.state, sim.strain())?;
+        let p = dir.join(format!("strain-step-{:05}.state", sim.rows().len()));
+        state::write(&p, sim.net(), sim.state(), sim.strain())?;
         Ok(p)
     }
 
     /// Writes `breaks.csv`, `summary.json`, `final.state` and (with the
-    /// `plots` feature) `stress_strain.png`.
-    pub fn finish(&self, sim: &Simulation, summary: Option<&Summary>) -> Result<()> {
-        write_breaks(&self.path.join("breaks.csv"), sim, &sim.breaks)?;
+    /// `plots` feature) `stress_strain.png`, titled `scene`.
+    pub fn finish(&self, sim: &Simulation, scene: &str, summary: Option<&Summary>) -> Result<()> {
+        #[cfg(not(feature = "plots"))]
+        let _ = scene;
+        write_breaks(&self.path.join("breaks.csv"), sim, sim.breaks())?;
         #[cfg(feature = "plots")]
         crate::plot::write_png(
-            &stress_strain_figure(&sim.config.name, &sim.rows),
+            &stress_strain_figure(scene, sim.rows()),
             &self.path.join("stress_strain.png"),
             900,
             600,
@@ -218,7 +221,7 @@ impl RunDir {
             let text = serde_json::to_string_pretty(s).expect("a summary always serialises");
             state::write_atomic(&p, (text + "\n").as_bytes())?;
         }
-        state::write(&self.path.join("final.state"), &sim.net, &sim.state, sim.strain())
+        state::write(&self.path.join("final.state"), sim.net(), sim.state(), sim.strain())
     }
 }
 
@@ -263,8 +266,8 @@ fn write_breaks(path: &Path, sim: &Simulation, breaks: &[BreakEvent]) -> Result<
         let b = e.bond as usize;
         w.serialize(BreakRow {
             bond: e.bond,
-            atom_i: sim.net.bond_i[b],
-            atom_j: sim.net.bond_j[b],
+            atom_i: sim.net().bond_i[b],
+            atom_j: sim.net().bond_j[b],
             md_step: e.md_step,
             strain: e.strain,
         })

@@ -4,7 +4,8 @@
 //! caller's `interrupted` says so (SIGINT or SIGTERM in the command line).
 
 use super::{checkpoint, RunDir};
-use crate::error::Result;
+use crate::config::OutputConfig;
+use crate::error::{Error, Result};
 use crate::measure::Row;
 use crate::run_loop::{Flow, Observer};
 use crate::simulation::Simulation;
@@ -25,21 +26,21 @@ pub struct Recorder<'a> {
 }
 
 impl<'a> Recorder<'a> {
-    /// A recorder of `sim`'s run (fresh or resumed) into `dir`; `on_row`
-    /// sees each row after it is written.
+    /// A recorder of `sim`'s run (fresh or resumed) into `dir`, as `out`
+    /// asks; `on_row` sees each row after it is written.
     pub fn new(
         sim: &Simulation,
+        out: &OutputConfig,
         dir: &'a mut RunDir,
         interrupted: &'a dyn Fn() -> bool,
         on_row: &'a mut dyn FnMut(&Row),
     ) -> Self {
-        let out = &sim.config.output;
         let mut snapshot_strains = out.snapshot_strains.clone();
         snapshot_strains.sort_by(f64::total_cmp);
         // A resumed run has passed some of them already.
         let next_strain = snapshot_strains
             .iter()
-            .take_while(|&&e| sim.rows.last().is_some_and(|r| r.strain >= e - 1e-12))
+            .take_while(|&&e| sim.rows().last().is_some_and(|r| r.strain >= e - 1e-12))
             .count();
         Recorder {
             dir,
@@ -61,7 +62,7 @@ impl<'a> Recorder<'a> {
     }
 }
 
-impl Observer for Recorder<'_> {
+impl Observer<Error> for Recorder<'_> {
     fn on_row(&mut self, sim: &Simulation, row: &Row) -> Result<Flow> {
         self.dir.write_row(row)?;
         let mut snap = self.snapshot_every > 0 && row.strain_step.is_multiple_of(self.snapshot_every);

@@ -123,7 +123,10 @@ fn cavity_figures(out: &Path, scene: &str, cavity: &[CavityStage]) -> Result<()>
     let mut mass = Vec::new();
     for c in cavity {
         if let Ok(m) = crate::analysis::mass::estimate(&c.contour, None, None) {
-            mass.extend(m.fit.plot_series(&format!("stage {} (eps {:.4})", c.stage, c.strain)));
+            mass.extend(crate::plot::power_law_series(
+                &m.fit,
+                &format!("stage {} (eps {:.4})", c.stage, c.strain),
+            ));
         }
     }
     write_png(

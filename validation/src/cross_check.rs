@@ -215,24 +215,30 @@ fn first_max(v: &[f64]) -> f64 {
 pub fn run_seed(cfg: &Config, lmp: &Lammps, dir: &Path, mpi: Option<usize>) -> Result<SeedRun> {
     const EXTRA_STEPS: usize = 3;
     // Native run, with positions at every strain step before the first break.
-    let mut sim = Simulation::new(cfg)?;
-    let ids = atom_ids(&sim.net);
-    let present: Vec<usize> = (0..sim.net.atoms()).filter(|&a| ids[a] > 0).collect();
+    let mut sim = fracnet::build::simulation(cfg)?;
+    let ids = atom_ids(sim.net());
+    let present: Vec<usize> = (0..sim.net().atoms()).filter(|&a| ids[a] > 0).collect();
     let mut frames = Vec::new();
     let t = Instant::now();
     // The positions after each strain step, timed without copying them.
     let mut copying = 0.0;
-    fracnet::run_loop::run(&mut sim, &mut |sim: &Simulation, row: &Row| {
+    fracnet::run_loop::run::<fracnet::Error>(&mut sim, &mut |sim: &Simulation, row: &Row| {
         if frames.len() < MAX_FRAMES {
             let c = Instant::now();
-            let x = present.iter().map(|&a| sim.net.ref_x[a] + sim.state.ux[a]).collect();
-            let y = present.iter().map(|&a| sim.net.ref_y[a] + sim.state.uy[a]).collect();
+            let x = present
+                .iter()
+                .map(|&a| sim.net().ref_x[a] + sim.state().ux[a])
+                .collect();
+            let y = present
+                .iter()
+                .map(|&a| sim.net().ref_y[a] + sim.state().uy[a])
+                .collect();
             frames.push((row.md_step, x, y));
             copying += c.elapsed().as_secs_f64();
         }
     })?;
     let md_seconds = t.elapsed().as_secs_f64() - copying;
-    let mut native_rows = sim.rows.clone();
+    let mut native_rows = sim.rows().to_vec();
     for r in native_rows.iter_mut() {
         r.connected = true; // judged by the stress rule, like LAMMPS
     }
@@ -244,12 +250,12 @@ pub fn run_seed(cfg: &Config, lmp: &Lammps, dir: &Path, mpi: Option<usize>) -> R
         outcome: outcome_of(cfg, &native_rows),
         rows_before_break: before_break(&native_rows),
         rows: native_rows,
-        ms_per_step: md_seconds * 1e3 / sim.state.step as f64,
+        ms_per_step: md_seconds * 1e3 / sim.state().step as f64,
     };
     let (native_failed, native_len) = (native.outcome.failed, native.rows.len());
     // LAMMPS on the same network.
-    let nsteps = sim.rows.len() + EXTRA_STEPS;
-    let net = fracnet::simulation::build_network(cfg)?;
+    let nsteps = sim.rows().len() + EXTRA_STEPS;
+    let net = fracnet::build::network(cfg)?;
     let d = deck::generate(
         cfg,
         &net,

@@ -17,7 +17,6 @@ use fracnet::lammps::deck::{self, DeckOptions};
 use fracnet::measure::clamp_reactions;
 use fracnet::protocol::{apply_strain, strain_weights, StrainMode};
 use fracnet::quasistatic::{relax, Fire};
-use fracnet::simulation::build_network;
 use std::path::Path;
 
 /// C22 of the triangular lattice, 3 sqrt(3)/4 (unit spring).
@@ -44,7 +43,7 @@ fn case(name: &str, periodic: bool) -> Config {
 }
 
 fn native_top_slope(cfg: &Config) -> Result<f64> {
-    let net = build_network(cfg)?;
+    let net = fracnet::build::network(cfg)?;
     let mut s = State::at_rest(net.atoms());
     apply_strain(&net, &mut s, cfg.strain.mode, EPS, &strain_weights(&net));
     let spring = Harmonic { alpha: 1.0 };
@@ -64,7 +63,7 @@ fn native_top_slope(cfg: &Config) -> Result<f64> {
 }
 
 fn lammps_top_slope(cfg: &Config, lmp: &Lammps, dir: &Path) -> Result<f64> {
-    let net = build_network(cfg)?;
+    let net = fracnet::build::network(cfg)?;
     let d = deck::generate(
         cfg,
         &net,

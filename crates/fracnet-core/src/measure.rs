@@ -26,10 +26,10 @@
 //!   quasi-static solver the balance is what the minimiser took out.
 
 use crate::lattice::{role, Network};
-use serde::{Deserialize, Serialize};
 
 /// One row of `steps.csv`: the state just before a strain increase.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Row {
     /// Strain step number, from 1.
     pub strain_step: usize,
@@ -66,25 +66,25 @@ pub struct Row {
     pub connected: bool,
     // The energy ledger (see the module doc), from the start of the run.
     /// Work done on the network by the clamps.
-    #[serde(default = "unknown", deserialize_with = "unknown_if_null")]
+    #[cfg_attr(feature = "serde", serde(default = "unknown", deserialize_with = "unknown_if_null"))]
     pub work_clamps: f64,
     /// Elastic energy of the intact bonds now.
-    #[serde(default = "unknown", deserialize_with = "unknown_if_null")]
+    #[cfg_attr(feature = "serde", serde(default = "unknown", deserialize_with = "unknown_if_null"))]
     pub energy_elastic: f64,
     /// Kinetic energy now (as `kinetic_energy`).
-    #[serde(default = "unknown", deserialize_with = "unknown_if_null")]
+    #[cfg_attr(feature = "serde", serde(default = "unknown", deserialize_with = "unknown_if_null"))]
     pub energy_kinetic: f64,
     /// Energy removed by the damping of the border atoms.
-    #[serde(default = "unknown", deserialize_with = "unknown_if_null")]
+    #[cfg_attr(feature = "serde", serde(default = "unknown", deserialize_with = "unknown_if_null"))]
     pub lost_damping: f64,
     /// Energy removed by the thermostat (negative when it heated).
-    #[serde(default = "unknown", deserialize_with = "unknown_if_null")]
+    #[cfg_attr(feature = "serde", serde(default = "unknown", deserialize_with = "unknown_if_null"))]
     pub lost_thermostat: f64,
     /// Elastic energy the broken bonds held.
-    #[serde(default = "unknown", deserialize_with = "unknown_if_null")]
+    #[cfg_attr(feature = "serde", serde(default = "unknown", deserialize_with = "unknown_if_null"))]
     pub lost_breaking: f64,
     /// What the other terms leave unexplained.
-    #[serde(default = "unknown", deserialize_with = "unknown_if_null")]
+    #[cfg_attr(feature = "serde", serde(default = "unknown", deserialize_with = "unknown_if_null"))]
     pub energy_balance: f64,
     /// Wall-clock seconds since the start of the run.
     pub wall_seconds: f64,
@@ -92,12 +92,14 @@ pub struct Row {
 
 /// A ledger term a row does not have (written before the ledger existed, or
 /// resumed from such a checkpoint): NaN, which JSON writes as `null`.
+#[cfg(feature = "serde")]
 fn unknown() -> f64 {
     f64::NAN
 }
 
+#[cfg(feature = "serde")]
 fn unknown_if_null<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
-    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+    Ok(<Option<f64> as serde::Deserialize>::deserialize(d)?.unwrap_or(f64::NAN))
 }
 
 /// Sums of the y forces on the top and bottom clamps.

@@ -3,11 +3,13 @@
 //! n - 1), and from fewer than two values neither it nor the standard error
 //! can be known, so both are NaN (never 0, which would claim an exact mean).
 //! No value: all NaN. Values that are not finite are left out first.
-
-use serde::Serialize;
+//!
+//! And the least-squares line with its standard errors ([`fit_line`]), which
+//! the stiffness fit and the analysis's power laws share.
 
 /// The statistics of a set of values.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Summary {
     /// Finite values counted.
     pub n: usize,
@@ -46,6 +48,54 @@ impl Summary {
     pub fn has_spread(&self) -> bool {
         self.n >= 2
     }
+}
+
+/// A least-squares line `y = slope x + intercept` with its standard errors.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct LineFit {
+    /// Slope.
+    pub slope: f64,
+    /// Intercept.
+    pub intercept: f64,
+    /// Standard error of the slope (NaN-free: 0 with two points).
+    pub slope_stderr: f64,
+    /// Standard error of the intercept.
+    pub intercept_stderr: f64,
+    /// Number of points.
+    pub points: usize,
+}
+
+/// Ordinary least squares; `None` with fewer than two points or no spread in x.
+pub fn fit_line(x: &[f64], y: &[f64]) -> Option<LineFit> {
+    let n = x.len();
+    if n < 2 || y.len() != n {
+        return None;
+    }
+    let nf = n as f64;
+    let mx = x.iter().sum::<f64>() / nf;
+    let my = y.iter().sum::<f64>() / nf;
+    let sxx: f64 = x.iter().map(|a| (a - mx) * (a - mx)).sum();
+    if !(sxx > 0.0) {
+        return None;
+    }
+    let sxy: f64 = x.iter().zip(y).map(|(a, b)| (a - mx) * (b - my)).sum();
+    let slope = sxy / sxx;
+    let intercept = my - slope * mx;
+    let (slope_stderr, intercept_stderr) = if n > 2 {
+        let rss: f64 = x.iter().zip(y).map(|(a, b)| (b - intercept - slope * a).powi(2)).sum();
+        let s2 = rss / (nf - 2.0);
+        ((s2 / sxx).sqrt(), (s2 * (1.0 / nf + mx * mx / sxx)).sqrt())
+    } else {
+        (0.0, 0.0)
+    };
+    Some(LineFit {
+        slope,
+        intercept,
+        slope_stderr,
+        intercept_stderr,
+        points: n,
+    })
 }
 
 #[cfg(test)]

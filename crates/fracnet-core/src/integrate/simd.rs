@@ -9,11 +9,11 @@
 //! Newton steps, so `summary.json` and `fracnet bench` name the path taken.
 
 use crate::error::{Error, Result};
-use serde::{Deserialize, Serialize};
 
 /// The `dynamics.simd` setting.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum Simd {
     /// AVX-512 where the CPU has it, else portable; the environment
     /// variable [`SIMD_ENV`] (`portable`, `avx512` or `avx512-sweeps`) overrides it.
@@ -27,7 +27,7 @@ pub enum Simd {
     /// chain, each diagonal, the kick and drift) instead of one pass over its
     /// rows: the same bits, slower; the reference the one pass is tested
     /// against, and a row of `fracnet bench`.
-    #[serde(rename = "avx512-sweeps")]
+    #[cfg_attr(feature = "serde", serde(rename = "avx512-sweeps"))]
     Avx512Sweeps,
 }
 
@@ -105,11 +105,13 @@ impl Simd {
         }
     }
 
-    /// The path this choice takes on this CPU; `Auto` reads [`SIMD_ENV`].
-    pub fn resolve(self) -> Result<SimdPath> {
+    /// The path this choice takes on this CPU. `Auto` takes `override_value`
+    /// instead when one is given: the value of the environment variable
+    /// [`SIMD_ENV`], which the front end reads and passes in.
+    pub fn resolve(self, override_value: Option<&str>) -> Result<SimdPath> {
         let choice = match self {
-            Simd::Auto => match std::env::var(SIMD_ENV) {
-                Ok(v) => match v.as_str() {
+            Simd::Auto => match override_value {
+                Some(v) => match v {
                     "" | "auto" => Simd::Auto,
                     "portable" => Simd::Portable,
                     "avx512" => Simd::Avx512,
@@ -122,7 +124,7 @@ impl Simd {
                         ))
                     }
                 },
-                Err(_) => Simd::Auto,
+                None => Simd::Auto,
             },
             other => other,
         };

@@ -14,11 +14,11 @@
 
 use crate::bond::Harmonic;
 use crate::lattice::{BondState, Network};
-use serde::{Deserialize, Serialize};
 
 /// Which candidates of a check break.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum BreakRule {
     /// Every bond over threshold breaks at once (the paper's rule).
     All,

@@ -18,7 +18,7 @@ impl Harmonic {
     /// `r = (rx, ry) = x_j - x_i`.
     ///
     /// ```
-    /// let spring = fracnet::bond::Harmonic { alpha: 1.0 };
+    /// let spring = fracnet_core::bond::Harmonic { alpha: 1.0 };
     /// // Stretched by 0.1 along x: atom i is pulled towards j with force 0.1.
     /// let (fx, fy) = spring.force(1.1, 0.0, 1.0);
     /// assert!((fx - 0.1).abs() < 1e-12 && fy == 0.0);
@@ -33,7 +33,7 @@ impl Harmonic {
     /// Energy `alpha/2 (len - r0)^2` of a bond of length `len`.
     ///
     /// ```
-    /// let spring = fracnet::bond::Harmonic { alpha: 1.0 };
+    /// let spring = fracnet_core::bond::Harmonic { alpha: 1.0 };
     /// // A bond at the breaking length 1.1 holds eps_c = 0.005.
     /// assert!((spring.energy(1.1, 1.0) - 0.005).abs() < 1e-15);
     /// ```

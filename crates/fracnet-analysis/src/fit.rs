@@ -1,6 +1,6 @@
 //! Power-law fits in log-log coordinates, with their data.
 
-use crate::failure::fit_line;
+use fracnet_stats::fit_line;
 use serde::Serialize;
 
 /// A straight-line fit of log10 y against log10 x over a chosen range.
@@ -21,30 +21,6 @@ pub struct PowerLaw {
 }
 
 impl PowerLaw {
-    /// The points (marked `label`) and the fitted line over its range, for
-    /// a log-log plot: the one drawing of a fit, in `fracnet analyze`, the
-    /// run analysis and the reproduction's figures.
-    pub fn plot_series(&self, label: &str) -> Vec<crate::plot::Series> {
-        use crate::plot::{Mark, Series};
-        let line = self
-            .range
-            .iter()
-            .map(|&x| (x, 10f64.powf(self.intercept + self.slope * x.log10())))
-            .collect();
-        vec![
-            Series {
-                label: label.to_string(),
-                points: self.points.iter().map(|p| (p[0], p[1])).collect(),
-                mark: Mark::Points,
-            },
-            Series {
-                label: format!("{label} fit, slope {:.3} +- {:.3}", self.slope, self.slope_stderr),
-                points: line,
-                mark: Mark::Line,
-            },
-        ]
-    }
-
     /// Fits the points with `lo <= x <= hi` and y > 0; `None` with fewer than two.
     pub fn fit(points: Vec<[f64; 2]>, lo: f64, hi: f64) -> Option<PowerLaw> {
         let used: Vec<bool> = points
@@ -77,11 +53,11 @@ impl PowerLaw {
     /// The fit as an exponent of `what`, or an error saying why it is not
     /// one: fewer than [`MIN_SCALES`] scales, or scales spanning less than a
     /// factor [`MIN_SPAN`].
-    pub fn exponent(self, what: &str) -> crate::error::Result<PowerLaw> {
+    pub fn exponent(self, what: &str) -> crate::Result<PowerLaw> {
         let scales = self.used.iter().filter(|&&u| u).count();
         let span = self.range[1] / self.range[0];
         if scales < MIN_SCALES || !(span >= MIN_SPAN * (1.0 - 1e-12)) {
-            return Err(crate::error::Error::Analysis(format!(
+            return Err(crate::Error::Analysis(format!(
                 "{what}: the profile is too short for an exponent ({scales} scales over a factor {span:.1}; at least {MIN_SCALES} over a factor {MIN_SPAN} are needed)"
             )));
         }

@@ -15,7 +15,7 @@
 
 use super::fit::PowerLaw;
 use super::wavelet::{wavedec, Daubechies};
-use crate::error::{Error, Result};
+use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
 
 /// Which average of the wavelet coefficients.

@@ -22,7 +22,7 @@
 //! tenth of the profile.
 
 use super::minmax::mean_range;
-use crate::error::{Error, Result};
+use crate::{Error, Result};
 use nalgebra::{Matrix3, Vector3};
 use serde::Serialize;
 
@@ -131,7 +131,7 @@ pub fn estimate(z: &[f64], dx: f64) -> Result<Crossover> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::analysis::synthetic::fbm;
+    use crate::synthetic::fbm;
 
     /// A profile self-affine (exponent `h`) at scales under `xi` and
     /// saturated over it: z(x) = B(x + xi) - B(x) for a fractional Brownian

@@ -1,16 +1,16 @@
 //! The run loop: strain steps until the test is over, and what watches it.
 //!
 //! [`run`] is the one loop every front end uses: `fracnet run` and
-//! `fracnet reproduce` (with [`Recorder`](crate::output::Recorder), which
-//! writes the rows, snapshots and checkpoints of a run directory), `validate`
+//! `fracnet reproduce` (with `fracnet`'s `Recorder`, which writes the rows,
+//! snapshots and checkpoints of a run directory), `validate`
 //! (which keeps frames of positions) and [`Simulation::run_to_end`]. The
 //! loop itself does no I/O; an [`Observer`] sees each row, and may pause a
 //! strain step between two pieces of MD steps (to checkpoint it) and end the
 //! run there.
 
-use crate::error::Result;
+use super::Simulation;
+use crate::error::Error;
 use crate::measure::Row;
-use crate::simulation::Simulation;
 
 /// What to do at a pause.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -31,11 +31,12 @@ pub enum Ended {
     Stopped,
 }
 
-/// Watches a run.
-pub trait Observer {
+/// Watches a run; its errors are `E` (an observer that writes files has
+/// more kinds of them than the physics).
+pub trait Observer<E = Error> {
     /// A strain step ended with `row`; `sim` is just after it. `Flow::Stop`
     /// ends the run after this row.
-    fn on_row(&mut self, sim: &Simulation, row: &Row) -> Result<Flow>;
+    fn on_row(&mut self, sim: &Simulation, row: &Row) -> Result<Flow, E>;
 
     /// Asked every [`PIECE`](crate::simulation::PIECE) MD steps within a
     /// strain step: whether to pause there. Default: never.
@@ -44,21 +45,21 @@ pub trait Observer {
     }
 
     /// The strain step paused at a pause point (after `pause_now` said yes).
-    fn on_pause(&mut self, _sim: &Simulation) -> Result<Flow> {
+    fn on_pause(&mut self, _sim: &Simulation) -> Result<Flow, E> {
         Ok(Flow::Continue)
     }
 }
 
 /// Any `FnMut(&Simulation, &Row)` observes the rows and never pauses.
-impl<F: FnMut(&Simulation, &Row)> Observer for F {
-    fn on_row(&mut self, sim: &Simulation, row: &Row) -> Result<Flow> {
+impl<E, F: FnMut(&Simulation, &Row)> Observer<E> for F {
+    fn on_row(&mut self, sim: &Simulation, row: &Row) -> Result<Flow, E> {
         self(sim, row);
         Ok(Flow::Continue)
     }
 }
 
 /// Runs strain steps of `sim` until its test is over or `obs` stops it.
-pub fn run(sim: &mut Simulation, obs: &mut dyn Observer) -> Result<Ended> {
+pub fn run<E: From<Error>>(sim: &mut Simulation, obs: &mut dyn Observer<E>) -> Result<Ended, E> {
     while !sim.finished() {
         let row = {
             let mut pause = || obs.pause_now();

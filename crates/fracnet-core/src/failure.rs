@@ -2,54 +2,8 @@
 //! stiffness of the linear part and the temperature statistics.
 
 use crate::measure::Row;
-use serde::{Deserialize, Serialize};
 
-/// A least-squares line `y = slope x + intercept` with its standard errors.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct LineFit {
-    /// Slope.
-    pub slope: f64,
-    /// Intercept.
-    pub intercept: f64,
-    /// Standard error of the slope (NaN-free: 0 with two points).
-    pub slope_stderr: f64,
-    /// Standard error of the intercept.
-    pub intercept_stderr: f64,
-    /// Number of points.
-    pub points: usize,
-}
-
-/// Ordinary least squares; `None` with fewer than two points or no spread in x.
-pub fn fit_line(x: &[f64], y: &[f64]) -> Option<LineFit> {
-    let n = x.len();
-    if n < 2 || y.len() != n {
-        return None;
-    }
-    let nf = n as f64;
-    let mx = x.iter().sum::<f64>() / nf;
-    let my = y.iter().sum::<f64>() / nf;
-    let sxx: f64 = x.iter().map(|a| (a - mx) * (a - mx)).sum();
-    if !(sxx > 0.0) {
-        return None;
-    }
-    let sxy: f64 = x.iter().zip(y).map(|(a, b)| (a - mx) * (b - my)).sum();
-    let slope = sxy / sxx;
-    let intercept = my - slope * mx;
-    let (slope_stderr, intercept_stderr) = if n > 2 {
-        let rss: f64 = x.iter().zip(y).map(|(a, b)| (b - intercept - slope * a).powi(2)).sum();
-        let s2 = rss / (nf - 2.0);
-        ((s2 / sxx).sqrt(), (s2 * (1.0 / nf + mx * mx / sxx)).sqrt())
-    } else {
-        (0.0, 0.0)
-    };
-    Some(LineFit {
-        slope,
-        intercept,
-        slope_stderr,
-        intercept_stderr,
-        points: n,
-    })
-}
+pub use crate::statistics::{fit_line, LineFit};
 
 /// How the stiffness fit chooses its range of strain.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -63,8 +17,9 @@ pub struct FitRange {
 }
 
 /// Which rule ended a strain test.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum StopReason {
     /// No intact path of bonds joins the clamps any more.
     Connectivity,
@@ -90,7 +45,8 @@ impl StopReason {
 }
 
 /// The numbers of `summary.json` that come from the rows.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Outcome {
     /// Strain at the peak of `stress_sum_mean`.
     pub eps_at_sigma_max: f64,
@@ -134,7 +90,7 @@ pub struct Outcome {
     /// zero (a porosity past rigidity percolation, c_r = 0.3398, on a large
     /// lattice). Its sigma_max is the residue of a finite sample, not a
     /// strength.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub floppy: bool,
 }
 
@@ -159,7 +115,7 @@ pub fn failure_row(rows: &[Row], stop_fraction: f64) -> Option<(usize, StopReaso
 }
 
 /// Summarises the rows of a test of `strain_steps` strain steps (see
-/// [`StrainConfig::steps`](crate::config::StrainConfig::steps)); `None` without rows.
+/// [`Loading::strain_steps`](crate::protocol::Loading::strain_steps)); `None` without rows.
 pub fn outcome(rows: &[Row], range: FitRange, stop_fraction: f64, strain_steps: usize) -> Option<Outcome> {
     let first = rows.first()?;
     let peak = rows.iter().fold(first, |best, r| {

@@ -3,7 +3,7 @@
 //! A [`Network`] is the immutable reference geometry (sites, rest vectors) plus
 //! the mutable state of every bond. Ids are stable: a bond that breaks is
 //! marked [`BondState::Broken`], never removed, so atom and bond ids map one to
-//! one onto the ids of a LAMMPS data file (see [`crate::lammps`]).
+//! one onto the ids of a LAMMPS data file (see `fracnet::lammps`).
 //!
 //! * [`triangular`] builds the paper's lattice, where bonds are found by index
 //!   arithmetic (three forward slots per atom);
@@ -33,7 +33,8 @@ pub mod role {
 }
 
 /// The state of one bond slot.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[repr(u8)]
 pub enum BondState {
     /// The slot has no bond (its partner lies outside the lattice).

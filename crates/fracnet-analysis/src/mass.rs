@@ -6,7 +6,7 @@
 //! the number of pairs closer than r_max, not n^2.
 
 use super::fit::PowerLaw;
-use crate::error::{Error, Result};
+use crate::{Error, Result};
 use serde::Serialize;
 use std::collections::HashMap;
 

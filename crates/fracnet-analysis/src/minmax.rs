@@ -4,7 +4,7 @@
 //! about 0.05-0.12 (see the accuracy table in the README).
 
 use super::fit::PowerLaw;
-use crate::error::{Error, Result};
+use crate::{Error, Result};
 use serde::Serialize;
 
 /// Smallest window, in points.

@@ -15,7 +15,7 @@
 //!
 //! In LAMMPS `units lj` the same numbers are used unchanged, except that
 //! `bond_style harmonic` writes E = K (r - r0)^2, so K = alpha / 2 (see
-//! [`crate::lammps`]).
+//! `fracnet::lammps`).
 
 /// Horizontal spacing between two columns of the triangular lattice: sqrt(3)/2.
 pub const COLUMN_SPACING: f64 = 0.866_025_403_784_438_6;
@@ -25,6 +25,16 @@ pub const COLUMN_SPACING: f64 = 0.866_025_403_784_438_6;
 /// For the paper's alpha = 1 and d* = 1.1 this is 0.005.
 pub fn breaking_energy(alpha: f64, break_length: f64) -> f64 {
     0.5 * alpha * (break_length - 1.0).powi(2)
+}
+
+/// A number as a message prints it: as written for ordinary sizes, in
+/// scientific notation past 1e6 or under 1e-4 (1e300 is not 301 digits).
+pub fn show_number(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && !(1e-4..1e6).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
 }
 
 #[cfg(test)]

@@ -12,23 +12,27 @@
 //!    `v = v(t - dt/2) + dt/2 (F - gamma v(t - dt/2))`, reactions, kinetic
 //!    energy, and whether the clamps are still joined.
 
-use crate::config::{Config, KernelChoice, Solver};
 use crate::error::{Error, Result};
 use crate::failure::{self, FitRange, Outcome};
-use crate::integrate::{self, bond_list::BondListKernel, Dynamics, EnergyFlows, Kernel, Langevin, Sample, State};
-use crate::lattice::{notch, porosity, role, Network};
+use crate::integrate::{
+    self, bond_list::BondListKernel, Dynamics, EnergyFlows, Kernel, KernelChoice, KernelSpec, Sample, State,
+};
+use crate::lattice::{role, Network};
 use crate::measure::{self, Row};
-use crate::{bond::Harmonic, connectivity, protocol, units};
+use crate::protocol::{Loading, Solver};
+use crate::{connectivity, protocol, units};
 use std::time::Instant;
 
 mod progress;
+pub mod run_loop;
 mod setup;
 
 pub use progress::{Interval, Progress};
-pub use setup::{build_network, check_loading, check_stability, dynamics};
+pub use setup::{check_loading, check_stability};
 
 /// A bond that broke, when and where.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct BreakEvent {
     /// Bond slot id.
     pub bond: u32,
@@ -53,14 +57,14 @@ fn window_sampling(a: u64, n: u64, every: u64) -> integrate::Sampling {
 
 /// A strain test in progress.
 pub struct Simulation {
-    /// The configuration it runs.
-    pub config: Config,
+    /// How the sample is pulled.
+    loading: Loading,
     /// The network, with the bond states as they are now.
-    pub net: Network,
+    net: Network,
     /// Positions and velocities.
-    pub state: State,
+    state: State,
     /// The dynamics.
-    pub dynamics: Dynamics,
+    dynamics: Dynamics,
     kernel: Box<dyn Kernel>,
     weights: Vec<f64>,
     fx: Vec<f64>,
@@ -70,13 +74,13 @@ pub struct Simulation {
     broken_total: usize,
     connected: bool,
     /// Every bond broken so far, in order.
-    pub breaks: Vec<BreakEvent>,
+    breaks: Vec<BreakEvent>,
     /// The measurements so far.
-    pub rows: Vec<Row>,
+    rows: Vec<Row>,
     /// The strain step in progress, when paused inside one.
     interval: Option<Interval>,
     /// Energy minimisations (quasi-static solver) that stopped before the force tolerance.
-    pub unconverged: usize,
+    unconverged: usize,
     /// Energy exchanged up to the last measurement (the ledger's terms).
     flows: EnergyFlows,
     /// Elastic plus kinetic energy at the start.
@@ -88,56 +92,38 @@ pub struct Simulation {
 }
 
 impl Simulation {
-    /// Validates `cfg` and builds the network, the state and the kernel.
-    pub fn new(cfg: &Config) -> Result<Self> {
-        cfg.validate()?;
-        let net = build_network(cfg)?;
-        Self::with_network(cfg, net)
-    }
-
-    /// A simulation of a given network (the lattice part of `cfg` is ignored).
-    pub fn with_network(cfg: &Config, net: Network) -> Result<Self> {
-        cfg.validate()?;
-        let simd = cfg.dynamics.simd.resolve()?;
-        let kernel: Box<dyn Kernel> = match cfg.dynamics.kernel {
-            KernelChoice::Auto => integrate::best_kernel(
-                &net,
-                cfg.dynamics.threads,
-                cfg.dynamics.precision,
-                cfg.dynamics.time_tile,
-                simd,
-            ),
+    /// A strain test of `net` (at rest, unstrained) under `dynamics` and
+    /// `loading`, on the kernel `kernel` asks for. Refuses a time step past
+    /// the stability limit ([`check_stability`]) and a loading that cannot
+    /// measure anything ([`check_loading`]).
+    pub fn new(net: Network, dynamics: Dynamics, loading: Loading, kernel: KernelSpec) -> Result<Self> {
+        let KernelSpec {
+            choice,
+            threads,
+            precision,
+            time_tile,
+            simd,
+        } = kernel;
+        let kernel: Box<dyn Kernel> = match choice {
+            KernelChoice::Auto => integrate::best_kernel(&net, threads, precision, time_tile, simd),
             KernelChoice::BondList => Box::new(BondListKernel::new(&net)),
-            KernelChoice::Lattice => crate::integrate::lattice_kernel::build(
-                &net,
-                cfg.dynamics.threads,
-                cfg.dynamics.precision,
-                cfg.dynamics.time_tile,
-                simd,
-            )
-            .ok_or_else(|| {
-                Error::invalid(
-                    "dynamics.kernel",
-                    "lattice",
-                    "the network is not a plain triangular lattice; use \"auto\" or \"bond-list\"",
-                )
-            })?,
+            KernelChoice::Lattice => integrate::lattice_kernel::build(&net, threads, precision, time_tile, simd)
+                .ok_or_else(|| {
+                    Error::invalid(
+                        "dynamics.kernel",
+                        "lattice",
+                        "the network is not a plain triangular lattice; use \"auto\" or \"bond-list\"",
+                    )
+                })?,
         };
-        check_stability(cfg, &net)?;
-        check_loading(cfg, &net)?;
-        let mobile = net.flags.iter().filter(|&&f| f & role::FROZEN == 0).count();
+        check_stability(&net, &dynamics, loading.solver)?;
+        check_loading(&net, &loading, dynamics.break_length)?;
         let n = net.atoms();
         let state = State::at_rest(n);
-        let energy_start = integrate::potential_energy(
-            &net,
-            &state,
-            &Harmonic {
-                alpha: cfg.dynamics.alpha,
-            },
-        );
+        let energy_start = integrate::potential_energy(&net, &state, &dynamics.spring);
         Ok(Simulation {
-            dynamics: dynamics(cfg, mobile),
-            config: cfg.clone(),
+            dynamics,
+            loading,
             state,
             weights: protocol::strain_weights(&net),
             kernel,
@@ -157,6 +143,42 @@ impl Simulation {
             started: Instant::now(),
             net,
         })
+    }
+
+    /// The network, with the bond states as they are now.
+    pub fn net(&self) -> &Network {
+        &self.net
+    }
+
+    /// Positions and velocities now.
+    pub fn state(&self) -> &State {
+        &self.state
+    }
+
+    /// The dynamics' parameters.
+    pub fn dynamics(&self) -> &Dynamics {
+        &self.dynamics
+    }
+
+    /// The loading.
+    pub fn loading(&self) -> &Loading {
+        &self.loading
+    }
+
+    /// Every bond broken so far, in order.
+    pub fn breaks(&self) -> &[BreakEvent] {
+        &self.breaks
+    }
+
+    /// The measurements so far.
+    pub fn rows(&self) -> &[Row] {
+        &self.rows
+    }
+
+    /// Energy minimisations (quasi-static solver) that stopped before the
+    /// force tolerance, so far.
+    pub fn unconverged(&self) -> usize {
+        self.unconverged
     }
 
     /// Arithmetic of the kernel's force factor.
@@ -209,8 +231,8 @@ impl Simulation {
     /// is reached.
     pub fn finished(&self) -> bool {
         self.interval.is_none()
-            && (failure::failure_row(&self.rows, self.config.strain.stop_stress_fraction).is_some()
-                || self.strain_step >= self.config.strain.steps())
+            && (failure::failure_row(&self.rows, self.loading.stop_stress_fraction).is_some()
+                || self.strain_step >= self.loading.strain_steps)
     }
 
     /// Runs `n` MD steps; `kick_first` gives the first one a half kick (the
@@ -323,7 +345,7 @@ impl Simulation {
             top_force,
             bottom_force,
         };
-        if self.config.dynamics.solver == Solver::QuasiStatic {
+        if self.loading.solver == Solver::QuasiStatic {
             // At rest by construction: the minimiser leaves zero velocities.
             return sample;
         }
@@ -383,8 +405,8 @@ impl Simulation {
         traced: &mut Vec<(u64, f64)>,
         pause: &mut dyn FnMut() -> bool,
     ) -> Result<Option<Row>> {
-        let cfg = &self.config.strain;
-        let (n, w, every) = (cfg.steps_between, cfg.window_steps(), cfg.sample_every);
+        let l = &self.loading;
+        let (n, w, every) = (l.steps_between, l.window_steps, l.sample_every);
         let mut iv = match self.interval.take() {
             Some(iv) => iv,
             None => self.begin_interval(),
@@ -392,7 +414,7 @@ impl Simulation {
         // Integer steps k = n - w + 1 .. n are averaged, those a multiple of
         // `sample_every` before n (all of them by default); the last one is the measurement.
         let first_sampled = n - w + 1;
-        if self.config.dynamics.solver == Solver::QuasiStatic {
+        if self.loading.solver == Solver::QuasiStatic {
             let (broken, energy) = self.relax_and_break();
             (iv.broken, iv.flows.breaking) = (broken, iv.flows.breaking + energy);
             iv.done = n;
@@ -434,7 +456,7 @@ impl Simulation {
             iv.done = b;
         }
         let [vb, vt] = self.dynamics.clamp_velocity;
-        if self.config.dynamics.solver == Solver::Md {
+        if self.loading.solver == Solver::Md {
             self.dynamics.clamp_velocity = [0.0, 0.0];
             let (broken, energy) = self.pending_check();
             iv.broken += broken;
@@ -530,11 +552,11 @@ impl Simulation {
 
     /// Increases the strain (or starts the clamp ramp) for the next strain step.
     fn begin_interval(&mut self) -> Interval {
-        let cfg = &self.config.strain;
-        let (n, de, mode) = (cfg.steps_between, cfg.increment, cfg.mode);
+        let l = &self.loading;
+        let (n, de, mode, ramp) = (l.steps_between, l.increment, l.mode, l.ramp);
         self.strain_step += 1;
         let new_strain = self.strain_step as f64 * de;
-        if self.config.strain.ramp {
+        if ramp {
             // The clamps move by dt v each step: the whole increment over the N steps.
             let dy = (new_strain - self.strain) * self.net.height / (n as f64 * self.dynamics.dt);
             self.dynamics.clamp_velocity = match mode {
@@ -543,7 +565,7 @@ impl Simulation {
             };
         }
         let mut iv = Interval::default();
-        if !self.config.strain.ramp {
+        if !ramp {
             // The jump's work: the elastic energy it adds (the velocities
             // stay). Before it, the positions are those of the last row's.
             let spring = &self.dynamics.spring;
@@ -563,22 +585,17 @@ impl Simulation {
 
     /// Runs strain steps until [`Self::finished`], calling `on_row` after each.
     pub fn run_to_end(&mut self, mut on_row: impl FnMut(&Row)) -> Result<Vec<Row>> {
-        crate::run_loop::run(self, &mut |_: &Simulation, row: &Row| on_row(row))?;
+        run_loop::run::<Error>(self, &mut |_: &Simulation, row: &Row| on_row(row))?;
         Ok(self.rows.clone())
     }
 
-    /// The outcome of the rows so far.
-    pub fn outcome(&self) -> Option<Outcome> {
-        let m = &self.config.measure;
+    /// The outcome of the rows so far, the stiffness fitted over `fit`.
+    pub fn outcome(&self, fit: FitRange) -> Option<Outcome> {
         failure::outcome(
             &self.rows,
-            FitRange {
-                start: m.fit_start,
-                end: m.fit_end,
-                fraction_of_peak: m.fit_fraction,
-            },
-            self.config.strain.stop_stress_fraction,
-            self.config.strain.steps(),
+            fit,
+            self.loading.stop_stress_fraction,
+            self.loading.strain_steps,
         )
     }
 

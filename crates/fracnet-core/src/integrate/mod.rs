@@ -25,12 +25,13 @@ pub mod bond_list;
 pub mod lattice_kernel;
 pub mod simd;
 
-pub use simd::{Simd, SimdPath};
+pub use simd::{Simd, SimdPath, SIMD_ENV};
 
 /// Where the time of a kernel's threads went (see [`Kernel::time_phases`];
 /// `fracnet bench --phases`): in time tiles, or at one step per sweep with
 /// the strips on threads that meet between steps. Seconds.
-#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
+#[derive(Clone, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct PhaseTimes {
     /// Tiles timed.
     pub tiles: u64,
@@ -61,6 +62,34 @@ pub struct PhaseTimes {
 use crate::bond::Harmonic;
 use crate::breaking::BreakRule;
 use crate::lattice::{role, BondState, Network};
+
+/// Which integrator kernel runs the dynamics.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
+pub enum KernelChoice {
+    /// The fastest that handles the network.
+    Auto,
+    /// The fused triangular-lattice kernel.
+    Lattice,
+    /// The general bond-list kernel.
+    BondList,
+}
+
+/// The kernel a simulation runs on, and how (none of it changes a result).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct KernelSpec {
+    /// Which kernel.
+    pub choice: KernelChoice,
+    /// Threads of the lattice kernel (0: one per 16 000 atoms, at most the cores).
+    pub threads: usize,
+    /// Arithmetic of the lattice kernel.
+    pub precision: Precision,
+    /// Steps per sweep of memory (0: automatic).
+    pub time_tile: usize,
+    /// The vector instructions (see [`Simd::resolve`]).
+    pub simd: SimdPath,
+}
 
 /// Parameters of the dynamics.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -174,7 +203,8 @@ impl State {
 /// What is measured at one integer time: the kinetic energy (from the
 /// full-step velocity) and the clamp reactions (the spring forces along y on
 /// the top and on the bottom clamps, see [`crate::measure`]).
-#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Sample {
     /// Kinetic energy sum 0.5 m v^2.
     pub kinetic_energy: f64,
@@ -210,7 +240,8 @@ impl Sample {
 /// `kick f . (v(t - dt/2) + v(t + dt/2))/2`: the damping and the thermostat
 /// terms are that, for their forces; the clamps' work is `-f . dx` with the
 /// spring force `f` on a clamp atom and its displacement `dx` in the step.
-#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct EnergyFlows {
     /// Work done on the network by the moving clamps (a ramp: `-f . v kick`
     /// per step, the last term of the trapezoid rule being the measurement's;
@@ -502,8 +533,9 @@ pub fn damping_of(flags: u8, gamma: f64) -> f64 {
 }
 
 /// Arithmetic of the lattice kernel (the bond-list kernel is always f64).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum Precision {
     /// Everything in f64.
     F64,

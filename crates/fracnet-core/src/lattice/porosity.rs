@@ -28,8 +28,9 @@ use rand::{RngExt, SeedableRng};
 const POROSITY_STREAM: u64 = 0x504f_524f_5349_5459; // "POROSITY"
 
 /// What "missing bonds" means (`lattice.porosity_kind`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize, Default)]
-#[serde(rename_all = "lowercase")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum PorosityKind {
     /// Each bond removed independently with probability c.
     #[default]

@@ -6,7 +6,8 @@ use super::*;
 
 /// A strain step in progress: MD steps done since the increase, bonds broken
 /// in them, and the window sums so far.
-#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Interval {
     /// MD steps done since the strain increase.
     pub done: u64,
@@ -17,12 +18,13 @@ pub struct Interval {
     /// How many samples that sum holds.
     pub count: usize,
     /// Energy exchanged since the strain increase (its jump included).
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub flows: EnergyFlows,
 }
 
 /// Where a run stands, besides its bond states and [`State`] (a checkpoint).
-#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Progress {
     /// Strain steps begun.
     pub strain_step: usize,
@@ -43,11 +45,11 @@ pub struct Progress {
     /// Wall-clock seconds the run had taken.
     pub elapsed_seconds: f64,
     /// Unconverged energy minimisations so far.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub unconverged: usize,
     /// Energy exchanged up to the last measurement; `None` in a checkpoint
     /// written before the ledger existed (its rows then have no ledger).
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub flows: Option<EnergyFlows>,
 }
 

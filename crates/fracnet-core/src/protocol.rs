@@ -25,11 +25,46 @@
 
 use crate::integrate::State;
 use crate::lattice::{role, Network};
-use serde::{Deserialize, Serialize};
+
+/// How a strain step is resolved.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
+pub enum Solver {
+    /// Molecular dynamics.
+    Md,
+    /// Energy minimisation (FIRE) and breaking until no bond is over threshold.
+    QuasiStatic,
+}
+
+/// The strain test's loading: how far and how the sample is pulled, and
+/// how each strain step settles before it is measured.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Loading {
+    /// How a strain step moves the atoms.
+    pub mode: StrainMode,
+    /// Strain increment de of one strain step.
+    pub increment: f64,
+    /// Whether the clamps move at constant speed over the N steps instead of jumping.
+    pub ramp: bool,
+    /// Strain steps at most (the test ends earlier when the sample fails).
+    pub strain_steps: usize,
+    /// MD steps N per strain step.
+    pub steps_between: u64,
+    /// Integer steps of the averaging window, the last of them the measurement (1..=N).
+    pub window_steps: u64,
+    /// Every how many integer steps of the window a sample is taken (counted back from N).
+    pub sample_every: u64,
+    /// The sample has failed when the stress falls below this fraction of its peak.
+    pub stop_stress_fraction: f64,
+    /// How a strain step settles.
+    pub solver: Solver,
+}
 
 /// How a strain step moves the atoms.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum StrainMode {
     /// Both clamp rows move apart, by half the step each.
     Boundary,
@@ -47,8 +82,9 @@ pub enum StrainMode {
 /// columns are converted into fracnet's units), and so which real strain
 /// step the paper's de = 0.000725 is. The intact stiffness 2.5 is the same
 /// under both.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "kebab-case")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
 pub enum Convention {
     /// Reading 1: the paper's strain is the clamps' separation over H and its
     /// stress the sum of both reactions: its numbers are fracnet's as they stand.
