@@ -221,13 +221,13 @@ impl<T: Real> Worker<T> {
     /// The step of columns `cs` of the strip `cols` (no thermostat, rule
     /// `all`, not periodic; the incoming forces of the first in `fnext`),
     /// every column's step in one pass, all in one call
-    /// ([`column_pass::sweep`](super::column_pass::sweep)); per-column
+    /// ([`column_pass::sweep`](super::lanes::column_pass::sweep)); per-column
     /// results into `ke`. Leaves the buffers as [`Self::column_step`] column
     /// by column does: the last column's incoming forces in `fcur`, its
     /// forces on the next column in `fnext`.
     #[cfg(target_arch = "x86_64")]
     fn one_pass_columns(&mut self, ctx: &Ctx, cols: &mut Cols<T>, cs: std::ops::Range<usize>, ke: &mut [ColumnStep]) {
-        use super::column_pass::{Out, Strip};
+        use super::lanes::column_pass::{Out, Strip};
         let (nx, ny, stride) = (ctx.t.lat.nx, ctx.t.lat.ny, cols.stride);
         let n = cs.len();
         assert!(ke.len() == n);
@@ -336,15 +336,15 @@ impl<T: Real> Worker<T> {
 }
 
 /// The one pass's constants for a step of `ctx`, with the damping of an
-/// undamped column (see [`Params::for_column`](super::column_pass::Params::for_column)).
+/// undamped column (see [`Params::for_column`](super::lanes::column_pass::Params::for_column)).
 #[cfg(target_arch = "x86_64")]
-fn pass_params(ctx: &Ctx) -> super::column_pass::Params {
+fn pass_params(ctx: &Ctx) -> super::lanes::column_pass::Params {
     let d = ctx.d;
-    super::column_pass::Params {
+    super::lanes::column_pass::Params {
         alpha: d.spring.alpha,
         lim2: ctx.fused_check.then_some(d.break_length * d.break_length),
         gamma: d.gamma,
-        damped: super::column_pass::Damped::Rows(ctx.t.damped_rows),
+        damped: super::lanes::column_pass::Damped::Rows(ctx.t.damped_rows),
         kick: ctx.kick,
         dt: d.dt,
         sample: ctx.want_sample,

@@ -15,8 +15,8 @@
 //!    check of the next step, done while the data are in cache.
 //!
 //! The state is f64 ([`LatticeKernel`]) or f32, in the kernel's own copy
-//! whose columns start on 64-byte lines (`real.rs`: column c at c times
-//! `Real::stride`, atom index c ny + r everywhere else). Runs of steps
+//! whose columns start on 64-byte lines (`float.rs`: column c at c times
+//! `Float::stride`, atom index c ny + r everywhere else). Runs of steps
 //! without measurements may advance several steps per sweep, with threads
 //! sharing a sweep by steps (`time_tiling.rs`).
 //!
@@ -34,18 +34,20 @@
 //! (one strip only).
 //!
 //! Where the CPU has AVX-512, a column's steps 1 and 2 are one pass over its
-//! rows (`column_pass.rs`), the same operations in the same order as the
+//! rows (`lanes/column_pass.rs`), the same operations in the same order as the
 //! four sweeps of `column.rs` (kept for the portable path, the thermostat,
 //! the periodic column 0, and `dynamics.simd = "avx512-sweeps"`).
 //!
-//! Files: `column.rs` (a column's step, a strip's sweep), `column_pass.rs`
-//! (a column's step in one pass, AVX-512), `strips.rs` (steps
-//! of the lattice at one step per sweep, on the threads), `time_tiling.rs` (several steps per
-//! sweep), `breaking_check.rs` (the bonds against d*, the breaks),
-//! `bond_forces.rs` (a block of bonds) with its two paths `avx512.rs` and
-//! `portable.rs`, `leapfrog.rs` (kick and drift), `real.rs` (f64 or f32
-//! state, and the dispatch to a path); this file holds the kernel's tables
-//! and its [`Kernel`] implementation.
+//! Files, each importing only those below it: `column.rs` (a column's step,
+//! a strip's sweep), `strips.rs` (steps of the lattice at one step per
+//! sweep, on the threads), `time_tiling.rs` (several steps per sweep),
+//! `sync.rs` (how their threads wait for one another), `breaking_check.rs`
+//! (the bonds against d*, the breaks), `dispatch.rs` (the one dispatch of
+//! the arithmetic onto a vector path), `lanes/` (the paths: `portable.rs`,
+//! `avx512.rs`, and `column_pass.rs`, a column's step in one pass),
+//! `bond_forces.rs` (a block of bonds), `leapfrog.rs` (kick and drift),
+//! `float.rs` (the f64 or f32 state and its layout); this file holds the
+//! kernel's tables and its [`Kernel`] implementation.
 
 // `Lattice<T>` is public for T = f64 and f32 only; its bound `Real` stays
 // private to this module (a sealed trait).
@@ -59,20 +61,19 @@ use crate::lattice::triangular::DIRECTIONS;
 use crate::lattice::{role, BondState, Network, Triangular};
 use bond_forces::{Block, Fuse};
 use breaking_check::{apply_breaks, check_column, fuses_check, rows};
-use real::{Arrays, Real};
+use dispatch::Real;
+use float::Arrays;
 use strips::{reborrow, report};
 
-#[cfg(target_arch = "x86_64")]
-mod avx512;
 mod bond_forces;
 mod breaking_check;
 mod column;
-#[cfg(target_arch = "x86_64")]
-mod column_pass;
+mod dispatch;
+mod float;
+mod lanes;
 mod leapfrog;
-mod portable;
-mod real;
 mod strips;
+mod sync;
 mod time_tiling;
 
 /// Narrowest strip, in columns.
@@ -195,10 +196,10 @@ struct Worker<T> {
     candidates: Vec<Candidate>,
     /// The one pass's end registers of the column shapes met so far.
     #[cfg(target_arch = "x86_64")]
-    ends: column_pass::EndRegisters,
+    ends: lanes::column_pass::EndRegisters,
     /// What each column's one pass measured, in a sweep of a strip in one call.
     #[cfg(target_arch = "x86_64")]
-    outs: Vec<column_pass::Out>,
+    outs: Vec<lanes::column_pass::Out>,
 }
 
 /// What a strip sees: its own columns (mutable) and the halo copies.

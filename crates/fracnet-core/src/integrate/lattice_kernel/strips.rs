@@ -7,6 +7,7 @@
 //! hand-overs between cores, not a thread pool's wake-up and sleep; and the
 //! bits do not depend on the thread count.
 
+use super::sync::{wait_for, Abandon};
 use super::time_tiling::Plan;
 use super::*;
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
@@ -72,37 +73,6 @@ struct Progress {
 /// Nanoseconds from `a` to `b`, when timed.
 fn ns(a: Option<Instant>, b: Option<Instant>) -> u64 {
     a.zip(b).map_or(0, |(a, b)| (b - a).as_nanos() as u64)
-}
-
-/// Marks its counter as failed (`usize::MAX`) if its thread unwinds, so
-/// that the threads waiting on it fail too instead of spinning.
-pub(super) struct Abandon<'a>(pub(super) &'a AtomicUsize);
-
-impl Drop for Abandon<'_> {
-    fn drop(&mut self) {
-        if std::thread::panicking() {
-            self.0.store(usize::MAX, Ordering::Release);
-        }
-    }
-}
-
-/// Waits until `a` reaches `need`: spinning first (a step is a fraction of
-/// a millisecond), then yielding the core.
-pub(super) fn wait_for(a: &AtomicUsize, need: usize, failed: &str) {
-    let mut spins = 0u32;
-    loop {
-        let v = a.load(Ordering::Acquire);
-        assert!(v != usize::MAX, "{failed}");
-        if v >= need {
-            return;
-        }
-        spins += 1;
-        if spins < 1 << 12 {
-            std::hint::spin_loop();
-        } else {
-            std::thread::yield_now();
-        }
-    }
 }
 
 impl<T: Real> Lattice<T> {

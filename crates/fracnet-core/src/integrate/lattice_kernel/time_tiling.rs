@@ -25,8 +25,9 @@
 //! Used for rule `all` on lattices that are not periodic in x; the other
 //! cases step one sweep at a time.
 
-use super::real::{Arrays, Real};
-use super::strips::{wait_for, Abandon};
+use super::dispatch::Real;
+use super::float::Arrays;
+use super::sync::{wait_for, Abandon};
 use super::{apply_breaks, fuses_check, report, Cols, ColumnStep, Lattice, Tables, Worker};
 use crate::breaking::BreakRule;
 use crate::integrate::{Dynamics, StepReport};

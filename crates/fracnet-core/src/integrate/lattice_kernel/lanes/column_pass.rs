@@ -51,7 +51,7 @@ struct Column<'a, T> {
 
 /// Which rows the damping acts on.
 #[derive(Clone, Copy, Debug)]
-pub(super) enum Damped {
+pub(in crate::integrate::lattice_kernel) enum Damped {
     /// Every mobile row (a damped column).
     All,
     /// The `n` mobile rows next to each clamp.
@@ -60,7 +60,7 @@ pub(super) enum Damped {
 
 /// The step's constants.
 #[derive(Clone, Copy, Debug)]
-pub(super) struct Params {
+pub(in crate::integrate::lattice_kernel) struct Params {
     pub alpha: f64,
     /// Squared breaking length when the breaking check is fused in the pass.
     pub lim2: Option<f64>,
@@ -75,7 +75,7 @@ pub(super) struct Params {
 impl Params {
     /// These constants for a column damped on every row (`Damped::All`)
     /// when `damped_column`, else as they are.
-    pub(super) fn for_column(&self, damped_column: bool) -> Params {
+    pub(in crate::integrate::lattice_kernel) fn for_column(&self, damped_column: bool) -> Params {
         Params {
             damped: if damped_column { Damped::All } else { self.damped },
             ..*self
@@ -85,7 +85,7 @@ impl Params {
 
 /// What a column's step measured.
 #[derive(Clone, Copy, Debug, Default)]
-pub(super) struct Out {
+pub(in crate::integrate::lattice_kernel) struct Out {
     /// Sum of the full-step |v|^2 of the mobile rows (when sampled).
     pub v2: f64,
     /// Energy the damping took, as `EnergyFlows::damping` counts it.
@@ -96,7 +96,7 @@ pub(super) struct Out {
 
 /// Columns `c0..c0 + n` of a lattice of `nx` for [`sweep`], with the
 /// column after the last when the lattice has one.
-pub(super) struct Strip<'a, T> {
+pub(in crate::integrate::lattice_kernel) struct Strip<'a, T> {
     /// Global index of the strip's first column.
     pub c0: usize,
     /// Columns of the lattice.
@@ -131,7 +131,7 @@ pub(super) struct Strip<'a, T> {
 /// # Safety
 /// The CPU has AVX-512 F, BW and VL.
 #[target_feature(enable = "avx512f,avx512bw,avx512vl")]
-pub(super) unsafe fn sweep<L: Lanes, const MIXED: bool>(
+pub(in crate::integrate::lattice_kernel) unsafe fn sweep<L: Lanes, const MIXED: bool>(
     s: Strip<L>,
     p: &Params,
     ends: &mut EndRegisters,
@@ -269,7 +269,7 @@ impl Masks {
 /// order of their rows: each column's share of the lane masks, worked out
 /// once per shape instead of at every column.
 #[derive(Clone, Debug, PartialEq)]
-pub(super) struct Ends {
+pub(in crate::integrate::lattice_kernel) struct Ends {
     /// Lanes per register.
     n_lanes: usize,
     /// Rows, `s1`, damped row ranges: what the masks depend on.
@@ -303,13 +303,19 @@ impl Ends {
 /// the column (`s1`) and kind of damping (none, all rows, rows next to the
 /// clamps), each kept while its shape stays.
 #[derive(Clone, Debug, Default)]
-pub(super) struct EndRegisters([Option<Ends>; 6]);
+pub(in crate::integrate::lattice_kernel) struct EndRegisters([Option<Ends>; 6]);
 
 impl EndRegisters {
     /// The end registers of a column of `ny` rows, offset `s1`, damped as
     /// `p` says, in registers of `n_lanes` lanes.
     #[inline(always)]
-    pub(super) fn of(&mut self, n_lanes: usize, ny: usize, s1: usize, p: &Params) -> &Ends {
+    pub(in crate::integrate::lattice_kernel) fn of(
+        &mut self,
+        n_lanes: usize,
+        ny: usize,
+        s1: usize,
+        p: &Params,
+    ) -> &Ends {
         let damped = damped_rows(p, ny);
         let kind = match p.damped {
             _ if p.gamma == 0.0 => 0,

@@ -27,9 +27,9 @@
 //! three blocks of bonds, the kick and the drift of each coordinate), one
 //! rounding fewer each.
 
-use super::bond_forces::{Block, Forces};
-use super::leapfrog::Rows;
-use super::real::Real;
+use super::super::bond_forces::{Block, Forces};
+use super::super::float::Float;
+use super::super::leapfrog::Rows;
 use crate::breaking::Candidate;
 use crate::integrate::kicked;
 use std::arch::x86_64::*;
@@ -41,7 +41,7 @@ use std::ops::{Add, Mul, Sub};
 /// # Safety
 /// Every method runs AVX-512 F/BW/VL instructions: call them only from code
 /// compiled with those features on a CPU that has them (the entry points below).
-pub(super) unsafe trait Lanes: Real {
+pub(in crate::integrate::lattice_kernel) unsafe trait Lanes: Float {
     /// The register.
     type V: Copy + Add<Output = Self::V> + Sub<Output = Self::V> + Mul<Output = Self::V>;
     /// Lanes per register.
@@ -100,7 +100,7 @@ pub(super) unsafe trait Lanes: Real {
 
 /// Eight f64 lanes.
 #[derive(Clone, Copy)]
-pub(super) struct F64x8(__m512d);
+pub(in crate::integrate::lattice_kernel) struct F64x8(__m512d);
 
 impl F64x8 {
     /// Lane `j`, moved to lane 0 in the register ([`Lanes::lane`]).
@@ -108,14 +108,14 @@ impl F64x8 {
     /// # Safety
     /// AVX-512 F.
     #[inline(always)]
-    pub(super) unsafe fn lane(self, j: usize) -> f64 {
+    pub(in crate::integrate::lattice_kernel) unsafe fn lane(self, j: usize) -> f64 {
         _mm512_cvtsd_f64(_mm512_permutexvar_pd(_mm512_set1_epi64(j as i64), self.0))
     }
 }
 
 /// Sixteen f32 lanes.
 #[derive(Clone, Copy)]
-pub(super) struct F32x16(__m512);
+pub(in crate::integrate::lattice_kernel) struct F32x16(__m512);
 
 /// The arithmetic operators of a register (IEEE, one rounding each).
 macro_rules! operators {
@@ -367,13 +367,13 @@ unsafe impl Lanes for f32 {
 
 /// Lanes `k..k + N` that are below `n`.
 #[inline(always)]
-pub(super) fn lanes<L: Lanes>(n: usize, k: usize) -> u32 {
+pub(in crate::integrate::lattice_kernel) fn lanes<L: Lanes>(n: usize, k: usize) -> u32 {
     lanes_of(L::N, n, k)
 }
 
 /// Lanes `k..k + n_lanes` of a register of `n_lanes` lanes that are below `n`.
 #[inline(always)]
-pub(super) fn lanes_of(n_lanes: usize, n: usize, k: usize) -> u32 {
+pub(in crate::integrate::lattice_kernel) fn lanes_of(n_lanes: usize, n: usize, k: usize) -> u32 {
     match n.saturating_sub(k) {
         r if r >= n_lanes => u32::MAX >> (32 - n_lanes),
         r => (1u32 << r) - 1,
@@ -403,13 +403,13 @@ unsafe fn bonds<L: Lanes, const MIXED: bool, const FUSE: bool>(
 /// The forces (bx, by) of the bonds of rest vector `e` between the lanes of
 /// `ui` and `uj`, on the lanes `live` (zero elsewhere and on bonds longer
 /// than `sqrt(lim2)` of `fuse = (lim2, dir, atom of lane 0)`, which are
-/// reported). Plain numbers, not a [`Fuse`](super::bond_forces::Fuse): a struct for the cold call was
+/// reported). Plain numbers, not a [`Fuse`](super::super::bond_forces::Fuse): a struct for the cold call was
 /// built on the stack at every register (three stores per block).
 ///
 /// # Safety
 /// AVX-512 F/BW/VL.
 #[inline(always)]
-pub(super) unsafe fn bond_forces<L: Lanes, const MIXED: bool, const FUSE: bool>(
+pub(in crate::integrate::lattice_kernel) unsafe fn bond_forces<L: Lanes, const MIXED: bool, const FUSE: bool>(
     alpha: f64,
     e: [f64; 2],
     ui: [L::V; 2],
@@ -462,7 +462,7 @@ pub(super) unsafe fn bond_forces<L: Lanes, const MIXED: bool, const FUSE: bool>(
 /// they break before this step's forces.
 #[cold]
 #[inline(never)]
-fn report<T: Real>(dir: usize, first: usize, over: u32, r2: &[T], out: &mut Vec<Candidate>) {
+fn report<T: Float>(dir: usize, first: usize, over: u32, r2: &[T], out: &mut Vec<Candidate>) {
     for (l, r2) in r2.iter().enumerate().filter(|&(l, _)| over & (1 << l) != 0) {
         out.push(Candidate {
             bond: (3 * (first + l) + dir) as u32,
@@ -491,12 +491,16 @@ unsafe fn sub<L: Lanes>(f: &mut [L], k: usize, m: u32, d: L::V) {
     L::storeu(m, p, L::loadu(m, p) - d);
 }
 
-/// Bonds within a column (see [`bond_forces::chain`](super::bond_forces)).
+/// Bonds within a column (see [`bond_forces::chain`](super::super::bond_forces)).
 ///
 /// # Safety
 /// The CPU has AVX-512 F, BW and VL.
 #[target_feature(enable = "avx512f,avx512bw,avx512vl")]
-pub(super) unsafe fn chain<L: Lanes, const MIXED: bool>(b: Block<L>, f: Forces<L>, out: &mut Vec<Candidate>) {
+pub(in crate::integrate::lattice_kernel) unsafe fn chain<L: Lanes, const MIXED: bool>(
+    b: Block<L>,
+    f: Forces<L>,
+    out: &mut Vec<Candidate>,
+) {
     if b.fuse.is_some() {
         chain_with::<L, MIXED, true>(b, f, out)
     } else {
@@ -557,12 +561,12 @@ unsafe fn chain_register<L: Lanes, const MIXED: bool, const FUSE: bool>(
     *prev = [bx, by];
 }
 
-/// Bonds to the next column (see [`bond_forces::cross`](super::bond_forces)).
+/// Bonds to the next column (see [`bond_forces::cross`](super::super::bond_forces)).
 ///
 /// # Safety
 /// The CPU has AVX-512 F, BW and VL.
 #[target_feature(enable = "avx512f,avx512bw,avx512vl")]
-pub(super) unsafe fn cross<L: Lanes, const MIXED: bool>(
+pub(in crate::integrate::lattice_kernel) unsafe fn cross<L: Lanes, const MIXED: bool>(
     b: Block<L>,
     fi: Option<Forces<L>>,
     fj: Forces<L>,
@@ -627,7 +631,7 @@ unsafe fn cross_register<L: Lanes, const MIXED: bool, const FUSE: bool, const TO
     sub::<L>(fjy, k, m, by);
 }
 
-/// Kick and drift (see [`leapfrog`](super::leapfrog)): `v += kick (f - g v)`,
+/// Kick and drift (see [`leapfrog`](super::super::leapfrog)): `v += kick (f - g v)`,
 /// then `u += dt v`, fused in f32 only ([`Lanes::kicked`], [`Lanes::madd`]);
 /// with `sample = Some(dt / 2)`, the sum of the full-step
 /// |v + dt/2 (f - g v)|^2 of the rows, each square
@@ -637,7 +641,13 @@ unsafe fn cross_register<L: Lanes, const MIXED: bool, const FUSE: bool, const TO
 /// # Safety
 /// The CPU has AVX-512 F, BW and VL.
 #[target_feature(enable = "avx512f,avx512bw,avx512vl")]
-pub(super) unsafe fn kick_drift<L: Lanes>(mut r: Rows<L>, g: L, kick: L, dt: L, sample: Option<L>) -> f64 {
+pub(in crate::integrate::lattice_kernel) unsafe fn kick_drift<L: Lanes>(
+    mut r: Rows<L>,
+    g: L,
+    kick: L,
+    dt: L,
+    sample: Option<L>,
+) -> f64 {
     let n = r.ux.len();
     assert!([r.uy.len(), r.vx.len(), r.vy.len(), r.fx.len(), r.fy.len()]
         .iter()

@@ -8,15 +8,15 @@
 //! relative precision) in f32: the costly square root and division run at
 //! single precision.
 
-use super::bond_forces::{Block, Forces, Fuse};
-use super::leapfrog::Rows;
-use super::real::Real;
+use super::super::bond_forces::{Block, Forces, Fuse};
+use super::super::float::Float;
+use super::super::leapfrog::Rows;
 use crate::breaking::Candidate;
 use crate::integrate::{kicked, stretch};
 use wide::{f32x4, f64x4};
 
-/// Bonds within a column, f64 (see [`bond_forces`](super::bond_forces)).
-pub(super) fn chain_f64<const MIXED: bool>(
+/// Bonds within a column, f64 (see [`bond_forces`](super::super::bond_forces)).
+pub(in crate::integrate::lattice_kernel) fn chain_f64<const MIXED: bool>(
     b: Block<f64>,
     f: Forces<f64>,
     scratch: Forces<f64>,
@@ -36,8 +36,8 @@ pub(super) fn chain_f64<const MIXED: bool>(
     }
 }
 
-/// Bonds to the next column, f64 (see [`bond_forces`](super::bond_forces)).
-pub(super) fn cross_f64<const MIXED: bool>(
+/// Bonds to the next column, f64 (see [`bond_forces`](super::super::bond_forces)).
+pub(in crate::integrate::lattice_kernel) fn cross_f64<const MIXED: bool>(
     b: Block<f64>,
     fi: Option<Forces<f64>>,
     fj: Forces<f64>,
@@ -156,7 +156,7 @@ fn breaks_in_block(f: Fuse, b: &Block<f64>, bx: &mut [f64], by: &mut [f64], out:
 }
 
 /// Bonds within a column, f32: adds `b[k]` to `f[k]` and `-b[k]` to `f[k + 1]`.
-pub(super) fn chain_f32(b: Block<f32>, f: Forces<f32>, out: &mut Vec<Candidate>) {
+pub(in crate::integrate::lattice_kernel) fn chain_f32(b: Block<f32>, f: Forces<f32>, out: &mut Vec<Candidate>) {
     let n = b.alive.len();
     let [fx, fy] = f;
     for k in 0..n {
@@ -170,7 +170,12 @@ pub(super) fn chain_f32(b: Block<f32>, f: Forces<f32>, out: &mut Vec<Candidate>)
 
 /// Bonds to the next column, f32: adds `b[k]` to `fi[k]` (when given) and
 /// `-b[k]` to `fj[k]`.
-pub(super) fn cross_f32(b: Block<f32>, fi: Option<Forces<f32>>, fj: Forces<f32>, out: &mut Vec<Candidate>) {
+pub(in crate::integrate::lattice_kernel) fn cross_f32(
+    b: Block<f32>,
+    fi: Option<Forces<f32>>,
+    fj: Forces<f32>,
+    out: &mut Vec<Candidate>,
+) {
     let n = b.alive.len();
     let [fjx, fjy] = fj;
     let mut fi = fi;
@@ -211,7 +216,13 @@ fn bond_f32(b: &Block<f32>, k: usize, out: &mut Vec<Candidate>) -> (f32, f32) {
 /// loop (the compiler vectorises it); with `sample = Some(dt / 2)` the sum
 /// of the full-step |v(t)|^2 = |v + dt/2 (f - g v)|^2 of the rows (see
 /// [`V2_LANES`]).
-pub(super) fn kick_drift<T: Real>(r: Rows<T>, g: T, kick: T, dt: T, sample: Option<T>) -> f64 {
+pub(in crate::integrate::lattice_kernel) fn kick_drift<T: Float>(
+    r: Rows<T>,
+    g: T,
+    kick: T,
+    dt: T,
+    sample: Option<T>,
+) -> f64 {
     let mut acc = [0.0f64; V2_LANES];
     for k in 0..r.ux.len() {
         if let Some(h) = sample {
@@ -233,74 +244,70 @@ pub(super) fn kick_drift<T: Real>(r: Rows<T>, g: T, kick: T, dt: T, sample: Opti
 /// latency of 4 cycles per atom, which made a sampled step cost twice a plain
 /// one) and its order is fixed by the column alone (the same for any thread
 /// count and tile). The AVX-512 path sums the same way, eight f64 lanes.
-pub(super) const V2_LANES: usize = 8;
+pub(in crate::integrate::lattice_kernel) const V2_LANES: usize = 8;
 
 /// The lanes added pairwise: ((0 + 1) + (2 + 3)) + ((4 + 5) + (6 + 7)).
-pub(super) fn lane_sum(a: &[f64; V2_LANES]) -> f64 {
+pub(in crate::integrate::lattice_kernel) fn lane_sum(a: &[f64; V2_LANES]) -> f64 {
     ((a[0] + a[1]) + (a[2] + a[3])) + ((a[4] + a[5]) + (a[6] + a[7]))
 }
 
-#[cfg(test)]
-mod tests {
-    use super::super::real::Real;
-    use super::*;
-    use crate::integrate::SimdPath;
+/// The portable path's bond loops of a float type: four-wide `wide` f64
+/// (`scratch` holds its forces), plain f32 loops.
+pub(in crate::integrate::lattice_kernel) trait Portable: Float {
+    /// Bonds within a column.
+    fn portable_chain<const MIXED: bool>(
+        b: Block<Self>,
+        f: Forces<Self>,
+        scratch: Forces<Self>,
+        out: &mut Vec<Candidate>,
+    );
+    /// Bonds to the next column.
+    fn portable_cross<const MIXED: bool>(
+        b: Block<Self>,
+        fi: Option<Forces<Self>>,
+        fj: Forces<Self>,
+        scratch: Forces<Self>,
+        out: &mut Vec<Candidate>,
+    );
+}
 
-    /// 37 rows of made-up state (not a multiple of 8 or 16: masked tails).
-    fn rows<T: Real>() -> [Vec<T>; 6] {
-        std::array::from_fn(|a| {
-            (0..37)
-                .map(|k| T::of(((k * 7 + a * 13) % 11) as f64 * 0.173 - 0.8))
-                .collect()
-        })
+impl Portable for f64 {
+    fn portable_chain<const MIXED: bool>(
+        b: Block<f64>,
+        f: Forces<f64>,
+        scratch: Forces<f64>,
+        out: &mut Vec<Candidate>,
+    ) {
+        chain_f64::<MIXED>(b, f, scratch, out)
     }
-
-    fn run<T: Real>(simd: SimdPath, sample: Option<T>) -> ([Vec<T>; 6], f64) {
-        let mut s = rows::<T>();
-        let [ux, uy, vx, vy, fx, fy] = &mut s;
-        let v2 = T::kick_drift(
-            simd,
-            Rows { ux, uy, vx, vy, fx, fy },
-            T::of(0.3),
-            T::of(0.01),
-            T::of(0.01),
-            sample,
-        );
-        (s, v2)
+    fn portable_cross<const MIXED: bool>(
+        b: Block<f64>,
+        fi: Option<Forces<f64>>,
+        fj: Forces<f64>,
+        scratch: Forces<f64>,
+        out: &mut Vec<Candidate>,
+    ) {
+        cross_f64::<MIXED>(b, fi, fj, scratch, out)
     }
+}
 
-    fn same_on_both_paths<T: Real + std::fmt::Debug>() {
-        let half = Some(T::of(0.005));
-        // The sum by hand, lane k mod 8 in row order, then pairwise.
-        let s = rows::<T>();
-        let mut acc = [0.0; V2_LANES];
-        for k in 0..37 {
-            let (wx, wy) = (
-                kicked(s[2][k], s[4][k], T::of(0.3), T::of(0.005)),
-                kicked(s[3][k], s[5][k], T::of(0.3), T::of(0.005)),
-            );
-            acc[k % V2_LANES] += (wx * wx + wy * wy).wide();
-        }
-        let portable = run::<T>(SimdPath::PORTABLE, half);
-        assert_eq!(portable.1, lane_sum(&acc));
-        // Sampling leaves the step alone.
-        assert_eq!(run::<T>(SimdPath::PORTABLE, None).0, portable.0);
-        if SimdPath::detect().avx512() {
-            let wide = run::<T>(SimdPath::detect(), half);
-            assert_eq!(wide.1, portable.1, "the AVX-512 sum is the portable one to the bit");
-            assert_eq!(wide.0, portable.0);
-        } else {
-            eprintln!("note: this CPU has no AVX-512; only the portable path was checked");
-        }
+/// f32 has no mixed arithmetic, and its loops need no scratch.
+impl Portable for f32 {
+    fn portable_chain<const MIXED: bool>(
+        b: Block<f32>,
+        f: Forces<f32>,
+        _scratch: Forces<f32>,
+        out: &mut Vec<Candidate>,
+    ) {
+        chain_f32(b, f, out)
     }
-
-    #[test]
-    fn the_full_step_v2_sum_is_the_same_on_every_path_f64() {
-        same_on_both_paths::<f64>();
-    }
-
-    #[test]
-    fn the_full_step_v2_sum_is_the_same_on_every_path_f32() {
-        same_on_both_paths::<f32>();
+    fn portable_cross<const MIXED: bool>(
+        b: Block<f32>,
+        fi: Option<Forces<f32>>,
+        fj: Forces<f32>,
+        _scratch: Forces<f32>,
+        out: &mut Vec<Candidate>,
+    ) {
+        cross_f32(b, fi, fj, out)
     }
 }
