@@ -12,10 +12,10 @@
 //! kernel and LAMMPS (ties between mirror bonds stay exact ties).
 //!
 //! Two implementations, picked per kernel at run time
-//! ([`SimdPath`](crate::integrate::SimdPath)): [`avx512`](super::avx512)
+//! ([`SimdPath`](crate::integrate::SimdPath)): [`avx512`](super::lanes::avx512)
 //! (reciprocal square root and Newton steps, eight or sixteen lanes, forces
-//! added in the same pass) and [`portable`](super::portable) (IEEE square
-//! root and division). [`Real`](super::real::Real) dispatches.
+//! added in the same pass) and [`portable`](super::lanes::portable) (IEEE square
+//! root and division). [`Real`](super::dispatch::Real) dispatches.
 
 /// The breaking check done inside the force pass (rule `all`): bonds of
 /// this block longer than sqrt(lim2) exert no force and are reported.

@@ -2,9 +2,9 @@
 //! `v += kick (f - gamma v)`, then `u += dt v`, in this order of operations
 //! and, in f64, without fused multiply-add in every path (the same bits as
 //! the bond-list kernel's update; the AVX-512 f32 path fuses them, see
-//! [`avx512`](super::avx512)): [`avx512::kick_drift`](super::avx512) or
-//! [`portable::kick_drift`](super::portable), dispatched by
-//! [`Real`](super::real::Real). Removed atoms have no bonds and no velocity:
+//! [`avx512`](super::lanes::avx512)): [`avx512::kick_drift`](super::lanes::avx512) or
+//! [`portable::kick_drift`](super::lanes::portable), dispatched by
+//! [`Real`](super::dispatch::Real). Removed atoms have no bonds and no velocity:
 //! f = v = 0 keeps them still.
 
 /// One column's rows (all slices of the same length).

@@ -165,7 +165,7 @@ struct ColumnStep {
 struct Tables {
     lat: Triangular,
     /// Values between two columns' starts in the state arrays the kernel
-    /// works on ([`Real::stride`]); `lat.ny` atoms each.
+    /// works on ([`float::Float::stride`]); `lat.ny` atoms each.
     stride: usize,
     /// `alive[dir][atom]`: 1 while the bond slot holds an intact bond.
     alive: [Vec<u8>; 3],
