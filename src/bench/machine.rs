@@ -179,7 +179,10 @@ mod port_loops {
             /// The CPU has AVX-512 F/BW/VL.
             #[target_feature(enable = "avx512f,avx512bw,avx512vl")]
             pub(super) unsafe fn $name(rounds: u64) {
-                asm!(
+                // SAFETY: the instructions are AVX-512 F/BW/VL, which the
+                // caller vouches for; they touch no memory and no stack, and
+                // every register they write is declared clobbered.
+                unsafe { asm!(
                     "vxorps zmm8, zmm8, zmm8",
                     "vxorps zmm9, zmm9, zmm9",
                     "vxorps xmm22, xmm22, xmm22",
@@ -198,7 +201,7 @@ mod port_loops {
                     out("zmm18") _, out("zmm19") _, out("zmm20") _, out("zmm21") _, out("zmm22") _,
                     out("k1") _, out("k2") _, out("k3") _, out("k4") _,
                     options(nostack),
-                );
+                ) };
             }
         };
     }

@@ -83,6 +83,7 @@ impl<T> Copy for Shared<T> {}
 // SAFETY: the pointers stay valid for the whole tile (the state outlives the
 // scoped threads) and the wavefront order keeps the groups on disjoint columns.
 unsafe impl<T: Send> Send for Shared<T> {}
+// SAFETY: as for `Send`: no two groups hold references to the same column.
 unsafe impl<T: Sync> Sync for Shared<T> {}
 
 impl<T> Shared<T> {
@@ -93,15 +94,21 @@ impl<T> Shared<T> {
     unsafe fn cols(&self, c: usize) -> Cols<'_, T> {
         let c1 = (c + 2).min(self.nx);
         let (o, n) = (c * self.stride, (c1 - c) * self.stride);
+        // SAFETY: columns c..c1 lie in the arrays (c1 <= nx, each array holds
+        // nx columns of `stride` values), the pointers are valid for the tile
+        // (see `Send`), and the caller vouches that no other reference covers
+        // these columns while the slices live.
+        let [ux, uy, vx, vy] =
+            [self.ux, self.uy, self.vx, self.vy].map(|p| unsafe { std::slice::from_raw_parts_mut(p.add(o), n) });
         Cols {
             c0: c,
             c1,
             ny: self.ny,
             stride: self.stride,
-            ux: std::slice::from_raw_parts_mut(self.ux.add(o), n),
-            uy: std::slice::from_raw_parts_mut(self.uy.add(o), n),
-            vx: std::slice::from_raw_parts_mut(self.vx.add(o), n),
-            vy: std::slice::from_raw_parts_mut(self.vy.add(o), n),
+            ux,
+            uy,
+            vx,
+            vy,
             left: None,
             right: None,
         }

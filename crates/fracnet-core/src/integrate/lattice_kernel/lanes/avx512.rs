@@ -46,12 +46,15 @@ unsafe fn bonds<L: Lanes, const MIXED: bool, const FUSE: bool>(
     m: u32,
     out: &mut Vec<Candidate>,
 ) -> [L::V; 2] {
-    let load = |v: &[L]| L::loadu(m, v.as_ptr().add(k));
-    let ui = [load(b.ui[0]), load(b.ui[1])];
-    let uj = [load(b.uj[0]), load(b.uj[1])];
-    let live = L::nonzero_bytes(m, b.alive.as_ptr().add(k));
-    let fuse = b.fuse.filter(|_| FUSE).map(|f| (f.lim2, f.dir, f.first_atom + k));
-    bond_forces::<L, MIXED, FUSE>(b.alpha, b.e, ui, uj, live, fuse, out)
+    // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
+    unsafe {
+        let load = |v: &[L]| L::loadu(m, v.as_ptr().add(k));
+        let ui = [load(b.ui[0]), load(b.ui[1])];
+        let uj = [load(b.uj[0]), load(b.uj[1])];
+        let live = L::nonzero_bytes(m, b.alive.as_ptr().add(k));
+        let fuse = b.fuse.filter(|_| FUSE).map(|f| (f.lim2, f.dir, f.first_atom + k));
+        bond_forces::<L, MIXED, FUSE>(b.alpha, b.e, ui, uj, live, fuse, out)
+    }
 }
 
 /// The forces (bx, by) of the bonds of rest vector `e` between the lanes of
@@ -72,44 +75,47 @@ pub(in crate::integrate::lattice_kernel) unsafe fn bond_forces<L: Lanes, const M
     fuse: Option<(f64, usize, usize)>,
     out: &mut Vec<Candidate>,
 ) -> [L::V; 2] {
-    // `stretch`'s r = e + (uj - ui), r^2 = rx^2 + ry^2, but for the chain
-    // (e = (0, 1)) rx = uj - ui: it differs from 0 + (uj - ui) only when that
-    // is -0, and then only in the sign of a zero force, which no velocity
-    // feels (`column_pass::kick`); the y forces (the clamps') are untouched.
-    let d = [uj[0] - ui[0], uj[1] - ui[1]];
-    let rx = if e[0] == 0.0 {
-        d[0]
-    } else {
-        L::splat(L::of(e[0])) + d[0]
-    };
-    let ry = L::splat(L::of(e[1])) + d[1];
-    let r2 = L::madd(ry, ry, rx * rx);
-    if let Some((lim2, dir, first)) = fuse.filter(|_| FUSE) {
-        let over = L::cmp_gt(live, r2, L::splat(L::of(lim2)));
-        if over != 0 {
-            let mut v = [L::ZERO; 16];
-            L::storeu(L::ALL, v.as_mut_ptr(), r2);
-            report(dir, first, over, &v[..L::N], out);
-            live &= !over;
+    // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
+    unsafe {
+        // `stretch`'s r = e + (uj - ui), r^2 = rx^2 + ry^2, but for the chain
+        // (e = (0, 1)) rx = uj - ui: it differs from 0 + (uj - ui) only when that
+        // is -0, and then only in the sign of a zero force, which no velocity
+        // feels (`column_pass::kick`); the y forces (the clamps') are untouched.
+        let d = [uj[0] - ui[0], uj[1] - ui[1]];
+        let rx = if e[0] == 0.0 {
+            d[0]
+        } else {
+            L::splat(L::of(e[0])) + d[0]
+        };
+        let ry = L::splat(L::of(e[1])) + d[1];
+        let r2 = L::madd(ry, ry, rx * rx);
+        if let Some((lim2, dir, first)) = fuse.filter(|_| FUSE) {
+            let over = L::cmp_gt(live, r2, L::splat(L::of(lim2)));
+            if over != 0 {
+                let mut v = [L::ZERO; 16];
+                L::storeu(L::ALL, v.as_mut_ptr(), r2);
+                report(dir, first, over, &v[..L::N], out);
+                live &= !over;
+            }
         }
-    }
-    // Masked lanes have r^2 = |e|^2 = 1: no infinities.
-    let mut y = L::rsqrt14(r2);
-    let steps = L::newton_steps(MIXED);
-    if steps > 1 {
-        let (h, three_halves) = (L::splat(L::of(0.5)) * r2, L::splat(L::of(1.5)));
-        for _ in 1..steps {
-            y = y * L::fnmadd(h, y * y, three_halves);
+        // Masked lanes have r^2 = |e|^2 = 1: no infinities.
+        let mut y = L::rsqrt14(r2);
+        let steps = L::newton_steps(MIXED);
+        if steps > 1 {
+            let (h, three_halves) = (L::splat(L::of(0.5)) * r2, L::splat(L::of(1.5)));
+            for _ in 1..steps {
+                y = y * L::fnmadd(h, y * y, three_halves);
+            }
         }
+        // The last step doubled, w = y (3 - r^2 y^2) = 2 y (3/2 - (r^2/2) y^2),
+        // and s = alpha - (alpha/2) w: scaling by 2 is exact and commutes with
+        // rounding, so each rounded result is twice the undoubled one and s keeps
+        // every bit of alpha - alpha y', with no r^2/2 to take where this is the
+        // only step (f32, `mixed`).
+        let w = y * L::fnmadd(r2, y * y, L::splat(L::of(3.0)));
+        let s = L::maskz_fnmadd(live, L::splat(L::of(0.5 * alpha)), w, L::splat(L::of(alpha)));
+        [s * rx, s * ry]
     }
-    // The last step doubled, w = y (3 - r^2 y^2) = 2 y (3/2 - (r^2/2) y^2),
-    // and s = alpha - (alpha/2) w: scaling by 2 is exact and commutes with
-    // rounding, so each rounded result is twice the undoubled one and s keeps
-    // every bit of alpha - alpha y', with no r^2/2 to take where this is the
-    // only step (f32, `mixed`).
-    let w = y * L::fnmadd(r2, y * y, L::splat(L::of(3.0)));
-    let s = L::maskz_fnmadd(live, L::splat(L::of(0.5 * alpha)), w, L::splat(L::of(alpha)));
-    [s * rx, s * ry]
 }
 
 /// The rare lanes over threshold (rule `all`, checked in the force pass):
@@ -131,8 +137,11 @@ fn report<T: Float>(dir: usize, first: usize, over: u32, r2: &[T], out: &mut Vec
 /// AVX-512 F; lanes of `m` in bounds of `f`.
 #[inline(always)]
 unsafe fn add<L: Lanes>(f: &mut [L], k: usize, m: u32, d: L::V) {
-    let p = f.as_mut_ptr().add(k);
-    L::storeu(m, p, L::loadu(m, p) + d);
+    // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
+    unsafe {
+        let p = f.as_mut_ptr().add(k);
+        L::storeu(m, p, L::loadu(m, p) + d);
+    }
 }
 
 /// `f[k..k + N] -= d` on lanes `m`.
@@ -141,8 +150,11 @@ unsafe fn add<L: Lanes>(f: &mut [L], k: usize, m: u32, d: L::V) {
 /// AVX-512 F; lanes of `m` in bounds of `f`.
 #[inline(always)]
 unsafe fn sub<L: Lanes>(f: &mut [L], k: usize, m: u32, d: L::V) {
-    let p = f.as_mut_ptr().add(k);
-    L::storeu(m, p, L::loadu(m, p) - d);
+    // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
+    unsafe {
+        let p = f.as_mut_ptr().add(k);
+        L::storeu(m, p, L::loadu(m, p) - d);
+    }
 }
 
 /// Bonds within a column (see [`bond_forces::chain`](super::super::bond_forces)).
@@ -155,10 +167,13 @@ pub(in crate::integrate::lattice_kernel) unsafe fn chain<L: Lanes, const MIXED: 
     f: Forces<L>,
     out: &mut Vec<Candidate>,
 ) {
-    if b.fuse.is_some() {
-        chain_with::<L, MIXED, true>(b, f, out)
-    } else {
-        chain_with::<L, MIXED, false>(b, f, out)
+    // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
+    unsafe {
+        if b.fuse.is_some() {
+            chain_with::<L, MIXED, true>(b, f, out)
+        } else {
+            chain_with::<L, MIXED, false>(b, f, out)
+        }
     }
 }
 
@@ -170,24 +185,27 @@ unsafe fn chain_with<L: Lanes, const MIXED: bool, const FUSE: bool>(
     f: Forces<L>,
     out: &mut Vec<Candidate>,
 ) {
-    let n = b.alive.len();
-    assert!(b.ui.iter().chain(&b.uj).all(|u| u.len() >= n) && f.iter().all(|f| f.len() > n));
-    let [fx, fy] = f;
-    // Atom k gets b[k] - b[k - 1]: the bonds shifted one lane up, the
-    // previous iteration's last lane coming in. Bond lanes stay below n and
-    // atom lanes below n + 1, in bounds by the assert.
-    let mut prev = [L::splat(L::ZERO), L::splat(L::ZERO)];
-    let mut k = 0;
-    // Whole registers first: every lane in range, no mask to compute.
-    while k + L::N <= n {
-        chain_register::<L, MIXED, FUSE>(&b, [&mut *fx, &mut *fy], k, L::ALL, L::ALL, &mut prev, out);
-        k += L::N;
-    }
-    // The tail: the last bonds and the last atom (n bonds move n + 1 atoms).
-    while k <= n {
-        let (bond_lanes, atom_lanes) = (lanes::<L>(n, k), lanes::<L>(n + 1, k));
-        chain_register::<L, MIXED, FUSE>(&b, [&mut *fx, &mut *fy], k, bond_lanes, atom_lanes, &mut prev, out);
-        k += L::N;
+    // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
+    unsafe {
+        let n = b.alive.len();
+        assert!(b.ui.iter().chain(&b.uj).all(|u| u.len() >= n) && f.iter().all(|f| f.len() > n));
+        let [fx, fy] = f;
+        // Atom k gets b[k] - b[k - 1]: the bonds shifted one lane up, the
+        // previous iteration's last lane coming in. Bond lanes stay below n and
+        // atom lanes below n + 1, in bounds by the assert.
+        let mut prev = [L::splat(L::ZERO), L::splat(L::ZERO)];
+        let mut k = 0;
+        // Whole registers first: every lane in range, no mask to compute.
+        while k + L::N <= n {
+            chain_register::<L, MIXED, FUSE>(&b, [&mut *fx, &mut *fy], k, L::ALL, L::ALL, &mut prev, out);
+            k += L::N;
+        }
+        // The tail: the last bonds and the last atom (n bonds move n + 1 atoms).
+        while k <= n {
+            let (bond_lanes, atom_lanes) = (lanes::<L>(n, k), lanes::<L>(n + 1, k));
+            chain_register::<L, MIXED, FUSE>(&b, [&mut *fx, &mut *fy], k, bond_lanes, atom_lanes, &mut prev, out);
+            k += L::N;
+        }
     }
 }
 
@@ -208,11 +226,14 @@ unsafe fn chain_register<L: Lanes, const MIXED: bool, const FUSE: bool>(
     prev: &mut [L::V; 2],
     out: &mut Vec<Candidate>,
 ) {
-    let [bx, by] = bonds::<L, MIXED, FUSE>(b, k, bond_lanes, out);
-    let [fx, fy] = f;
-    add::<L>(fx, k, atom_lanes, bx - L::shift_in(bx, prev[0]));
-    add::<L>(fy, k, atom_lanes, by - L::shift_in(by, prev[1]));
-    *prev = [bx, by];
+    // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
+    unsafe {
+        let [bx, by] = bonds::<L, MIXED, FUSE>(b, k, bond_lanes, out);
+        let [fx, fy] = f;
+        add::<L>(fx, k, atom_lanes, bx - L::shift_in(bx, prev[0]));
+        add::<L>(fy, k, atom_lanes, by - L::shift_in(by, prev[1]));
+        *prev = [bx, by];
+    }
 }
 
 /// Bonds to the next column (see [`bond_forces::cross`](super::super::bond_forces)).
@@ -226,11 +247,14 @@ pub(in crate::integrate::lattice_kernel) unsafe fn cross<L: Lanes, const MIXED: 
     fj: Forces<L>,
     out: &mut Vec<Candidate>,
 ) {
-    match (b.fuse.is_some(), fi) {
-        (true, Some(fi)) => cross_with::<L, MIXED, true, true>(b, Some(fi), fj, out),
-        (true, None) => cross_with::<L, MIXED, true, false>(b, None, fj, out),
-        (false, Some(fi)) => cross_with::<L, MIXED, false, true>(b, Some(fi), fj, out),
-        (false, None) => cross_with::<L, MIXED, false, false>(b, None, fj, out),
+    // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
+    unsafe {
+        match (b.fuse.is_some(), fi) {
+            (true, Some(fi)) => cross_with::<L, MIXED, true, true>(b, Some(fi), fj, out),
+            (true, None) => cross_with::<L, MIXED, true, false>(b, None, fj, out),
+            (false, Some(fi)) => cross_with::<L, MIXED, false, true>(b, Some(fi), fj, out),
+            (false, None) => cross_with::<L, MIXED, false, false>(b, None, fj, out),
+        }
     }
 }
 
@@ -243,19 +267,22 @@ unsafe fn cross_with<L: Lanes, const MIXED: bool, const FUSE: bool, const TO_OWN
     fj: Forces<L>,
     out: &mut Vec<Candidate>,
 ) {
-    let n = b.alive.len();
-    assert!(b.ui.iter().chain(&b.uj).all(|u| u.len() >= n) && fj.iter().all(|f| f.len() >= n));
-    assert!(fi.as_ref().is_none_or(|fi| fi.iter().all(|f| f.len() >= n)));
-    let [fjx, fjy] = fj;
-    let mut fi = fi;
-    // Lanes stay below n, in bounds by the asserts.
-    let mut k = 0;
-    while k + L::N <= n {
-        cross_register::<L, MIXED, FUSE, TO_OWN>(&b, fi.as_mut(), [&mut *fjx, &mut *fjy], k, L::ALL, out);
-        k += L::N;
-    }
-    if k < n {
-        cross_register::<L, MIXED, FUSE, TO_OWN>(&b, fi.as_mut(), [&mut *fjx, &mut *fjy], k, lanes::<L>(n, k), out);
+    // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
+    unsafe {
+        let n = b.alive.len();
+        assert!(b.ui.iter().chain(&b.uj).all(|u| u.len() >= n) && fj.iter().all(|f| f.len() >= n));
+        assert!(fi.as_ref().is_none_or(|fi| fi.iter().all(|f| f.len() >= n)));
+        let [fjx, fjy] = fj;
+        let mut fi = fi;
+        // Lanes stay below n, in bounds by the asserts.
+        let mut k = 0;
+        while k + L::N <= n {
+            cross_register::<L, MIXED, FUSE, TO_OWN>(&b, fi.as_mut(), [&mut *fjx, &mut *fjy], k, L::ALL, out);
+            k += L::N;
+        }
+        if k < n {
+            cross_register::<L, MIXED, FUSE, TO_OWN>(&b, fi.as_mut(), [&mut *fjx, &mut *fjy], k, lanes::<L>(n, k), out);
+        }
     }
 }
 
@@ -273,16 +300,19 @@ unsafe fn cross_register<L: Lanes, const MIXED: bool, const FUSE: bool, const TO
     m: u32,
     out: &mut Vec<Candidate>,
 ) {
-    let [bx, by] = bonds::<L, MIXED, FUSE>(b, k, m, out);
-    if TO_OWN {
-        if let Some([fix, fiy]) = fi {
-            add::<L>(fix, k, m, bx);
-            add::<L>(fiy, k, m, by);
+    // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
+    unsafe {
+        let [bx, by] = bonds::<L, MIXED, FUSE>(b, k, m, out);
+        if TO_OWN {
+            if let Some([fix, fiy]) = fi {
+                add::<L>(fix, k, m, bx);
+                add::<L>(fiy, k, m, by);
+            }
         }
+        let [fjx, fjy] = fj;
+        sub::<L>(fjx, k, m, bx);
+        sub::<L>(fjy, k, m, by);
     }
-    let [fjx, fjy] = fj;
-    sub::<L>(fjx, k, m, bx);
-    sub::<L>(fjy, k, m, by);
 }
 
 /// Kick and drift (see [`leapfrog`](super::super::leapfrog)): `v += kick (f - g v)`,
@@ -302,20 +332,23 @@ pub(in crate::integrate::lattice_kernel) unsafe fn kick_drift<L: Lanes>(
     dt: L,
     sample: Option<L>,
 ) -> f64 {
-    let n = r.ux.len();
-    assert!([r.uy.len(), r.vx.len(), r.vy.len(), r.fx.len(), r.fy.len()]
-        .iter()
-        .all(|&l| l == n));
-    let c = [L::splat(g), L::splat(kick), L::splat(dt)];
-    match sample {
-        None => {
-            kick_drift_rows::<L, false>(&mut r, c, c[0]);
-            0.0
-        }
-        Some(h) => {
-            let mut a = [0.0f64; 8];
-            _mm512_storeu_pd(a.as_mut_ptr(), kick_drift_rows::<L, true>(&mut r, c, L::splat(h)));
-            super::portable::lane_sum(&a)
+    // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
+    unsafe {
+        let n = r.ux.len();
+        assert!([r.uy.len(), r.vx.len(), r.vy.len(), r.fx.len(), r.fy.len()]
+            .iter()
+            .all(|&l| l == n));
+        let c = [L::splat(g), L::splat(kick), L::splat(dt)];
+        match sample {
+            None => {
+                kick_drift_rows::<L, false>(&mut r, c, c[0]);
+                0.0
+            }
+            Some(h) => {
+                let mut a = [0.0f64; 8];
+                _mm512_storeu_pd(a.as_mut_ptr(), kick_drift_rows::<L, true>(&mut r, c, L::splat(h)));
+                super::portable::lane_sum(&a)
+            }
         }
     }
 }
@@ -328,25 +361,28 @@ pub(in crate::integrate::lattice_kernel) unsafe fn kick_drift<L: Lanes>(
 /// AVX-512 F; every slice of `r` as long as `r.ux`.
 #[inline(always)]
 unsafe fn kick_drift_rows<L: Lanes, const SAMPLE: bool>(r: &mut Rows<L>, c: [L::V; 3], half: L::V) -> __m512d {
-    let n = r.ux.len();
-    let mut acc = _mm512_setzero_pd();
-    // Whole registers with the all-lanes mask, then one masked tail (no
-    // closure: it would not inherit the entry point's target features).
-    let mut k = 0;
-    while k + L::N <= n {
-        let w2 = kick_drift_register::<L, SAMPLE>(r, k, L::ALL, c, half);
-        if SAMPLE {
-            acc = L::add_wide(acc, w2);
+    // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
+    unsafe {
+        let n = r.ux.len();
+        let mut acc = _mm512_setzero_pd();
+        // Whole registers with the all-lanes mask, then one masked tail (no
+        // closure: it would not inherit the entry point's target features).
+        let mut k = 0;
+        while k + L::N <= n {
+            let w2 = kick_drift_register::<L, SAMPLE>(r, k, L::ALL, c, half);
+            if SAMPLE {
+                acc = L::add_wide(acc, w2);
+            }
+            k += L::N;
         }
-        k += L::N;
-    }
-    if k < n {
-        let w2 = kick_drift_register::<L, SAMPLE>(r, k, lanes::<L>(n, k), c, half);
-        if SAMPLE {
-            acc = L::add_wide(acc, w2);
+        if k < n {
+            let w2 = kick_drift_register::<L, SAMPLE>(r, k, lanes::<L>(n, k), c, half);
+            if SAMPLE {
+                acc = L::add_wide(acc, w2);
+            }
         }
+        acc
     }
-    acc
 }
 
 /// One register of [`kick_drift`]: rows from `k` on (lanes `m`); with
@@ -362,17 +398,20 @@ unsafe fn kick_drift_register<L: Lanes, const SAMPLE: bool>(
     [g, kick, dt]: [L::V; 3],
     half: L::V,
 ) -> L::V {
-    let mut w2 = L::splat(L::ZERO);
-    for (u, v, f) in [(&mut *r.ux, &mut *r.vx, r.fx), (&mut *r.uy, &mut *r.vy, r.fy)] {
-        let (pu, pv) = (u.as_mut_ptr().add(k), v.as_mut_ptr().add(k));
-        let (vk, fk) = (L::loadu(m, pv), L::loadu(m, f.as_ptr().add(k)));
-        if SAMPLE {
-            let w = L::kicked(vk, fk, g, half);
-            w2 = w2 + w * w;
+    // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
+    unsafe {
+        let mut w2 = L::splat(L::ZERO);
+        for (u, v, f) in [(&mut *r.ux, &mut *r.vx, r.fx), (&mut *r.uy, &mut *r.vy, r.fy)] {
+            let (pu, pv) = (u.as_mut_ptr().add(k), v.as_mut_ptr().add(k));
+            let (vk, fk) = (L::loadu(m, pv), L::loadu(m, f.as_ptr().add(k)));
+            if SAMPLE {
+                let w = L::kicked(vk, fk, g, half);
+                w2 = w2 + w * w;
+            }
+            let nv = L::kicked(vk, fk, g, kick);
+            L::storeu(m, pv, nv);
+            L::storeu(m, pu, L::madd(dt, nv, L::loadu(m, pu)));
         }
-        let nv = L::kicked(vk, fk, g, kick);
-        L::storeu(m, pv, nv);
-        L::storeu(m, pu, L::madd(dt, nv, L::loadu(m, pu)));
+        w2
     }
-    w2
 }

@@ -68,11 +68,14 @@ pub(in crate::integrate::lattice_kernel) unsafe fn sweep<L: Lanes, const MIXED: 
     out: &mut Vec<Candidate>,
     res: &mut [Out],
 ) {
-    match (p.lim2.is_some(), p.sample) {
-        (true, true) => sweep_with::<L, MIXED, true, true>(s, p, ends, out, res),
-        (true, false) => sweep_with::<L, MIXED, true, false>(s, p, ends, out, res),
-        (false, true) => sweep_with::<L, MIXED, false, true>(s, p, ends, out, res),
-        (false, false) => sweep_with::<L, MIXED, false, false>(s, p, ends, out, res),
+    // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
+    unsafe {
+        match (p.lim2.is_some(), p.sample) {
+            (true, true) => sweep_with::<L, MIXED, true, true>(s, p, ends, out, res),
+            (true, false) => sweep_with::<L, MIXED, true, false>(s, p, ends, out, res),
+            (false, true) => sweep_with::<L, MIXED, false, true>(s, p, ends, out, res),
+            (false, false) => sweep_with::<L, MIXED, false, false>(s, p, ends, out, res),
+        }
     }
 }
 
@@ -86,71 +89,74 @@ unsafe fn sweep_with<L: Lanes, const MIXED: bool, const FUSE: bool, const SAMPLE
     out: &mut Vec<Candidate>,
     res: &mut [Out],
 ) {
-    let Strip {
-        c0,
-        nx,
-        ny,
-        stride,
-        u: [ux, uy],
-        v: [vx, vy],
-        right,
-        alive,
-        damped_column,
-        f: [[ax, ay], [bx, by]],
-    } = s;
-    let n = res.len();
-    assert!(
-        n >= 1
-            && stride >= ny
-            && [ux.len(), uy.len(), vx.len(), vy.len()]
-                .iter()
-                .all(|&l| l == (n - 1) * stride + ny)
-    );
-    assert!(c0 + n <= nx && (right.is_some() || c0 + n == nx));
-    assert!(right.is_none_or(|r| r.iter().all(|r| r.len() == ny)));
-    assert!(alive.iter().all(|a| a.len() >= nx * ny) && damped_column.len() == nx);
-    assert!([ax.len(), ay.len(), bx.len(), by.len()].iter().all(|&l| l == ny));
-    let (pu, pv) = ([ux.as_mut_ptr(), uy.as_mut_ptr()], [vx.as_mut_ptr(), vy.as_mut_ptr()]);
-    let bufs = [[ax.as_mut_ptr(), ay.as_mut_ptr()], [bx.as_mut_ptr(), by.as_mut_ptr()]];
-    // SAFETY (each slice below): column c's rows [c stride, c stride + ny)
-    // of arrays of (n - 1) stride + ny values (asserted), the next column's rows
-    // [(c + 1) stride, ...) apart from them as stride >= ny; the two force
-    // buffers are distinct arrays of ny values.
-    let col = |a: *mut L, c: usize| std::slice::from_raw_parts_mut(a.add(c * stride), ny);
-    let buf = |b: usize, d: usize| std::slice::from_raw_parts_mut(bufs[b][d], ny);
-    for (c, r) in res.iter_mut().enumerate() {
-        let (cur, nxt) = (c % 2, 1 - c % 2);
-        let next = if c + 1 < n {
-            Some([&*col(pu[0], c + 1), &*col(pu[1], c + 1)])
-        } else {
-            right
-        };
-        if next.is_none() {
-            // Nothing reads it; cleared as `column_forces` leaves it.
-            buf(nxt, 0).fill(L::ZERO);
-            buf(nxt, 1).fill(L::ZERO);
+    // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
+    unsafe {
+        let Strip {
+            c0,
+            nx,
+            ny,
+            stride,
+            u: [ux, uy],
+            v: [vx, vy],
+            right,
+            alive,
+            damped_column,
+            f: [[ax, ay], [bx, by]],
+        } = s;
+        let n = res.len();
+        assert!(
+            n >= 1
+                && stride >= ny
+                && [ux.len(), uy.len(), vx.len(), vy.len()]
+                    .iter()
+                    .all(|&l| l == (n - 1) * stride + ny)
+        );
+        assert!(c0 + n <= nx && (right.is_some() || c0 + n == nx));
+        assert!(right.is_none_or(|r| r.iter().all(|r| r.len() == ny)));
+        assert!(alive.iter().all(|a| a.len() >= nx * ny) && damped_column.len() == nx);
+        assert!([ax.len(), ay.len(), bx.len(), by.len()].iter().all(|&l| l == ny));
+        let (pu, pv) = ([ux.as_mut_ptr(), uy.as_mut_ptr()], [vx.as_mut_ptr(), vy.as_mut_ptr()]);
+        let bufs = [[ax.as_mut_ptr(), ay.as_mut_ptr()], [bx.as_mut_ptr(), by.as_mut_ptr()]];
+        // SAFETY (each slice below): column c's rows [c stride, c stride + ny)
+        // of arrays of (n - 1) stride + ny values (asserted), the next column's rows
+        // [(c + 1) stride, ...) apart from them as stride >= ny; the two force
+        // buffers are distinct arrays of ny values.
+        let col = |a: *mut L, c: usize| std::slice::from_raw_parts_mut(a.add(c * stride), ny);
+        let buf = |b: usize, d: usize| std::slice::from_raw_parts_mut(bufs[b][d], ny);
+        for (c, r) in res.iter_mut().enumerate() {
+            let (cur, nxt) = (c % 2, 1 - c % 2);
+            let next = if c + 1 < n {
+                Some([&*col(pu[0], c + 1), &*col(pu[1], c + 1)])
+            } else {
+                right
+            };
+            if next.is_none() {
+                // Nothing reads it; cleared as `column_forces` leaves it.
+                buf(nxt, 0).fill(L::ZERO);
+                buf(nxt, 1).fill(L::ZERO);
+            }
+            // The column in the lattice.
+            let g = c0 + c;
+            let pc = p.for_column(damped_column[g]);
+            let s1 = Triangular::s1(g);
+            let base = g * ny;
+            let column = Column {
+                base,
+                u: [col(pu[0], c), col(pu[1], c)],
+                v: [col(pv[0], c), col(pv[1], c)],
+                next,
+                s1,
+                alive: [
+                    &alive[0][base..base + ny],
+                    &alive[1][base..base + ny],
+                    &alive[2][base..base + ny],
+                ],
+                fcur: [&*buf(cur, 0), &*buf(cur, 1)],
+                fnext: [buf(nxt, 0), buf(nxt, 1)],
+                ends: ends.of(L::N, ny, s1, &pc),
+            };
+            *r = step_with::<L, MIXED, FUSE, SAMPLE>(column, &pc, out);
         }
-        // The column in the lattice.
-        let g = c0 + c;
-        let pc = p.for_column(damped_column[g]);
-        let s1 = Triangular::s1(g);
-        let base = g * ny;
-        let column = Column {
-            base,
-            u: [col(pu[0], c), col(pu[1], c)],
-            v: [col(pv[0], c), col(pv[1], c)],
-            next,
-            s1,
-            alive: [
-                &alive[0][base..base + ny],
-                &alive[1][base..base + ny],
-                &alive[2][base..base + ny],
-            ],
-            fcur: [&*buf(cur, 0), &*buf(cur, 1)],
-            fnext: [buf(nxt, 0), buf(nxt, 1)],
-            ends: ends.of(L::N, ny, s1, &pc),
-        };
-        *r = step_with::<L, MIXED, FUSE, SAMPLE>(column, &pc, out);
     }
 }
 
@@ -171,74 +177,77 @@ unsafe fn step_with<L: Lanes, const MIXED: bool, const FUSE: bool, const SAMPLE:
     p: &Params,
     out: &mut Vec<Candidate>,
 ) -> Out {
-    let ny = c.u[0].len();
-    let s1 = c.s1;
-    assert!(ny >= 2 && s1 <= 1);
-    assert!([c.u[1].len(), c.v[0].len(), c.v[1].len()].iter().all(|&l| l == ny));
-    assert!(c.fcur.iter().all(|f| f.len() == ny) && c.fnext.iter().all(|f| f.len() == ny));
-    assert!(c.alive.iter().all(|a| a.len() >= ny));
-    assert!(c.next.is_none_or(|n| n.iter().all(|n| n.len() == ny)));
-    let Column {
-        base,
-        u: [ux, uy],
-        v: [vx, vy],
-        next,
-        alive,
-        fcur,
-        fnext: [gx, gy],
-        ends,
-        ..
-    } = c;
-    let ptrs = Ptrs {
-        u: [ux.as_mut_ptr(), uy.as_mut_ptr()],
-        v: [vx.as_mut_ptr(), vy.as_mut_ptr()],
-        next: next.map(|n| [n[0].as_ptr(), n[1].as_ptr()]),
-        alive: alive.map(|a| a.as_ptr()),
-        fcur: [fcur[0].as_ptr(), fcur[1].as_ptr()],
-        fnext: [gx.as_mut_ptr(), gy.as_mut_ptr()],
-    };
-    // The masks keep every load and store in the column: they must be this column's.
-    assert!(ends.n_lanes == L::N && ends.key == (ny, s1, damped_rows(p, ny)));
-    let cst = Consts::<L>::new(p);
-    let mut run = Running::<L>::new();
-    let mut o = Out::default();
-    let last = ny - 1;
-    let all = Masks {
-        rows: L::ALL,
-        chain: L::ALL,
-        up: L::ALL,
-        down: L::ALL,
-        up_partner: L::ALL,
-        partner: L::ALL,
-        mobile: L::ALL,
-        damped: 0,
-    };
-    let mut k = 0;
-    for &(end, masks) in &ends.regs {
-        // The interior registers before this end register.
-        while k < end {
-            loop_model_marker::<L, MIXED, FUSE, SAMPLE, true>();
-            register::<L, MIXED, FUSE, SAMPLE, false>(&ptrs, base, s1, p, &cst, k, all, &mut run, &mut o, out);
-            loop_model_marker::<L, MIXED, FUSE, SAMPLE, false>();
+    // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
+    unsafe {
+        let ny = c.u[0].len();
+        let s1 = c.s1;
+        assert!(ny >= 2 && s1 <= 1);
+        assert!([c.u[1].len(), c.v[0].len(), c.v[1].len()].iter().all(|&l| l == ny));
+        assert!(c.fcur.iter().all(|f| f.len() == ny) && c.fnext.iter().all(|f| f.len() == ny));
+        assert!(c.alive.iter().all(|a| a.len() >= ny));
+        assert!(c.next.is_none_or(|n| n.iter().all(|n| n.len() == ny)));
+        let Column {
+            base,
+            u: [ux, uy],
+            v: [vx, vy],
+            next,
+            alive,
+            fcur,
+            fnext: [gx, gy],
+            ends,
+            ..
+        } = c;
+        let ptrs = Ptrs {
+            u: [ux.as_mut_ptr(), uy.as_mut_ptr()],
+            v: [vx.as_mut_ptr(), vy.as_mut_ptr()],
+            next: next.map(|n| [n[0].as_ptr(), n[1].as_ptr()]),
+            alive: alive.map(|a| a.as_ptr()),
+            fcur: [fcur[0].as_ptr(), fcur[1].as_ptr()],
+            fnext: [gx.as_mut_ptr(), gy.as_mut_ptr()],
+        };
+        // The masks keep every load and store in the column: they must be this column's.
+        assert!(ends.n_lanes == L::N && ends.key == (ny, s1, damped_rows(p, ny)));
+        let cst = Consts::<L>::new(p);
+        let mut run = Running::<L>::new();
+        let mut o = Out::default();
+        let last = ny - 1;
+        let all = Masks {
+            rows: L::ALL,
+            chain: L::ALL,
+            up: L::ALL,
+            down: L::ALL,
+            up_partner: L::ALL,
+            partner: L::ALL,
+            mobile: L::ALL,
+            damped: 0,
+        };
+        let mut k = 0;
+        for &(end, masks) in &ends.regs {
+            // The interior registers before this end register.
+            while k < end {
+                loop_model_marker::<L, MIXED, FUSE, SAMPLE, true>();
+                register::<L, MIXED, FUSE, SAMPLE, false>(&ptrs, base, s1, p, &cst, k, all, &mut run, &mut o, out);
+                loop_model_marker::<L, MIXED, FUSE, SAMPLE, false>();
+                k += L::N;
+            }
+            let f = register::<L, MIXED, FUSE, SAMPLE, true>(&ptrs, base, s1, p, &cst, k, masks, &mut run, &mut o, out);
+            // The clamp forces, from the registers that hold rows 0 and ny - 1 only.
+            if k == 0 {
+                o.clamp_fy[0] = L::lane(f[1], 0);
+            }
+            if (k..k + L::N).contains(&last) {
+                o.clamp_fy[1] = L::lane(f[1], last - k);
+            }
             k += L::N;
         }
-        let f = register::<L, MIXED, FUSE, SAMPLE, true>(&ptrs, base, s1, p, &cst, k, masks, &mut run, &mut o, out);
-        // The clamp forces, from the registers that hold rows 0 and ny - 1 only.
-        if k == 0 {
-            o.clamp_fy[0] = L::lane(f[1], 0);
+        debug_assert!(k >= ny + 1 - s1, "the last register holds an end row");
+        if SAMPLE {
+            let mut a = [0.0f64; 8];
+            _mm512_storeu_pd(a.as_mut_ptr(), run.v2);
+            o.v2 = super::portable::lane_sum(&a);
         }
-        if (k..k + L::N).contains(&last) {
-            o.clamp_fy[1] = L::lane(f[1], last - k);
-        }
-        k += L::N;
+        o
     }
-    debug_assert!(k >= ny + 1 - s1, "the last register holds an end row");
-    if SAMPLE {
-        let mut a = [0.0f64; 8];
-        _mm512_storeu_pd(a.as_mut_ptr(), run.v2);
-        o.v2 = super::portable::lane_sum(&a);
-    }
-    o
 }
 
 /// With the feature `loop-model`, an assembly comment that opens (`begin`)
@@ -278,12 +287,15 @@ struct Consts<L: Lanes> {
 impl<L: Lanes> Consts<L> {
     #[inline(always)]
     unsafe fn new(p: &Params) -> Self {
-        Consts {
-            zero: L::splat(L::ZERO),
-            gamma: L::splat(L::of(p.gamma)),
-            kick: L::splat(L::of(p.kick)),
-            dt: L::splat(L::of(p.dt)),
-            half: L::splat(L::of(0.5 * p.dt)),
+        // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
+        unsafe {
+            Consts {
+                zero: L::splat(L::ZERO),
+                gamma: L::splat(L::of(p.gamma)),
+                kick: L::splat(L::of(p.kick)),
+                dt: L::splat(L::of(p.dt)),
+                half: L::splat(L::of(0.5 * p.dt)),
+            }
         }
     }
 }
@@ -299,11 +311,14 @@ struct Running<L: Lanes> {
 impl<L: Lanes> Running<L> {
     #[inline(always)]
     unsafe fn new() -> Self {
-        let z = L::splat(L::ZERO);
-        Running {
-            chain: [z, z],
-            up: [z, z],
-            v2: _mm512_setzero_pd(),
+        // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
+        unsafe {
+            let z = L::splat(L::ZERO);
+            Running {
+                chain: [z, z],
+                up: [z, z],
+                v2: _mm512_setzero_pd(),
+            }
         }
     }
 }
@@ -328,78 +343,81 @@ unsafe fn register<L: Lanes, const MIXED: bool, const FUSE: bool, const SAMPLE: 
     o: &mut Out,
     out: &mut Vec<Candidate>,
 ) -> [L::V; 2] {
-    let s2 = 1 - s1;
-    let fuse = |dir: usize| p.lim2.filter(|_| FUSE).map(|lim2| (lim2, dir, base + k));
-    let at = |p: *const L, off: usize| p.wrapping_add(k + off);
-    let ui = [
-        load::<L, EDGE>(m.rows, at(q.u[0], 0)),
-        load::<L, EDGE>(m.rows, at(q.u[1], 0)),
-    ];
-    // Within the column (`bond_forces::chain`): its lanes past the last bond
-    // exactly zero, as that sweep's masked loads make them.
-    let ui0 = [L::maskz_mov(m.chain, ui[0]), L::maskz_mov(m.chain, ui[1])];
-    let uj0 = [
-        load::<L, EDGE>(m.chain, at(q.u[0], 1)),
-        load::<L, EDGE>(m.chain, at(q.u[1], 1)),
-    ];
-    let live0 = L::nonzero_bytes(m.chain, q.alive[0].wrapping_add(k));
-    let b0 = bond_forces::<L, MIXED, FUSE>(p.alpha, DIRECTIONS[0], ui0, uj0, live0, fuse(0), out);
-    // The rows' force: what the previous column left, the chain, the diagonals.
-    let mut f = [
-        load::<L, EDGE>(m.rows, at(q.fcur[0], 0)),
-        load::<L, EDGE>(m.rows, at(q.fcur[1], 0)),
-    ];
-    for d in 0..2 {
-        f[d] = L::mask_add(m.rows, f[d], b0[d] - L::shift_in(b0[d], run.chain[d]));
-    }
-    run.chain = b0;
-    if let Some(next) = q.next {
-        let uj1 = [
-            load::<L, EDGE>(m.up, at(next[0], s1)),
-            load::<L, EDGE>(m.up, at(next[1], s1)),
+    // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
+    unsafe {
+        let s2 = 1 - s1;
+        let fuse = |dir: usize| p.lim2.filter(|_| FUSE).map(|lim2| (lim2, dir, base + k));
+        let at = |p: *const L, off: usize| p.wrapping_add(k + off);
+        let ui = [
+            load::<L, EDGE>(m.rows, at(q.u[0], 0)),
+            load::<L, EDGE>(m.rows, at(q.u[1], 0)),
         ];
-        let live1 = L::nonzero_bytes(m.up, q.alive[1].wrapping_add(k));
-        let b1 = bond_forces::<L, MIXED, FUSE>(p.alpha, DIRECTIONS[1], ui, uj1, live1, fuse(1), out);
-        let down = |p: *const L| p.wrapping_add(k).wrapping_sub(s2);
-        let uj2 = [
-            load::<L, EDGE>(m.down, down(next[0])),
-            load::<L, EDGE>(m.down, down(next[1])),
+        // Within the column (`bond_forces::chain`): its lanes past the last bond
+        // exactly zero, as that sweep's masked loads make them.
+        let ui0 = [L::maskz_mov(m.chain, ui[0]), L::maskz_mov(m.chain, ui[1])];
+        let uj0 = [
+            load::<L, EDGE>(m.chain, at(q.u[0], 1)),
+            load::<L, EDGE>(m.chain, at(q.u[1], 1)),
         ];
-        let live2 = L::nonzero_bytes(m.down, q.alive[2].wrapping_add(k));
-        let b2 = bond_forces::<L, MIXED, FUSE>(p.alpha, DIRECTIONS[2], ui, uj2, live2, fuse(2), out);
+        let live0 = L::nonzero_bytes(m.chain, q.alive[0].wrapping_add(k));
+        let b0 = bond_forces::<L, MIXED, FUSE>(p.alpha, DIRECTIONS[0], ui0, uj0, live0, fuse(0), out);
+        // The rows' force: what the previous column left, the chain, the diagonals.
+        let mut f = [
+            load::<L, EDGE>(m.rows, at(q.fcur[0], 0)),
+            load::<L, EDGE>(m.rows, at(q.fcur[1], 0)),
+        ];
         for d in 0..2 {
-            f[d] = L::mask_add(m.down, L::mask_add(m.up, f[d], b1[d]), b2[d]);
-            // The next column's rows k - s2 + lane: (0 - b1) - b2, as the two
-            // diagonal sweeps leave them on a cleared accumulator.
-            let up = L::shift_in(b1[d], run.up[d]);
-            let g = L::mask_sub(m.down, L::mask_sub(m.up_partner, cst.zero, up), b2[d]);
-            store::<L, EDGE>(m.partner, q.fnext[d].wrapping_add(k).wrapping_sub(s2), g);
+            f[d] = L::mask_add(m.rows, f[d], b0[d] - L::shift_in(b0[d], run.chain[d]));
         }
-        run.up = b1;
-    }
-    // Kick and drift of the mobile rows (`leapfrog`), the damping per lane.
-    let v = [
-        load::<L, EDGE>(m.mobile, at(q.v[0], 0)),
-        load::<L, EDGE>(m.mobile, at(q.v[1], 0)),
-    ];
-    let g = L::maskz_mov(m.damped, cst.gamma);
-    if m.damped != 0 {
-        damping_power::<L>(p, m.damped, v, f, &mut o.damping);
-    }
-    let mut w2 = cst.zero;
-    for d in 0..2 {
+        run.chain = b0;
+        if let Some(next) = q.next {
+            let uj1 = [
+                load::<L, EDGE>(m.up, at(next[0], s1)),
+                load::<L, EDGE>(m.up, at(next[1], s1)),
+            ];
+            let live1 = L::nonzero_bytes(m.up, q.alive[1].wrapping_add(k));
+            let b1 = bond_forces::<L, MIXED, FUSE>(p.alpha, DIRECTIONS[1], ui, uj1, live1, fuse(1), out);
+            let down = |p: *const L| p.wrapping_add(k).wrapping_sub(s2);
+            let uj2 = [
+                load::<L, EDGE>(m.down, down(next[0])),
+                load::<L, EDGE>(m.down, down(next[1])),
+            ];
+            let live2 = L::nonzero_bytes(m.down, q.alive[2].wrapping_add(k));
+            let b2 = bond_forces::<L, MIXED, FUSE>(p.alpha, DIRECTIONS[2], ui, uj2, live2, fuse(2), out);
+            for d in 0..2 {
+                f[d] = L::mask_add(m.down, L::mask_add(m.up, f[d], b1[d]), b2[d]);
+                // The next column's rows k - s2 + lane: (0 - b1) - b2, as the two
+                // diagonal sweeps leave them on a cleared accumulator.
+                let up = L::shift_in(b1[d], run.up[d]);
+                let g = L::mask_sub(m.down, L::mask_sub(m.up_partner, cst.zero, up), b2[d]);
+                store::<L, EDGE>(m.partner, q.fnext[d].wrapping_add(k).wrapping_sub(s2), g);
+            }
+            run.up = b1;
+        }
+        // Kick and drift of the mobile rows (`leapfrog`), the damping per lane.
+        let v = [
+            load::<L, EDGE>(m.mobile, at(q.v[0], 0)),
+            load::<L, EDGE>(m.mobile, at(q.v[1], 0)),
+        ];
+        let g = L::maskz_mov(m.damped, cst.gamma);
+        if m.damped != 0 {
+            damping_power::<L>(p, m.damped, v, f, &mut o.damping);
+        }
+        let mut w2 = cst.zero;
+        for d in 0..2 {
+            if SAMPLE {
+                let w = kick::<L>(v[d], f[d], g, cst.half, m.damped);
+                w2 = w2 + w * w;
+            }
+            let nv = kick::<L>(v[d], f[d], g, cst.kick, m.damped);
+            store::<L, EDGE>(m.mobile, q.v[d].wrapping_add(k), nv);
+            store::<L, EDGE>(m.mobile, q.u[d].wrapping_add(k), L::madd(cst.dt, nv, ui[d]));
+        }
         if SAMPLE {
-            let w = kick::<L>(v[d], f[d], g, cst.half, m.damped);
-            w2 = w2 + w * w;
+            run.v2 = L::add_wide(run.v2, L::maskz_mov(m.mobile, w2));
         }
-        let nv = kick::<L>(v[d], f[d], g, cst.kick, m.damped);
-        store::<L, EDGE>(m.mobile, q.v[d].wrapping_add(k), nv);
-        store::<L, EDGE>(m.mobile, q.u[d].wrapping_add(k), L::madd(cst.dt, nv, ui[d]));
+        f
     }
-    if SAMPLE {
-        run.v2 = L::add_wide(run.v2, L::maskz_mov(m.mobile, w2));
-    }
-    f
 }
 
 /// [`Lanes::loadu`]; in an end register (`EDGE`) one masked load whatever
@@ -409,10 +427,13 @@ unsafe fn register<L: Lanes, const MIXED: bool, const FUSE: bool, const SAMPLE: 
 /// As [`Lanes::loadu`].
 #[inline(always)]
 unsafe fn load<L: Lanes, const EDGE: bool>(m: u32, p: *const L) -> L::V {
-    if EDGE {
-        L::loadu_masked(m, p)
-    } else {
-        L::loadu(m, p)
+    // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
+    unsafe {
+        if EDGE {
+            L::loadu_masked(m, p)
+        } else {
+            L::loadu(m, p)
+        }
     }
 }
 
@@ -422,10 +443,13 @@ unsafe fn load<L: Lanes, const EDGE: bool>(m: u32, p: *const L) -> L::V {
 /// As [`Lanes::storeu`].
 #[inline(always)]
 unsafe fn store<L: Lanes, const EDGE: bool>(m: u32, p: *mut L, v: L::V) {
-    if EDGE {
-        L::storeu_masked(m, p, v)
-    } else {
-        L::storeu(m, p, v)
+    // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
+    unsafe {
+        if EDGE {
+            L::storeu_masked(m, p, v)
+        } else {
+            L::storeu(m, p, v)
+        }
     }
 }
 
@@ -441,10 +465,13 @@ unsafe fn store<L: Lanes, const EDGE: bool>(m: u32, p: *mut L, v: L::V) {
 /// AVX-512 F.
 #[inline(always)]
 unsafe fn kick<L: Lanes>(v: L::V, f: L::V, g: L::V, kick: L::V, damped: u32) -> L::V {
-    if damped == 0 {
-        L::kick(v, f, kick)
-    } else {
-        L::kicked(v, f, g, kick)
+    // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
+    unsafe {
+        if damped == 0 {
+            L::kick(v, f, kick)
+        } else {
+            L::kicked(v, f, g, kick)
+        }
     }
 }
 
@@ -459,22 +486,25 @@ unsafe fn kick<L: Lanes>(v: L::V, f: L::V, g: L::V, kick: L::V, damped: u32) -> 
 /// AVX-512 F/BW/VL.
 #[inline(always)]
 unsafe fn damping_power<L: Lanes>(p: &Params, lanes: u32, v: [L::V; 2], f: [L::V; 2], acc: &mut f64) {
-    let (g, half) = (f64::splat(p.gamma), f64::splat(0.5 * p.kick));
-    let kg = f64::splat(p.kick * p.gamma);
-    for h in 0..L::N / 8 {
-        let mut rest = (lanes >> (8 * h)) & 0xff;
-        if rest == 0 {
-            continue;
-        }
-        let (ox, oy) = (L::wide_half(v[0], h), L::wide_half(v[1], h));
-        let (mx, my) = (
-            kicked(ox, L::wide_half(f[0], h), g, half),
-            kicked(oy, L::wide_half(f[1], h), g, half),
-        );
-        let terms = kg * (ox * mx + oy * my);
-        while rest != 0 {
-            *acc += terms.lane(rest.trailing_zeros() as usize);
-            rest &= rest - 1;
+    // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
+    unsafe {
+        let (g, half) = (f64::splat(p.gamma), f64::splat(0.5 * p.kick));
+        let kg = f64::splat(p.kick * p.gamma);
+        for h in 0..L::N / 8 {
+            let mut rest = (lanes >> (8 * h)) & 0xff;
+            if rest == 0 {
+                continue;
+            }
+            let (ox, oy) = (L::wide_half(v[0], h), L::wide_half(v[1], h));
+            let (mx, my) = (
+                kicked(ox, L::wide_half(f[0], h), g, half),
+                kicked(oy, L::wide_half(f[1], h), g, half),
+            );
+            let terms = kg * (ox * mx + oy * my);
+            while rest != 0 {
+                *acc += terms.lane(rest.trailing_zeros() as usize);
+                rest &= rest - 1;
+            }
         }
     }
 }

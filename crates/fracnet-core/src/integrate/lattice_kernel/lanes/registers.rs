@@ -81,7 +81,8 @@ impl F64x8 {
     /// AVX-512 F.
     #[inline(always)]
     pub(in crate::integrate::lattice_kernel) unsafe fn lane(self, j: usize) -> f64 {
-        _mm512_cvtsd_f64(_mm512_permutexvar_pd(_mm512_set1_epi64(j as i64), self.0))
+        // SAFETY: AVX-512 F/BW/VL are enabled here: the `Lanes` contract, which the caller keeps; the register operations touch no memory.
+        unsafe { _mm512_cvtsd_f64(_mm512_permutexvar_pd(_mm512_set1_epi64(j as i64), self.0)) }
     }
 }
 
@@ -137,35 +138,45 @@ unsafe impl Lanes for f64 {
     }
     #[inline(always)]
     unsafe fn splat(x: f64) -> F64x8 {
-        F64x8(_mm512_set1_pd(x))
+        // SAFETY: AVX-512 F/BW/VL are enabled here: the `Lanes` contract, which the caller keeps; the register operations touch no memory.
+        unsafe { F64x8(_mm512_set1_pd(x)) }
     }
     #[inline(always)]
     unsafe fn loadu(m: u32, p: *const f64) -> F64x8 {
-        if m == Self::ALL {
-            F64x8(_mm512_loadu_pd(p))
-        } else {
-            Self::loadu_masked(m, p)
+        // SAFETY: AVX-512 F/BW/VL are enabled here, and lanes `m` of the pointer are in bounds: the `Lanes` contract, which the caller keeps.
+        unsafe {
+            if m == Self::ALL {
+                F64x8(_mm512_loadu_pd(p))
+            } else {
+                Self::loadu_masked(m, p)
+            }
         }
     }
     #[inline(always)]
     unsafe fn storeu(m: u32, p: *mut f64, v: F64x8) {
-        if m == Self::ALL {
-            _mm512_storeu_pd(p, v.0)
-        } else {
-            Self::storeu_masked(m, p, v)
+        // SAFETY: AVX-512 F/BW/VL are enabled here, and lanes `m` of the pointer are in bounds: the `Lanes` contract, which the caller keeps.
+        unsafe {
+            if m == Self::ALL {
+                _mm512_storeu_pd(p, v.0)
+            } else {
+                Self::storeu_masked(m, p, v)
+            }
         }
     }
     #[inline(always)]
     unsafe fn loadu_masked(m: u32, p: *const f64) -> F64x8 {
-        F64x8(_mm512_maskz_loadu_pd(m as __mmask8, p))
+        // SAFETY: AVX-512 F/BW/VL are enabled here, and lanes `m` of the pointer are in bounds: the `Lanes` contract, which the caller keeps.
+        unsafe { F64x8(_mm512_maskz_loadu_pd(m as __mmask8, p)) }
     }
     #[inline(always)]
     unsafe fn storeu_masked(m: u32, p: *mut f64, v: F64x8) {
-        _mm512_mask_storeu_pd(p, m as __mmask8, v.0)
+        // SAFETY: AVX-512 F/BW/VL are enabled here, and lanes `m` of the pointer are in bounds: the `Lanes` contract, which the caller keeps.
+        unsafe { _mm512_mask_storeu_pd(p, m as __mmask8, v.0) }
     }
     #[inline(always)]
     unsafe fn fnmadd(a: F64x8, b: F64x8, c: F64x8) -> F64x8 {
-        F64x8(_mm512_fnmadd_pd(a.0, b.0, c.0))
+        // SAFETY: AVX-512 F/BW/VL are enabled here: the `Lanes` contract, which the caller keeps; the register operations touch no memory.
+        unsafe { F64x8(_mm512_fnmadd_pd(a.0, b.0, c.0)) }
     }
     #[inline(always)]
     unsafe fn madd(a: F64x8, b: F64x8, c: F64x8) -> F64x8 {
@@ -181,31 +192,41 @@ unsafe impl Lanes for f64 {
     }
     #[inline(always)]
     unsafe fn maskz_fnmadd(m: u32, a: F64x8, b: F64x8, c: F64x8) -> F64x8 {
-        F64x8(_mm512_maskz_fnmadd_pd(m as __mmask8, a.0, b.0, c.0))
+        // SAFETY: AVX-512 F/BW/VL are enabled here: the `Lanes` contract, which the caller keeps; the register operations touch no memory.
+        unsafe { F64x8(_mm512_maskz_fnmadd_pd(m as __mmask8, a.0, b.0, c.0)) }
     }
     #[inline(always)]
     unsafe fn rsqrt14(v: F64x8) -> F64x8 {
-        F64x8(_mm512_rsqrt14_pd(v.0))
+        // SAFETY: AVX-512 F/BW/VL are enabled here: the `Lanes` contract, which the caller keeps; the register operations touch no memory.
+        unsafe { F64x8(_mm512_rsqrt14_pd(v.0)) }
     }
     #[inline(always)]
     unsafe fn shift_in(v: F64x8, prev: F64x8) -> F64x8 {
-        F64x8(_mm512_castsi512_pd(_mm512_alignr_epi64::<7>(
-            _mm512_castpd_si512(v.0),
-            _mm512_castpd_si512(prev.0),
-        )))
+        // SAFETY: AVX-512 F/BW/VL are enabled here: the `Lanes` contract, which the caller keeps; the register operations touch no memory.
+        unsafe {
+            F64x8(_mm512_castsi512_pd(_mm512_alignr_epi64::<7>(
+                _mm512_castpd_si512(v.0),
+                _mm512_castpd_si512(prev.0),
+            )))
+        }
     }
     #[inline(always)]
     unsafe fn cmp_gt(m: u32, a: F64x8, b: F64x8) -> u32 {
-        _mm512_mask_cmp_pd_mask::<_CMP_GT_OQ>(m as __mmask8, a.0, b.0) as u32
+        // SAFETY: AVX-512 F/BW/VL are enabled here: the `Lanes` contract, which the caller keeps; the register operations touch no memory.
+        unsafe { _mm512_mask_cmp_pd_mask::<_CMP_GT_OQ>(m as __mmask8, a.0, b.0) as u32 }
     }
     #[inline(always)]
     unsafe fn nonzero_bytes(m: u32, p: *const u8) -> u32 {
-        let bytes = _mm_maskz_loadu_epi8(m as __mmask16, p as *const i8);
-        _mm_mask_test_epi8_mask(m as __mmask16, bytes, bytes) as u32
+        // SAFETY: AVX-512 F/BW/VL are enabled here, and lanes `m` of the pointer are in bounds: the `Lanes` contract, which the caller keeps.
+        unsafe {
+            let bytes = _mm_maskz_loadu_epi8(m as __mmask16, p as *const i8);
+            _mm_mask_test_epi8_mask(m as __mmask16, bytes, bytes) as u32
+        }
     }
     #[inline(always)]
     unsafe fn add_wide(acc: __m512d, v: F64x8) -> __m512d {
-        _mm512_add_pd(acc, v.0)
+        // SAFETY: AVX-512 F/BW/VL are enabled here: the `Lanes` contract, which the caller keeps; the register operations touch no memory.
+        unsafe { _mm512_add_pd(acc, v.0) }
     }
     #[inline(always)]
     unsafe fn wide_half(v: F64x8, _: usize) -> F64x8 {
@@ -213,19 +234,23 @@ unsafe impl Lanes for f64 {
     }
     #[inline(always)]
     unsafe fn lane(v: F64x8, j: usize) -> f64 {
-        v.lane(j)
+        // SAFETY: AVX-512 F/BW/VL are enabled here: the `Lanes` contract, which the caller keeps; the register operations touch no memory.
+        unsafe { v.lane(j) }
     }
     #[inline(always)]
     unsafe fn mask_add(m: u32, a: F64x8, b: F64x8) -> F64x8 {
-        F64x8(_mm512_mask_add_pd(a.0, m as __mmask8, a.0, b.0))
+        // SAFETY: AVX-512 F/BW/VL are enabled here: the `Lanes` contract, which the caller keeps; the register operations touch no memory.
+        unsafe { F64x8(_mm512_mask_add_pd(a.0, m as __mmask8, a.0, b.0)) }
     }
     #[inline(always)]
     unsafe fn mask_sub(m: u32, a: F64x8, b: F64x8) -> F64x8 {
-        F64x8(_mm512_mask_sub_pd(a.0, m as __mmask8, a.0, b.0))
+        // SAFETY: AVX-512 F/BW/VL are enabled here: the `Lanes` contract, which the caller keeps; the register operations touch no memory.
+        unsafe { F64x8(_mm512_mask_sub_pd(a.0, m as __mmask8, a.0, b.0)) }
     }
     #[inline(always)]
     unsafe fn maskz_mov(m: u32, v: F64x8) -> F64x8 {
-        F64x8(_mm512_maskz_mov_pd(m as __mmask8, v.0))
+        // SAFETY: AVX-512 F/BW/VL are enabled here: the `Lanes` contract, which the caller keeps; the register operations touch no memory.
+        unsafe { F64x8(_mm512_maskz_mov_pd(m as __mmask8, v.0)) }
     }
 }
 
@@ -240,100 +265,132 @@ unsafe impl Lanes for f32 {
     }
     #[inline(always)]
     unsafe fn splat(x: f32) -> F32x16 {
-        F32x16(_mm512_set1_ps(x))
+        // SAFETY: AVX-512 F/BW/VL are enabled here: the `Lanes` contract, which the caller keeps; the register operations touch no memory.
+        unsafe { F32x16(_mm512_set1_ps(x)) }
     }
     #[inline(always)]
     unsafe fn loadu(m: u32, p: *const f32) -> F32x16 {
-        if m == Self::ALL {
-            F32x16(_mm512_loadu_ps(p))
-        } else {
-            Self::loadu_masked(m, p)
+        // SAFETY: AVX-512 F/BW/VL are enabled here, and lanes `m` of the pointer are in bounds: the `Lanes` contract, which the caller keeps.
+        unsafe {
+            if m == Self::ALL {
+                F32x16(_mm512_loadu_ps(p))
+            } else {
+                Self::loadu_masked(m, p)
+            }
         }
     }
     #[inline(always)]
     unsafe fn storeu(m: u32, p: *mut f32, v: F32x16) {
-        if m == Self::ALL {
-            _mm512_storeu_ps(p, v.0)
-        } else {
-            Self::storeu_masked(m, p, v)
+        // SAFETY: AVX-512 F/BW/VL are enabled here, and lanes `m` of the pointer are in bounds: the `Lanes` contract, which the caller keeps.
+        unsafe {
+            if m == Self::ALL {
+                _mm512_storeu_ps(p, v.0)
+            } else {
+                Self::storeu_masked(m, p, v)
+            }
         }
     }
     #[inline(always)]
     unsafe fn loadu_masked(m: u32, p: *const f32) -> F32x16 {
-        F32x16(_mm512_maskz_loadu_ps(m as __mmask16, p))
+        // SAFETY: AVX-512 F/BW/VL are enabled here, and lanes `m` of the pointer are in bounds: the `Lanes` contract, which the caller keeps.
+        unsafe { F32x16(_mm512_maskz_loadu_ps(m as __mmask16, p)) }
     }
     #[inline(always)]
     unsafe fn storeu_masked(m: u32, p: *mut f32, v: F32x16) {
-        _mm512_mask_storeu_ps(p, m as __mmask16, v.0)
+        // SAFETY: AVX-512 F/BW/VL are enabled here, and lanes `m` of the pointer are in bounds: the `Lanes` contract, which the caller keeps.
+        unsafe { _mm512_mask_storeu_ps(p, m as __mmask16, v.0) }
     }
     #[inline(always)]
     unsafe fn fnmadd(a: F32x16, b: F32x16, c: F32x16) -> F32x16 {
-        F32x16(_mm512_fnmadd_ps(a.0, b.0, c.0))
+        // SAFETY: AVX-512 F/BW/VL are enabled here: the `Lanes` contract, which the caller keeps; the register operations touch no memory.
+        unsafe { F32x16(_mm512_fnmadd_ps(a.0, b.0, c.0)) }
     }
     #[inline(always)]
     unsafe fn madd(a: F32x16, b: F32x16, c: F32x16) -> F32x16 {
-        F32x16(_mm512_fmadd_ps(a.0, b.0, c.0))
+        // SAFETY: AVX-512 F/BW/VL are enabled here: the `Lanes` contract, which the caller keeps; the register operations touch no memory.
+        unsafe { F32x16(_mm512_fmadd_ps(a.0, b.0, c.0)) }
     }
     #[inline(always)]
     unsafe fn kicked(v: F32x16, f: F32x16, g: F32x16, kick: F32x16) -> F32x16 {
-        Self::madd(kick, Self::fnmadd(g, v, f), v)
+        // SAFETY: AVX-512 F/BW/VL are enabled here: the `Lanes` contract, which the caller keeps; the register operations touch no memory.
+        unsafe { Self::madd(kick, Self::fnmadd(g, v, f), v) }
     }
     #[inline(always)]
     unsafe fn kick(v: F32x16, f: F32x16, kick: F32x16) -> F32x16 {
-        Self::madd(kick, f, v)
+        // SAFETY: AVX-512 F/BW/VL are enabled here: the `Lanes` contract, which the caller keeps; the register operations touch no memory.
+        unsafe { Self::madd(kick, f, v) }
     }
     #[inline(always)]
     unsafe fn maskz_fnmadd(m: u32, a: F32x16, b: F32x16, c: F32x16) -> F32x16 {
-        F32x16(_mm512_maskz_fnmadd_ps(m as __mmask16, a.0, b.0, c.0))
+        // SAFETY: AVX-512 F/BW/VL are enabled here: the `Lanes` contract, which the caller keeps; the register operations touch no memory.
+        unsafe { F32x16(_mm512_maskz_fnmadd_ps(m as __mmask16, a.0, b.0, c.0)) }
     }
     #[inline(always)]
     unsafe fn rsqrt14(v: F32x16) -> F32x16 {
-        F32x16(_mm512_rsqrt14_ps(v.0))
+        // SAFETY: AVX-512 F/BW/VL are enabled here: the `Lanes` contract, which the caller keeps; the register operations touch no memory.
+        unsafe { F32x16(_mm512_rsqrt14_ps(v.0)) }
     }
     #[inline(always)]
     unsafe fn shift_in(v: F32x16, prev: F32x16) -> F32x16 {
-        F32x16(_mm512_castsi512_ps(_mm512_alignr_epi32::<15>(
-            _mm512_castps_si512(v.0),
-            _mm512_castps_si512(prev.0),
-        )))
+        // SAFETY: AVX-512 F/BW/VL are enabled here: the `Lanes` contract, which the caller keeps; the register operations touch no memory.
+        unsafe {
+            F32x16(_mm512_castsi512_ps(_mm512_alignr_epi32::<15>(
+                _mm512_castps_si512(v.0),
+                _mm512_castps_si512(prev.0),
+            )))
+        }
     }
     #[inline(always)]
     unsafe fn cmp_gt(m: u32, a: F32x16, b: F32x16) -> u32 {
-        _mm512_mask_cmp_ps_mask::<_CMP_GT_OQ>(m as __mmask16, a.0, b.0) as u32
+        // SAFETY: AVX-512 F/BW/VL are enabled here: the `Lanes` contract, which the caller keeps; the register operations touch no memory.
+        unsafe { _mm512_mask_cmp_ps_mask::<_CMP_GT_OQ>(m as __mmask16, a.0, b.0) as u32 }
     }
     #[inline(always)]
     unsafe fn nonzero_bytes(m: u32, p: *const u8) -> u32 {
-        let bytes = _mm_maskz_loadu_epi8(m as __mmask16, p as *const i8);
-        _mm_mask_test_epi8_mask(m as __mmask16, bytes, bytes) as u32
+        // SAFETY: AVX-512 F/BW/VL are enabled here, and lanes `m` of the pointer are in bounds: the `Lanes` contract, which the caller keeps.
+        unsafe {
+            let bytes = _mm_maskz_loadu_epi8(m as __mmask16, p as *const i8);
+            _mm_mask_test_epi8_mask(m as __mmask16, bytes, bytes) as u32
+        }
     }
     #[inline(always)]
     unsafe fn add_wide(acc: __m512d, v: F32x16) -> __m512d {
-        // Lanes 0..8 then 8..16: row k lands on lane k mod 8 in the order of the rows.
-        _mm512_add_pd(_mm512_add_pd(acc, Self::wide_half(v, 0).0), Self::wide_half(v, 1).0)
+        // SAFETY: AVX-512 F/BW/VL are enabled here: the `Lanes` contract, which the caller keeps; the register operations touch no memory.
+        unsafe {
+            // Lanes 0..8 then 8..16: row k lands on lane k mod 8 in the order of the rows.
+            _mm512_add_pd(_mm512_add_pd(acc, Self::wide_half(v, 0).0), Self::wide_half(v, 1).0)
+        }
     }
     #[inline(always)]
     unsafe fn wide_half(v: F32x16, h: usize) -> F64x8 {
-        F64x8(if h == 0 {
-            _mm512_cvtps_pd(_mm512_castps512_ps256(v.0))
-        } else {
-            _mm512_cvtps_pd(_mm256_castpd_ps(_mm512_extractf64x4_pd::<1>(_mm512_castps_pd(v.0))))
-        })
+        // SAFETY: AVX-512 F/BW/VL are enabled here: the `Lanes` contract, which the caller keeps; the register operations touch no memory.
+        unsafe {
+            F64x8(if h == 0 {
+                _mm512_cvtps_pd(_mm512_castps512_ps256(v.0))
+            } else {
+                _mm512_cvtps_pd(_mm256_castpd_ps(_mm512_extractf64x4_pd::<1>(_mm512_castps_pd(v.0))))
+            })
+        }
     }
     #[inline(always)]
     unsafe fn lane(v: F32x16, j: usize) -> f64 {
-        _mm512_cvtss_f32(_mm512_permutexvar_ps(_mm512_set1_epi32(j as i32), v.0)) as f64
+        // SAFETY: AVX-512 F/BW/VL are enabled here: the `Lanes` contract, which the caller keeps; the register operations touch no memory.
+        unsafe { _mm512_cvtss_f32(_mm512_permutexvar_ps(_mm512_set1_epi32(j as i32), v.0)) as f64 }
     }
     #[inline(always)]
     unsafe fn mask_add(m: u32, a: F32x16, b: F32x16) -> F32x16 {
-        F32x16(_mm512_mask_add_ps(a.0, m as __mmask16, a.0, b.0))
+        // SAFETY: AVX-512 F/BW/VL are enabled here: the `Lanes` contract, which the caller keeps; the register operations touch no memory.
+        unsafe { F32x16(_mm512_mask_add_ps(a.0, m as __mmask16, a.0, b.0)) }
     }
     #[inline(always)]
     unsafe fn mask_sub(m: u32, a: F32x16, b: F32x16) -> F32x16 {
-        F32x16(_mm512_mask_sub_ps(a.0, m as __mmask16, a.0, b.0))
+        // SAFETY: AVX-512 F/BW/VL are enabled here: the `Lanes` contract, which the caller keeps; the register operations touch no memory.
+        unsafe { F32x16(_mm512_mask_sub_ps(a.0, m as __mmask16, a.0, b.0)) }
     }
     #[inline(always)]
     unsafe fn maskz_mov(m: u32, v: F32x16) -> F32x16 {
-        F32x16(_mm512_maskz_mov_ps(m as __mmask16, v.0))
+        // SAFETY: AVX-512 F/BW/VL are enabled here: the `Lanes` contract, which the caller keeps; the register operations touch no memory.
+        unsafe { F32x16(_mm512_maskz_mov_ps(m as __mmask16, v.0)) }
     }
 }
 
