@@ -561,7 +561,7 @@ fn the_one_pass_column_step_keeps_every_bit_of_the_four_sweeps() {
             assert_relative_eq!(a.kinetic_energy_mean, b.kinetic_energy_mean, max_relative = 1e-14);
             let same = |r: &Row| {
                 let mut r = r.clone();
-                (r.kinetic_energy_mean, r.t_star_mean, r.wall_seconds) = (0.0, 0.0, 0.0);
+                (r.kinetic_energy_mean, r.t_star_mean) = (0.0, 0.0);
                 format!("{r:?}")
             };
             assert_eq!(same(a), same(b), "{case}");

@@ -32,11 +32,8 @@ fn run_through(cfg: &Config) -> Simulation {
 
 fn assert_same(a: &Simulation, b: &Simulation) {
     assert_eq!(a.rows().len(), b.rows().len());
-    for (x, y) in a.rows().iter().zip(b.rows()) {
-        let (mut x, mut y) = (x.clone(), y.clone());
-        (x.wall_seconds, y.wall_seconds) = (0.0, 0.0);
-        assert_eq!(x, y, "rows differ");
-    }
+    // Rows hold no wall clock: they compare whole.
+    assert_eq!(a.rows(), b.rows(), "rows differ");
     assert_eq!(a.breaks(), b.breaks());
     assert_eq!(a.net().bond_state, b.net().bond_state);
     assert_eq!(a.state(), b.state(), "positions or velocities differ");

@@ -5,7 +5,7 @@
 //! | file | content |
 //! |------|---------|
 //! | `config.toml` | the resolved configuration (rerun it with `fracnet run --config`) |
-//! | `steps.csv` | one row per strain step, see [`crate::measure::Row`] for the columns |
+//! | `steps.csv` | one row per strain step, see [`steps`] for the columns |
 //! | `breaks.csv` | every broken bond: `bond,atom_i,atom_j,md_step,strain` |
 //! | `summary.json` | the outcome, see [`Summary`] |
 //! | `final.state` | positions, velocities and bond states at the end, see [`state`] |
@@ -17,6 +17,7 @@
 pub mod checkpoint;
 mod recorder;
 pub mod state;
+pub mod steps;
 
 pub use recorder::Recorder;
 
@@ -148,29 +149,34 @@ impl RunDir {
         let cfg = path.join("config.toml");
         std::fs::write(&cfg, config_toml).map_err(|e| Error::io(&cfg, e))?;
         let steps_path = path.join("steps.csv");
-        let steps = csv::Writer::from_path(&steps_path).map_err(|e| Error::io(&steps_path, e.into()))?;
+        std::fs::write(&steps_path, steps::header()).map_err(|e| Error::io(&steps_path, e))?;
+        let file = std::fs::OpenOptions::new()
+            .append(true)
+            .open(&steps_path)
+            .map_err(|e| Error::io(&steps_path, e))?;
         Ok(RunDir {
             path: path.to_path_buf(),
-            steps,
+            steps: steps::writer(file),
         })
     }
 
     /// Opens the directory of an interrupted run to go on writing it:
     /// `steps.csv` is written anew with `rows` (the rows of its checkpoint;
-    /// a row written after the checkpoint is computed again).
+    /// a row written after the checkpoint is computed again), each with the
+    /// wall clock its line had.
     pub fn reopen(path: &Path, rows: &[Row]) -> Result<RunDir> {
         let steps_path = path.join("steps.csv");
-        let mut w = csv::Writer::from_writer(Vec::new());
-        let header_only = [Row::default()];
-        for r in if rows.is_empty() { &header_only[..] } else { rows } {
-            w.serialize(r).map_err(|e| Error::io(&steps_path, e.into()))?;
+        let walls: std::collections::HashMap<usize, f64> = if steps_path.is_file() {
+            steps::read_walls(path).unwrap_or_default().into_iter().collect()
+        } else {
+            Default::default()
+        };
+        let mut w = steps::writer(steps::header());
+        for r in rows {
+            let wall = walls.get(&r.strain_step).copied().unwrap_or(f64::NAN);
+            steps::write_line(&mut w, r, wall).map_err(|e| Error::io(&steps_path, e.into()))?;
         }
-        let mut bytes = w.into_inner().map_err(|e| Error::io(&steps_path, e.into_error()))?;
-        if rows.is_empty() {
-            // The header alone, as a fresh run directory has it.
-            let end = bytes.iter().position(|&b| b == b'\n').map_or(bytes.len(), |k| k + 1);
-            bytes.truncate(end);
-        }
+        let bytes = w.into_inner().map_err(|e| Error::io(&steps_path, e.into_error()))?;
         state::write_atomic(&steps_path, &bytes)?;
         let file = std::fs::OpenOptions::new()
             .append(true)
@@ -178,7 +184,7 @@ impl RunDir {
             .map_err(|e| Error::io(&steps_path, e))?;
         Ok(RunDir {
             path: path.to_path_buf(),
-            steps: csv::WriterBuilder::new().has_headers(false).from_writer(file),
+            steps: steps::writer(file),
         })
     }
 
@@ -187,10 +193,10 @@ impl RunDir {
         &self.path
     }
 
-    /// Appends a row to `steps.csv` and flushes it.
-    pub fn write_row(&mut self, row: &Row) -> Result<()> {
+    /// Appends a row to `steps.csv`, written `wall_seconds` into the run, and flushes it.
+    pub fn write_row(&mut self, row: &Row, wall_seconds: f64) -> Result<()> {
         let p = self.path.join("steps.csv");
-        self.steps.serialize(row).map_err(|e| Error::io(&p, e.into()))?;
+        steps::write_line(&mut self.steps, row, wall_seconds).map_err(|e| Error::io(&p, e.into()))?;
         self.steps.flush().map_err(|e| Error::io(&p, e))
     }
 

@@ -64,7 +64,7 @@ impl<'a> Recorder<'a> {
 
 impl Observer<Error> for Recorder<'_> {
     fn on_row(&mut self, sim: &Simulation, row: &Row) -> Result<Flow> {
-        self.dir.write_row(row)?;
+        self.dir.write_row(row, sim.elapsed_seconds())?;
         let mut snap = self.snapshot_every > 0 && row.strain_step.is_multiple_of(self.snapshot_every);
         // The strains are reached to rounding: k x de for a strain written as such.
         while self.next_strain < self.snapshot_strains.len()

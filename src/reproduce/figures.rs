@@ -33,15 +33,6 @@ pub const FIGURES: [(&str, &str); 9] = [
     ),
 ];
 
-/// The rows of a run's `steps.csv`.
-pub fn read_steps(dir: &Path) -> Result<Vec<crate::measure::Row>> {
-    let p = dir.join("steps.csv");
-    let mut r = csv::Reader::from_path(&p).map_err(|e| Error::io(&p, e.into()))?;
-    r.deserialize()
-        .collect::<std::result::Result<Vec<_>, _>>()
-        .map_err(|e| Error::Analysis(format!("{}: {e}", p.display())))
-}
-
 /// Up to three damage maps of a run, stacked: at the strain steps where the
 /// broken bonds first reach a quarter, a half and three quarters of their
 /// final count (the crack growing), each saved state once (a crack that

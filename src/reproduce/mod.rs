@@ -53,9 +53,10 @@ mod figures;
 mod report;
 mod statistics;
 
+pub use crate::output::steps::read_rows as read_steps;
 use cells::paper;
 pub use cells::{Cell, PaperValue, CELLS};
-pub use figures::{damage_panels, read_steps, write_figures, FIGURES};
+pub use figures::{damage_panels, write_figures, FIGURES};
 pub use report::markdown;
 pub use statistics::{
     read_run, read_unfinished, tracked_cavity, CavityStage, CellReport, RunResult, Stat, Unfinished, PAPER_ATOMS,

@@ -241,6 +241,7 @@ pub fn read_unfinished(dir: &Path, seed: u64, cfg: &Config) -> Result<Option<Unf
         return Ok(None);
     }
     let rows = super::read_steps(dir)?;
+    let wall = crate::output::steps::read_walls(dir)?.last().map_or(f64::NAN, |w| w.1);
     Ok(rows.last().map(|last| Unfinished {
         seed,
         dir: dir.to_path_buf(),
@@ -249,7 +250,7 @@ pub fn read_unfinished(dir: &Path, seed: u64, cfg: &Config) -> Result<Option<Unf
         strain: last.strain,
         broken_bonds: last.broken_total,
         t_star: rows.iter().map(|r| r.t_star_mean).collect(),
-        wall_seconds: last.wall_seconds,
+        wall_seconds: wall,
         max_strain_steps: cfg.strain.steps() as u64,
     }))
 }

@@ -166,7 +166,6 @@ fn lammps_rows(cfg: &Config, length: f64, rows: &[LammpsRow]) -> Vec<Row> {
             lost_thermostat: f64::NAN,
             lost_breaking: f64::NAN,
             energy_balance: f64::NAN,
-            wall_seconds: 0.0,
         });
         prev_broken = r.broken_total;
         if failure::failure_row(&out, cfg.strain.stop_stress_fraction).is_some() {

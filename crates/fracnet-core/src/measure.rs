@@ -86,8 +86,6 @@ pub struct Row {
     /// What the other terms leave unexplained.
     #[cfg_attr(feature = "serde", serde(default = "unknown", deserialize_with = "unknown_if_null"))]
     pub energy_balance: f64,
-    /// Wall-clock seconds since the start of the run.
-    pub wall_seconds: f64,
 }
 
 /// A ledger term a row does not have (written before the ledger existed, or

@@ -445,7 +445,6 @@ impl Simulation {
             broken_total: self.broken_total,
             broken_step: broken,
             connected: self.connected,
-            wall_seconds: self.started.elapsed().as_secs_f64(),
             ..Default::default()
         };
         let row = self.with_ledger(row);
