@@ -60,7 +60,7 @@ fn floor_note() -> String {
     };
     let mut note = format!(
         "/floor: ms/step over the compute floor of the AVX-512 path: {:.2} (f64), {:.2} (mixed), {:.2} (f32) vector FP \
-         instructions per atom-step, counted in the source (src/bench.rs), at the rate one core completes independent \
+         instructions per atom-step, counted in the source (src/bench/machine.rs), at the rate one core completes independent \
          512-bit multiplies, measured after each row: {rate}",
         ops(Precision::F64),
         ops(Precision::Mixed),

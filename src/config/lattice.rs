@@ -18,7 +18,7 @@ pub struct LatticeConfig {
     /// What the porosity removes: "bonds" (each bond with probability c,
     /// default), "sites" (atoms with their bonds, until c of the bonds are
     /// gone) or "pores" (discs of radius `pore_radius` of missing bonds, until
-    /// c of the bonds are gone). See `src/lattice/porosity.rs`.
+    /// c of the bonds are gone). See `crates/fracnet-core/src/lattice/porosity.rs`.
     pub porosity_kind: crate::lattice::porosity::PorosityKind,
     /// Radius of the pores of `porosity_kind = "pores"`, in spacings. Default 3.
     pub pore_radius: f64,
