@@ -27,6 +27,12 @@ pub enum Error {
     /// prints it once.)
     #[error("{path}: {cause}")]
     Io { path: PathBuf, cause: std::io::Error },
+    /// A run directory that holds a run of another configuration.
+    #[error("{0} holds a run of another configuration (an older fracnet, or other options): move it away or choose another --out")]
+    OtherRun(PathBuf),
+    /// A directory to go on with that holds files but no `config.toml`.
+    #[error("{0} holds files but no config.toml: it is not a run directory; move it away or choose another --out")]
+    NotARun(PathBuf),
     /// An output directory that already holds a run.
     #[error("{0} already exists and is not empty; pass --force to overwrite it or choose another --out")]
     OutputExists(PathBuf),

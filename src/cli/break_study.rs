@@ -5,6 +5,7 @@ use super::shell_quote;
 use anyhow::{bail, Context, Result};
 use fracnet::break_study::{self, Candidate, RunMetrics, CANDIDATES};
 use fracnet::config::Config;
+use fracnet::output::status::{run_status, RunStatus as Status};
 use fracnet::reproduce::Cell;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -107,31 +108,9 @@ fn plan(a: &BreakStudyArgs) -> Result<Vec<Planned>> {
     Ok(out)
 }
 
-enum Status {
-    Finished,
-    Resume,
-    Fresh,
-}
-
+/// Where a planned run stands.
 fn status(p: &Planned) -> Result<Status> {
-    let stored = p.dir.join("config.toml");
-    if !stored.exists() {
-        return Ok(Status::Fresh);
-    }
-    let cfg = Config::from_file(&stored)?;
-    if !fracnet::reproduce::same_run(&cfg, &p.config) {
-        bail!(
-            "{} holds a run of another configuration: move it away, or choose another --out",
-            p.dir.display()
-        );
-    }
-    Ok(if p.dir.join("summary.json").exists() {
-        Status::Finished
-    } else if p.dir.join("checkpoint.state").exists() {
-        Status::Resume
-    } else {
-        Status::Fresh
-    })
+    Ok(run_status(&p.dir, &p.config)?)
 }
 
 /// The `fracnet run` arguments of a planned run in its state.

@@ -2,7 +2,6 @@
 
 use super::run::{catch_signals, drive, finish, interrupted};
 use anyhow::{bail, Context, Result};
-use fracnet::config::Config;
 use fracnet::integrate::Precision;
 use fracnet::output::{checkpoint, RunDir};
 use fracnet::reproduce::{self, CellReport, Options, Planned, Scale, CELLS};
@@ -77,34 +76,7 @@ pub enum PrecisionArg {
     F64,
 }
 
-/// What a planned run needs.
-#[derive(Debug, PartialEq)]
-enum Status {
-    Finished,
-    Resume,
-    Start,
-}
-
-fn status(dir: &Path, cfg: &Config) -> Result<Status> {
-    if !dir.exists() {
-        return Ok(Status::Start);
-    }
-    let existing = Config::from_file(&dir.join("config.toml"))
-        .with_context(|| format!("{} is not a run directory of this reproduction", dir.display()))?;
-    if !reproduce::same_run(&existing, cfg) {
-        bail!(
-            "{} holds a run of another configuration (an older fracnet or other options): move it away or choose another --out",
-            dir.display()
-        );
-    }
-    Ok(if checkpoint::path(dir).is_file() {
-        Status::Resume
-    } else if dir.join("summary.json").is_file() {
-        Status::Finished
-    } else {
-        Status::Start
-    })
-}
+use fracnet::output::status::{run_status as status, RunStatus as Status};
 
 /// The shared progress of the runs.
 struct Board {

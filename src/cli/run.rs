@@ -3,6 +3,7 @@
 use super::SceneArgs;
 use anyhow::{Context, Result};
 use fracnet::config::Config;
+use fracnet::output::status::{run_status, RunStatus};
 use fracnet::output::{self, checkpoint, Recorder, RunDir, Summary};
 use fracnet::run_loop::{self, Ended};
 use fracnet::simulation::Simulation;
@@ -68,30 +69,22 @@ pub(super) fn catch_signals() {
 pub fn run(mut args: RunArgs) -> Result<ExitCode> {
     if args.continue_run {
         let out = args.out.clone().expect("clap requires --out with --continue");
-        let stored = out.join("config.toml");
-        if stored.is_file() {
-            let mut cfg = args.scene.resolve()?;
-            if let Some(t) = args.threads {
-                cfg.dynamics.threads = t;
-            }
-            let there = fracnet::config::Config::from_file(&stored)?;
-            if !fracnet::reproduce::same_run(&there, &cfg) {
-                anyhow::bail!(
-                    "{} holds a run of another configuration: move it away or choose another --out",
-                    out.display()
-                );
-            }
-            if checkpoint::path(&out).is_file() {
+        let mut cfg = args.scene.resolve()?;
+        if let Some(t) = args.threads {
+            cfg.dynamics.threads = t;
+        }
+        match run_status(&out, &cfg)? {
+            RunStatus::Resume => {
                 args.resume = Some(out);
                 args.out = None;
                 args.scene = super::SceneArgs::default();
-            } else if out.join("summary.json").is_file() {
+            }
+            RunStatus::Finished => {
                 eprintln!("fracnet: {} is finished; nothing to do", out.display());
                 return Ok(ExitCode::SUCCESS);
-            } else {
-                // Begun, but stopped before its first checkpoint: start again.
-                args.force = true;
             }
+            // Not begun, or begun and stopped before its first checkpoint: start (again).
+            RunStatus::Start => args.force = out.join("config.toml").is_file(),
         }
     }
     let (mut sim, mut dir, cfg) = match &args.resume {

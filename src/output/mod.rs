@@ -17,6 +17,7 @@
 pub mod checkpoint;
 mod recorder;
 pub mod state;
+pub mod status;
 pub mod steps;
 
 pub use recorder::Recorder;

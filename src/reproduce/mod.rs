@@ -212,21 +212,7 @@ fn expected_cost(r: &Planned) -> f64 {
     s.steps_between as f64 * eps
 }
 
-/// Whether two configurations run the same physics: they may differ in
-/// what is written, in how many threads compute it (the results are
-/// bit-identical for any thread count and time tile) and in the reading of
-/// the paper they are compared under (`strain.convention`).
-pub fn same_run(a: &Config, b: &Config) -> bool {
-    let norm = |c: &Config| {
-        let mut c = c.clone();
-        c.output = Default::default();
-        c.dynamics.threads = 0;
-        c.dynamics.time_tile = 0;
-        c.strain.convention = Default::default();
-        c.to_toml()
-    };
-    norm(a) == norm(b)
-}
+pub use crate::output::status::same_run;
 
 #[cfg(test)]
 mod tests {
