@@ -189,3 +189,46 @@ fn sigterm_writes_a_checkpoint_and_names_the_resume_command() {
     resume_to_end(&b);
     assert!(b.join("summary.json").is_file());
 }
+
+/// The quasi-static solver has no point inside a strain step to pause at:
+/// stopped in a minimisation, the step is abandoned and the simulation put
+/// back where the step began; saved and resumed, the run does the step again
+/// to the bits of the run never stopped.
+#[test]
+fn an_abandoned_quasi_static_step_is_done_again_to_the_same_bits() {
+    let mut cfg = config(1);
+    cfg.dynamics.solver = fracnet::config::Solver::QuasiStatic;
+    cfg.lattice.porosity = 0.2;
+    cfg.strain.increment = 0.005;
+    cfg.strain.max_strain = 0.08;
+    let whole = run_through(&cfg);
+    assert!(
+        whole.rows().last().unwrap().broken_total > 0,
+        "the test must break bonds"
+    );
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("config.toml"), cfg.to_toml()).unwrap();
+    let mut sim = fracnet::build::simulation(&cfg).unwrap();
+    let mut abandoned = 0;
+    // Each strain step that asks is abandoned once, at its first question,
+    // then done again to its end.
+    let mut abandoned_at = None;
+    while !sim.finished() {
+        let (state, bonds, rows) = (sim.state().clone(), sim.net().bond_state.clone(), sim.rows().len());
+        let mut stop = || abandoned_at.replace(rows) != Some(rows);
+        let row = sim
+            .strain_step_interruptible(&[], &mut Vec::new(), &mut || false, &mut stop)
+            .unwrap();
+        if row.is_none() {
+            // Put back as it was before the step.
+            assert_eq!(sim.state(), &state);
+            assert_eq!(sim.net().bond_state, bonds);
+            assert_eq!(sim.rows().len(), rows);
+            checkpoint::write(dir.path(), &sim).unwrap();
+            sim = checkpoint::resume(dir.path(), None).unwrap().0;
+            abandoned += 1;
+        }
+    }
+    assert!(abandoned >= 2, "abandoned {abandoned} steps");
+    assert_same(&whole, &sim);
+}

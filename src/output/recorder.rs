@@ -92,6 +92,10 @@ impl Observer<Error> for Recorder<'_> {
             || (!self.checkpoint_after.is_zero() && self.last_checkpoint.elapsed() >= self.checkpoint_after)
     }
 
+    fn stop_now(&mut self) -> bool {
+        (self.interrupted)()
+    }
+
     fn on_pause(&mut self, sim: &Simulation) -> Result<Flow> {
         self.checkpoint(sim)?;
         Ok(if (self.interrupted)() {

@@ -41,6 +41,21 @@ pub struct Relaxed {
 /// Relaxes the mobile atoms of `net` (clamped and removed ones stay put).
 /// The velocities of `state` are zero afterwards.
 pub fn relax(net: &Network, state: &mut State, spring: &Harmonic, fire: &Fire) -> Relaxed {
+    relax_until(net, state, spring, fire, &mut || false).expect("never stopped")
+}
+
+/// FIRE iterations between two questions of [`relax_until`]'s `stop`.
+pub const STOP_EVERY: usize = 100;
+
+/// [`relax`], asking `stop` every [`STOP_EVERY`] iterations whether to give
+/// up: `None` when it said yes (`state` is then part way to the minimum).
+pub fn relax_until(
+    net: &Network,
+    state: &mut State,
+    spring: &Harmonic,
+    fire: &Fire,
+    stop: &mut dyn FnMut() -> bool,
+) -> Option<Relaxed> {
     const N_MIN: usize = 5;
     const F_INC: f64 = 1.1;
     const F_DEC: f64 = 0.5;
@@ -56,16 +71,19 @@ pub fn relax(net: &Network, state: &mut State, spring: &Harmonic, fire: &Fire) -
     let mut since_negative = 0;
     let mut max_force = f64::INFINITY;
     for it in 0..fire.max_iter {
+        if it > 0 && it % STOP_EVERY == 0 && stop() {
+            return None;
+        }
         spring_forces(net, state, spring, &mut fx, &mut fy);
         max_force = mobile.iter().map(|&a| fx[a].hypot(fy[a])).fold(0.0, f64::max);
         if max_force < fire.force_tol {
             state.vx.fill(0.0);
             state.vy.fill(0.0);
-            return Relaxed {
+            return Some(Relaxed {
                 iterations: it,
                 max_force,
                 converged: true,
-            };
+            });
         }
         let (mut p, mut vv, mut ff) = (0.0, 0.0, 0.0);
         for &a in &mobile {
@@ -103,11 +121,11 @@ pub fn relax(net: &Network, state: &mut State, spring: &Harmonic, fire: &Fire) -
     }
     state.vx.fill(0.0);
     state.vy.fill(0.0);
-    Relaxed {
+    Some(Relaxed {
         iterations: fire.max_iter,
         max_force,
         converged: false,
-    }
+    })
 }
 
 /// The highest frequency omega_max of `net` with its frozen atoms held (unit

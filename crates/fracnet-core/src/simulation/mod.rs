@@ -56,6 +56,17 @@ fn window_sampling(a: u64, n: u64, every: u64) -> integrate::Sampling {
     integrate::Sampling { from: first - a, every }
 }
 
+/// What a strain step changes in a [`Simulation`], kept at its start to undo it.
+struct StepStart {
+    state: State,
+    bond_state: Vec<crate::lattice::BondState>,
+    breaks: usize,
+    dynamics: Dynamics,
+    strain_step: usize,
+    strain: f64,
+    unconverged: usize,
+}
+
 /// A strain test in progress.
 pub struct Simulation {
     /// How the sample is pulled.
@@ -276,8 +287,9 @@ impl Simulation {
 
     /// The static limit of a strain step: relax to the energy minimum, break
     /// the bonds over threshold (by the breaking rule), relax again, until
-    /// none is over threshold. Returns the bonds broken and the energy they held.
-    fn relax_and_break(&mut self) -> (usize, f64) {
+    /// none is over threshold. Returns the bonds broken and the energy they
+    /// held; `None` when `stop` said to give up (the step is then half done).
+    fn relax_and_break(&mut self, stop: &mut dyn FnMut() -> bool) -> Option<(usize, f64)> {
         let fire = crate::quasistatic::Fire {
             force_tol: 1e-9,
             ..Default::default()
@@ -285,7 +297,7 @@ impl Simulation {
         let lim2 = self.dynamics.break_length * self.dynamics.break_length;
         let (mut broken, mut energy) = (0, 0.0);
         loop {
-            let r = crate::quasistatic::relax(&self.net, &mut self.state, &self.dynamics.spring, &fire);
+            let r = crate::quasistatic::relax_until(&self.net, &mut self.state, &self.dynamics.spring, &fire, stop)?;
             if !r.converged {
                 self.unconverged += 1;
             }
@@ -312,7 +324,7 @@ impl Simulation {
             broken += now.len();
             self.kernel.sync_bonds(&self.net);
         }
-        (broken, energy)
+        Some((broken, energy))
     }
 
     /// The breaking check of the current positions, if the kernel left it to
@@ -357,8 +369,27 @@ impl Simulation {
         traced: &mut Vec<(u64, f64)>,
         pause: &mut dyn FnMut() -> bool,
     ) -> Result<Option<Row>> {
+        self.strain_step_interruptible(trace, traced, pause, &mut || false)
+    }
+
+    /// [`Self::strain_step_paused`], with `stop` asked every
+    /// [`STOP_EVERY`](crate::quasistatic::STOP_EVERY) iterations of the
+    /// quasi-static solver's minimisation (which has no point to pause at
+    /// and go on from to the same bits): when it says yes the strain step is
+    /// abandoned, the simulation put back where the step began, and `None`
+    /// comes back; saved then, the run resumes by doing the step again, to
+    /// the bits of a run never stopped.
+    pub fn strain_step_interruptible(
+        &mut self,
+        trace: &[u64],
+        traced: &mut Vec<(u64, f64)>,
+        pause: &mut dyn FnMut() -> bool,
+        stop: &mut dyn FnMut() -> bool,
+    ) -> Result<Option<Row>> {
         let l = &self.loading;
         let (n, w, every) = (l.steps_between, l.window_steps, l.sample_every);
+        let quasi_static = l.solver == Solver::QuasiStatic;
+        let before = (quasi_static && self.interval.is_none()).then(|| self.step_start());
         let mut iv = match self.interval.take() {
             Some(iv) => iv,
             None => self.begin_interval(),
@@ -366,8 +397,11 @@ impl Simulation {
         // Integer steps k = n - w + 1 .. n are averaged, those a multiple of
         // `sample_every` before n (all of them by default); the last one is the measurement.
         let first_sampled = n - w + 1;
-        if self.loading.solver == Solver::QuasiStatic {
-            let (broken, energy) = self.relax_and_break();
+        if quasi_static {
+            let Some((broken, energy)) = self.relax_and_break(stop) else {
+                self.put_back(before.expect("a quasi-static strain step is never paused"));
+                return Ok(None);
+            };
             (iv.broken, iv.flows.breaking) = (broken, iv.flows.breaking + energy);
             iv.done = n;
         }
@@ -464,6 +498,30 @@ impl Simulation {
             });
         }
         Ok(Some(row))
+    }
+
+    /// What a strain step changes, as it is before the step (see [`Self::put_back`]).
+    fn step_start(&self) -> StepStart {
+        StepStart {
+            state: self.state.clone(),
+            bond_state: self.net.bond_state.clone(),
+            breaks: self.breaks.len(),
+            dynamics: self.dynamics,
+            strain_step: self.strain_step,
+            strain: self.strain,
+            unconverged: self.unconverged,
+        }
+    }
+
+    /// Undoes a strain step begun at `s`.
+    fn put_back(&mut self, s: StepStart) {
+        self.state = s.state;
+        self.net.bond_state = s.bond_state;
+        self.kernel.sync_bonds(&self.net);
+        self.breaks.truncate(s.breaks);
+        self.dynamics = s.dynamics;
+        (self.strain_step, self.strain, self.unconverged) = (s.strain_step, s.strain, s.unconverged);
+        self.interval = None;
     }
 
     /// Increases the strain (or starts the clamp ramp) for the next strain step.

@@ -44,7 +44,15 @@ pub trait Observer<E = Error> {
         false
     }
 
+    /// Asked every [`STOP_EVERY`](crate::quasistatic::STOP_EVERY) iterations
+    /// of the quasi-static solver's minimisation: whether to abandon the
+    /// strain step (it is done again on resume; `on_pause` follows). Default: never.
+    fn stop_now(&mut self) -> bool {
+        false
+    }
+
     /// The strain step paused at a pause point (after `pause_now` said yes).
+    /// Also after a quasi-static step was abandoned (`stop_now`).
     fn on_pause(&mut self, _sim: &Simulation) -> Result<Flow, E> {
         Ok(Flow::Continue)
     }
@@ -62,8 +70,10 @@ impl<E, F: FnMut(&Simulation, &Row)> Observer<E> for F {
 pub fn run<E: From<Error>>(sim: &mut Simulation, obs: &mut dyn Observer<E>) -> Result<Ended, E> {
     while !sim.finished() {
         let row = {
-            let mut pause = || obs.pause_now();
-            sim.strain_step_paused(&[], &mut Vec::new(), &mut pause)?
+            let obs = std::cell::RefCell::new(&mut *obs);
+            let mut pause = || obs.borrow_mut().pause_now();
+            let mut stop = || obs.borrow_mut().stop_now();
+            sim.strain_step_interruptible(&[], &mut Vec::new(), &mut pause, &mut stop)?
         };
         let flow = match row {
             Some(row) => obs.on_row(sim, &row)?,
