@@ -1,5 +1,5 @@
 //! `steps.csv`: one line per strain step, the columns of
-//! [`Row`](crate::measure::Row) and then `wall_seconds`, the wall clock of the
+//! [`Row`] and then `wall_seconds`, the wall clock of the
 //! run when the line was written (seconds from its start, resumes included).
 //! The wall clock is the run directory's, not the physics': rows compare bit
 //! for bit, lines do not.
