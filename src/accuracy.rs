@@ -117,7 +117,7 @@ fn base() -> Config {
 
 /// The rows of a strain test, its seconds, and whether it stayed stable: a
 /// dt past the stability limit is refused by [`Simulation::new`], a blow-up
-/// ends it with [`crate::error::Error::BlowUp`], and a kinetic energy above
+/// ends it with [`fracnet_core::Error::BlowUp`], and a kinetic energy above
 /// 1e6 (thousands of times what the loading puts in) counts as one too.
 fn run(cfg: &Config) -> (Vec<crate::measure::Row>, f64, bool) {
     let Ok(mut sim) = crate::build::simulation(cfg) else {

@@ -27,11 +27,13 @@ pub fn simulation_with_network(cfg: &Config, net: Network) -> Result<Simulation>
     let dynamics = dynamics(cfg, &net);
     Simulation::new(net, dynamics, loading(cfg), kernel(cfg)?).map_err(|e| match e {
         // The network's clamps are not joined: say which lattice.
-        fracnet_core::Error::InvalidValue { key, reason, .. } if key == "lattice" => Error::InvalidValue {
-            key,
-            value: format!("c = {}, notch {}", cfg.lattice.porosity, cfg.lattice.notch),
-            reason,
-        },
+        fracnet_core::Error::InvalidValue { key, reason, .. } if key == "lattice" => {
+            Error::Core(fracnet_core::Error::InvalidValue {
+                key,
+                value: format!("c = {}, notch {}", cfg.lattice.porosity, cfg.lattice.notch),
+                reason,
+            })
+        }
         e => e.into(),
     })
 }

@@ -6,9 +6,10 @@ use std::path::PathBuf;
 /// Everything that can go wrong when a user's input is turned into a run.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
-    /// A configuration value outside its allowed range.
-    #[error("invalid value for `{key}`: {value} ({reason})")]
-    InvalidValue { key: String, value: String, reason: String },
+    /// What the physics refuses or meets (a value outside its range, named
+    /// by its configuration key; dynamics that blew up), as it says it.
+    #[error(transparent)]
+    Core(#[from] fracnet_core::Error),
     /// A configuration file or `--set` override that does not parse.
     #[error("cannot read the configuration {origin}: {message}")]
     Config { origin: String, message: String },
@@ -42,19 +43,13 @@ pub enum Error {
     /// An analysis that cannot be carried out on the data it was given.
     #[error("{0}")]
     Analysis(String),
-    /// The dynamics produced numbers that are not physics (infinite or NaN).
-    #[error("the dynamics blew up by MD step {md_step}: {what}; no result is reported (a smaller dynamics.dt, below 2/omega_max, keeps leap-frog stable)")]
-    BlowUp { md_step: u64, what: String },
 }
 
 impl Error {
-    /// Shorthand for [`Error::InvalidValue`].
+    /// A configuration value outside its allowed range (the physics' own
+    /// [`InvalidValue`](fracnet_core::Error::InvalidValue), one message for both).
     pub fn invalid(key: &str, value: impl std::fmt::Display, reason: &str) -> Self {
-        Error::InvalidValue {
-            key: key.to_string(),
-            value: value.to_string(),
-            reason: reason.to_string(),
-        }
+        Error::Core(fracnet_core::Error::invalid(key, value, reason))
     }
 
     /// Wraps an I/O error with the path it concerns.
@@ -62,16 +57,6 @@ impl Error {
         Error::Io {
             path: path.into(),
             cause: source,
-        }
-    }
-}
-
-impl From<fracnet_core::Error> for Error {
-    fn from(e: fracnet_core::Error) -> Self {
-        match e {
-            fracnet_core::Error::InvalidValue { key, value, reason } => Error::InvalidValue { key, value, reason },
-            fracnet_core::Error::Analysis(m) => Error::Analysis(m),
-            fracnet_core::Error::BlowUp { md_step, what } => Error::BlowUp { md_step, what },
         }
     }
 }
