@@ -25,6 +25,7 @@ use std::time::Instant;
 
 mod measurement;
 mod progress;
+mod quasi_static_step;
 pub mod run_loop;
 mod setup;
 
@@ -54,17 +55,6 @@ pub const PIECE: u64 = 10_000;
 fn window_sampling(a: u64, n: u64, every: u64) -> integrate::Sampling {
     let first = n - (n - a) / every * every;
     integrate::Sampling { from: first - a, every }
-}
-
-/// What a strain step changes in a [`Simulation`], kept at its start to undo it.
-struct StepStart {
-    state: State,
-    bond_state: Vec<crate::lattice::BondState>,
-    breaks: usize,
-    dynamics: Dynamics,
-    strain_step: usize,
-    strain: f64,
-    unconverged: usize,
 }
 
 /// A strain test in progress.
@@ -285,48 +275,6 @@ impl Simulation {
         a.breaks.len()
     }
 
-    /// The static limit of a strain step: relax to the energy minimum, break
-    /// the bonds over threshold (by the breaking rule), relax again, until
-    /// none is over threshold. Returns the bonds broken and the energy they
-    /// held; `None` when `stop` said to give up (the step is then half done).
-    fn relax_and_break(&mut self, stop: &mut dyn FnMut() -> bool) -> Option<(usize, f64)> {
-        let fire = crate::quasistatic::Fire {
-            force_tol: 1e-9,
-            ..Default::default()
-        };
-        let lim2 = self.dynamics.break_length * self.dynamics.break_length;
-        let (mut broken, mut energy) = (0, 0.0);
-        loop {
-            let r = crate::quasistatic::relax_until(&self.net, &mut self.state, &self.dynamics.spring, &fire, stop)?;
-            if !r.converged {
-                self.unconverged += 1;
-            }
-            let mut candidates = Vec::new();
-            integrate::over_threshold(&self.net, &self.state, lim2, &mut candidates);
-            let now = crate::breaking::select(
-                &mut self.net,
-                &mut candidates,
-                self.dynamics.rule,
-                &mut Default::default(),
-            );
-            if now.is_empty() {
-                break;
-            }
-            let (now, e) = crate::breaking::ids_and_energy(&self.net, &now, &self.dynamics.spring);
-            energy += e;
-            for &b in &now {
-                self.breaks.push(BreakEvent {
-                    bond: b,
-                    md_step: self.state.step,
-                    strain: self.strain,
-                });
-            }
-            broken += now.len();
-            self.kernel.sync_bonds(&self.net);
-        }
-        Some((broken, energy))
-    }
-
     /// The breaking check of the current positions, if the kernel left it to
     /// the next step; returns how many bonds broke and the energy they held.
     fn pending_check(&mut self) -> (usize, f64) {
@@ -498,30 +446,6 @@ impl Simulation {
             });
         }
         Ok(Some(row))
-    }
-
-    /// What a strain step changes, as it is before the step (see [`Self::put_back`]).
-    fn step_start(&self) -> StepStart {
-        StepStart {
-            state: self.state.clone(),
-            bond_state: self.net.bond_state.clone(),
-            breaks: self.breaks.len(),
-            dynamics: self.dynamics,
-            strain_step: self.strain_step,
-            strain: self.strain,
-            unconverged: self.unconverged,
-        }
-    }
-
-    /// Undoes a strain step begun at `s`.
-    fn put_back(&mut self, s: StepStart) {
-        self.state = s.state;
-        self.net.bond_state = s.bond_state;
-        self.kernel.sync_bonds(&self.net);
-        self.breaks.truncate(s.breaks);
-        self.dynamics = s.dynamics;
-        (self.strain_step, self.strain, self.unconverged) = (s.strain_step, s.strain, s.unconverged);
-        self.interval = None;
     }
 
     /// Increases the strain (or starts the clamp ramp) for the next strain step.
