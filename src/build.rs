@@ -17,13 +17,18 @@ use crate::units;
 pub fn simulation(cfg: &Config) -> Result<Simulation> {
     cfg.validate()?;
     let net = network(cfg)?;
-    simulation_with_network(cfg, net)
+    assemble(cfg, net)
 }
 
 /// The simulation of `cfg` on a given network (the lattice part of `cfg`
 /// names it in messages, nothing more).
 pub fn simulation_with_network(cfg: &Config, net: Network) -> Result<Simulation> {
     cfg.validate()?;
+    assemble(cfg, net)
+}
+
+/// The simulation of a validated `cfg` on `net`.
+fn assemble(cfg: &Config, net: Network) -> Result<Simulation> {
     let dynamics = dynamics(cfg, &net);
     Simulation::new(net, dynamics, loading(cfg), kernel(cfg)?).map_err(|e| match e {
         // The network's clamps are not joined: say which lattice.

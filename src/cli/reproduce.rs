@@ -268,7 +268,7 @@ fn execute(args: &ReproduceArgs, opts: &Options) -> Result<Option<Vec<CellReport
             let dir = args.out.join(&p.dir);
             let st = status(&dir, &p.config)?;
             if st != Status::Start {
-                let last = reproduce::read_steps(&dir)
+                let last = fracnet::output::steps::read_rows(&dir)
                     .ok()
                     .and_then(|rows| rows.last().map(|r| r.strain_step));
                 board.done[k] = p.config.strain.steps_between as f64 * last.unwrap_or(0) as f64;

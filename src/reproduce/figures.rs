@@ -1,6 +1,7 @@
 //! The report's figures: the paper's Figs. 2-10 from the runs.
 
 use super::*;
+use crate::output::steps::read_rows;
 
 /// The figures a report writes, with what each shows.
 pub const FIGURES: [(&str, &str); 9] = [
@@ -148,9 +149,9 @@ pub fn write_figures(out: &Path, cells: &[CellReport]) -> Result<()> {
         // Seed 1's curves; in a cell with no finished run yet, its first
         // unfinished run's so far (and no other figure).
         let (rows, label, run) = match (c.runs.first(), c.unfinished.first()) {
-            (Some(run), _) => (read_steps(&run.dir)?, label, Some(run)),
+            (Some(run), _) => (read_rows(&run.dir)?, label, Some(run)),
             (None, Some(u)) => (
-                read_steps(&u.dir)?,
+                read_rows(&u.dir)?,
                 format!("{label}, seed {} running (to eps = {:.4})", u.seed, u.strain),
                 None,
             ),

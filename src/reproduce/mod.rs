@@ -53,7 +53,6 @@ mod figures;
 mod report;
 mod statistics;
 
-pub use crate::output::steps::read_rows as read_steps;
 use cells::paper;
 pub use cells::{Cell, PaperValue, CELLS};
 pub use figures::{damage_panels, write_figures, FIGURES};

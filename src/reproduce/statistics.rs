@@ -240,7 +240,7 @@ pub fn read_unfinished(dir: &Path, seed: u64, cfg: &Config) -> Result<Option<Unf
     if !dir.join("steps.csv").is_file() {
         return Ok(None);
     }
-    let rows = super::read_steps(dir)?;
+    let rows = crate::output::steps::read_rows(dir)?;
     let wall = crate::output::steps::read_walls(dir)?.last().map_or(f64::NAN, |w| w.1);
     Ok(rows.last().map(|last| Unfinished {
         seed,
