@@ -41,7 +41,14 @@ fn a_tiny_reproduction_writes_every_row_number_and_figure() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let out = tmp.path().join("r/tiny");
     let md = std::fs::read_to_string(out.join("report.md")).unwrap();
-    let scenes = ["paper-intact", "paper-intact-cold", "paper", "paper-cold"];
+    let scenes = [
+        "paper-intact",
+        "paper-intact-cold",
+        "paper",
+        "paper-cold",
+        "paper-intact-quasi-static",
+        "paper-quasi-static",
+    ];
     for scene in scenes {
         assert!(md.contains(&format!("## {scene} (c = ")), "no section for {scene}");
     }
@@ -58,12 +65,12 @@ fn a_tiny_reproduction_writes_every_row_number_and_figure() {
         "zeta AWC",
         "zeta min-max",
     ] {
-        assert_eq!(md.matches(&format!("| {row} |")).count(), 4, "row {row}");
+        assert_eq!(md.matches(&format!("| {row} |")).count(), 6, "row {row}");
     }
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
     let cells = json["cells"].as_array().unwrap();
-    assert_eq!(cells.len(), 4);
+    assert_eq!(cells.len(), 6);
     for cell in cells {
         for key in [
             "t_star",
@@ -83,14 +90,25 @@ fn a_tiny_reproduction_writes_every_row_number_and_figure() {
                 assert!(s.get(field).is_some(), "{} {key} lacks {field}", cell["scene"]);
             }
         }
-        // Seeds: two with porosity, one for the intact lattice (nothing random in it).
+        // Seeds: two with porosity, one for the intact lattice (nothing random
+        // in it) and for a quasi-static row (a reference of the static limit).
         let n = cell["sigma_max"]["n_seeds"].as_u64().unwrap();
+        let quasi_static = cell["quasi_static"].as_bool().unwrap();
         assert_eq!(
             n,
-            if cell["c"].as_f64().unwrap() == 0.0 { 1 } else { 2 },
+            if cell["c"].as_f64().unwrap() == 0.0 || quasi_static {
+                1
+            } else {
+                2
+            },
             "{}",
             cell["scene"]
         );
+        // The static limit has no kinetic energy at its measurements, and no paper value.
+        if quasi_static {
+            assert_eq!(cell["t_star"]["mean"].as_f64(), Some(0.0), "{}", cell["scene"]);
+            assert!(cell["eps_at_sigma_max"]["paper"].is_null());
+        }
         assert!(cell["sigma_max"]["mean"].as_f64().unwrap() > 0.0);
         // Figs. 9-10 wherever seed 1 has a cavity followed over stages.
         let seed1 = &cell["runs"][0];
@@ -118,10 +136,17 @@ fn a_tiny_reproduction_writes_every_row_number_and_figure() {
         let (w, h) = png_size(&out.join(fig));
         assert!(w >= 800 && h >= 500, "{fig}: {w} x {h}");
     }
-    // Every run drew its stress-strain curve.
+    // Every run drew its stress-strain curve; the quasi-static ones, which no
+    // time step or sampling changes, in the scale's directory of them.
     for scene in scenes {
-        assert!(out.join(scene).join("seed1/stress_strain.png").is_file());
+        let dir = if scene.ends_with("quasi-static") {
+            tmp.path().join("r/tiny-quasi-static").join(scene)
+        } else {
+            out.join(scene)
+        };
+        assert!(dir.join("seed1/stress_strain.png").is_file(), "{}", dir.display());
     }
+    assert_eq!(md.matches("Griffith's estimate for the notch").count(), 2, "{md}");
     // Again: the finished runs are reused (same bits), only the report is rewritten.
     let before = std::fs::read(out.join("paper/seed2/steps.csv")).unwrap();
     let o = reproduce(tmp.path());
@@ -210,6 +235,8 @@ fn the_cost_against_error_study_sets_each_variant_against_the_f64_reference() {
         );
         assert!(!tmp.path().join("r").join(dir).join("paper-cold").exists(), "{dir}");
     }
+    // No variant runs the quasi-static rows: nothing of theirs to vary.
+    assert!(!tmp.path().join("r/tiny-quasi-static").exists());
     let md = std::fs::read_to_string(tmp.path().join("r/cost_error-tiny.md")).unwrap();
     assert!(
         md.contains("| f32, dt 0.01 | f32, dt 0.02 | f32, dt 0.04 | f32, dt 0.04, every 10 |"),
@@ -294,13 +321,14 @@ fn a_plan_run_by_xargs_in_shuffled_order_gives_the_in_process_report() {
     assert!(!d.join("r/tiny").exists(), "a plan runs nothing");
     let jobs = std::fs::read_to_string(d.join("p/jobs.txt")).unwrap();
     let mut lines: Vec<&str> = jobs.lines().collect();
-    // Two porous cells of two seeds and two intact cells of one.
-    assert_eq!(lines.len(), 6);
+    // Two porous cells of two seeds, two intact cells of one, and the two
+    // quasi-static rows of one.
+    assert_eq!(lines.len(), 8);
     assert!(lines
         .iter()
         .all(|l| l.contains(" run --config ") && l.contains(" --continue")));
     let sbatch = std::fs::read_to_string(d.join("p/slurm.sbatch")).unwrap();
-    assert!(sbatch.contains("#SBATCH --array=1-6\n"), "{sbatch}");
+    assert!(sbatch.contains("#SBATCH --array=1-8\n"), "{sbatch}");
     assert!(
         sbatch.contains("SLURM_ARRAY_TASK_ID") && sbatch.contains("jobs.txt"),
         "{sbatch}"

@@ -173,7 +173,7 @@ fn run_one(root: &Path, p: &Planned, threads: usize, board: &Mutex<Board>, k: us
             (sim, run_dir, cfg)
         }
     };
-    let n = p.config.strain.steps_between as f64;
+    let n = reproduce::step_work(&CELLS[p.cell], &p.config) as f64;
     let ended = drive(&mut sim, &cfg, &mut run_dir, |row| {
         let mut b = board.lock().expect("no thread panics holding the board");
         b.done[k] = n * row.strain_step as f64;
@@ -256,7 +256,7 @@ fn execute(args: &ReproduceArgs, opts: &Options) -> Result<Option<Vec<CellReport
             done: vec![0.0; plan.len()],
             total: plan
                 .iter()
-                .map(|p| (p.config.strain.steps_between * p.config.strain.steps() as u64) as f64)
+                .map(|p| reproduce::md_steps_equivalent(&CELLS[p.cell], &p.config) as f64)
                 .collect(),
             cell: plan.iter().map(|p| p.cell).collect(),
             ended: vec![false; plan.len()],
@@ -271,7 +271,7 @@ fn execute(args: &ReproduceArgs, opts: &Options) -> Result<Option<Vec<CellReport
                 let last = fracnet::output::steps::read_rows(&dir)
                     .ok()
                     .and_then(|rows| rows.last().map(|r| r.strain_step));
-                board.done[k] = p.config.strain.steps_between as f64 * last.unwrap_or(0) as f64;
+                board.done[k] = reproduce::step_work(&CELLS[p.cell], &p.config) as f64 * last.unwrap_or(0) as f64;
             }
             if st == Status::Finished {
                 board.finish(k);
@@ -434,7 +434,7 @@ fn write_plan(dir: &Path, out: &Path, opts: &Options) -> Result<()> {
                 s
             }
         };
-        let md_steps = p.config.strain.steps_between * p.config.strain.steps() as u64;
+        let md_steps = reproduce::md_steps_equivalent(&CELLS[p.cell], &p.config);
         hours.push(seconds_per_step * md_steps as f64 / 3600.0);
         let name = format!("{}-seed{}.toml", CELLS[p.cell].scene, p.seed);
         let cfg_path = configs.join(&name);

@@ -16,9 +16,10 @@ pub const LITERAL_LOADING: &str = "jumprows1";
 
 /// Name and one-line description of each built-in scene. The `paper*`
 /// scenes are the four cells of the paper's Table 1 on its 1024 x 201
-/// lattice (notch 50) under [`PAPER_LOADING`]; the `paper-literal*` ones the
-/// same cells under [`LITERAL_LOADING`].
-pub const SCENES: [(&str, &str); 11] = [
+/// lattice (notch 50) under [`PAPER_LOADING`], and its two porosities in the
+/// static limit (`*quasi-static`); the `paper-literal*` ones the four cells
+/// under [`LITERAL_LOADING`].
+pub const SCENES: [(&str, &str); 13] = [
     (
         "quick",
         "128 x 64 porous (c = 0.1) notched lattice, de = 0.0015, N = 8000: fails in about 15 s on one core (default)",
@@ -35,6 +36,11 @@ pub const SCENES: [(&str, &str); 11] = [
     ("paper-cold", "as paper with N = 1e6 (paper: T* = 8)"),
     ("paper-intact", "as paper with c = 0"),
     ("paper-intact-cold", "as paper with c = 0 and N = 1e6"),
+    (
+        "paper-quasi-static",
+        "as paper with the quasi-static solver (relaxed to the energy minimum before and after each break): the T* -> 0 limit",
+    ),
+    ("paper-intact-quasi-static", "as paper-quasi-static with c = 0"),
     (
         "paper-literal",
         "Table 1, c = 0.3, N = 1e5, the loading read literally: clamp jumps of de H / 2 (de = 0.000725), the rows next to the clamps damped; the sample tears along its clamps (docs/break_study.md)",
@@ -93,6 +99,12 @@ pub(super) fn build(name: &str) -> Result<Config> {
             }
             if name.contains("intact") {
                 c.lattice.porosity = 0.0;
+            }
+            if name.ends_with("quasi-static") {
+                c.dynamics.solver = super::Solver::QuasiStatic;
+                // One measurement per strain step: the relaxed state.
+                c.strain.steps_between = 1;
+                c.strain.sample_every = 1;
             }
         }
         _ => return Err(Error::UnknownScene(name.to_string())),

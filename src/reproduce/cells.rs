@@ -1,4 +1,5 @@
-//! The four cells of Table 1 and the paper's values for them.
+//! The four cells of Table 1 and the paper's values for them, and the two
+//! quasi-static rows (T* -> 0) that fracnet adds to it.
 
 use super::*;
 
@@ -29,7 +30,7 @@ pub struct Cell {
     pub scene: &'static str,
     /// Porosity c.
     pub c: f64,
-    /// MD steps per strain step at full scale.
+    /// MD steps per strain step at full scale (0: the quasi-static solver).
     pub n: u64,
     /// The paper's T*.
     pub t_star: f64,
@@ -54,10 +55,30 @@ pub struct Cell {
     pub crossover: Option<PaperValue>,
 }
 
+/// A row of the static limit: the paper has no number for it.
+const fn quasi_static(scene: &'static str, c: f64) -> Cell {
+    Cell {
+        scene,
+        c,
+        n: 0,
+        t_star: 0.0,
+        eps_at_sigma_max: None,
+        sigma_max: None,
+        eps_max: None,
+        stiffness: None,
+        stress_offset: None,
+        broken_bonds: None,
+        zeta_awc: None,
+        zeta_minmax: None,
+        crossover: None,
+    }
+}
+
 /// The four cells, with the values of `SPEC.md` section 2 (the paper's
-/// Table 1 and text). The paper gives the stress offset and the broken
-/// bonds for c = 0.3 only, and the roughness without saying which porosity.
-pub const CELLS: [Cell; 4] = [
+/// Table 1 and text), then the two quasi-static rows. The paper gives the
+/// stress offset and the broken bonds for c = 0.3 only, and the roughness
+/// without saying which porosity.
+pub const CELLS: [Cell; 6] = [
     Cell {
         scene: "paper-intact",
         c: 0.0,
@@ -118,9 +139,16 @@ pub const CELLS: [Cell; 4] = [
         zeta_minmax: paper_pm(0.55, 0.02),
         crossover: paper(100.0),
     },
+    quasi_static("paper-intact-quasi-static", 0.0),
+    quasi_static("paper-quasi-static", 0.3),
 ];
 
 impl Cell {
+    /// Whether the cell is a row of the static limit (the quasi-static solver).
+    pub const fn is_quasi_static(&self) -> bool {
+        self.n == 0
+    }
+
     /// The paper's values in fracnet's units under `convention`: strains
     /// and stresses (the stress offset too) times its factor; the stiffness,
     /// counts, exponents and lengths unchanged.

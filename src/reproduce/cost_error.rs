@@ -24,14 +24,21 @@ pub const VARIANTS: [(Precision, Option<f64>, u64); 5] = [
 /// paper lattice, scaled.
 const THIS_LATTICE: &str = "T* (this lattice)";
 
-/// The options of every variant, on the scale, seeds and cells of `base`.
+/// The options of every variant, on the scale, seeds and MD cells of `base`
+/// (a quasi-static row has no time step, sampling or precision to vary).
 pub fn variants(base: &Options) -> Vec<Options> {
+    let cells: Vec<String> = CELLS
+        .iter()
+        .filter(|c| !c.is_quasi_static() && base.runs_cell(c.scene))
+        .map(|c| c.scene.to_string())
+        .collect();
     VARIANTS
         .iter()
         .map(|&(precision, dt, sample_every)| Options {
             precision,
             dt,
             sample_every,
+            cells: cells.clone(),
             ..base.clone()
         })
         .collect()

@@ -119,10 +119,18 @@ pub fn config_for(cell: &Cell, seed: u64, opts: &Options) -> Result<Config> {
         // Strain steps large enough for the tiny sample to break in a few.
         c.strain.increment = 0.004;
     }
-    if let Some((nx, ny, notch, n_div)) = shrink {
+    if let Some((nx, ny, notch, _)) = shrink {
         c.lattice.nx = nx;
         c.lattice.ny = ny;
         c.lattice.notch = notch;
+    }
+    if cell.is_quasi_static() {
+        // No time: dt, N and the sampling of a window do not apply.
+        c.output.snapshot_every = 1;
+        c.validate()?;
+        return Ok(c);
+    }
+    if let Some((_, _, _, n_div)) = shrink {
         c.strain.steps_between = cell.n / n_div;
     }
     if let Some(dt) = opts.dt {
@@ -137,7 +145,19 @@ pub fn config_for(cell: &Cell, seed: u64, opts: &Options) -> Result<Config> {
     Ok(c)
 }
 
-/// Where the runs of `opts` go, under the reproduction's directory.
+/// Where the runs of `cell` under `opts` go, under the reproduction's
+/// directory: the MD cells' in [`variant_dir`], the quasi-static ones, which
+/// no time step, sampling or kernel precision changes, in one directory of
+/// the scale (`full-quasi-static`) that every variant shares.
+pub fn cell_dir(cell: &Cell, opts: &Options) -> PathBuf {
+    if cell.is_quasi_static() {
+        PathBuf::from(format!("{}-quasi-static", opts.scale.name())).join(cell.scene)
+    } else {
+        variant_dir(opts).join(cell.scene)
+    }
+}
+
+/// Where the MD runs of `opts` go, under the reproduction's directory, and its report.
 pub fn variant_dir(opts: &Options) -> PathBuf {
     let mut name = opts.scale.name().to_string();
     if opts.precision != Precision::F32 {
@@ -156,8 +176,10 @@ pub fn variant_dir(opts: &Options) -> PathBuf {
 /// Seeds a cell runs: an intact lattice without a thermostat has nothing
 /// random in it (the seed draws the porosity and the thermostat's noise),
 /// so its seeds would repeat the same run to the bit: it runs seed 1 alone.
+/// A quasi-static row runs seed 1 alone too: a reference for the static
+/// limit, at the cost of tens of MD runs' strain steps (docs/reproduce.md).
 pub fn seeds_of(cell: &Cell, seeds: u64) -> u64 {
-    if cell.c == 0.0 {
+    if cell.c == 0.0 || cell.is_quasi_static() {
         1
     } else {
         seeds
@@ -188,7 +210,7 @@ pub fn plan(opts: &Options) -> Result<Vec<Planned>> {
                 cell: k,
                 seed,
                 config: config_for(cell, seed, opts)?,
-                dir: variant_dir(opts).join(cell.scene).join(format!("seed{seed}")),
+                dir: cell_dir(cell, opts).join(format!("seed{seed}")),
             });
         }
     }
@@ -197,18 +219,45 @@ pub fn plan(opts: &Options) -> Result<Vec<Planned>> {
     Ok(runs)
 }
 
-/// What a run is expected to cost, to start the longest first: its MD steps
-/// per strain step times the strain its cell fails at in the paper (at most
+/// What a run is expected to cost, to start the longest first: its work per
+/// strain step ([`step_work`]) times the strain its cell fails at in the
+/// paper (a quasi-static row: the paper's hot cell of its porosity; at most
 /// `strain.max_strain`). At the same N the porous cells run further than
-/// the intact ones (the paper's eps_max 0.026 against 0.012 at N = 1e6;
-/// here the porous ones run to max_strain), so a long porous seed is not
-/// started last, after an intact run, on a core of its own.
+/// the intact ones (the paper's eps_max 0.026 against 0.012 at N = 1e6), so
+/// a long porous seed is not started last, after an intact run, on a core
+/// of its own.
 fn expected_cost(r: &Planned) -> f64 {
     let s = &r.config.strain;
-    let eps = CELLS[r.cell]
-        .eps_max
-        .map_or(s.max_strain, |e| e.value.min(s.max_strain));
-    s.steps_between as f64 * eps
+    let cell = &CELLS[r.cell];
+    // A quasi-static row: the eps_max of the paper's hot cell of its porosity.
+    let paper_cell = match cell.is_quasi_static() {
+        true => CELLS.iter().find(|h| h.c == cell.c && h.t_star == 80.0).unwrap_or(cell),
+        false => cell,
+    };
+    let eps = paper_cell.eps_max.map_or(s.max_strain, |e| e.value.min(s.max_strain));
+    step_work(cell, &r.config) as f64 * eps
+}
+
+/// The wall clock of one quasi-static strain step of the paper lattice in
+/// MD steps of its kernel on the same core: 39 s a strain step (FIRE to
+/// 1e-9 and the breaks, c = 0, clamp steps of 0.000725, to eps 0.0326),
+/// against 0.33 ms an MD step (f32, one thread), on an Intel Xeon core
+/// (docs/reproduce.md). An estimate for the plan's hours and order.
+pub const QUASI_STATIC_STEP_IN_MD_STEPS: u64 = 120_000;
+
+/// MD steps of a strain step of `cell` under `config`, or their equivalent
+/// in wall clock for a quasi-static one: the unit of work of the ETA and the plan.
+pub fn step_work(cell: &Cell, config: &Config) -> u64 {
+    if cell.is_quasi_static() {
+        QUASI_STATIC_STEP_IN_MD_STEPS
+    } else {
+        config.strain.steps_between
+    }
+}
+
+/// [`step_work`] of a run taken to its `max_strain`.
+pub fn md_steps_equivalent(cell: &Cell, config: &Config) -> u64 {
+    step_work(cell, config) * config.strain.steps() as u64
 }
 
 pub use crate::output::status::same_run;
@@ -240,9 +289,10 @@ mod tests {
         assert!(e.contains("strain.sample_every"), "{e}");
     }
 
-    /// The three porous cold seeds come first, then the cold intact run,
-    /// then the N = 1e5 cells, porous first: so that `--jobs 3` starts the
-    /// three longest runs together.
+    /// The three porous cold seeds come first, then the porous quasi-static
+    /// run, the cold intact run, the intact quasi-static one, then the
+    /// N = 1e5 cells, porous first: so that `--jobs 3` starts the three
+    /// longest runs together.
     #[test]
     fn the_plan_starts_the_longest_runs_first() {
         let opts = Options {
@@ -262,7 +312,9 @@ mod tests {
             ("paper-cold", 1),
             ("paper-cold", 2),
             ("paper-cold", 3),
+            ("paper-quasi-static", 1),
             ("paper-intact-cold", 1),
+            ("paper-intact-quasi-static", 1),
             ("paper", 1),
             ("paper", 2),
             ("paper", 3),

@@ -64,13 +64,16 @@ pub fn markdown(scale: Scale, cells: &[CellReport], wall_seconds: f64) -> String
         );
     }
     for c in cells {
+        let what = if c.quasi_static {
+            "quasi-static: T* -> 0, a row the paper does not have".to_string()
+        } else {
+            format!("N = {}, paper: T* = {}", c.n, c.paper_t_star)
+        };
         let _ = writeln!(
             md,
-            "## {} (c = {}, N = {}, paper: T* = {})\n\n{}. The paper's strains and stresses read as `{}` (`strain.convention`), in fracnet's units.{}\n",
+            "## {} (c = {}, {what})\n\n{}. The paper's strains and stresses read as `{}` (`strain.convention`), in fracnet's units.{}\n",
             c.scene,
             c.c,
-            c.n,
-            c.paper_t_star,
             match c.runs.len() {
                 0 => "No finished run yet".to_string(),
                 n => format!("{n} finished run(s), {} atoms", c.atoms),
@@ -131,6 +134,20 @@ pub fn markdown(scale: Scale, cells: &[CellReport], wall_seconds: f64) -> String
             let _ = writeln!(
                 md,
                 "\nNo cavity of seed 1 is seen in two saved states or more, so this cell has no Figs. 9-10 (`fig9_cavity`, `fig10_cavity_mass`)."
+            );
+        }
+        if c.quasi_static && c.stiffness.mean.is_finite() {
+            // The strip's height H = ny - 1 in spacings (the rows are one apart).
+            let rows = match scale {
+                Scale::Full => crate::config::Config::scene(c.scene).map_or(201, |k| k.lattice.ny),
+                Scale::Reduced => REDUCED.1,
+                Scale::Tiny => TINY.1,
+            };
+            let height = (rows - 1) as f64;
+            let (eps, sigma) = crate::break_study::griffith_strip(height, c.c, c.stiffness.mean, 1.0, 1.1);
+            let _ = writeln!(
+                md,
+                "\nGriffith's estimate for the notch (a long edge crack in a strip held by its clamps, this row's stiffness): eps_c = {eps:.4}, sigma = {sigma:.4}."
             );
         }
         for u in &c.unfinished {

@@ -160,6 +160,8 @@ pub struct CellReport {
     pub c: f64,
     /// MD steps per strain step of these runs.
     pub n: u64,
+    /// A row of the static limit (the quasi-static solver, no paper values).
+    pub quasi_static: bool,
     /// Atoms of these runs' lattice.
     pub atoms: usize,
     /// The paper's T* for the cell.
@@ -290,10 +292,18 @@ impl CellReport {
             convention: crate::protocol::Convention::Separation.name(),
             c: cell.c,
             n,
+            quasi_static: cell.is_quasi_static(),
             atoms: atoms as usize,
             paper_t_star: cell.t_star,
             t_star: Stat::of(&t, None),
-            t_star_paper_lattice: Stat::of(&t.iter().map(|x| x * scale).collect::<Vec<_>>(), paper(cell.t_star)),
+            t_star_paper_lattice: Stat::of(
+                &t.iter().map(|x| x * scale).collect::<Vec<_>>(),
+                if cell.is_quasi_static() {
+                    None
+                } else {
+                    paper(cell.t_star)
+                },
+            ),
             eps_at_sigma_max: Stat::of(&col("eps_at_sigma_max"), cell.eps_at_sigma_max),
             sigma_max: Stat::of(&col("sigma_max"), cell.sigma_max),
             eps_max: Stat::of(&col("eps_max"), cell.eps_max),
