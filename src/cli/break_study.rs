@@ -270,7 +270,10 @@ fn report(out: &Path, planned: &[Planned]) -> Result<()> {
         "| run | convention | at clamps (all / first tenth) | first tenth to notch tip | stop | eps at sigma_max | sigma_max | eps_max | broken | stiffness | T* mean / before the first break / max | paper eps at sigma_max / sigma_max / eps_max |\n\
          |---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
-    for (p, m, cell) in &rows {
+    // A run that two candidates share (the pores' readings and bond dilution
+    // are one lattice at c = 0) is one line.
+    let mut listed = std::collections::HashSet::new();
+    for (p, m, cell) in rows.iter().filter(|(p, _, _)| listed.insert(p.dir.clone())) {
         let paper = cell.in_convention(p.cand.convention);
         let v = |x: Option<fracnet::reproduce::PaperValue>| x.map_or("-".into(), |p| format!("{:.4}", p.value));
         let _ = writeln!(
@@ -373,9 +376,10 @@ fn report(out: &Path, planned: &[Planned]) -> Result<()> {
     if !missing.is_empty() {
         let _ = writeln!(md, "Not finished yet: {}.\n", missing.join(", "));
     }
-    // The T* -> 0 references: Griffith for the notch, and the quasi-static
-    // runs (`runs-qs/qs-cC`, `dynamics.solver = "quasi-static"`) where they are.
-    md.push_str("\n## The T* -> 0 references\n\n| c | Griffith (long edge crack, fixed grips, the bond-dilution runs' mean stiffness): eps_c / stress_sum | quasi-static run: eps at sigma_max / sigma_max / eps_max / broken / stiffness |\n|---|---|---|\n");
+    // The T* -> 0 reference of the notch: Griffith's estimate. The
+    // quasi-static runs are rows of Table 1 (`fracnet reproduce`, scenes
+    // `paper-quasi-static` and `paper-intact-quasi-static`).
+    md.push_str("\n## The T* -> 0 reference\n\nThe quasi-static runs of the chosen loading are the rows `paper-quasi-static` and `paper-intact-quasi-static` of `fracnet reproduce`.\n\n| c | Griffith (long edge crack, fixed grips, the bond-dilution runs' mean stiffness): eps_c / stress_sum |\n|---|---|\n");
     let mut cs: Vec<f64> = rows.iter().map(|(_, m, _)| m.c).collect();
     cs.sort_by(f64::total_cmp);
     cs.dedup();
@@ -389,17 +393,7 @@ fn report(out: &Path, planned: &[Planned]) -> Result<()> {
         )
         .mean;
         let (eps, sigma) = break_study::griffith_strip(200.0, c, k, 1.0, 1.1);
-        let qs_dir = out.join("runs-qs").join(format!("qs-c{c}"));
-        let lat = planned[0].config.lattice.triangular();
-        let qs = match break_study::measure(&qs_dir, &lat, planned[0].config.lattice.notch) {
-            Ok(m) => format!(
-                "{:.4} / {:.4} / {:.4} ({}) / {:.0} / {:.3}",
-                m.eps_at_sigma_max, m.sigma_max, m.eps_max, m.stop_reason, m.broken_bonds, m.stiffness
-            ),
-            Err(_) if qs_dir.join("config.toml").is_file() => format!("not finished (`{}`)", qs_dir.display()),
-            Err(_) => format!("not run (`{}`)", qs_dir.display()),
-        };
-        let _ = writeln!(md, "| {c} | {eps:.4} / {sigma:.4} (stiffness {k:.3}) | {qs} |");
+        let _ = writeln!(md, "| {c} | {eps:.4} / {sigma:.4} (stiffness {k:.3}) |");
     }
     md.push_str("\nDamage maps of the final states: `maps/RUN.png`.\n");
     std::fs::write(out.join("report.md"), &md).with_context(|| format!("cannot write {}", out.display()))?;
