@@ -51,6 +51,11 @@ fn a_tiny_reproduction_writes_every_row_number_and_figure() {
     ];
     for scene in scenes {
         assert!(md.contains(&format!("## {scene} (c = ")), "no section for {scene}");
+        assert_eq!(
+            md.matches(&format!("\n| `{scene}` | ")).count(),
+            1,
+            "no summary line for {scene}"
+        );
     }
     for row in [
         "T* (paper lattice)",
@@ -65,7 +70,7 @@ fn a_tiny_reproduction_writes_every_row_number_and_figure() {
         "zeta AWC",
         "zeta min-max",
     ] {
-        assert_eq!(md.matches(&format!("| {row} |")).count(), 6, "row {row}");
+        assert_eq!(md.matches(&format!("\n| {row} |")).count(), 6, "row {row}");
     }
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();

@@ -281,7 +281,7 @@ fn execute(args: &ReproduceArgs, opts: &Options) -> Result<Option<Vec<CellReport
         let queue = Mutex::new((0..plan.len()).collect::<VecDeque<usize>>());
         let failures = Mutex::new(Vec::new());
         eprintln!(
-            "reproduce: {} runs ({} cells, {} seeds each with porosity, one intact) at {} scale in {}, {jobs} side by side on {threads} thread(s) each",
+            "reproduce: {} runs ({} cells, {} seeds each with porosity, one intact or quasi-static) at {} scale in {}, {jobs} side by side on {threads} thread(s) each",
             plan.len(),
             CELLS.iter().filter(|c| opts.runs_cell(c.scene)).count(),
             opts.seeds,

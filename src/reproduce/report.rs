@@ -32,6 +32,51 @@ fn unfinished_line(u: &Unfinished) -> String {
     )
 }
 
+/// One entry of the summary table: `mean +- stderr (paper)`, the paper's
+/// value only where it gives one, the error only over two values or more.
+fn entry(s: &Stat, digits: usize) -> String {
+    if s.n_seeds == 0 {
+        return "-".into();
+    }
+    let mut e = fmt(s.mean, digits);
+    if s.stderr.is_finite() {
+        e.push_str(&format!(" +- {}", fmt(s.stderr, digits)));
+    }
+    if let Some(p) = s.paper {
+        e.push_str(&format!(" ({})", fmt(p, digits)));
+    }
+    e
+}
+
+/// Table 1 in one table, a line per cell (the paper's values in brackets,
+/// in the cells' convention): the summary the README quotes.
+pub fn summary_table(cells: &[CellReport]) -> String {
+    use std::fmt::Write as _;
+    let mut md = String::from(
+        "| cell | c | T* (paper lattice) | runs | eps at sigma_max | sigma_max | eps_max | stiffness | broken bonds | at the clamps | zeta AWC | zeta min-max |\n\
+         |---|---|---|---|---|---|---|---|---|---|---|---|\n",
+    );
+    for c in cells {
+        let _ = writeln!(
+            md,
+            "| `{}` | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            c.scene,
+            c.c,
+            entry(&c.t_star_paper_lattice, 1),
+            c.runs.len(),
+            entry(&c.eps_at_sigma_max, 4),
+            entry(&c.sigma_max, 4),
+            entry(&c.eps_max, 4),
+            entry(&c.stiffness, 3),
+            entry(&c.broken_bonds, 0),
+            entry(&c.clamp_share, 2),
+            entry(&c.zeta_awc, 2),
+            entry(&c.zeta_minmax, 2),
+        );
+    }
+    md
+}
+
 /// `report.md`: Table 1 side by side with the paper, one block per cell.
 pub fn markdown(scale: Scale, cells: &[CellReport], wall_seconds: f64) -> String {
     use std::fmt::Write as _;
@@ -63,6 +108,11 @@ pub fn markdown(scale: Scale, cells: &[CellReport], wall_seconds: f64) -> String
              T* is a total kinetic energy: `T* (paper lattice)` multiplies it by the paper lattice's atoms over these.\n"
         );
     }
+    let _ = writeln!(
+        md,
+        "## Summary\n\nMean +- standard error over the finished runs (the paper's value in brackets, in fracnet's units); the cells' sections below give the verdicts.\n\n{}",
+        summary_table(cells)
+    );
     for c in cells {
         let what = if c.quasi_static {
             "quasi-static: T* -> 0, a row the paper does not have".to_string()
