@@ -105,6 +105,9 @@ pub(super) fn build(name: &str) -> Result<Config> {
                 // One measurement per strain step: the relaxed state.
                 c.strain.steps_between = 1;
                 c.strain.sample_every = 1;
+                // The static limit is more ductile: at the reduced scale the
+                // porous sample still held 80% of its peak stress at 0.12.
+                c.strain.max_strain = 0.25;
             }
         }
         _ => return Err(Error::UnknownScene(name.to_string())),
