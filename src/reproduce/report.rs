@@ -219,7 +219,7 @@ pub fn markdown(scale: Scale, cells: &[CellReport], wall_seconds: f64) -> String
         let _ = writeln!(
             md,
             "- **{}**: {} differ. Measured with it: T* {} on the paper lattice's scale against the paper's {} (the loading chosen in \
-             docs/protocol.md), stiffness {} against {}.{}",
+             docs/break_study.md), stiffness {} against {}.{}",
             c.scene,
             differ.join(", "),
             fmt(c.t_star_paper_lattice.mean, 1),
