@@ -496,7 +496,14 @@ fn write_plan(dir: &Path, out: &Path, opts: &Options) -> Result<()> {
          \x20   fracnet reproduce{flags} --out {out} --report-only\n\
          The same command without --report-only reuses every finished run and runs what is left here.\n\n\
          The fracnet binary of the lines is {exe}: on another machine, put fracnet there\n\
-         or edit the path (the same version: its run directories must match this plan's configurations).\n",
+         or edit the path (the same version: its run directories must match this plan's configurations).\n{qs}",
+        qs = if plan.iter().any(|p| CELLS[p.cell].is_quasi_static()) {
+            "\nThe quasi-static runs' hours are a lower bound: a strain step is counted as the wall clock of the intact\n\
+             lattice's steps without breaks; the steps that break bonds, and the porous lattice's, take far longer\n\
+             (docs/reproduce.md).\n"
+        } else {
+            ""
+        },
         scale = opts.scale.name(),
         pace = CELLS
             .iter()
