@@ -99,7 +99,7 @@ enum Command {
     BreakStudy(break_study::BreakStudyArgs),
     /// The exact linear-elastic (static) modulus of a scene's network, from one sparse solve.
     Modulus(modulus::ModulusArgs),
-    /// Table 1 and the figures of the paper: the four cells over seeds, resumable, and the report.
+    /// Table 1 and the figures of the paper: the four cells over seeds and the two quasi-static rows, resumable, and the report.
     Reproduce(reproduce::ReproduceArgs),
     /// Draw a saved state (a run's final state or a snapshot) as a damage map PNG: intact bonds grey, broken ones red, clamp rows blue.
     Render(render::RenderArgs),
