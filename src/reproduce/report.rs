@@ -186,7 +186,22 @@ pub fn markdown(scale: Scale, cells: &[CellReport], wall_seconds: f64) -> String
                 "\nNo cavity of seed 1 is seen in two saved states or more, so this cell has no Figs. 9-10 (`fig9_cavity`, `fig10_cavity_mass`)."
             );
         }
-        if c.quasi_static && c.stiffness.mean.is_finite() {
+        // This row's stiffness, or, before it has a run, the MD cells' of its porosity.
+        let md_stiffness = crate::statistics::Summary::of(
+            cells
+                .iter()
+                .filter(|o| !o.quasi_static && o.c == c.c)
+                .map(|o| o.stiffness.mean)
+                .filter(|k| k.is_finite()),
+        )
+        .mean;
+        let stiffness = match c.stiffness.mean.is_finite() {
+            true => Some((c.stiffness.mean, "this row's stiffness")),
+            false => md_stiffness
+                .is_finite()
+                .then_some((md_stiffness, "the MD cells' stiffness at this c")),
+        };
+        if let (true, Some((k, whose))) = (c.quasi_static, stiffness) {
             // The strip's height H = ny - 1 in spacings (the rows are one apart).
             let rows = match scale {
                 Scale::Full => crate::config::Config::scene(c.scene).map_or(201, |k| k.lattice.ny),
@@ -194,10 +209,10 @@ pub fn markdown(scale: Scale, cells: &[CellReport], wall_seconds: f64) -> String
                 Scale::Tiny => TINY.1,
             };
             let height = (rows - 1) as f64;
-            let (eps, sigma) = crate::break_study::griffith_strip(height, c.c, c.stiffness.mean, 1.0, 1.1);
+            let (eps, sigma) = crate::break_study::griffith_strip(height, c.c, k, 1.0, 1.1);
             let _ = writeln!(
                 md,
-                "\nGriffith's estimate for the notch (a long edge crack in a strip held by its clamps, this row's stiffness): eps_c = {eps:.4}, sigma = {sigma:.4}."
+                "\nGriffith's estimate for the notch (a long edge crack in a strip held by its clamps, {whose}, {k:.3}): eps_c = {eps:.4}, sigma = {sigma:.4}."
             );
         }
         for u in &c.unfinished {
