@@ -10,25 +10,38 @@ fn fmt(x: f64, digits: usize) -> String {
     }
 }
 
-/// The sentence on a run not finished yet: where it stands and its T* so far.
-fn unfinished_line(u: &Unfinished) -> String {
+/// The sentence on a run not finished yet: where it stands and its T* so far
+/// (a quasi-static run: where it stands; it has no MD steps and no T*).
+fn unfinished_line(u: &Unfinished, quasi_static: bool) -> String {
+    let head = format!(
+        "Seed {} not finished (checkpointed; the same command goes on with it), not in the table: strain step {} of at most {} ",
+        u.seed, u.strain_steps, u.max_strain_steps
+    );
+    let pace = format!(
+        "At its pace so far, at most {:.1} h to go.",
+        u.seconds_left_at_most() / 3600.0
+    );
+    if quasi_static {
+        // No bound on what is left: a step that breaks bonds relaxes for far longer.
+        return format!(
+            "{head}(eps = {}, {:.0} s, {:.0} s a strain step so far), {} bonds broken; the steps that break bonds take longer.",
+            fmt(u.strain, 4),
+            u.wall_seconds,
+            u.wall_seconds / u.strain_steps.max(1) as f64,
+            u.broken_bonds
+        );
+    }
     // The last few strain steps: enough to see whether T* has levelled off.
     let tail = &u.t_star[u.t_star.len().saturating_sub(5)..];
     let t: Vec<String> = tail.iter().map(|t| fmt(*t, 1)).collect();
     format!(
-        "Seed {} not finished (checkpointed; the same command goes on with it), not in the table: strain step {} of at most {} \
-         (eps = {}, {:.2e} MD steps, {:.0} s), {} bonds broken; T* over the last {} strain steps: {}. At its pace so far, \
-         at most {:.1} h to go.",
-        u.seed,
-        u.strain_steps,
-        u.max_strain_steps,
+        "{head}(eps = {}, {:.2e} MD steps, {:.0} s), {} bonds broken; T* over the last {} strain steps: {}. {pace}",
         fmt(u.strain, 4),
         u.md_steps as f64,
         u.wall_seconds,
         u.broken_bonds,
         tail.len(),
         t.join(", "),
-        u.seconds_left_at_most() / 3600.0
     )
 }
 
@@ -216,7 +229,7 @@ pub fn markdown(scale: Scale, cells: &[CellReport], wall_seconds: f64) -> String
             );
         }
         for u in &c.unfinished {
-            let _ = writeln!(md, "\n{}", unfinished_line(u));
+            let _ = writeln!(md, "\n{}", unfinished_line(u, c.quasi_static));
         }
         let _ = writeln!(md);
     }
