@@ -315,4 +315,20 @@ mod tests {
         assert!(told(0.3, 0.9).contains("starts at the clamps"));
         assert!(told(0.01, 0.0).contains("is in the sample, not along the clamps"));
     }
+
+    #[test]
+    fn a_summary_entry_gives_the_error_over_two_values_and_the_paper_where_it_has_one() {
+        let p = paper(0.046);
+        assert_eq!(entry(&Stat::of(&[0.05, 0.06], p), 4), "0.0550 +- 0.0050 (0.0460)");
+        assert_eq!(entry(&Stat::of(&[0.05], p), 4), "0.0500 (0.0460)");
+        assert_eq!(entry(&Stat::of(&[0.05], None), 4), "0.0500");
+        assert_eq!(entry(&Stat::of(&[], p), 4), "-");
+        // A quasi-static row: no paper value anywhere, T* zero.
+        let qs = CellReport::of(&CELLS[5], 1, Vec::new());
+        let line = summary_table(&[qs]).lines().nth(2).unwrap().to_string();
+        assert_eq!(
+            line,
+            "| `paper-quasi-static` | 0.3 | - | 0 | - | - | - | - | - | - | - | - |"
+        );
+    }
 }
