@@ -229,12 +229,17 @@ pub fn plan(opts: &Options) -> Result<Vec<Planned>> {
 fn expected_cost(r: &Planned) -> f64 {
     let s = &r.config.strain;
     let cell = &CELLS[r.cell];
-    // A quasi-static row: the eps_max of the paper's hot cell of its porosity.
-    let paper_cell = match cell.is_quasi_static() {
-        true => CELLS.iter().find(|h| h.c == cell.c && h.t_star == 80.0).unwrap_or(cell),
-        false => cell,
+    // A quasi-static row: the largest eps_max the paper gives at its porosity (its hot cell's).
+    let paper_eps = match cell.is_quasi_static() {
+        true => CELLS
+            .iter()
+            .filter(|h| !h.is_quasi_static() && h.c == cell.c)
+            .filter_map(|h| h.eps_max)
+            .map(|e| e.value)
+            .reduce(f64::max),
+        false => cell.eps_max.map(|e| e.value),
     };
-    let eps = paper_cell.eps_max.map_or(s.max_strain, |e| e.value.min(s.max_strain));
+    let eps = paper_eps.map_or(s.max_strain, |e| e.min(s.max_strain));
     step_work(cell, &r.config) as f64 * eps
 }
 

@@ -17,10 +17,6 @@ fn unfinished_line(u: &Unfinished, quasi_static: bool) -> String {
         "Seed {} not finished (checkpointed; the same command goes on with it), not in the table: strain step {} of at most {} ",
         u.seed, u.strain_steps, u.max_strain_steps
     );
-    let pace = format!(
-        "At its pace so far, at most {:.1} h to go.",
-        u.seconds_left_at_most() / 3600.0
-    );
     if quasi_static {
         // No bound on what is left: a step that breaks bonds relaxes for far longer.
         return format!(
@@ -31,6 +27,10 @@ fn unfinished_line(u: &Unfinished, quasi_static: bool) -> String {
             u.broken_bonds
         );
     }
+    let pace = format!(
+        "At its pace so far, at most {:.1} h to go.",
+        u.seconds_left_at_most() / 3600.0
+    );
     // The last few strain steps: enough to see whether T* has levelled off.
     let tail = &u.t_star[u.t_star.len().saturating_sub(5)..];
     let t: Vec<String> = tail.iter().map(|t| fmt(*t, 1)).collect();
