@@ -98,6 +98,7 @@ pub fn loading(cfg: &Config) -> Loading {
         sample_every: s.sample_every,
         stop_stress_fraction: s.stop_stress_fraction,
         solver: cfg.dynamics.solver,
+        minimiser: cfg.dynamics.minimiser,
     }
 }
 

@@ -36,10 +36,15 @@ pub struct DynamicsConfig {
     /// "md" (leap-frog, N steps per strain step) or "quasi-static" (energy
     /// minimisation per strain step: the T* -> 0 limit; N is then unused). Default "md".
     pub solver: Solver,
+    /// Minimiser of the quasi-static solver: "newton" (Newton's method on the sparse Hessian, FIRE
+    /// finishing a relaxation that 30 Newton iterations did not: near-floppy parts of a porous network)
+    /// or "fire" (FIRE alone, as LAMMPS's `min_style fire`). Both stop at a largest force of 1e-9. Default "newton".
+    pub minimiser: Minimiser,
 }
 
 pub use crate::integrate::KernelChoice;
 pub use crate::protocol::Solver;
+pub use crate::quasistatic::Minimiser;
 
 impl Default for DynamicsConfig {
     fn default() -> Self {
@@ -55,6 +60,7 @@ impl Default for DynamicsConfig {
             precision: crate::integrate::Precision::F64,
             simd: crate::integrate::Simd::Auto,
             solver: Solver::Md,
+            minimiser: Minimiser::Newton,
         }
     }
 }

@@ -27,7 +27,7 @@ mod scenes;
 mod strain;
 mod thermostat;
 
-pub use dynamics::{DynamicsConfig, KernelChoice, Solver, MAX_TIME_TILE};
+pub use dynamics::{DynamicsConfig, KernelChoice, Minimiser, Solver, MAX_TIME_TILE};
 pub use lattice::LatticeConfig;
 pub use measure::MeasureConfig;
 pub use output::OutputConfig;

@@ -26,6 +26,7 @@
 //! use fracnet_core::integrate::{Dynamics, KernelChoice, KernelSpec, Precision, SimdPath};
 //! use fracnet_core::lattice::Triangular;
 //! use fracnet_core::protocol::{Loading, Solver, StrainMode};
+//! use fracnet_core::quasistatic::Minimiser;
 //! use fracnet_core::simulation::Simulation;
 //!
 //! let net = Triangular { nx: 16, ny: 12, periodic_x: false }.build(1);
@@ -48,6 +49,7 @@
 //!     sample_every: 1,
 //!     stop_stress_fraction: 0.05,
 //!     solver: Solver::Md,
+//!     minimiser: Minimiser::Newton,
 //! };
 //! let kernel = KernelSpec {
 //!     choice: KernelChoice::Auto,

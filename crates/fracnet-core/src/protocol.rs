@@ -33,7 +33,7 @@ use crate::lattice::{role, Network};
 pub enum Solver {
     /// Molecular dynamics.
     Md,
-    /// Energy minimisation (FIRE) and breaking until no bond is over threshold.
+    /// Energy minimisation and breaking until no bond is over threshold.
     QuasiStatic,
 }
 
@@ -59,6 +59,8 @@ pub struct Loading {
     pub stop_stress_fraction: f64,
     /// How a strain step settles.
     pub solver: Solver,
+    /// The minimiser of the quasi-static solver.
+    pub minimiser: crate::quasistatic::Minimiser,
 }
 
 /// How a strain step moves the atoms.

@@ -83,6 +83,8 @@ pub struct Simulation {
     interval: Option<Interval>,
     /// Energy minimisations (quasi-static solver) that stopped before the force tolerance.
     unconverged: usize,
+    /// The Newton minimiser's Hessian pattern and analysis, made at the first quasi-static step.
+    newton: Option<crate::quasistatic::newton::Newton>,
     /// Energy exchanged up to the last measurement (the ledger's terms).
     flows: EnergyFlows,
     /// Elastic plus kinetic energy at the start.
@@ -139,6 +141,7 @@ impl Simulation {
             rows: Vec::new(),
             interval: None,
             unconverged: 0,
+            newton: None,
             flows: EnergyFlows::default(),
             energy_start,
             ledger_known: true,

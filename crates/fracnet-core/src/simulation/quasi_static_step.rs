@@ -4,6 +4,16 @@
 use super::{BreakEvent, Simulation};
 use crate::integrate::{self, Dynamics, State};
 
+/// The largest force on a mobile atom at which a relaxation has reached its
+/// minimum (units of alpha times a spacing): 1e-8 of the 0.1 a bond at its
+/// breaking length exerts.
+const FORCE_TOL: f64 = 1e-9;
+
+/// Newton iterations of one relaxation before FIRE takes over: an intact
+/// lattice needs 2 to 10; past this a porous one has near-floppy parts on
+/// which Newton converges no faster than FIRE.
+const NEWTON_ITERATIONS: usize = 30;
+
 /// What a strain step changes in a [`Simulation`], kept at its start to undo it.
 pub(super) struct StepStart {
     state: State,
@@ -21,14 +31,39 @@ impl Simulation {
     /// none is over threshold. Returns the bonds broken and the energy they
     /// held; `None` when `stop` said to give up (the step is then half done).
     pub(super) fn relax_and_break(&mut self, stop: &mut dyn FnMut() -> bool) -> Option<(usize, f64)> {
+        use crate::quasistatic::{newton, Minimiser};
         let fire = crate::quasistatic::Fire {
-            force_tol: 1e-9,
+            force_tol: FORCE_TOL,
             ..Default::default()
+        };
+        let settings = newton::NewtonSettings {
+            force_tol: FORCE_TOL,
+            max_iter: NEWTON_ITERATIONS,
         };
         let lim2 = self.dynamics.break_length * self.dynamics.break_length;
         let (mut broken, mut energy) = (0, 0.0);
         loop {
-            let r = crate::quasistatic::relax_until(&self.net, &mut self.state, &self.dynamics.spring, &fire, stop)?;
+            let spring = &self.dynamics.spring;
+            let r = match self.loading.minimiser {
+                Minimiser::Fire => crate::quasistatic::relax_until(&self.net, &mut self.state, spring, &fire, stop)?,
+                Minimiser::Newton => {
+                    if !self.newton.as_ref().is_some_and(|n| n.covers(&self.net)) {
+                        self.newton = newton::Newton::new(&self.net);
+                    }
+                    let r = match self.newton.as_mut() {
+                        Some(n) => Some(n.relax_until(&self.net, &mut self.state, spring, &settings, stop)?),
+                        // faer could not analyse the Hessian (out of memory): FIRE needs no matrix.
+                        None => None,
+                    };
+                    match r {
+                        Some(r) if r.converged => r,
+                        // Near-floppy parts (a chain of bonds at no tension,
+                        // buckling) leave Newton's quadratic model poor: FIRE
+                        // finishes from where it stopped.
+                        _ => crate::quasistatic::relax_until(&self.net, &mut self.state, spring, &fire, stop)?,
+                    }
+                }
+            };
             if !r.converged {
                 self.unconverged += 1;
             }

@@ -1,10 +1,26 @@
 //! The quasi-static limit (T* -> 0): the network relaxed to its nearest
-//! energy minimum with the clamps held, by FIRE (Bitzek et al., PRL 97,
-//! 170201, 2006) with its standard parameters.
+//! energy minimum with the clamps held, by Newton's method on the sparse
+//! Hessian ([`newton`], the default) or by FIRE (Bitzek et al., PRL 97,
+//! 170201, 2006) with its standard parameters (what LAMMPS's `min_style
+//! fire` does, kept to check the other against).
 
 use crate::bond::Harmonic;
 use crate::integrate::{spring_forces, State};
 use crate::lattice::{role, Network};
+
+pub mod newton;
+
+/// Which minimiser relaxes a quasi-static strain step.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
+pub enum Minimiser {
+    /// Newton's method with a sparse Cholesky factorisation ([`newton`]).
+    #[default]
+    Newton,
+    /// FIRE ([`relax_until`]).
+    Fire,
+}
 
 /// FIRE settings.
 #[derive(Clone, Copy, Debug, PartialEq)]
