@@ -259,11 +259,31 @@ fn the_exact_static_modulus_is_the_analytic_one_and_the_limit_of_the_solvers() {
     assert!(exact.modulus > 0.0 && exact.residual < 1e-12, "{exact:?}");
     let mut qs = cfg.clone();
     qs.dynamics.solver = fracnet::config::Solver::QuasiStatic;
+    // FIRE from the affine start stays on the linear response. Newton finds
+    // the lower minimum where compressed floppy chains have buckled (a
+    // nonlinear effect the linear solve leaves out): its energy is below
+    // FIRE's and its stress 0.18% lower, measured.
+    qs.dynamics.minimiser = fracnet::config::Minimiser::Fire;
     qs.strain.increment = 1e-5;
     qs.strain.max_strain = qs.strain.increment;
-    let mut sim = fracnet::build::simulation(&qs).unwrap();
-    sim.run_to_end(|_| {}).unwrap();
-    let first = sim.outcome(fracnet::build::fit_range(&qs)).unwrap().initial_stiffness;
+    let first_step = |qs: &Config| {
+        let mut sim = fracnet::build::simulation(qs).unwrap();
+        sim.run_to_end(|_| {}).unwrap();
+        let energy = fracnet::integrate::potential_energy(sim.net(), sim.state(), &Harmonic { alpha: 1.0 });
+        (
+            sim.outcome(fracnet::build::fit_range(qs)).unwrap().initial_stiffness,
+            energy,
+        )
+    };
+    let (first, fire_energy) = first_step(&qs);
+    qs.dynamics.minimiser = fracnet::config::Minimiser::Newton;
+    let (newton_first, newton_energy) = first_step(&qs);
+    assert!(
+        newton_energy <= fire_energy,
+        "Newton {newton_energy:e} above FIRE {fire_energy:e}"
+    );
+    // The buckled chains carry no load: a fraction of a percent of it here.
+    assert_relative_eq!(newton_first, exact.modulus, max_relative = 5e-3);
     // A small strain step: the secant departs from the tangent at 0 by the
     // network's nonlinearity, measured ~7 de relative here (at the scene's
     // de = 0.000725 the secant is 0.9483 against 0.9436, +0.5%: the porous

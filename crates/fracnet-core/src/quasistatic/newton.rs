@@ -20,10 +20,12 @@
 //! network (a cluster no longer joined to a clamp, an atom with one bond
 //! left) make it singular, and a compressed bond's transverse term is
 //! negative, so that away from a minimum it may be indefinite. `mu` starts
-//! at `1e-8 alpha`; it grows a hundredfold when the factorisation finds the
-//! shifted Hessian not positive definite or no step along the direction
-//! helped, tenfold when the step had to be shortened more than eightfold,
-//! and shrinks tenfold after a full step. Each relaxation starts afresh, so
+//! at `1e-8 alpha`; it grows tenfold when the factorisation finds the
+//! shifted Hessian not positive definite or the step had to be shortened
+//! more than eightfold, a hundredfold when no step along the direction
+//! helped, and shrinks tenfold after a full step (with a hundredfold growth
+//! on a failed factorisation, the shift of the full porous sample's first
+//! relaxation swung between 1e-2 and 1e-1 instead of settling). Each relaxation starts afresh, so
 //! that it depends on the network and the positions alone (a strain step
 //! undone and done again, or resumed from a checkpoint, gives the same bits).
 //!
@@ -293,7 +295,7 @@ impl Newton {
                 );
                 match Llt::try_new_with_symbolic(self.symbolic.clone(), a, Side::Lower) {
                     Ok(llt) => break llt,
-                    Err(_) => mu *= 100.0,
+                    Err(_) => mu *= 10.0,
                 }
                 if !(mu < MU_MAX * spring.alpha) {
                     // Not positive definite even so: nothing a Newton step can do.
