@@ -247,9 +247,11 @@ fn expected_cost(r: &Planned) -> f64 {
 /// MD steps of its kernel on the same core: 39 s a strain step (FIRE to
 /// 1e-9 and the breaks, c = 0, clamp steps of 0.000725, to eps 0.0326),
 /// against 0.33 ms an MD step (f32, one thread), on an Intel Xeon core
-/// (docs/reproduce.md). A lower bound for the plan's hours and order: the
-/// steps where bonds break, and every step of the porous lattice (a floppy
-/// network, slow to relax), cost far more (docs/reproduce.md).
+/// (docs/reproduce.md). A lower bound for the plan's hours and order: Newton
+/// (the default minimiser) is a few times faster where no bond breaks, but
+/// the steps where the crack runs, and every step of the porous lattice (a
+/// floppy network, which Newton hands over to FIRE), cost far more
+/// (docs/reproduce.md).
 pub const QUASI_STATIC_STEP_IN_MD_STEPS: u64 = 120_000;
 
 /// MD steps of a strain step of `cell` under `config`, or their equivalent

@@ -15,7 +15,7 @@
 //! * [`measure`]: reactions, stress, kinetic energy, temperature;
 //! * [`connectivity`]: whether the top and bottom clamps are still joined;
 //! * [`failure`]: peak stress, failure strain, stiffness fit;
-//! * [`quasistatic`]: energy minimisation (FIRE), the T* -> 0 limit;
+//! * [`quasistatic`]: energy minimisation (Newton on the sparse Hessian, FIRE), the T* -> 0 limit;
 //! * [`static_modulus`]: the exact linear modulus of a network;
 //! * [`statistics`]: mean, standard deviation and standard error;
 //! * [`simulation`]: the strain test that ties them together.
