@@ -98,8 +98,9 @@ pub struct Newton {
 }
 
 impl Newton {
-    /// The pattern and the symbolic factorisation of `net` as it is now;
-    /// `None` if faer cannot analyse it (out of memory).
+    /// The pattern and the symbolic factorisation of `net`; `None` if it
+    /// has no mobile atom (nothing to solve for) or faer cannot analyse it
+    /// (out of memory).
     pub fn new(net: &Network) -> Option<Self> {
         let n = net.atoms();
         let mut dof = vec![NONE; n];
@@ -111,6 +112,9 @@ impl Newton {
             }
         }
         let m = m as usize;
+        if m == 0 {
+            return None;
+        }
         let bonds: Vec<u32> = (0..net.slots() as u32)
             .filter(|&b| matches!(net.bond_state[b as usize], BondState::Intact | BondState::Broken))
             .collect();
@@ -357,5 +361,44 @@ impl Newton {
             max_force,
             converged: max_force < settings.force_tol,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lattice::Triangular;
+
+    fn lattice() -> Network {
+        Triangular {
+            nx: 8,
+            ny: 5,
+            periodic_x: true,
+        }
+        .build(0)
+    }
+
+    #[test]
+    fn a_network_without_mobile_atoms_has_nothing_to_solve() {
+        let mut net = lattice();
+        net.flags.fill(role::CLAMP_BOTTOM);
+        assert!(Newton::new(&net).is_none());
+    }
+
+    #[test]
+    fn the_pattern_covers_its_network_whatever_breaks_and_nothing_else() {
+        let mut net = lattice();
+        let newton = Newton::new(&net).unwrap();
+        let b = net.bond_state.iter().position(|&s| s == BondState::Intact).unwrap();
+        net.bond_state[b] = BondState::Broken;
+        assert!(newton.covers(&net));
+        // A network with one more atom is another network.
+        let bigger = Triangular {
+            nx: 9,
+            ny: 5,
+            periodic_x: true,
+        }
+        .build(0);
+        assert!(!newton.covers(&bigger));
     }
 }

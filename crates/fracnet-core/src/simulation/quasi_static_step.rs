@@ -52,7 +52,8 @@ impl Simulation {
                     }
                     let r = match self.newton.as_mut() {
                         Some(n) => Some(n.relax_until(&self.net, &mut self.state, spring, &settings, stop)?),
-                        // faer could not analyse the Hessian (out of memory): FIRE needs no matrix.
+                        // No mobile atom, or faer could not analyse the Hessian (out of
+                        // memory): FIRE needs no matrix.
                         None => None,
                     };
                     match r {
