@@ -232,3 +232,62 @@ fn an_abandoned_quasi_static_step_is_done_again_to_the_same_bits() {
     assert!(abandoned >= 2, "abandoned {abandoned} steps");
     assert_same(&whole, &sim);
 }
+
+/// Between two rounds of breaks and relaxations of a quasi-static strain
+/// step (an avalanche) the step pauses, and a stop inside a later round's
+/// relaxation goes back to that round's start: saved and resumed at either,
+/// the run goes on to the bits of a run never paused.
+#[test]
+fn a_quasi_static_avalanche_paused_between_its_rounds_resumes_to_the_same_bits() {
+    // Newton forgets everything between iterations but its shift; FIRE
+    // keeps velocities and a time step: both must go back to the round's start.
+    for minimiser in [fracnet::config::Minimiser::Newton, fracnet::config::Minimiser::Fire] {
+        let mut cfg = config(1);
+        cfg.dynamics.solver = fracnet::config::Solver::QuasiStatic;
+        cfg.dynamics.minimiser = minimiser;
+        cfg.lattice.porosity = 0.2;
+        cfg.strain.increment = 0.005;
+        cfg.strain.max_strain = 0.08;
+        avalanche_paused_between_rounds(&cfg);
+    }
+}
+
+fn avalanche_paused_between_rounds(cfg: &Config) {
+    use std::cell::{Cell, RefCell};
+    use std::collections::HashSet;
+    let whole = run_through(cfg);
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("config.toml"), cfg.to_toml()).unwrap();
+    let mut sim = fracnet::build::simulation(cfg).unwrap();
+    // Once per point (the rows and the breaks so far): a pause at the first
+    // round to come, then a stop in that round's relaxation.
+    let (paused, stopped) = (RefCell::new(HashSet::new()), RefCell::new(HashSet::new()));
+    let (pauses, stops) = (Cell::new(0), Cell::new(0));
+    while !sim.finished() {
+        let key = (sim.rows().len(), sim.breaks().len());
+        let mut pause = || {
+            let new = paused.borrow_mut().insert(key);
+            pauses.set(pauses.get() + usize::from(new));
+            new
+        };
+        let mut stop = || {
+            let due = paused.borrow().contains(&key) && stopped.borrow_mut().insert(key);
+            stops.set(stops.get() + usize::from(due));
+            due
+        };
+        let row = sim
+            .strain_step_interruptible(&[], &mut Vec::new(), &mut pause, &mut stop)
+            .unwrap();
+        if row.is_none() {
+            checkpoint::write(dir.path(), &sim).unwrap();
+            sim = checkpoint::resume(dir.path(), None).unwrap().0;
+        }
+    }
+    assert!(
+        pauses.get() >= 2 && stops.get() >= 2,
+        "{} pauses, {} stops",
+        pauses.get(),
+        stops.get()
+    );
+    assert_same(&whole, &sim);
+}

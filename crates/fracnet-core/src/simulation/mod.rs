@@ -323,13 +323,16 @@ impl Simulation {
         self.strain_step_interruptible(trace, traced, pause, &mut || false)
     }
 
-    /// [`Self::strain_step_paused`], with `stop` asked every
-    /// [`STOP_EVERY`](crate::quasistatic::STOP_EVERY) iterations of the
-    /// quasi-static solver's minimisation (which has no point to pause at
-    /// and go on from to the same bits): when it says yes the strain step is
-    /// abandoned, the simulation put back where the step began, and `None`
-    /// comes back; saved then, the run resumes by doing the step again, to
-    /// the bits of a run never stopped.
+    /// [`Self::strain_step_paused`], with `stop` asked during the quasi-static
+    /// solver's minimisations (every [`STOP_EVERY`](crate::quasistatic::STOP_EVERY)
+    /// FIRE iterations, every Newton iteration), which have no point to pause
+    /// at and go on from to the same bits: when it says yes in the step's
+    /// first minimisation the strain step is abandoned and the simulation put
+    /// back where the step began; in a later one (the rounds of breaks and
+    /// relaxations of an avalanche) it goes back to that round's start and
+    /// pauses there. Either way `None` comes back; saved then, the run
+    /// resumes to the bits of a run never stopped. Between two rounds the
+    /// quasi-static step asks `pause`, as the MD asks it between pieces.
     pub fn strain_step_interruptible(
         &mut self,
         trace: &[u64],
@@ -349,12 +352,17 @@ impl Simulation {
         // `sample_every` before n (all of them by default); the last one is the measurement.
         let first_sampled = n - w + 1;
         if quasi_static {
-            let Some((broken, energy)) = self.relax_and_break(stop) else {
-                self.put_back(before.expect("a quasi-static strain step is never paused"));
-                return Ok(None);
-            };
-            (iv.broken, iv.flows.breaking) = (broken, iv.flows.breaking + energy);
-            iv.done = n;
+            match self.relax_and_break(&mut iv, before.is_some(), pause, stop) {
+                quasi_static_step::Rounds::Done => iv.done = n,
+                quasi_static_step::Rounds::Paused => {
+                    self.interval = Some(iv);
+                    return Ok(None);
+                }
+                quasi_static_step::Rounds::Abandoned => {
+                    self.put_back(before.expect("only a step's first relaxation abandons it"));
+                    return Ok(None);
+                }
+            }
         }
         while iv.done < n {
             if iv.done > 0 && iv.done % PIECE == 0 && pause() {

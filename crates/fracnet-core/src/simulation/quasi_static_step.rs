@@ -1,7 +1,10 @@
 //! A strain step under the quasi-static solver: relax, break, relax again;
-//! and the undoing of a step abandoned in the middle of its minimisation.
+//! a pause between two rounds (the state is then at a round's start, and a
+//! relaxation depends on that state alone, so the step goes on from there
+//! to the same bits); and the undoing of a step abandoned in the middle of
+//! its first minimisation.
 
-use super::{BreakEvent, Simulation};
+use super::{BreakEvent, Interval, Simulation};
 use crate::integrate::{self, Dynamics, State};
 
 /// The largest force on a mobile atom at which a relaxation has reached its
@@ -13,6 +16,17 @@ const FORCE_TOL: f64 = 1e-9;
 /// lattice needs 2 to 10; past this a porous one has near-floppy parts on
 /// which Newton converges no faster than FIRE.
 const NEWTON_ITERATIONS: usize = 30;
+
+/// How [`Simulation::relax_and_break`] ended.
+pub(super) enum Rounds {
+    /// No bond is over threshold at the minimum: the step is done.
+    Done,
+    /// Paused at the start of a round (after `pause` said yes, or after
+    /// `stop` did in a later round's relaxation, which is then undone).
+    Paused,
+    /// `stop` said yes in the step's first relaxation.
+    Abandoned,
+}
 
 /// What a strain step changes in a [`Simulation`], kept at its start to undo it.
 pub(super) struct StepStart {
@@ -28,9 +42,18 @@ pub(super) struct StepStart {
 impl Simulation {
     /// The static limit of a strain step: relax to the energy minimum, break
     /// the bonds over threshold (by the breaking rule), relax again, until
-    /// none is over threshold. Returns the bonds broken and the energy they
-    /// held; `None` when `stop` said to give up (the step is then half done).
-    pub(super) fn relax_and_break(&mut self, stop: &mut dyn FnMut() -> bool) -> Option<(usize, f64)> {
+    /// none is over threshold; the bonds broken and the energy they held go
+    /// into `iv`. `fresh`: the step's first round is to come (else the state
+    /// is at the start of a later round, as a pause left it). `pause` is
+    /// asked at the start of every later round, `stop` during the
+    /// relaxations (see [`Rounds`]).
+    pub(super) fn relax_and_break(
+        &mut self,
+        iv: &mut Interval,
+        fresh: bool,
+        pause: &mut dyn FnMut() -> bool,
+        stop: &mut dyn FnMut() -> bool,
+    ) -> Rounds {
         use crate::quasistatic::{newton, Minimiser};
         let fire = crate::quasistatic::Fire {
             force_tol: FORCE_TOL,
@@ -41,30 +64,41 @@ impl Simulation {
             max_iter: NEWTON_ITERATIONS,
         };
         let lim2 = self.dynamics.break_length * self.dynamics.break_length;
-        let (mut broken, mut energy) = (0, 0.0);
+        let mut first = fresh;
         loop {
+            if !first && pause() {
+                return Rounds::Paused;
+            }
+            let round_start = (!first).then(|| self.state.clone());
             let spring = &self.dynamics.spring;
             let r = match self.loading.minimiser {
-                Minimiser::Fire => crate::quasistatic::relax_until(&self.net, &mut self.state, spring, &fire, stop)?,
+                Minimiser::Fire => crate::quasistatic::relax_until(&self.net, &mut self.state, spring, &fire, stop),
                 Minimiser::Newton => {
                     if !self.newton.as_ref().is_some_and(|n| n.covers(&self.net)) {
                         self.newton = newton::Newton::new(&self.net);
                     }
                     let r = match self.newton.as_mut() {
-                        Some(n) => Some(n.relax_until(&self.net, &mut self.state, spring, &settings, stop)?),
+                        Some(n) => match n.relax_until(&self.net, &mut self.state, spring, &settings, stop) {
+                            Some(r) => Some(r),
+                            None => return self.stopped(round_start),
+                        },
                         // No mobile atom, or faer could not analyse the Hessian (out of
                         // memory): FIRE needs no matrix.
                         None => None,
                     };
                     match r {
-                        Some(r) if r.converged => r,
+                        Some(r) if r.converged => Some(r),
                         // Near-floppy parts (a chain of bonds at no tension,
                         // buckling) leave Newton's quadratic model poor: FIRE
                         // finishes from where it stopped.
-                        _ => crate::quasistatic::relax_until(&self.net, &mut self.state, spring, &fire, stop)?,
+                        _ => crate::quasistatic::relax_until(&self.net, &mut self.state, spring, &fire, stop),
                     }
                 }
             };
+            let Some(r) = r else {
+                return self.stopped(round_start);
+            };
+            first = false;
             if !r.converged {
                 self.unconverged += 1;
             }
@@ -77,10 +111,10 @@ impl Simulation {
                 &mut Default::default(),
             );
             if now.is_empty() {
-                break;
+                return Rounds::Done;
             }
             let (now, e) = crate::breaking::ids_and_energy(&self.net, &now, &self.dynamics.spring);
-            energy += e;
+            iv.flows.breaking += e;
             for &b in &now {
                 self.breaks.push(BreakEvent {
                     bond: b,
@@ -88,10 +122,21 @@ impl Simulation {
                     strain: self.strain,
                 });
             }
-            broken += now.len();
+            iv.broken += now.len();
             self.kernel.sync_bonds(&self.net);
         }
-        Some((broken, energy))
+    }
+
+    /// A relaxation stopped: the first round's abandons the step; a later
+    /// round's goes back to that round's start, `round_start`, and pauses there.
+    fn stopped(&mut self, round_start: Option<crate::integrate::State>) -> Rounds {
+        match round_start {
+            Some(s) => {
+                self.state = s;
+                Rounds::Paused
+            }
+            None => Rounds::Abandoned,
+        }
     }
 
     /// What a strain step changes, as it is before the step (see [`Self::put_back`]).

@@ -39,20 +39,22 @@ pub trait Observer<E = Error> {
     fn on_row(&mut self, sim: &Simulation, row: &Row) -> Result<Flow, E>;
 
     /// Asked every [`PIECE`](crate::simulation::PIECE) MD steps within a
-    /// strain step: whether to pause there. Default: never.
+    /// strain step, and between two rounds of breaks of a quasi-static one:
+    /// whether to pause there. Default: never.
     fn pause_now(&mut self) -> bool {
         false
     }
 
-    /// Asked every [`STOP_EVERY`](crate::quasistatic::STOP_EVERY) iterations
-    /// of the quasi-static solver's minimisation: whether to abandon the
-    /// strain step (it is done again on resume; `on_pause` follows). Default: never.
+    /// Asked during the quasi-static solver's minimisations: whether to stop
+    /// (the step's first one abandons the strain step, done again on resume;
+    /// a later one goes back to its round's start; `on_pause` follows).
+    /// Default: never.
     fn stop_now(&mut self) -> bool {
         false
     }
 
     /// The strain step paused at a pause point (after `pause_now` said yes).
-    /// Also after a quasi-static step was abandoned (`stop_now`).
+    /// Also after a quasi-static minimisation was stopped (`stop_now`).
     fn on_pause(&mut self, _sim: &Simulation) -> Result<Flow, E> {
         Ok(Flow::Continue)
     }
