@@ -54,15 +54,6 @@ impl Simulation {
         pause: &mut dyn FnMut() -> bool,
         stop: &mut dyn FnMut() -> bool,
     ) -> Rounds {
-        use crate::quasistatic::{newton, Minimiser};
-        let fire = crate::quasistatic::Fire {
-            force_tol: FORCE_TOL,
-            ..Default::default()
-        };
-        let settings = newton::NewtonSettings {
-            force_tol: FORCE_TOL,
-            max_iter: NEWTON_ITERATIONS,
-        };
         let lim2 = self.dynamics.break_length * self.dynamics.break_length;
         let mut first = fresh;
         loop {
@@ -70,32 +61,7 @@ impl Simulation {
                 return Rounds::Paused;
             }
             let round_start = (!first).then(|| self.state.clone());
-            let spring = &self.dynamics.spring;
-            let r = match self.loading.minimiser {
-                Minimiser::Fire => crate::quasistatic::relax_until(&self.net, &mut self.state, spring, &fire, stop),
-                Minimiser::Newton => {
-                    if !self.newton.as_ref().is_some_and(|n| n.covers(&self.net)) {
-                        self.newton = newton::Newton::new(&self.net);
-                    }
-                    let r = match self.newton.as_mut() {
-                        Some(n) => match n.relax_until(&self.net, &mut self.state, spring, &settings, stop) {
-                            Some(r) => Some(r),
-                            None => return self.stopped(round_start),
-                        },
-                        // No mobile atom, or faer could not analyse the Hessian (out of
-                        // memory): FIRE needs no matrix.
-                        None => None,
-                    };
-                    match r {
-                        Some(r) if r.converged => Some(r),
-                        // Near-floppy parts (a chain of bonds at no tension,
-                        // buckling) leave Newton's quadratic model poor: FIRE
-                        // finishes from where it stopped.
-                        _ => crate::quasistatic::relax_until(&self.net, &mut self.state, spring, &fire, stop),
-                    }
-                }
-            };
-            let Some(r) = r else {
+            let Some(r) = self.relax(stop) else {
                 return self.stopped(round_start);
             };
             first = false;
@@ -125,6 +91,36 @@ impl Simulation {
             iv.broken += now.len();
             self.kernel.sync_bonds(&self.net);
         }
+    }
+
+    /// One relaxation by the loading's minimiser; `None` when `stop` said yes.
+    fn relax(&mut self, stop: &mut dyn FnMut() -> bool) -> Option<crate::quasistatic::Relaxed> {
+        use crate::quasistatic::{newton, relax_until, Fire, Minimiser};
+        let fire = Fire {
+            force_tol: FORCE_TOL,
+            ..Default::default()
+        };
+        let spring = &self.dynamics.spring;
+        if self.loading.minimiser == Minimiser::Newton {
+            if !self.newton.as_ref().is_some_and(|n| n.covers(&self.net)) {
+                self.newton = newton::Newton::new(&self.net);
+            }
+            // No mobile atom, or faer could not analyse the Hessian (out of
+            // memory): FIRE needs no matrix.
+            if let Some(n) = self.newton.as_mut() {
+                let settings = newton::NewtonSettings {
+                    force_tol: FORCE_TOL,
+                    max_iter: NEWTON_ITERATIONS,
+                };
+                let r = n.relax_until(&self.net, &mut self.state, spring, &settings, stop)?;
+                if r.converged {
+                    return Some(r);
+                }
+                // Near-floppy parts (a chain of bonds at no tension, buckling)
+                // leave Newton's quadratic model poor: FIRE finishes from where it stopped.
+            }
+        }
+        relax_until(&self.net, &mut self.state, spring, &fire, stop)
     }
 
     /// A relaxation stopped: the first round's abandons the step; a later
