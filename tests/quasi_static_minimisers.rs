@@ -38,6 +38,7 @@ fn both(scene: &str, porosity: f64, strain: f64) -> (Network, State, usize, Stat
     let settings = NewtonSettings {
         force_tol: FORCE_TOL,
         max_iter: 200,
+        patches: true,
     };
     let r = Newton::new(&net)
         .unwrap()
@@ -143,5 +144,42 @@ fn a_quasi_static_test_breaks_the_same_bonds_with_either_minimiser() {
             n.stress_sum,
             f.stress_sum
         );
+    }
+}
+
+#[test]
+fn newton_on_patches_reaches_the_minimum_of_newton_on_the_whole_network() {
+    // The porous small scene (as above): after a few iterations of the
+    // whole network the force over the tolerance is left on its floppy
+    // parts, where the patches take over.
+    for strain in [0.005, -0.002] {
+        let mut cfg = Config::scene("small").unwrap();
+        cfg.lattice.porosity = 0.3;
+        let net = fracnet::build::network(&cfg).unwrap();
+        let mut start = State::at_rest(net.atoms());
+        apply_strain(&net, &mut start, cfg.strain.mode, strain, &strain_weights(&net));
+        let relax = |patches: bool| {
+            let mut s = start.clone();
+            let settings = NewtonSettings {
+                force_tol: FORCE_TOL,
+                max_iter: 400,
+                patches,
+            };
+            let r = Newton::new(&net)
+                .unwrap()
+                .relax_until(&net, &mut s, &SPRING, &settings, &mut || false)
+                .unwrap();
+            assert!(r.converged, "patches {patches}: {r:?}");
+            assert!(largest_force(&net, &s) < FORCE_TOL, "patches {patches}");
+            (potential_energy(&net, &s, &SPRING), r.iterations)
+        };
+        let ((e_p, it_p), (e_w, it_w)) = (relax(true), relax(false));
+        // Both stop within the force tolerance of one minimum: the energies
+        // differ by the f^2 / 2k of the softest modes (above); measured
+        // 3.4e-13 and 3.9e-13 relative.
+        assert!((e_p - e_w).abs() < 1e-11 * e_w, "strain {strain}: {e_p} against {e_w}");
+        // The patches take over from the whole network's iterations
+        // (measured: 23 against 41, 53 against 65).
+        assert!(it_p < it_w, "strain {strain}: {it_p} iterations with patches, {it_w} without");
     }
 }

@@ -8,10 +8,14 @@
 //! iteration costs one factorisation (about a second on the paper lattice,
 //! 204 549 atoms) whatever the condition number, and 3 to 7 of them relax
 //! the intact lattice after a break. On a porous network near rigidity
-//! percolation, chains of bonds at no tension or in compression (about to
-//! buckle) make the energy far from quadratic and Newton stalls; the
-//! quasi-static step then hands the relaxation over to FIRE
-//! (`simulation/quasi_static_step.rs`).
+//! percolation the floppy parts (an atom on two bonds in a line, a cluster
+//! hinged on one atom) move far and nonlinearly to their minimum, tens to
+//! hundreds of iterations, long after the rest of the network is at its
+//! minimum. So once at most a tenth of the atoms carry a force over the
+//! tolerance, Newton works on patches around them alone (the atoms within
+//! [`PATCH_RADIUS`] bonds of them free, the others held), a factorisation
+//! of the patch alone an iteration, then the whole network's force again. Where Newton stalls even so, the quasi-static step hands the
+//! relaxation over to FIRE (`simulation/quasi_static_step.rs`).
 //!
 //! The Hessian of a bond of rest length r0, length r and direction n is
 //! `K = alpha [n n^T + (1 - r0/r)(I - n n^T)]` in the blocks (i, i) and
@@ -39,7 +43,7 @@
 
 use super::Relaxed;
 use crate::bond::Harmonic;
-use crate::integrate::{bond_vector, potential_energy, spring_forces, State};
+use crate::integrate::{bond_vector, State};
 use crate::lattice::{role, BondState, Network};
 use faer::linalg::solvers::SolveCore;
 use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
@@ -66,26 +70,48 @@ pub const MAX_MOVE: f64 = 0.25;
 /// past it the trouble is not the Hessian.
 const MU_MAX: f64 = 1e3;
 
+/// A patch is solved instead of the whole network when at most this share
+/// of the free atoms carry a force over the tolerance.
+const PATCH_SHARE: usize = 10;
+
+/// Bonds between a patch's outermost atoms and the atoms over tolerance it
+/// grew from: the force on an atom outside it changes only through the
+/// atoms at its border, which hardly move.
+const PATCH_RADIUS: usize = 2;
+
+/// Newton iterations of one patch.
+const PATCH_ITERATIONS: usize = 200;
+
+/// Patches of one relaxation before the whole network is left to
+/// `max_iter` global iterations alone.
+const PATCH_ROUNDS: usize = 100;
+
 /// Newton settings.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct NewtonSettings {
     /// Stop when the largest force on a mobile atom is below this.
     pub force_tol: f64,
-    /// Give up after this many Newton iterations.
+    /// Give up after this many Newton iterations of the whole network.
     pub max_iter: usize,
+    /// Whether patches around the atoms still over the tolerance are
+    /// solved alone once few are left (see [`Newton::relax_until`]).
+    pub patches: bool,
 }
 
-/// Newton's method on one network: the Hessian's sparsity pattern (every
-/// bond intact or broken, between the mobile atoms: the same whenever it is
+/// Newton's method on a set of free atoms of one network (the others held
+/// where they are): the Hessian's sparsity pattern (every bond intact or
+/// broken with a free end: for the whole network the same whenever it is
 /// built, so that a run resumed from a checkpoint factorises the same
 /// matrices in the same order) and its symbolic factorisation.
 pub struct Newton {
-    /// First degree of freedom (x; y is the next) of each atom, `NONE` for a frozen one.
+    /// First degree of freedom (x; y is the next) of each atom, `NONE` for a held one.
     dof: Vec<u32>,
-    /// Bond slots of the pattern.
+    /// The free atoms, ascending.
+    free: Vec<u32>,
+    /// Bond slots of the pattern, ascending.
     bonds: Vec<u32>,
-    /// Whether each slot is in the pattern.
-    in_pattern: Vec<bool>,
+    /// Bond slots intact or broken when the pattern was made (what it covers).
+    covered: Vec<bool>,
     /// Entries of each bond of `bonds` in `values`: (i, i) 00, 10, 11; (j, j) 00, 10, 11;
     /// the off-diagonal block (rows of the later atom, columns of the earlier) 00, 01, 10, 11.
     slots: Vec<[u32; 10]>,
@@ -97,17 +123,69 @@ pub struct Newton {
     symbolic: SymbolicLlt<usize>,
 }
 
+/// Levenberg-Marquardt's shift, carried from one iteration to the next.
+struct Shift {
+    mu: f64,
+}
+
+/// How one Newton iteration ended.
+enum Iteration {
+    /// A step was taken, or none helped and the shift grew.
+    Went,
+    /// Not positive definite below `MU_MAX`: nothing a Newton step can do.
+    Hopeless,
+}
+
 impl Newton {
-    /// The pattern and the symbolic factorisation of `net`; `None` if it
-    /// has no mobile atom (nothing to solve for) or faer cannot analyse it
-    /// (out of memory).
+    /// The pattern and the symbolic factorisation of `net` with its mobile
+    /// atoms free; `None` if it has no mobile atom (nothing to solve for)
+    /// or faer cannot analyse it (out of memory).
     pub fn new(net: &Network) -> Option<Self> {
+        let free: Vec<bool> = net.flags.iter().map(|&f| f & role::FROZEN == 0).collect();
+        let covered = net
+            .bond_state
+            .iter()
+            .map(|s| matches!(s, BondState::Intact | BondState::Broken))
+            .collect();
+        Self::on(net, &free, covered)
+    }
+
+    /// The atoms within [`PATCH_RADIUS`] intact bonds of `seeds`, the
+    /// mobile ones, free; the rest held.
+    fn patch(net: &Network, seeds: &[u32]) -> Option<Self> {
+        let mobile = |a: usize| net.flags[a] & role::FROZEN == 0;
+        let mut free = vec![false; net.atoms()];
+        for &a in seeds {
+            free[a as usize] = true;
+        }
+        let mut grown = free.clone();
+        for _ in 0..PATCH_RADIUS {
+            for b in 0..net.slots() {
+                if net.bond_state[b] != BondState::Intact {
+                    continue;
+                }
+                let (i, j) = (net.bond_i[b] as usize, net.bond_j[b] as usize);
+                if free[i] && mobile(j) {
+                    grown[j] = true;
+                }
+                if free[j] && mobile(i) {
+                    grown[i] = true;
+                }
+            }
+            free.copy_from_slice(&grown);
+        }
+        Self::on(net, &free, Vec::new())
+    }
+
+    fn on(net: &Network, is_free: &[bool], covered: Vec<bool>) -> Option<Self> {
         let n = net.atoms();
         let mut dof = vec![NONE; n];
+        let mut free = Vec::new();
         let mut m = 0u32;
         for a in 0..n {
-            if net.flags[a] & role::FROZEN == 0 {
+            if is_free[a] {
                 dof[a] = m;
+                free.push(a as u32);
                 m += 2;
             }
         }
@@ -115,22 +193,22 @@ impl Newton {
         if m == 0 {
             return None;
         }
-        let bonds: Vec<u32> = (0..net.slots() as u32)
-            .filter(|&b| matches!(net.bond_state[b as usize], BondState::Intact | BondState::Broken))
+        let bonds: Vec<u32> = (0..net.slots())
+            .filter(|&b| {
+                matches!(net.bond_state[b], BondState::Intact | BondState::Broken)
+                    && (is_free[net.bond_i[b] as usize] || is_free[net.bond_j[b] as usize])
+            })
+            .map(|b| b as u32)
             .collect();
-        let mut in_pattern = vec![false; net.slots()];
         // Lower-triangle rows of each column.
         let mut cols: Vec<Vec<u32>> = vec![Vec::new(); m];
         for d in (0..m).step_by(2) {
             cols[d].extend([d as u32, d as u32 + 1]);
             cols[d + 1].push(d as u32 + 1);
         }
+        let ends = |b: u32| (dof[net.bond_i[b as usize] as usize], dof[net.bond_j[b as usize] as usize]);
         for &b in &bonds {
-            in_pattern[b as usize] = true;
-            let (p, q) = (
-                dof[net.bond_i[b as usize] as usize],
-                dof[net.bond_j[b as usize] as usize],
-            );
+            let (p, q) = ends(b);
             if p == NONE || q == NONE {
                 continue;
             }
@@ -164,10 +242,7 @@ impl Newton {
         let slots = bonds
             .iter()
             .map(|&b| {
-                let (p, q) = (
-                    dof[net.bond_i[b as usize] as usize],
-                    dof[net.bond_j[b as usize] as usize],
-                );
+                let (p, q) = ends(b);
                 let (di, dj) = (diag_block(p), diag_block(q));
                 let off = if p == NONE || q == NONE {
                     [NONE; 4]
@@ -191,8 +266,9 @@ impl Newton {
         let values = vec![0.0; row_idx.len()];
         Some(Newton {
             dof,
+            free,
             bonds,
-            in_pattern,
+            covered,
             slots,
             diag,
             col_ptr,
@@ -205,9 +281,9 @@ impl Newton {
     /// Whether the pattern holds every intact bond of `net` (it does for
     /// the network it was built from, whatever has broken since).
     pub fn covers(&self, net: &Network) -> bool {
-        self.in_pattern.len() == net.slots()
+        self.covered.len() == net.slots()
             && self.dof.len() == net.atoms()
-            && (0..net.slots()).all(|b| self.in_pattern[b] || net.bond_state[b] != BondState::Intact)
+            && (0..net.slots()).all(|b| self.covered[b] || net.bond_state[b] != BondState::Intact)
     }
 
     /// The Hessian of the intact bonds plus `mu` on the diagonal into `values`.
@@ -241,27 +317,139 @@ impl Newton {
         }
     }
 
-    /// The force on the mobile degrees of freedom, its norm and largest atom force.
-    fn gather(&self, fx: &[f64], fy: &[f64], g: &mut [f64]) -> (f64, f64) {
-        let (mut norm2, mut max2) = (0.0f64, 0.0f64);
-        for (a, &p) in self.dof.iter().enumerate() {
+    /// The force on the free atoms into `g` (x, y by degree of freedom),
+    /// its norm and the largest atom force. The pattern holds every bond
+    /// of a free atom, so these are the whole forces, summed in slot order
+    /// as [`crate::integrate::spring_forces`] sums them.
+    fn forces(&self, net: &Network, state: &State, spring: &Harmonic, g: &mut [f64]) -> (f64, f64) {
+        g.fill(0.0);
+        for &b in &self.bonds {
+            let b = b as usize;
+            if net.bond_state[b] != BondState::Intact {
+                continue;
+            }
+            let (rx, ry) = bond_vector(net, state, b);
+            let (f_x, f_y) = spring.force(rx, ry, net.rest_length[b]);
+            let (p, q) = (self.dof[net.bond_i[b] as usize], self.dof[net.bond_j[b] as usize]);
             if p != NONE {
-                let (x, y) = (fx[a], fy[a]);
-                g[p as usize] = x;
-                g[p as usize + 1] = y;
-                let f2 = x * x + y * y;
-                norm2 += f2;
-                max2 = max2.max(f2);
+                g[p as usize] += f_x;
+                g[p as usize + 1] += f_y;
+            }
+            if q != NONE {
+                g[q as usize] -= f_x;
+                g[q as usize + 1] -= f_y;
             }
         }
+        let (mut norm2, mut max2) = (0.0f64, 0.0f64);
+        for f in g.chunks_exact(2) {
+            let f2 = f[0] * f[0] + f[1] * f[1];
+            norm2 += f2;
+            max2 = max2.max(f2);
+        }
         (norm2.sqrt(), max2.sqrt())
+    }
+
+    /// The energy of the pattern's intact bonds (every bond a free atom's move changes).
+    fn energy(&self, net: &Network, state: &State, spring: &Harmonic) -> f64 {
+        let mut e = 0.0;
+        for &b in &self.bonds {
+            let b = b as usize;
+            if net.bond_state[b] == BondState::Intact {
+                let (rx, ry) = bond_vector(net, state, b);
+                e += spring.energy((rx * rx + ry * ry).sqrt(), net.rest_length[b]);
+            }
+        }
+        e
+    }
+
+    /// The free atoms on which the force `g` is at least `tol`.
+    fn over(&self, g: &[f64], tol: f64) -> Vec<u32> {
+        let tol2 = tol * tol;
+        self.free
+            .iter()
+            .zip(g.chunks_exact(2))
+            .filter(|(_, f)| f[0] * f[0] + f[1] * f[1] >= tol2)
+            .map(|(&a, _)| a)
+            .collect()
+    }
+
+    /// One Newton iteration from `state`, whose force on the free atoms is
+    /// `g` (updated, with `force` = (norm, largest), to the new state's).
+    fn iteration(
+        &mut self,
+        net: &Network,
+        state: &mut State,
+        spring: &Harmonic,
+        shift: &mut Shift,
+        g: &mut Vec<f64>,
+        force: &mut (f64, f64),
+    ) -> Iteration {
+        let m = self.diag.len();
+        let llt = loop {
+            self.assemble(net, state, spring, shift.mu);
+            let a = SparseColMatRef::new(
+                SymbolicSparseColMatRef::new_checked(m, m, &self.col_ptr, None, &self.row_idx),
+                &self.values,
+            );
+            match Llt::try_new_with_symbolic(self.symbolic.clone(), a, Side::Lower) {
+                Ok(llt) => break llt,
+                Err(_) => shift.mu *= 10.0,
+            }
+            if !(shift.mu < MU_MAX * spring.alpha) {
+                return Iteration::Hopeless;
+            }
+        };
+        let mut d = g.clone();
+        llt.solve_in_place_with_conj(Conj::No, MatMut::from_column_major_slice_mut(&mut d, m, 1));
+        drop(llt);
+        let slope: f64 = g.iter().zip(&d).map(|(a, b)| a * b).sum();
+        // The step's start, to try from again.
+        let start: Vec<[f64; 2]> = self.free.iter().map(|&a| [state.ux[a as usize], state.uy[a as usize]]).collect();
+        let energy = self.energy(net, state, spring);
+        let longest = d.chunks_exact(2).map(|s| s[0].hypot(s[1])).fold(0.0, f64::max);
+        let full = if longest > MAX_MOVE { MAX_MOVE / longest } else { 1.0 };
+        let mut step = full;
+        let mut g_trial = vec![0.0; m];
+        for _ in 0..=HALVINGS {
+            for (k, &a) in self.free.iter().enumerate() {
+                state.ux[a as usize] = start[k][0] + step * d[2 * k];
+                state.uy[a as usize] = start[k][1] + step * d[2 * k + 1];
+            }
+            let trial = self.forces(net, state, spring, &mut g_trial);
+            let energy_t = self.energy(net, state, spring);
+            // The rounding of a sum of positive bond energies.
+            let rounding = 1e-13 * energy.abs();
+            let armijo = energy_t <= energy - 1e-4 * step * slope;
+            if armijo || (trial.0 < force.0 && energy_t <= energy + rounding) {
+                *force = trial;
+                std::mem::swap(g, &mut g_trial);
+                if step == 1.0 {
+                    shift.mu = (shift.mu / 10.0).max(MU_MIN * spring.alpha);
+                } else if step < 0.125 * full {
+                    shift.mu *= 10.0;
+                }
+                return Iteration::Went;
+            }
+            step *= 0.5;
+        }
+        for (k, &a) in self.free.iter().enumerate() {
+            state.ux[a as usize] = start[k][0];
+            state.uy[a as usize] = start[k][1];
+        }
+        shift.mu *= 100.0;
+        Iteration::Went
     }
 
     /// Relaxes the mobile atoms of `net` to the nearest energy minimum, as
     /// [`super::relax_until`] does with FIRE: `stop` is asked before every
     /// iteration, `None` when it said to give up (`state` is then part way).
-    /// The velocities of `state` are zero afterwards. `net` must be
-    /// [`covered`](Self::covers).
+    /// Once at most a tenth of the atoms carry a force over the tolerance
+    /// (the rest of the network is at its minimum; what is left are
+    /// floppy parts, whose nonlinear motion takes many iterations), Newton
+    /// works on a patch around them alone, a small factorisation an
+    /// iteration, and comes back to the whole network when a patch did not
+    /// leave fewer atoms over the tolerance. The velocities of `state` are
+    /// zero afterwards. `net` must be [`covered`](Self::covers).
     pub fn relax_until(
         &mut self,
         net: &Network,
@@ -270,97 +458,76 @@ impl Newton {
         settings: &NewtonSettings,
         stop: &mut dyn FnMut() -> bool,
     ) -> Option<Relaxed> {
-        let n = net.atoms();
-        let m = self.diag.len();
         state.vx.fill(0.0);
         state.vy.fill(0.0);
-        let (mut fx, mut fy) = (vec![0.0; n], vec![0.0; n]);
-        let (mut g, mut g_trial, mut d) = (vec![0.0; m], vec![0.0; m], vec![0.0; m]);
-        spring_forces(net, state, spring, &mut fx, &mut fy);
-        let (mut norm, mut max_force) = self.gather(&fx, &fy, &mut g);
-        let mut energy = potential_energy(net, state, spring);
-        let mut mu = MU_MIN * spring.alpha;
-        for it in 0..settings.max_iter {
-            if max_force < settings.force_tol {
+        let mut g = vec![0.0; self.diag.len()];
+        let mut force = self.forces(net, state, spring, &mut g);
+        let mut shift = Shift { mu: MU_MIN * spring.alpha };
+        let (mut iterations, mut patches, mut over_before) = (0, 0, usize::MAX);
+        let mut asked = false;
+        loop {
+            if force.1 < settings.force_tol || iterations == settings.max_iter {
                 return Some(Relaxed {
-                    iterations: it,
-                    max_force,
-                    converged: true,
+                    iterations,
+                    max_force: force.1,
+                    converged: force.1 < settings.force_tol,
                 });
             }
-            if it > 0 && stop() {
+            if asked && stop() {
                 return None;
             }
-            let llt = loop {
-                self.assemble(net, state, spring, mu);
-                let a = SparseColMatRef::new(
-                    SymbolicSparseColMatRef::new_checked(m, m, &self.col_ptr, None, &self.row_idx),
-                    &self.values,
-                );
-                match Llt::try_new_with_symbolic(self.symbolic.clone(), a, Side::Lower) {
-                    Ok(llt) => break llt,
-                    Err(_) => mu *= 10.0,
+            asked = true;
+            let over = self.over(&g, settings.force_tol);
+            if settings.patches && over.len() * PATCH_SHARE <= self.free.len() && over.len() < over_before && patches < PATCH_ROUNDS {
+                over_before = over.len();
+                patches += 1;
+                if let Some(mut patch) = Newton::patch(net, &over) {
+                    let local = NewtonSettings {
+                        max_iter: PATCH_ITERATIONS,
+                        ..*settings
+                    };
+                    patch.relax_alone(net, state, spring, &local, stop)?;
+                    force = self.forces(net, state, spring, &mut g);
+                    continue;
                 }
-                if !(mu < MU_MAX * spring.alpha) {
-                    // Not positive definite even so: nothing a Newton step can do.
-                    return Some(Relaxed {
-                        iterations: it,
-                        max_force,
-                        converged: false,
-                    });
-                }
-            };
-            d.copy_from_slice(&g);
-            llt.solve_in_place_with_conj(Conj::No, MatMut::from_column_major_slice_mut(&mut d, m, 1));
-            drop(llt);
-            let slope: f64 = g.iter().zip(&d).map(|(a, b)| a * b).sum();
-            // The step's start, to try from again.
-            let (ux_start, uy_start) = (state.ux.clone(), state.uy.clone());
-            let longest = (0..m / 2).map(|k| d[2 * k].hypot(d[2 * k + 1])).fold(0.0, f64::max);
-            let full = if longest > MAX_MOVE { MAX_MOVE / longest } else { 1.0 };
-            let mut step = full;
-            let mut taken = None;
-            for _ in 0..=HALVINGS {
-                for (a, &p) in self.dof.iter().enumerate() {
-                    if p != NONE {
-                        state.ux[a] = ux_start[a] + step * d[p as usize];
-                        state.uy[a] = uy_start[a] + step * d[p as usize + 1];
-                    }
-                }
-                spring_forces(net, state, spring, &mut fx, &mut fy);
-                let (norm_t, max_t) = self.gather(&fx, &fy, &mut g_trial);
-                let energy_t = potential_energy(net, state, spring);
-                // The rounding of a sum of positive bond energies.
-                let rounding = 1e-13 * energy.abs();
-                let armijo = energy_t <= energy - 1e-4 * step * slope;
-                if armijo || (norm_t < norm && energy_t <= energy + rounding) {
-                    taken = Some((norm_t, max_t, energy_t));
-                    break;
-                }
-                step *= 0.5;
             }
-            match taken {
-                Some((norm_t, max_t, energy_t)) => {
-                    (norm, max_force, energy) = (norm_t, max_t, energy_t);
-                    std::mem::swap(&mut g, &mut g_trial);
-                    if step == 1.0 {
-                        mu = (mu / 10.0).max(MU_MIN * spring.alpha);
-                    } else if step < 0.125 * full {
-                        mu *= 10.0;
-                    }
-                }
-                None => {
-                    state.ux.copy_from_slice(&ux_start);
-                    state.uy.copy_from_slice(&uy_start);
-                    mu *= 100.0;
-                }
+            over_before = usize::MAX;
+            iterations += 1;
+            if let Iteration::Hopeless = self.iteration(net, state, spring, &mut shift, &mut g, &mut force) {
+                return Some(Relaxed {
+                    iterations,
+                    max_force: force.1,
+                    converged: false,
+                });
             }
         }
-        Some(Relaxed {
-            iterations: settings.max_iter,
-            max_force,
-            converged: max_force < settings.force_tol,
-        })
+    }
+
+    /// Newton iterations on these free atoms alone, until the force on
+    /// them is below the tolerance or `max_iter` have been done.
+    fn relax_alone(
+        &mut self,
+        net: &Network,
+        state: &mut State,
+        spring: &Harmonic,
+        settings: &NewtonSettings,
+        stop: &mut dyn FnMut() -> bool,
+    ) -> Option<()> {
+        let mut g = vec![0.0; self.diag.len()];
+        let mut force = self.forces(net, state, spring, &mut g);
+        let mut shift = Shift { mu: MU_MIN * spring.alpha };
+        for _ in 0..settings.max_iter {
+            if force.1 < settings.force_tol {
+                break;
+            }
+            if stop() {
+                return None;
+            }
+            if let Iteration::Hopeless = self.iteration(net, state, spring, &mut shift, &mut g, &mut force) {
+                break;
+            }
+        }
+        Some(())
     }
 }
 

@@ -12,10 +12,14 @@ use crate::integrate::{self, Dynamics, State};
 /// breaking length exerts.
 const FORCE_TOL: f64 = 1e-9;
 
-/// Newton iterations of one relaxation before FIRE takes over: an intact
-/// lattice needs 2 to 10; past this a porous one has near-floppy parts on
-/// which Newton converges no faster than FIRE.
-const NEWTON_ITERATIONS: usize = 30;
+/// Newton iterations of the whole network in one relaxation before FIRE
+/// takes over: an intact lattice needs 2 to 10; the reduced porous
+/// sample's first relaxation (the largest non-affine one, its Hessian
+/// indefinite for 20 iterations) 38, the others of its first 30 strain
+/// steps 15 to 39 (measured). Past this Newton is stuck on a part its
+/// quadratic model misses (one of those relaxations, at a largest force of
+/// 6e-7), and FIRE finishes it (there in 90 iterations).
+const NEWTON_ITERATIONS: usize = 100;
 
 /// How [`Simulation::relax_and_break`] ended.
 pub(super) enum Rounds {
@@ -111,6 +115,7 @@ impl Simulation {
                 let settings = newton::NewtonSettings {
                     force_tol: FORCE_TOL,
                     max_iter: NEWTON_ITERATIONS,
+                    patches: true,
                 };
                 let r = n.relax_until(&self.net, &mut self.state, spring, &settings, stop)?;
                 if r.converged {
