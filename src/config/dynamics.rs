@@ -36,9 +36,9 @@ pub struct DynamicsConfig {
     /// "md" (leap-frog, N steps per strain step) or "quasi-static" (energy
     /// minimisation per strain step: the T* -> 0 limit; N is then unused). Default "md".
     pub solver: Solver,
-    /// Minimiser of the quasi-static solver: "newton" (Newton's method on the sparse Hessian, FIRE
-    /// finishing a relaxation that 30 Newton iterations did not: near-floppy parts of a porous network)
-    /// or "fire" (FIRE alone, as LAMMPS's `min_style fire`). Both stop at a largest force of 1e-9. Default "newton".
+    /// Minimiser of the quasi-static solver: "newton" (Newton's method on the sparse Hessian, on
+    /// patches around the last atoms out of balance once few are left, FIRE finishing a relaxation
+    /// that 100 Newton iterations did not) or "fire" (FIRE alone, as LAMMPS's `min_style fire`). Both stop at a largest force of 1e-9. Default "newton".
     pub minimiser: Minimiser,
 }
 
