@@ -47,7 +47,7 @@ use crate::integrate::{bond_vector, State};
 use crate::lattice::{role, BondState, Network};
 use faer::linalg::solvers::SolveCore;
 use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
-use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
 use faer::{Conj, MatMut, Side};
 
 /// No degree of freedom / no entry.
@@ -117,8 +117,8 @@ pub struct Newton {
     slots: Vec<[u32; 10]>,
     /// The diagonal entry of each degree of freedom.
     diag: Vec<u32>,
-    col_ptr: Vec<usize>,
-    row_idx: Vec<usize>,
+    /// The lower triangle's pattern, checked once.
+    pattern: SymbolicSparseColMat<usize>,
     values: Vec<f64>,
     symbolic: SymbolicLlt<usize>,
 }
@@ -259,11 +259,9 @@ impl Newton {
             })
             .collect();
         let diag = (0..m as u32).map(|d| entry(d, d)).collect();
-        let symbolic = {
-            let pattern = SymbolicSparseColMatRef::new_checked(m, m, &col_ptr, None, &row_idx);
-            SymbolicLlt::try_new(pattern, Side::Lower).ok()?
-        };
         let values = vec![0.0; row_idx.len()];
+        let pattern = SymbolicSparseColMat::new_checked(m, m, col_ptr, None, row_idx);
+        let symbolic = SymbolicLlt::try_new(pattern.as_ref(), Side::Lower).ok()?;
         Some(Newton {
             dof,
             free,
@@ -271,8 +269,7 @@ impl Newton {
             covered,
             slots,
             diag,
-            col_ptr,
-            row_idx,
+            pattern,
             values,
             symbolic,
         })
@@ -387,10 +384,7 @@ impl Newton {
         let m = self.diag.len();
         let llt = loop {
             self.assemble(net, state, spring, shift.mu);
-            let a = SparseColMatRef::new(
-                SymbolicSparseColMatRef::new_checked(m, m, &self.col_ptr, None, &self.row_idx),
-                &self.values,
-            );
+            let a = SparseColMatRef::new(self.pattern.as_ref(), &self.values);
             match Llt::try_new_with_symbolic(self.symbolic.clone(), a, Side::Lower) {
                 Ok(llt) => break llt,
                 Err(_) => shift.mu *= 10.0,
