@@ -82,8 +82,10 @@ const PATCH_RADIUS: usize = 2;
 /// Newton iterations of one patch.
 const PATCH_ITERATIONS: usize = 200;
 
-/// Patches of one relaxation before the whole network is left to
-/// `max_iter` global iterations alone.
+/// Patches of one relaxation, after which it ends unconverged (for FIRE
+/// to finish: on the full porous lattice's first relaxation the last 45
+/// atoms out of balance, a floppy part, kept Newton at 1e-8 for 50
+/// iterations after the hundredth patch; FIRE finished them in 46).
 const PATCH_ROUNDS: usize = 100;
 
 /// Newton settings.
@@ -442,8 +444,10 @@ impl Newton {
     /// floppy parts, whose nonlinear motion takes many iterations), Newton
     /// works on a patch around them alone, a small factorisation an
     /// iteration, and comes back to the whole network when a patch did not
-    /// leave fewer atoms over the tolerance. The velocities of `state` are
-    /// zero afterwards. `net` must be [`covered`](Self::covers).
+    /// leave fewer atoms over the tolerance. It ends unconverged after
+    /// `max_iter` iterations of the whole network or [`PATCH_ROUNDS`]
+    /// patches. The velocities of `state` are zero afterwards. `net` must
+    /// be [`covered`](Self::covers).
     pub fn relax_until(
         &mut self,
         net: &Network,
@@ -460,7 +464,7 @@ impl Newton {
         let (mut iterations, mut patches, mut over_before) = (0, 0, usize::MAX);
         let mut asked = false;
         loop {
-            if force.1 < settings.force_tol || iterations == settings.max_iter {
+            if force.1 < settings.force_tol || iterations == settings.max_iter || patches == PATCH_ROUNDS {
                 return Some(Relaxed {
                     iterations,
                     max_force: force.1,
@@ -472,7 +476,7 @@ impl Newton {
             }
             asked = true;
             let over = self.over(&g, settings.force_tol);
-            if settings.patches && over.len() * PATCH_SHARE <= self.free.len() && over.len() < over_before && patches < PATCH_ROUNDS {
+            if settings.patches && over.len() * PATCH_SHARE <= self.free.len() && over.len() < over_before {
                 over_before = over.len();
                 patches += 1;
                 if let Some(mut patch) = Newton::patch(net, &over) {

@@ -13,13 +13,14 @@ use crate::integrate::{self, Dynamics, State};
 const FORCE_TOL: f64 = 1e-9;
 
 /// Newton iterations of the whole network in one relaxation before FIRE
-/// takes over: an intact lattice needs 2 to 10; the reduced porous
-/// sample's first relaxation (the largest non-affine one, its Hessian
-/// indefinite for 20 iterations) 38, the others of its first 30 strain
-/// steps 15 to 39 (measured). Past this Newton is stuck on a part its
-/// quadratic model misses (one of those relaxations, at a largest force of
-/// 6e-7), and FIRE finishes it (there in 90 iterations).
-const NEWTON_ITERATIONS: usize = 100;
+/// takes over: an intact lattice needs 2 to 10, the reduced porous
+/// sample's relaxations 15 to 39; the full porous lattice's first one
+/// (from the affine step: the largest non-affine relaxation, its Hessian
+/// indefinite, the shift at 1e-3 to 1e-5) about 190 before the patches
+/// took over, its next eight 48 to 96 (measured). FIRE from where the
+/// whole network is still out of balance takes far longer (not done in 9
+/// minutes there); a relaxation that has used its patches also ends here.
+const NEWTON_ITERATIONS: usize = 300;
 
 /// How [`Simulation::relax_and_break`] ended.
 pub(super) enum Rounds {
