@@ -38,7 +38,7 @@ pub struct DynamicsConfig {
     pub solver: Solver,
     /// Minimiser of the quasi-static solver: "newton" (Newton's method on the sparse Hessian, on
     /// patches around the last atoms out of balance once few are left, FIRE finishing a relaxation
-    /// that 100 Newton iterations did not) or "fire" (FIRE alone, as LAMMPS's `min_style fire`). Both stop at a largest force of 1e-9. Default "newton".
+    /// that 300 Newton iterations did not) or "fire" (FIRE alone, as LAMMPS's `min_style fire`). Both stop at a largest force of 1e-9. Default "newton".
     pub minimiser: Minimiser,
 }
 
