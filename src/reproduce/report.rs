@@ -214,15 +214,17 @@ pub fn markdown(scale: Scale, cells: &[CellReport], wall_seconds: f64) -> String
                 .is_finite()
                 .then_some((md_stiffness, "the MD cells' stiffness at this c")),
         };
-        if let (true, Some((k, whose))) = (c.quasi_static, stiffness) {
+        let scene = crate::config::Config::scene(c.scene).ok().filter(|_| c.quasi_static);
+        if let (Some(scene), Some((k, whose))) = (scene, stiffness) {
             // The strip's height H = ny - 1 in spacings (the rows are one apart).
             let rows = match scale {
-                Scale::Full => crate::config::Config::scene(c.scene).map_or(201, |k| k.lattice.ny),
+                Scale::Full => scene.lattice.ny,
                 Scale::Reduced => REDUCED.1,
                 Scale::Tiny => TINY.1,
             };
             let height = (rows - 1) as f64;
-            let (eps, sigma) = crate::break_study::griffith_strip(height, c.c, k, 1.0, 1.1);
+            let d = &scene.dynamics;
+            let (eps, sigma) = crate::break_study::griffith_strip(height, c.c, k, d.alpha, d.break_length);
             let _ = writeln!(
                 md,
                 "\nGriffith's estimate for the notch (a long edge crack in a strip held by its clamps, {whose}, {k:.3}): eps_c = {eps:.4}, sigma = {sigma:.4}."
