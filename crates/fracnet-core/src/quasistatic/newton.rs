@@ -45,10 +45,10 @@ use super::Relaxed;
 use crate::bond::Harmonic;
 use crate::integrate::{bond_vector, State};
 use crate::lattice::{role, BondState, Network};
-use faer::linalg::solvers::SolveCore;
-use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::sparse::linalg::cholesky::{factorize_symbolic_cholesky, LltRef, SymbolicCholesky};
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
-use faer::{Conj, MatMut, Side};
+use faer::{Conj, MatMut, Par, Side};
 
 /// No degree of freedom / no entry.
 const NONE: u32 = u32::MAX;
@@ -122,7 +122,18 @@ pub struct Newton {
     /// The lower triangle's pattern, checked once.
     pattern: SymbolicSparseColMat<usize>,
     values: Vec<f64>,
-    symbolic: SymbolicLlt<usize>,
+    symbolic: SymbolicCholesky<usize>,
+    /// The factor's values and the factorisation's and solve's workspace,
+    /// kept from one iteration to the next: fresh memory each factorisation
+    /// took about a tenth of an avalanche round of the full intact row in
+    /// page faults (a profile); its first four strain steps 10.9 s against
+    /// 11.8 s, side by side, the same bits.
+    factor: Vec<f64>,
+    workspace: MemBuffer,
+    /// The step, a trial's force and the step's start, kept likewise.
+    d: Vec<f64>,
+    g_trial: Vec<f64>,
+    start: Vec<[f64; 2]>,
 }
 
 /// Levenberg-Marquardt's shift, carried from one iteration to the next.
@@ -263,7 +274,17 @@ impl Newton {
         let diag = (0..m as u32).map(|d| entry(d, d)).collect();
         let values = vec![0.0; row_idx.len()];
         let pattern = SymbolicSparseColMat::new_checked(m, m, col_ptr, None, row_idx);
-        let symbolic = SymbolicLlt::try_new(pattern.as_ref(), Side::Lower).ok()?;
+        // faer's defaults (AMD ordering, supernodal), as its `SymbolicLlt`.
+        let symbolic =
+            factorize_symbolic_cholesky(pattern.as_ref(), Side::Lower, Default::default(), Default::default()).ok()?;
+        let mut factor = Vec::new();
+        factor.try_reserve_exact(symbolic.len_val()).ok()?;
+        factor.resize(symbolic.len_val(), 0.0);
+        let need = symbolic
+            .factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default())
+            .or(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq));
+        let workspace = MemBuffer::try_new(need).ok()?;
+        let n_free = free.len();
         Some(Newton {
             dof,
             free,
@@ -274,6 +295,11 @@ impl Newton {
             pattern,
             values,
             symbolic,
+            factor,
+            workspace,
+            d: vec![0.0; m],
+            g_trial: vec![0.0; m],
+            start: vec![[0.0; 2]; n_free],
         })
     }
 
@@ -384,28 +410,44 @@ impl Newton {
         force: &mut (f64, f64),
     ) -> Iteration {
         let m = self.diag.len();
-        let llt = loop {
+        loop {
             self.assemble(net, state, spring, shift.mu);
             let a = SparseColMatRef::new(self.pattern.as_ref(), &self.values);
-            match Llt::try_new_with_symbolic(self.symbolic.clone(), a, Side::Lower) {
-                Ok(llt) => break llt,
-                Err(_) => shift.mu *= 10.0,
+            let stack = MemStack::new(&mut self.workspace);
+            let factorised = self
+                .symbolic
+                .factorize_numeric_llt(&mut self.factor, a, Side::Lower, Default::default(), Par::Seq, stack, Default::default())
+                .is_ok();
+            if factorised {
+                break;
             }
+            shift.mu *= 10.0;
             if !(shift.mu < MU_MAX * spring.alpha) {
                 return Iteration::Hopeless;
             }
-        };
-        let mut d = g.clone();
-        llt.solve_in_place_with_conj(Conj::No, MatMut::from_column_major_slice_mut(&mut d, m, 1));
-        drop(llt);
+        }
+        let (mut d, mut g_trial, mut start) = (
+            std::mem::take(&mut self.d),
+            std::mem::take(&mut self.g_trial),
+            std::mem::take(&mut self.start),
+        );
+        d.copy_from_slice(g);
+        LltRef::new(&self.symbolic, &self.factor).solve_in_place_with_conj(
+            Conj::No,
+            MatMut::from_column_major_slice_mut(&mut d, m, 1),
+            Par::Seq,
+            MemStack::new(&mut self.workspace),
+        );
         let slope: f64 = g.iter().zip(&d).map(|(a, b)| a * b).sum();
         // The step's start, to try from again.
-        let start: Vec<[f64; 2]> = self.free.iter().map(|&a| [state.ux[a as usize], state.uy[a as usize]]).collect();
+        for (s, &a) in start.iter_mut().zip(&self.free) {
+            *s = [state.ux[a as usize], state.uy[a as usize]];
+        }
         let energy = self.energy(net, state, spring);
         let longest = d.chunks_exact(2).map(|s| s[0].hypot(s[1])).fold(0.0, f64::max);
         let full = if longest > MAX_MOVE { MAX_MOVE / longest } else { 1.0 };
         let mut step = full;
-        let mut g_trial = vec![0.0; m];
+        let mut went = false;
         for _ in 0..=HALVINGS {
             for (k, &a) in self.free.iter().enumerate() {
                 state.ux[a as usize] = start[k][0] + step * d[2 * k];
@@ -424,15 +466,19 @@ impl Newton {
                 } else if step < 0.125 * full {
                     shift.mu *= 10.0;
                 }
-                return Iteration::Went;
+                went = true;
+                break;
             }
             step *= 0.5;
         }
-        for (k, &a) in self.free.iter().enumerate() {
-            state.ux[a as usize] = start[k][0];
-            state.uy[a as usize] = start[k][1];
+        if !went {
+            for (k, &a) in self.free.iter().enumerate() {
+                state.ux[a as usize] = start[k][0];
+                state.uy[a as usize] = start[k][1];
+            }
+            shift.mu *= 100.0;
         }
-        shift.mu *= 100.0;
+        (self.d, self.g_trial, self.start) = (d, g_trial, start);
         Iteration::Went
     }
 
