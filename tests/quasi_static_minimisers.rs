@@ -180,6 +180,9 @@ fn newton_on_patches_reaches_the_minimum_of_newton_on_the_whole_network() {
         assert!((e_p - e_w).abs() < 1e-11 * e_w, "strain {strain}: {e_p} against {e_w}");
         // The patches take over from the whole network's iterations
         // (measured: 23 against 41, 53 against 65).
-        assert!(it_p < it_w, "strain {strain}: {it_p} iterations with patches, {it_w} without");
+        assert!(
+            it_p < it_w,
+            "strain {strain}: {it_p} iterations with patches, {it_w} without"
+        );
     }
 }

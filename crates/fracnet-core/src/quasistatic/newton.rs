@@ -219,7 +219,12 @@ impl Newton {
             cols[d].extend([d as u32, d as u32 + 1]);
             cols[d + 1].push(d as u32 + 1);
         }
-        let ends = |b: u32| (dof[net.bond_i[b as usize] as usize], dof[net.bond_j[b as usize] as usize]);
+        let ends = |b: u32| {
+            (
+                dof[net.bond_i[b as usize] as usize],
+                dof[net.bond_j[b as usize] as usize],
+            )
+        };
         for &b in &bonds {
             let (p, q) = ends(b);
             if p == NONE || q == NONE {
@@ -416,7 +421,15 @@ impl Newton {
             let stack = MemStack::new(&mut self.workspace);
             let factorised = self
                 .symbolic
-                .factorize_numeric_llt(&mut self.factor, a, Side::Lower, Default::default(), Par::Seq, stack, Default::default())
+                .factorize_numeric_llt(
+                    &mut self.factor,
+                    a,
+                    Side::Lower,
+                    Default::default(),
+                    Par::Seq,
+                    stack,
+                    Default::default(),
+                )
                 .is_ok();
             if factorised {
                 break;
@@ -506,7 +519,9 @@ impl Newton {
         state.vy.fill(0.0);
         let mut g = vec![0.0; self.diag.len()];
         let mut force = self.forces(net, state, spring, &mut g);
-        let mut shift = Shift { mu: MU_MIN * spring.alpha };
+        let mut shift = Shift {
+            mu: MU_MIN * spring.alpha,
+        };
         let (mut iterations, mut patches, mut over_before) = (0, 0, usize::MAX);
         let mut asked = false;
         loop {
@@ -559,7 +574,9 @@ impl Newton {
     ) -> Option<()> {
         let mut g = vec![0.0; self.diag.len()];
         let mut force = self.forces(net, state, spring, &mut g);
-        let mut shift = Shift { mu: MU_MIN * spring.alpha };
+        let mut shift = Shift {
+            mu: MU_MIN * spring.alpha,
+        };
         for _ in 0..settings.max_iter {
             if force.1 < settings.force_tol {
                 break;
