@@ -13,7 +13,7 @@
 //! hundreds of iterations, long after the rest of the network is at its
 //! minimum. So once at most a tenth of the atoms carry a force over the
 //! tolerance, Newton works on patches around them alone (the atoms within
-//! [`PATCH_RADIUS`] bonds of them free, the others held), a factorisation
+//! `PATCH_RADIUS` (two) bonds of them free, the others held), a factorisation
 //! of the patch alone an iteration, then the whole network's force again. Where Newton stalls even so, the quasi-static step hands the
 //! relaxation over to FIRE (`simulation/quasi_static_step.rs`).
 //!
@@ -504,7 +504,7 @@ impl Newton {
     /// works on a patch around them alone, a small factorisation an
     /// iteration, and comes back to the whole network when a patch did not
     /// leave fewer atoms over the tolerance. It ends unconverged after
-    /// `max_iter` iterations of the whole network or [`PATCH_ROUNDS`]
+    /// `max_iter` iterations of the whole network or `PATCH_ROUNDS` (100)
     /// patches. The velocities of `state` are zero afterwards. `net` must
     /// be [`covered`](Self::covers).
     pub fn relax_until(
