@@ -13,9 +13,10 @@
 //! hundreds of iterations, long after the rest of the network is at its
 //! minimum. So once at most a tenth of the atoms carry a force over the
 //! tolerance, Newton works on patches around them alone (the atoms within
-//! `PATCH_RADIUS` (two) bonds of them free, the others held), a factorisation
-//! of the patch alone an iteration, then the whole network's force again. Where Newton stalls even so, the quasi-static step hands the
-//! relaxation over to FIRE (`simulation/quasi_static_step.rs`).
+//! two bonds of them free, the others held), a factorisation of the patch
+//! alone an iteration, then the whole network's force again. Where Newton
+//! stalls even so, the quasi-static step hands the relaxation over to FIRE
+//! (`simulation/quasi_static_step.rs`).
 //!
 //! The Hessian of a bond of rest length r0, length r and direction n is
 //! `K = alpha [n n^T + (1 - r0/r)(I - n n^T)]` in the blocks (i, i) and
@@ -190,6 +191,8 @@ impl Newton {
         Self::on(net, &free, Vec::new())
     }
 
+    /// Newton on the atoms `is_free` says, `covered` the slots it is to
+    /// answer for (see [`Self::covers`]; empty for a patch).
     fn on(net: &Network, is_free: &[bool], covered: Vec<bool>) -> Option<Self> {
         let n = net.atoms();
         let mut dof = vec![NONE; n];
