@@ -520,11 +520,7 @@ impl Newton {
     ) -> Option<Relaxed> {
         state.vx.fill(0.0);
         state.vy.fill(0.0);
-        let mut g = vec![0.0; self.diag.len()];
-        let mut force = self.forces(net, state, spring, &mut g);
-        let mut shift = Shift {
-            mu: MU_MIN * spring.alpha,
-        };
+        let (mut g, mut force, mut shift) = self.start(net, state, spring);
         let (mut iterations, mut patches, mut over_before) = (0, 0, usize::MAX);
         let mut asked = false;
         loop {
@@ -565,6 +561,17 @@ impl Newton {
         }
     }
 
+    /// The force on the free atoms (by degree of freedom), its norm and
+    /// largest atom force, and the shift a relaxation starts from.
+    fn start(&self, net: &Network, state: &State, spring: &Harmonic) -> (Vec<f64>, (f64, f64), Shift) {
+        let mut g = vec![0.0; self.diag.len()];
+        let force = self.forces(net, state, spring, &mut g);
+        let shift = Shift {
+            mu: MU_MIN * spring.alpha,
+        };
+        (g, force, shift)
+    }
+
     /// Newton iterations on these free atoms alone, until the force on
     /// them is below the tolerance or `max_iter` have been done.
     fn relax_alone(
@@ -575,11 +582,7 @@ impl Newton {
         settings: &NewtonSettings,
         stop: &mut dyn FnMut() -> bool,
     ) -> Option<()> {
-        let mut g = vec![0.0; self.diag.len()];
-        let mut force = self.forces(net, state, spring, &mut g);
-        let mut shift = Shift {
-            mu: MU_MIN * spring.alpha,
-        };
+        let (mut g, mut force, mut shift) = self.start(net, state, spring);
         for _ in 0..settings.max_iter {
             if force.1 < settings.force_tol {
                 break;
