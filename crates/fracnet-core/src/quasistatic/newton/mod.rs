@@ -13,7 +13,7 @@
 //! hundreds of iterations, long after the rest of the network is at its
 //! minimum. So once at most a tenth of the atoms carry a force over the
 //! tolerance, Newton works on patches around them alone (the atoms within
-//! two bonds of them free, the others held), a factorisation of the patch
+//! two bonds of them free, the others held: `patch.rs`), a factorisation of the patch
 //! alone an iteration, then the whole network's force again. Where Newton
 //! stalls even so, the quasi-static step hands the relaxation over to FIRE
 //! (`simulation/quasi_static_step.rs`).
@@ -41,6 +41,8 @@
 //! energy by Armijo's sufficient decrease or lowers the norm of the force
 //! without raising the energy beyond its rounding: near the minimum the
 //! energy's change falls below its rounding and the force's norm decides.
+
+mod patch;
 
 use super::Relaxed;
 use crate::bond::Harmonic;
@@ -74,14 +76,6 @@ const MU_MAX: f64 = 1e3;
 /// A patch is solved instead of the whole network when at most this share
 /// of the free atoms carry a force over the tolerance.
 const PATCH_SHARE: usize = 10;
-
-/// Bonds between a patch's outermost atoms and the atoms over tolerance it
-/// grew from: the force on an atom outside it changes only through the
-/// atoms at its border, which hardly move.
-const PATCH_RADIUS: usize = 2;
-
-/// Newton iterations of one patch.
-const PATCH_ITERATIONS: usize = 200;
 
 /// Patches of one relaxation, after which it ends unconverged (for FIRE
 /// to finish: on the full porous lattice's first relaxation the last 45
@@ -162,33 +156,6 @@ impl Newton {
             .map(|s| matches!(s, BondState::Intact | BondState::Broken))
             .collect();
         Self::on(net, &free, covered)
-    }
-
-    /// The atoms within [`PATCH_RADIUS`] intact bonds of `seeds`, the
-    /// mobile ones, free; the rest held.
-    fn patch(net: &Network, seeds: &[u32]) -> Option<Self> {
-        let mobile = |a: usize| net.flags[a] & role::FROZEN == 0;
-        let mut free = vec![false; net.atoms()];
-        for &a in seeds {
-            free[a as usize] = true;
-        }
-        let mut grown = free.clone();
-        for _ in 0..PATCH_RADIUS {
-            for b in 0..net.slots() {
-                if net.bond_state[b] != BondState::Intact {
-                    continue;
-                }
-                let (i, j) = (net.bond_i[b] as usize, net.bond_j[b] as usize);
-                if free[i] && mobile(j) {
-                    grown[j] = true;
-                }
-                if free[j] && mobile(i) {
-                    grown[i] = true;
-                }
-            }
-            free.copy_from_slice(&grown);
-        }
-        Self::on(net, &free, Vec::new())
     }
 
     /// Newton on the atoms `is_free` says, `covered` the slots it is to
@@ -540,11 +507,7 @@ impl Newton {
                 over_before = over.len();
                 patches += 1;
                 if let Some(mut patch) = Newton::patch(net, &over) {
-                    let local = NewtonSettings {
-                        max_iter: PATCH_ITERATIONS,
-                        ..*settings
-                    };
-                    patch.relax_alone(net, state, spring, &local, stop)?;
+                    patch.relax_alone(net, state, spring, settings.force_tol, stop)?;
                     force = self.forces(net, state, spring, &mut g);
                     continue;
                 }
@@ -570,31 +533,6 @@ impl Newton {
             mu: MU_MIN * spring.alpha,
         };
         (g, force, shift)
-    }
-
-    /// Newton iterations on these free atoms alone, until the force on
-    /// them is below the tolerance or `max_iter` have been done.
-    fn relax_alone(
-        &mut self,
-        net: &Network,
-        state: &mut State,
-        spring: &Harmonic,
-        settings: &NewtonSettings,
-        stop: &mut dyn FnMut() -> bool,
-    ) -> Option<()> {
-        let (mut g, mut force, mut shift) = self.start(net, state, spring);
-        for _ in 0..settings.max_iter {
-            if force.1 < settings.force_tol {
-                break;
-            }
-            if stop() {
-                return None;
-            }
-            if let Iteration::Hopeless = self.iteration(net, state, spring, &mut shift, &mut g, &mut force) {
-                break;
-            }
-        }
-        Some(())
     }
 }
 
