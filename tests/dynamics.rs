@@ -245,7 +245,8 @@ fn lattice_and_bond_list_kernels_agree_to_rounding() {
     kernels_agree(fracnet::breaking::BreakRule::All, 0, 0);
     // Damped rows next to the clamps: bands of one damping per column in the lattice kernel.
     kernels_agree(fracnet::breaking::BreakRule::All, 2, 0);
-    // Grips: bonds past d* that never break (the check runs lagged, for both rules).
+    // Grips: bonds past d* that never break (rule `all`: the fused check passes
+    // over them; rule `lammps`: the lagged check reports them and none breaks).
     kernels_agree(fracnet::breaking::BreakRule::All, 0, 2);
     kernels_agree(fracnet::breaking::BreakRule::Lammps, 0, 2);
 }

@@ -17,8 +17,15 @@
 //! added in the same pass) and [`portable`](super::lanes::portable) (IEEE square
 //! root and division). [`Real`](super::dispatch::Real) dispatches.
 
+/// An alive mask's byte for an intact bond that may break.
+pub(super) const INTACT: u8 = 1;
+/// An alive mask's byte for an intact grip bond (`lattice.grip_rows`): it
+/// exerts its force at any length and no check reports it.
+pub(super) const GRIP: u8 = 2;
+
 /// The breaking check done inside the force pass (rule `all`): bonds of
-/// this block longer than sqrt(lim2) exert no force and are reported.
+/// this block longer than sqrt(lim2) exert no force and are reported
+/// (grip bonds neither).
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Fuse {
     pub lim2: f64,

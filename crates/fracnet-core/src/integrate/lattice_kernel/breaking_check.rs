@@ -29,12 +29,12 @@ pub(super) fn check_block<T: Real>(
     };
     let mut over = false;
     for k in 0..n {
-        over |= alive[k] != 0 && r2_of(k) > lim2;
+        over |= alive[k] == INTACT && r2_of(k) > lim2;
     }
     if over {
         for k in 0..n {
             let r2 = r2_of(k);
-            if alive[k] != 0 && r2 > lim2 {
+            if alive[k] == INTACT && r2 > lim2 {
                 out.push(Candidate {
                     bond: (3 * (first_atom + k) + dir) as u32,
                     r2: r2.wide(),

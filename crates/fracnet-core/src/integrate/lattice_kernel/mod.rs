@@ -59,7 +59,7 @@ use super::{
 use crate::breaking::{self, BreakRule, Candidate};
 use crate::lattice::triangular::DIRECTIONS;
 use crate::lattice::{role, BondState, Network, Triangular};
-use bond_forces::{Block, Fuse};
+use bond_forces::{Block, Fuse, GRIP, INTACT};
 use breaking_check::{apply_breaks, check_column, fuses_check, rows};
 use dispatch::Real;
 use float::Arrays;
@@ -167,7 +167,8 @@ struct Tables {
     /// Values between two columns' starts in the state arrays the kernel
     /// works on ([`float::Float::stride`]); `lat.ny` atoms each.
     stride: usize,
-    /// `alive[dir][atom]`: 1 while the bond slot holds an intact bond.
+    /// `alive[dir][atom]`: [`INTACT`] while the bond slot holds an intact
+    /// bond, [`GRIP`] for an intact grip bond, 0 otherwise.
     alive: [Vec<u8>; 3],
     /// 1 for atoms the integrator moves (not clamped, not removed).
     mobile: Vec<u8>,
@@ -179,10 +180,6 @@ struct Tables {
     mixed: bool,
     /// The vector instructions the passes use.
     simd: SimdPath,
-    /// The network has grip bonds, which never break: the check may not be
-    /// fused into the force pass (that drops an over-threshold bond's force
-    /// at once, as a bond about to break), so it runs lagged, for either rule.
-    grips: bool,
 }
 
 /// Work space of one strip.
@@ -358,7 +355,6 @@ impl<T: Real> Lattice<T> {
                 damped_rows: band,
                 mixed: precision == Precision::Mixed && T::PRECISION == Precision::F64,
                 simd,
-                grips: !net.unbreakable.is_empty(),
             },
             buf: Default::default(),
             workers: (0..strips).map(|_| Worker::new(ny)).collect(),
@@ -493,7 +489,11 @@ impl<T: Real> Kernel for Lattice<T> {
 
     fn sync_bonds(&mut self, net: &Network) {
         for (b, st) in net.bond_state.iter().enumerate() {
-            self.t.alive[b % 3][b / 3] = u8::from(*st == BondState::Intact);
+            self.t.alive[b % 3][b / 3] = match *st {
+                BondState::Intact if net.breakable(b) => INTACT,
+                BondState::Intact => GRIP,
+                _ => 0,
+            };
         }
     }
 

@@ -258,14 +258,13 @@ where
 
 /// The inputs of a step of `plan` at integer time `step`.
 fn step_ctx<'a>(t: &'a Tables, d: &'a Dynamics, plan: Plan, step: u64) -> Ctx<'a> {
-    let fused = fuses_check(d, plan.kick) && !t.grips;
     t.ctx(
         d,
         plan.kick,
         plan.want_sample,
         step,
-        fused,
-        d.rule == BreakRule::Lammps || t.grips,
+        fuses_check(d, plan.kick),
+        d.rule == BreakRule::Lammps,
     )
 }
 

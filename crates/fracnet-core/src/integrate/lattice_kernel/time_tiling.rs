@@ -209,7 +209,7 @@ impl<T: Real> Group<'_, T> {
 impl<T: Real> Lattice<T> {
     /// Whether [`Self::tile`] applies to runs under `d`.
     pub(super) fn tiles(&self, d: &Dynamics) -> bool {
-        self.depth > 1 && d.rule == BreakRule::All && !self.t.lat.periodic_x && !self.t.grips
+        self.depth > 1 && d.rule == BreakRule::All && !self.t.lat.periodic_x
     }
 
     /// Runs the steps `plans` (at most a few dozen) in one wavefront sweep,

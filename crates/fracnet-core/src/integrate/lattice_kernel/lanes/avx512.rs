@@ -27,7 +27,7 @@
 //! three blocks of bonds, the kick and the drift of each coordinate), one
 //! rounding fewer each.
 
-use super::super::bond_forces::{Block, Forces};
+use super::super::bond_forces::{Block, Forces, INTACT};
 use super::super::float::Float;
 use super::super::leapfrog::Rows;
 use super::registers::{lanes, Lanes};
@@ -52,19 +52,22 @@ unsafe fn bonds<L: Lanes, const MIXED: bool, const FUSE: bool>(
         let ui = [load(b.ui[0]), load(b.ui[1])];
         let uj = [load(b.uj[0]), load(b.uj[1])];
         let live = L::nonzero_bytes(m, b.alive.as_ptr().add(k));
-        let fuse = b.fuse.filter(|_| FUSE).map(|f| (f.lim2, f.dir, f.first_atom + k));
+        let fuse = b
+            .fuse
+            .filter(|_| FUSE)
+            .map(|f| (f.lim2, f.dir, f.first_atom + k, b.alive.as_ptr().add(k)));
         bond_forces::<L, MIXED, FUSE>(b.alpha, b.e, ui, uj, live, fuse, out)
     }
 }
 
 /// The forces (bx, by) of the bonds of rest vector `e` between the lanes of
 /// `ui` and `uj`, on the lanes `live` (zero elsewhere and on bonds longer
-/// than `sqrt(lim2)` of `fuse = (lim2, dir, atom of lane 0)`, which are
-/// reported). Plain numbers, not a [`Fuse`](super::super::bond_forces::Fuse): a struct for the cold call was
+/// than `sqrt(lim2)` of `fuse = (lim2, dir, atom of lane 0, alive bytes
+/// of lane 0)`, which are reported, but for grip bonds). Plain numbers, not a [`Fuse`](super::super::bond_forces::Fuse): a struct for the cold call was
 /// built on the stack at every register (three stores per block).
 ///
 /// # Safety
-/// AVX-512 F/BW/VL.
+/// AVX-512 F/BW/VL; the alive bytes of `fuse` in bounds on the lanes of `live`.
 #[inline(always)]
 pub(in crate::integrate::lattice_kernel) unsafe fn bond_forces<L: Lanes, const MIXED: bool, const FUSE: bool>(
     alpha: f64,
@@ -72,7 +75,7 @@ pub(in crate::integrate::lattice_kernel) unsafe fn bond_forces<L: Lanes, const M
     ui: [L::V; 2],
     uj: [L::V; 2],
     mut live: u32,
-    fuse: Option<(f64, usize, usize)>,
+    fuse: Option<(f64, usize, usize, *const u8)>,
     out: &mut Vec<Candidate>,
 ) -> [L::V; 2] {
     // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
@@ -89,13 +92,12 @@ pub(in crate::integrate::lattice_kernel) unsafe fn bond_forces<L: Lanes, const M
         };
         let ry = L::splat(L::of(e[1])) + d[1];
         let r2 = L::madd(ry, ry, rx * rx);
-        if let Some((lim2, dir, first)) = fuse.filter(|_| FUSE) {
+        if let Some((lim2, dir, first, alive)) = fuse.filter(|_| FUSE) {
             let over = L::cmp_gt(live, r2, L::splat(L::of(lim2)));
             if over != 0 {
                 let mut v = [L::ZERO; 16];
                 L::storeu(L::ALL, v.as_mut_ptr(), r2);
-                report(dir, first, over, &v[..L::N], out);
-                live &= !over;
+                live &= !report(dir, first, over, &v[..L::N], alive, out);
             }
         }
         // Masked lanes have r^2 = |e|^2 = 1: no infinities.
@@ -119,16 +121,33 @@ pub(in crate::integrate::lattice_kernel) unsafe fn bond_forces<L: Lanes, const M
 }
 
 /// The rare lanes over threshold (rule `all`, checked in the force pass):
-/// they break before this step's forces.
+/// they break before this step's forces, but for grip bonds (their byte in
+/// `alive` is not [`INTACT`]), which keep theirs. Returns the lanes reported.
+///
+/// # Safety
+/// `alive` in bounds on the lanes of `over`.
 #[cold]
 #[inline(never)]
-fn report<T: Float>(dir: usize, first: usize, over: u32, r2: &[T], out: &mut Vec<Candidate>) {
+unsafe fn report<T: Float>(
+    dir: usize,
+    first: usize,
+    over: u32,
+    r2: &[T],
+    alive: *const u8,
+    out: &mut Vec<Candidate>,
+) -> u32 {
+    let mut reported = 0;
     for (l, r2) in r2.iter().enumerate().filter(|&(l, _)| over & (1 << l) != 0) {
-        out.push(Candidate {
-            bond: (3 * (first + l) + dir) as u32,
-            r2: r2.wide(),
-        });
+        // SAFETY: lane l is one of `over`'s, in bounds by this function's `# Safety`.
+        if unsafe { *alive.add(l) } == INTACT {
+            reported |= 1 << l;
+            out.push(Candidate {
+                bond: (3 * (first + l) + dir) as u32,
+                r2: r2.wide(),
+            });
+        }
     }
+    reported
 }
 
 /// `f[k..k + N] += d` on lanes `m`.

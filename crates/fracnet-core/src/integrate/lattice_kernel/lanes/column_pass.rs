@@ -346,7 +346,11 @@ unsafe fn register<L: Lanes, const MIXED: bool, const FUSE: bool, const SAMPLE: 
     // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
     unsafe {
         let s2 = 1 - s1;
-        let fuse = |dir: usize| p.lim2.filter(|_| FUSE).map(|lim2| (lim2, dir, base + k));
+        let fuse = |dir: usize| {
+            p.lim2
+                .filter(|_| FUSE)
+                .map(|lim2| (lim2, dir, base + k, q.alive[dir].wrapping_add(k)))
+        };
         let at = |p: *const L, off: usize| p.wrapping_add(k + off);
         let ui = [
             load::<L, EDGE>(m.rows, at(q.u[0], 0)),

@@ -8,7 +8,7 @@
 //! relative precision) in f32: the costly square root and division run at
 //! single precision.
 
-use super::super::bond_forces::{Block, Forces, Fuse};
+use super::super::bond_forces::{Block, Forces, Fuse, INTACT};
 use super::super::float::Float;
 use super::super::leapfrog::Rows;
 use crate::breaking::Candidate;
@@ -144,7 +144,7 @@ fn four_wide<const MIXED: bool>(b: &Block<f64>, bx: &mut [f64], by: &mut [f64], 
 fn breaks_in_block(f: Fuse, b: &Block<f64>, bx: &mut [f64], by: &mut [f64], out: &mut Vec<Candidate>) {
     for k in 0..b.alive.len() {
         let (_, r2) = stretch(b.e, [b.ui[0][k], b.ui[1][k]], [b.uj[0][k], b.uj[1][k]]);
-        if b.alive[k] != 0 && r2 > f.lim2 {
+        if b.alive[k] == INTACT && r2 > f.lim2 {
             bx[k] = 0.0;
             by[k] = 0.0;
             out.push(Candidate {
@@ -199,7 +199,7 @@ fn bond_f32(b: &Block<f32>, k: usize, out: &mut Vec<Candidate>) -> (f32, f32) {
         return (0.0, 0.0);
     }
     if let Some(f) = b.fuse {
-        if r2 > f.lim2 as f32 {
+        if r2 > f.lim2 as f32 && b.alive[k] == INTACT {
             out.push(Candidate {
                 bond: (3 * (f.first_atom + k) + f.dir) as u32,
                 r2: r2 as f64,
