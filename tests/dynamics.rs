@@ -235,6 +235,10 @@ fn kernels_agree(rule: fracnet::breaking::BreakRule, damped_rows: usize, grip_ro
     assert_abs_diff_eq!(ra.stress_sum_mean, rb.stress_sum_mean, epsilon = 1e-10);
     assert_relative_eq!(ra.kinetic_energy_mean, rb.kinetic_energy_mean, max_relative = 1e-10);
     assert_eq!(a.net().bond_state, b.net().bond_state);
+    // Each break at the MD step of the positions that were over d*, whichever
+    // kernel and check (fused or lagged) found it.
+    let when = |s: &fracnet::simulation::Simulation| s.breaks().iter().map(|e| (e.bond, e.md_step)).collect::<Vec<_>>();
+    assert_eq!(when(&a), when(&b));
 }
 
 #[test]

@@ -301,8 +301,8 @@ impl Sampling {
 /// What a run of several steps did.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Advance {
-    /// Bonds broken, as (integer step after the step that broke them, bond
-    /// id), in step order and by id within a step.
+    /// Bonds broken, as (integer step of the positions whose check broke
+    /// them, bond id), in step order and by id within a step.
     pub breaks: Vec<(u64, u32)>,
     /// Sum of the samples asked for.
     pub sample_sum: Sample,

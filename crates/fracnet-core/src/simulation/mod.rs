@@ -38,7 +38,8 @@ pub use setup::{check_loading, check_stability};
 pub struct BreakEvent {
     /// Bond slot id.
     pub bond: u32,
-    /// MD step of the check that broke it.
+    /// MD step of the positions whose check broke it (the bond was longer
+    /// than d* there).
     pub md_step: u64,
     /// Strain at that time.
     pub strain: f64,

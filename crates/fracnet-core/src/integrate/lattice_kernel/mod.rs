@@ -401,6 +401,17 @@ impl<T: Real> Lattice<T> {
     }
 }
 
+/// The integer step of the positions whose check broke the bonds of the
+/// step that ended at `step` with `kick`: its start under the fused check,
+/// its end under the lagged one (as the bond-list kernel and LAMMPS count).
+fn checked_at(step: u64, d: &Dynamics, kick: f64) -> u64 {
+    if fuses_check(d, kick) {
+        step - 1
+    } else {
+        step
+    }
+}
+
 impl Tables {
     /// The inputs of one pass.
     fn ctx<'a>(
@@ -463,21 +474,23 @@ impl<T: Real> Kernel for Lattice<T> {
             let step0 = s.step;
             if self.tiles(d) {
                 let plans: Vec<time_tiling::Plan> = (k..n.min(k + self.depth as u64)).map(plan).collect();
-                for (i, r) in self
+                for (i, (r, p)) in self
                     .tile(net, reborrow(&mut a), step0, d, &plans)
                     .into_iter()
+                    .zip(&plans)
                     .enumerate()
                 {
-                    out.add(step0 + i as u64 + 1, r);
+                    out.add(checked_at(step0 + i as u64 + 1, d, p.kick), r);
                 }
                 s.step += plans.len() as u64;
                 k += plans.len() as u64;
             } else {
                 let plans: Vec<time_tiling::Plan> = (k..n.min(k + STRIP_RUN)).map(plan).collect();
                 let mut step = step0;
+                let mut kicks = plans.iter().map(|p| p.kick);
                 self.run_strips(net, reborrow(&mut a), step0, d, &plans, |r| {
                     step += 1;
-                    out.add(step, r);
+                    out.add(checked_at(step, d, kicks.next().expect("a report a plan")), r);
                 });
                 s.step += plans.len() as u64;
                 k += plans.len() as u64;
