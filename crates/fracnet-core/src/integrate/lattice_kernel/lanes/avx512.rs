@@ -63,8 +63,9 @@ unsafe fn bonds<L: Lanes, const MIXED: bool, const FUSE: bool>(
 /// The forces (bx, by) of the bonds of rest vector `e` between the lanes of
 /// `ui` and `uj`, on the lanes `live` (zero elsewhere and on bonds longer
 /// than `sqrt(lim2)` of `fuse = (lim2, dir, atom of lane 0, alive bytes
-/// of lane 0)`, which are reported, but for grip bonds). Plain numbers, not a [`Fuse`](super::super::bond_forces::Fuse): a struct for the cold call was
-/// built on the stack at every register (three stores per block).
+/// from lane 0)`, which are reported, but for grip bonds). Plain numbers,
+/// not a [`Fuse`](super::super::bond_forces::Fuse): a struct for the cold
+/// call was built on the stack at every register (three stores per block).
 ///
 /// # Safety
 /// AVX-512 F/BW/VL; the alive bytes of `fuse` in bounds on the lanes of `live`.
