@@ -205,6 +205,35 @@ fn a_tiny_reproduction_writes_every_row_number_and_figure() {
         paper["unfinished"][0]["t_star"].as_array().unwrap().len(),
         rows.lines().count() - 1
     );
+    // Its stress so far: the peak of the window means in its steps.csv, and the last one.
+    let head: Vec<&str> = rows.lines().next().unwrap().split(',').collect();
+    let col = |name: &str| head.iter().position(|h| *h == name).unwrap();
+    let (eps, mean) = (col("strain"), col("stress_sum_mean"));
+    let steps: Vec<(f64, f64)> = rows
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap_or(f64::NAN)).collect();
+            (v[eps], v[mean])
+        })
+        .collect();
+    let peak = steps
+        .iter()
+        .copied()
+        .fold((0.0, f64::MIN), |a, b| if b.1 > a.1 { b } else { a });
+    let got = &paper["unfinished"][0]["peak_so_far"];
+    assert_eq!((got[0].as_f64().unwrap(), got[1].as_f64().unwrap()), peak);
+    assert_eq!(
+        paper["unfinished"][0]["stress_now"].as_f64().unwrap(),
+        steps.last().unwrap().1
+    );
+    assert!(
+        md.contains(&format!(
+            "Its stress so far peaked at {:.4} at eps = {:.4}",
+            peak.1, peak.0
+        )),
+        "{md}"
+    );
 }
 
 #[test]

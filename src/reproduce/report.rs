@@ -10,17 +10,27 @@ fn fmt(x: f64, digits: usize) -> String {
     }
 }
 
-/// The sentence on a run not finished yet: where it stands and its T* so far
-/// (a quasi-static run: where it stands; it has no MD steps and no T*).
+/// The sentence on a run not finished yet: where it stands, its stress
+/// so far and its T* so far (a quasi-static run: where it stands and its
+/// stress; it has no MD steps and no T*).
 fn unfinished_line(u: &Unfinished, quasi_static: bool) -> String {
     let head = format!(
         "Seed {} not finished (checkpointed; the same command goes on with it), not in the table: strain step {} of at most {} ",
         u.seed, u.strain_steps, u.max_strain_steps
     );
+    let stress = match u.peak_so_far {
+        Some([eps, sigma]) => format!(
+            " Its stress so far peaked at {} at eps = {}, and is {} now.",
+            fmt(sigma, 4),
+            fmt(eps, 4),
+            fmt(u.stress_now, 4)
+        ),
+        None => String::new(),
+    };
     if quasi_static {
         // No bound on what is left: a step that breaks bonds relaxes for far longer.
         return format!(
-            "{head}(eps = {}, {:.0} s, {:.0} s a strain step so far), {} bonds broken; the steps that break bonds take longer.",
+            "{head}(eps = {}, {:.0} s, {:.0} s a strain step so far), {} bonds broken; the steps that break bonds take longer.{stress}",
             fmt(u.strain, 4),
             u.wall_seconds,
             u.wall_seconds / u.strain_steps.max(1) as f64,
@@ -35,7 +45,7 @@ fn unfinished_line(u: &Unfinished, quasi_static: bool) -> String {
     let tail = &u.t_star[u.t_star.len().saturating_sub(5)..];
     let t: Vec<String> = tail.iter().map(|t| fmt(*t, 1)).collect();
     format!(
-        "{head}(eps = {}, {:.2e} MD steps, {:.0} s), {} bonds broken; T* over the last {} strain steps: {}. {pace}",
+        "{head}(eps = {}, {:.2e} MD steps, {:.0} s), {} bonds broken; T* over the last {} strain steps: {}.{stress} {pace}",
         fmt(u.strain, 4),
         u.md_steps as f64,
         u.wall_seconds,

@@ -227,6 +227,12 @@ pub struct Unfinished {
     pub wall_seconds: f64,
     /// Strain steps to `max_strain` (the most it runs, if no stop rule fires first).
     pub max_strain_steps: u64,
+    /// The highest window-mean stress so far, `[strain, stress_sum_mean]`
+    /// (what sigma_max would be were the run to end now); `None` before a
+    /// positive one.
+    pub peak_so_far: Option<[f64; 2]>,
+    /// The window-mean stress of its last strain step.
+    pub stress_now: f64,
 }
 
 impl Unfinished {
@@ -254,6 +260,15 @@ pub fn read_unfinished(dir: &Path, seed: u64, cfg: &Config) -> Result<Option<Unf
         t_star: rows.iter().map(|r| r.t_star_mean).collect(),
         wall_seconds: wall,
         max_strain_steps: cfg.strain.steps() as u64,
+        peak_so_far: rows
+            .iter()
+            .filter(|r| r.stress_sum_mean > 0.0)
+            .fold(None::<&crate::measure::Row>, |best, r| match best {
+                Some(b) if b.stress_sum_mean >= r.stress_sum_mean => Some(b),
+                _ => Some(r),
+            })
+            .map(|r| [r.strain, r.stress_sum_mean]),
+        stress_now: last.stress_sum_mean,
     }))
 }
 
