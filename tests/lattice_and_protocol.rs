@@ -266,6 +266,18 @@ fn time_tiles_change_no_bit() {
     cfg.strain.increment = 0.01;
     cfg.strain.ramp = true;
     cfg.thermostat.t_star = Some(30.0);
+    tiles_and_threads_change_no_bit(&cfg);
+    // Grips under clamp jumps of 0.01 x 23 / 2 = 0.115 > d* - d: the grip bonds
+    // at the clamps go past d* at every jump and keep their force, in the
+    // check fused into the force pass as in a tile.
+    cfg.strain.ramp = false;
+    cfg.lattice.grip_rows = 2;
+    tiles_and_threads_change_no_bit(&cfg);
+}
+
+/// Four strain steps of `cfg` in f64 and f32, with time tiles and threads
+/// and without: the same bits, the same bonds broken at the same steps.
+fn tiles_and_threads_change_no_bit(cfg: &Config) {
     let run = |precision, tile, threads| {
         let mut c = cfg.clone();
         c.dynamics.precision = precision;
@@ -306,6 +318,10 @@ fn time_tiles_change_no_bit() {
                 assert_eq!(x.stress_sum.to_bits(), y.stress_sum.to_bits());
             }
         }
+        // No grip bond broke (none where there are no grips).
+        let sim = fracnet::build::simulation(cfg).unwrap();
+        let net = sim.net();
+        assert!((0..net.slots()).all(|b| net.breakable(b) || b1[b] == BondState::Intact));
     }
 }
 
