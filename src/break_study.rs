@@ -20,9 +20,9 @@
 //!     sigma_max, sigma_max and eps_max of every cell run, and the
 //!     stiffnesses.
 
-use crate::analysis::break_sites::{read_pairs, BreakSites};
+use crate::analysis::break_sites::{median_tip_distance, read_pairs, BreakSites};
 use crate::error::{Error, Result};
-use crate::lattice::{notch, Triangular};
+use crate::lattice::Triangular;
 use crate::protocol::Convention;
 use crate::reproduce::{Cell, CELLS};
 use serde::Serialize;
@@ -203,17 +203,7 @@ pub fn measure(dir: &Path, lat: &Triangular, notch_side: usize) -> Result<RunMet
     let cfg = crate::config::Config::from_file(&dir.join("config.toml"))?;
     let pairs = read_pairs(&dir.join("breaks.csv"), lat)?;
     let sites = BreakSites::with_grips(lat, &pairs, cfg.lattice.grip_rows);
-    let tip = [notch_side as f64 * crate::units::COLUMN_SPACING, notch::centre(lat)];
-    let mut d: Vec<f64> = pairs[..sites.first]
-        .iter()
-        .map(|&(i, j)| {
-            let (pi, pj) = (site(lat, i), site(lat, j));
-            let (x, y) = (0.5 * (pi[0] + pj[0]), 0.5 * (pi[1] + pj[1]));
-            ((x - tip[0]).powi(2) + (y - tip[1]).powi(2)).sqrt()
-        })
-        .collect();
-    d.sort_by(f64::total_cmp);
-    let median = if d.is_empty() { f64::NAN } else { d[d.len() / 2] };
+    let median = median_tip_distance(lat, &pairs, sites.first, notch_side);
     let t = read_t_star(&dir.join("steps.csv"))?;
     let stop = s.get("stop_reason").and_then(|v| v.as_str()).unwrap_or("").to_string();
     Ok(RunMetrics {
@@ -231,11 +221,6 @@ pub fn measure(dir: &Path, lat: &Triangular, notch_side: usize) -> Result<RunMet
         stiffness: num("stiffness"),
         t_star: t,
     })
-}
-
-fn site(lat: &Triangular, a: usize) -> [f64; 2] {
-    let (c, r) = lat.column_row(a);
-    lat.site(c, r)
 }
 
 fn read_t_star(path: &Path) -> Result<[f64; 3]> {

@@ -87,6 +87,7 @@ fn a_tiny_reproduction_writes_every_row_number_and_figure() {
             "broken_bonds",
             "clamp_share",
             "first_clamp_share",
+            "first_tip_distance",
             "zeta_awc",
             "zeta_minmax",
         ] {
@@ -94,6 +95,22 @@ fn a_tiny_reproduction_writes_every_row_number_and_figure() {
             for field in ["mean", "stderr", "n_seeds", "paper"] {
                 assert!(s.get(field).is_some(), "{} {key} lacks {field}", cell["scene"]);
             }
+        }
+        // Where each run's damage started: the first tenth's median distance to
+        // the notch tip, from its breaks.csv.
+        for run in cell["runs"].as_array().unwrap() {
+            let dir = tmp.path().join(run["dir"].as_str().unwrap());
+            let cfg = fracnet::config::Config::from_file(&dir.join("config.toml")).unwrap();
+            let lat = cfg.lattice.triangular();
+            let pairs = fracnet::analysis::break_sites::read_pairs(&dir.join("breaks.csv"), &lat).unwrap();
+            let d = fracnet::analysis::break_sites::median_tip_distance(
+                &lat,
+                &pairs,
+                pairs.len().div_ceil(10),
+                cfg.lattice.notch,
+            );
+            assert!(d.is_finite() && d >= 0.0, "{}: {d}", dir.display());
+            assert_eq!(run["first_tip_distance"].as_f64().unwrap(), d, "{}", dir.display());
         }
         // Seeds: two with porosity, one for the intact lattice (nothing random
         // in it) and for a quasi-static row (a reference of the static limit).

@@ -7,9 +7,10 @@
 //! report counts, from a run's `breaks.csv` (in the order the bonds broke),
 //! the broken bonds that join an atom of a clamp row or of the row next to
 //! it, over all of them and over the first tenth to break (where the damage
-//! started).
+//! started), and how far from the notch tip that first tenth lies.
 
 use crate::error::{Error, Result};
+use crate::lattice::notch;
 use crate::lattice::triangular::Triangular;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -94,6 +95,27 @@ pub fn read_pairs(path: &Path, lat: &Triangular) -> Result<Vec<(usize, usize)>> 
     Ok(pairs)
 }
 
+/// The median distance (spacings) from the notch tip of a notch `notch`
+/// columns long on `lat` to the midpoints (reference positions) of the
+/// first `first` bonds of `pairs`; NaN when there are none.
+pub fn median_tip_distance(lat: &Triangular, pairs: &[(usize, usize)], first: usize, notch: usize) -> f64 {
+    let site = |a: usize| {
+        let (c, r) = lat.column_row(a);
+        lat.site(c, r)
+    };
+    let tip = [notch as f64 * crate::units::COLUMN_SPACING, notch::centre(lat)];
+    let mut d: Vec<f64> = pairs[..first.min(pairs.len())]
+        .iter()
+        .map(|&(i, j)| {
+            let (pi, pj) = (site(i), site(j));
+            let (x, y) = (0.5 * (pi[0] + pj[0]), 0.5 * (pi[1] + pj[1]));
+            ((x - tip[0]).powi(2) + (y - tip[1]).powi(2)).sqrt()
+        })
+        .collect();
+    d.sort_by(f64::total_cmp);
+    d.get(d.len() / 2).copied().unwrap_or(f64::NAN)
+}
+
 fn share(part: usize, whole: usize) -> f64 {
     if whole == 0 {
         f64::NAN
@@ -105,6 +127,31 @@ fn share(part: usize, whole: usize) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_first_bonds_median_distance_to_the_notch_tip() {
+        // 11 rows: the notch's axis at y = 5.25; a notch of 2 columns ends at x = 2 sqrt(3)/2.
+        let lat = Triangular {
+            nx: 10,
+            ny: 11,
+            periodic_x: false,
+        };
+        let a = |c, r| lat.index(c, r);
+        // Chain bonds of column 2 (x = the tip's): midpoints at y = 5.5, 0.5 and 9.5,
+        // 0.25, 4.75 and 4.25 from the tip; then one far away.
+        let pairs = [
+            (a(2, 5), a(2, 6)),
+            (a(2, 0), a(2, 1)),
+            (a(2, 9), a(2, 10)),
+            (a(9, 0), a(9, 1)),
+        ];
+        // Exact in binary: x - tip = 0 and the differences in y are multiples of 1/4.
+        assert_eq!(median_tip_distance(&lat, &pairs, 3, 2), 4.25);
+        assert_eq!(median_tip_distance(&lat, &pairs, 1, 2), 0.25);
+        assert_eq!(median_tip_distance(&lat, &pairs, 2, 2), 4.75);
+        assert!(median_tip_distance(&lat, &pairs, 0, 2).is_nan());
+        assert!(median_tip_distance(&lat, &[], 1, 2).is_nan());
+    }
 
     #[test]
     fn bonds_touching_a_clamp_row_or_its_neighbour_are_at_the_clamps() {

@@ -1,7 +1,7 @@
 //! The numbers of finished runs, and their statistics over seeds per cell.
 
 use super::*;
-use crate::analysis::break_sites::BreakSites;
+use crate::analysis::break_sites::{median_tip_distance, read_pairs, BreakSites};
 
 /// Mean, standard error and seed count of one quantity, with the paper's value.
 #[derive(Clone, Debug, Serialize)]
@@ -75,6 +75,9 @@ pub struct RunResult {
     pub tracked_cavity: Vec<CavityStage>,
     /// Where its bonds broke (`breaks.csv`): along the clamps or in the sample.
     pub break_sites: BreakSites,
+    /// The median distance of the first tenth of its broken bonds to the
+    /// notch tip (spacings): where the damage started.
+    pub first_tip_distance: f64,
 }
 
 /// One cavity at one stage, for the paper's Figs. 9-10.
@@ -186,6 +189,8 @@ pub struct CellReport {
     pub clamp_share: Stat,
     /// The same share of the first tenth to break.
     pub first_clamp_share: Stat,
+    /// The first tenth's median distance to the notch tip, over seeds.
+    pub first_tip_distance: Stat,
     /// AWC exponent over seeds and both surfaces.
     pub zeta_awc: Stat,
     /// Min-max exponent over seeds and both surfaces.
@@ -327,6 +332,7 @@ impl CellReport {
             broken_bonds: Stat::of(&col("broken_bonds"), cell.broken_bonds),
             clamp_share: Stat::of(&sites(BreakSites::clamp_share), None),
             first_clamp_share: Stat::of(&sites(BreakSites::first_clamp_share), None),
+            first_tip_distance: Stat::of(&runs.iter().map(|r| r.first_tip_distance).collect::<Vec<_>>(), None),
             zeta_awc: Stat::of(&flat(|r| &r.zeta_awc), cell.zeta_awc),
             zeta_minmax: Stat::of(&flat(|r| &r.zeta_minmax), cell.zeta_minmax),
             crossover: Stat::of(&crossover, cell.crossover),
@@ -348,7 +354,7 @@ impl CellReport {
     }
 
     /// The rows of Table 1 for this cell: (name, statistic, format precision).
-    pub fn rows(&self) -> [(&'static str, &Stat, usize); 13] {
+    pub fn rows(&self) -> [(&'static str, &Stat, usize); 14] {
         [
             ("T* (paper lattice)", &self.t_star_paper_lattice, 1),
             ("eps at sigma_max", &self.eps_at_sigma_max, 4),
@@ -359,6 +365,11 @@ impl CellReport {
             ("broken bonds", &self.broken_bonds, 0),
             ("of them at the clamps (share)", &self.clamp_share, 2),
             ("of the first tenth at the clamps", &self.first_clamp_share, 2),
+            (
+                "first tenth: median distance to the notch tip",
+                &self.first_tip_distance,
+                0,
+            ),
             ("zeta AWC", &self.zeta_awc, 2),
             ("zeta min-max", &self.zeta_minmax, 2),
             ("crossover length", &self.crossover, 0),
@@ -384,6 +395,9 @@ pub fn read_run(
             .map(|a| [&a.top, &a.bottom].iter().filter_map(|r| r.as_ref().map(f)).collect())
             .unwrap_or_default()
     };
+    let lat = cfg.lattice.triangular();
+    let pairs = read_pairs(&dir.join("breaks.csv"), &lat)?;
+    let sites = BreakSites::of(&lat, &pairs);
     Ok(RunResult {
         seed,
         dir: dir.to_path_buf(),
@@ -394,7 +408,8 @@ pub fn read_run(
         dimension_by_distance: analysis.map(|a| a.dimension_by_distance.clone()).unwrap_or_default(),
         analysis_note: analysis.and_then(|a| a.profile_note.clone()),
         tracked_cavity: analysis.map(tracked_cavity).unwrap_or_default(),
-        break_sites: BreakSites::read(&dir.join("breaks.csv"), &cfg.lattice.triangular())?,
+        break_sites: sites,
+        first_tip_distance: median_tip_distance(&lat, &pairs, sites.first, cfg.lattice.notch),
     })
 }
 
