@@ -97,7 +97,8 @@ pub fn read_pairs(path: &Path, lat: &Triangular) -> Result<Vec<(usize, usize)>> 
 
 /// The median distance (spacings) from the notch tip of a notch `notch`
 /// columns long on `lat` to the midpoints (reference positions) of the
-/// first `first` bonds of `pairs`; NaN when there are none.
+/// first `first` bonds of `pairs` (the upper of the two middle ones for an
+/// even count); NaN when there are none.
 pub fn median_tip_distance(lat: &Triangular, pairs: &[(usize, usize)], first: usize, notch: usize) -> f64 {
     let site = |a: usize| {
         let (c, r) = lat.column_row(a);
