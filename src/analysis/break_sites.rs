@@ -62,11 +62,6 @@ impl BreakSites {
     pub fn first_clamp_share(&self) -> f64 {
         share(self.first_at_clamps, self.first)
     }
-
-    /// Reads `breaks.csv` of a run on `lat`.
-    pub fn read(path: &Path, lat: &Triangular) -> Result<BreakSites> {
-        Ok(BreakSites::of(lat, &read_pairs(path, lat)?))
-    }
 }
 
 /// The atoms of the broken bonds in `breaks.csv` of a run on `lat`, in the order they broke.
@@ -204,10 +199,12 @@ mod tests {
             "bond,atom_i,atom_j,md_step,strain\n0,0,1,10,0.001\n42,14,15,12,0.001\n",
         )
         .unwrap();
-        let s = BreakSites::read(&p, &lat).unwrap();
+        let pairs = read_pairs(&p, &lat).unwrap();
+        assert_eq!(pairs, [(0, 1), (14, 15)]);
+        let s = BreakSites::of(&lat, &pairs);
         assert_eq!((s.total, s.at_clamps, s.first), (2, 1, 1));
         std::fs::write(&p, "bond,atom_i,atom_j,md_step,strain\n0,0,40,10,0.001\n").unwrap();
-        let e = BreakSites::read(&p, &lat).unwrap_err().to_string();
+        let e = read_pairs(&p, &lat).unwrap_err().to_string();
         assert!(e.contains("past the lattice's 40"), "{e}");
     }
 }
