@@ -55,7 +55,7 @@ pub mod reproduce;
 // The physics, from `fracnet-core`, under the paths it has always had here.
 pub use fracnet_core::simulation::run_loop;
 pub use fracnet_core::{
-    bond, breaking, connectivity, failure, integrate, lattice, measure, protocol, quasistatic, simulation,
+    bond, breaking, connectivity, failure, integrate, lattice, measure, min_cut, protocol, quasistatic, simulation,
     static_modulus, statistics, units,
 };
 

@@ -366,3 +366,48 @@ fn run_continue_skips_a_finished_run_and_refuses_another_configuration() {
     assert!(!o.status.success());
     assert!(stderr(&o).contains("another configuration"), "{}", stderr(&o));
 }
+
+/// The count of bonds on the line of `out` that starts with `what`.
+fn cut_count(out: &str, what: &str) -> usize {
+    let line = out
+        .lines()
+        .find(|l| l.contains(what))
+        .unwrap_or_else(|| panic!("no {what} in {out}"));
+    let after = &line[line.rfind(": ").unwrap() + 2..];
+    after.split(' ').next().unwrap().parse().unwrap()
+}
+
+#[test]
+fn cut_counts_the_bonds_a_run_must_break() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = fracnet(tmp.path(), &["run", "quick", "--out", "r", "--quiet"]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    let scene = fracnet(tmp.path(), &["cut", "quick"]);
+    assert!(scene.status.success(), "{}", stderr(&scene));
+    let of_scene = cut_count(&String::from_utf8_lossy(&scene.stdout), "quick (seed 1)");
+    let o = fracnet(tmp.path(), &["cut", "--state", "r", "--out", "cut.csv"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    let (loaded, now) = (cut_count(&out, "as loaded"), cut_count(&out, "intact now"));
+    // The run was loaded with the scene's network.
+    assert_eq!(loaded, of_scene);
+    assert!(loaded > 0);
+    // A broken bond takes at most one bond off each cut.
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(tmp.path().join("r/summary.json")).unwrap()).unwrap();
+    assert!(summary["broken_bonds"].as_u64().unwrap() as usize >= loaded - now);
+    // No cut left exactly when the run's own connectivity check (union-find) found the clamps apart.
+    let steps = std::fs::read_to_string(tmp.path().join("r/steps.csv")).unwrap();
+    let header: Vec<&str> = steps.lines().next().unwrap().split(',').collect();
+    let col = header.iter().position(|&h| h == "connected").unwrap();
+    let connected = steps.lines().last().unwrap().split(',').nth(col).unwrap() == "true";
+    assert_eq!(now > 0, connected, "{out}");
+    let csv = std::fs::read_to_string(tmp.path().join("cut.csv")).unwrap();
+    assert_eq!(csv.lines().count(), now + 1);
+    let bad = fracnet(tmp.path(), &["cut", "--state", "nowhere"]);
+    let err = stderr(&bad);
+    assert!(
+        !bad.status.success() && err.contains("nowhere") && err.trim().lines().count() == 1,
+        "{err}"
+    );
+}

@@ -6,6 +6,7 @@ mod analyze;
 mod bench;
 mod break_study;
 mod calibrate;
+mod cut;
 mod export;
 mod lammps;
 mod modulus;
@@ -101,6 +102,8 @@ enum Command {
     Modulus(modulus::ModulusArgs),
     /// Table 1 and the figures of the paper: the four cells over seeds and the two quasi-static rows, resumable, and the report.
     Reproduce(reproduce::ReproduceArgs),
+    /// The fewest bonds whose loss parts the clamps (a minimum cut), of a scene's network or a saved state.
+    Cut(cut::CutArgs),
     /// Draw a saved state (a run's final state or a snapshot) as a damage map PNG: intact bonds grey, broken ones red, clamp rows blue.
     Render(render::RenderArgs),
     /// Write a run's snapshots as a trajectory (LAMMPS dump + bonds, or extended XYZ) for OVITO.
@@ -135,6 +138,7 @@ pub fn main() -> Result<ExitCode> {
         Command::Modulus(args) => modulus::run(args),
         Command::Reproduce(args) => reproduce::run(args),
         Command::Render(args) => render::run(args),
+        Command::Cut(args) => cut::run(args),
         Command::Export(args) => export::run(args),
     }
 }

@@ -2,7 +2,7 @@
 
 use anyhow::{bail, Context, Result};
 use fracnet::output::state;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 /// Arguments of `fracnet render`.
@@ -24,15 +24,18 @@ pub struct RenderArgs {
     pub out: Option<PathBuf>,
 }
 
-pub fn run(args: RenderArgs) -> Result<ExitCode> {
-    let file = if args.run.is_file() {
-        args.run.clone()
-    } else if let Some(k) = args.snapshot {
-        args.run.join("snapshots").join(format!("strain-step-{k:05}.state"))
-    } else if let Some(eps) = args.strain {
-        let dir = args.run.join("snapshots");
+/// The state file `run` names: itself when it is a file, else the run's
+/// snapshot of strain step `snapshot`, its first snapshot at or above
+/// `strain`, or its `final.state`.
+pub fn state_file(run: &Path, strain: Option<f64>, snapshot: Option<usize>) -> Result<PathBuf> {
+    let file = if run.is_file() {
+        run.to_path_buf()
+    } else if let Some(k) = snapshot {
+        run.join("snapshots").join(format!("strain-step-{k:05}.state"))
+    } else if let Some(eps) = strain {
+        let dir = run.join("snapshots");
         let mut best: Option<(f64, PathBuf)> = None;
-        for e in std::fs::read_dir(&dir).with_context(|| format!("{} has no snapshots", args.run.display()))? {
+        for e in std::fs::read_dir(&dir).with_context(|| format!("{} has no snapshots", run.display()))? {
             let p = e?.path();
             if p.extension().is_none_or(|x| x != "state") {
                 continue;
@@ -44,14 +47,19 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
         }
         match best {
             Some((_, p)) => p,
-            None => bail!("no snapshot of {} is at strain {eps} or above", args.run.display()),
+            None => bail!("no snapshot of {} is at strain {eps} or above", run.display()),
         }
     } else {
-        args.run.join("final.state")
+        run.join("final.state")
     };
     if !file.is_file() {
         bail!("{} does not exist", file.display());
     }
+    Ok(file)
+}
+
+pub fn run(args: RenderArgs) -> Result<ExitCode> {
+    let file = state_file(&args.run, args.strain, args.snapshot)?;
     if args.width < 16 || args.width > 20_000 {
         bail!("--width {} is not in 16..=20000 pixels", args.width);
     }

@@ -14,6 +14,7 @@
 //! * [`protocol`]: the loading (the strain steps);
 //! * [`measure`]: reactions, stress, kinetic energy, temperature;
 //! * [`connectivity`]: whether the top and bottom clamps are still joined;
+//! * [`min_cut`]: the fewest bonds whose loss parts the clamps;
 //! * [`failure`]: peak stress, failure strain, stiffness fit;
 //! * [`quasistatic`]: energy minimisation (Newton on the sparse Hessian, FIRE), the T* -> 0 limit;
 //! * [`static_modulus`]: the exact linear modulus of a network;
@@ -71,6 +72,7 @@ pub mod failure;
 pub mod integrate;
 pub mod lattice;
 pub mod measure;
+pub mod min_cut;
 pub mod protocol;
 pub mod quasistatic;
 pub mod simulation;
