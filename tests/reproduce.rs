@@ -88,6 +88,7 @@ fn a_tiny_reproduction_writes_every_row_number_and_figure() {
             "clamp_share",
             "first_clamp_share",
             "first_tip_distance",
+            "min_cut",
             "zeta_awc",
             "zeta_minmax",
         ] {
@@ -111,6 +112,19 @@ fn a_tiny_reproduction_writes_every_row_number_and_figure() {
             );
             assert!(d.is_finite() && d >= 0.0, "{}: {d}", dir.display());
             assert_eq!(run["first_tip_distance"].as_f64().unwrap(), d, "{}", dir.display());
+            // The minimum cut is the loaded network's: a crack that parted the
+            // clamps broke at least that many bonds.
+            let net = fracnet::build::network(&cfg).unwrap();
+            let cut = fracnet::min_cut::min_cut(&net, fracnet::min_cut::Bonds::Intact).unwrap();
+            assert_eq!(
+                run["min_cut"].as_f64().unwrap(),
+                cut.bonds.len() as f64,
+                "{}",
+                dir.display()
+            );
+            if run["summary"]["stop_reason"] == "connectivity" {
+                assert!(run["summary"]["broken_bonds"].as_f64().unwrap() >= cut.bonds.len() as f64);
+            }
         }
         // Seeds: two with porosity, one for the intact lattice (nothing random
         // in it) and for a quasi-static row (a reference of the static limit).

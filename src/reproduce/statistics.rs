@@ -78,6 +78,9 @@ pub struct RunResult {
     /// The median distance of the first tenth of its broken bonds to the
     /// notch tip (spacings): where the damage started.
     pub first_tip_distance: f64,
+    /// The fewest bonds of the network it was loaded with whose loss parts
+    /// the clamps: a floor under the bonds its crack broke.
+    pub min_cut: f64,
 }
 
 /// One cavity at one stage, for the paper's Figs. 9-10.
@@ -191,6 +194,8 @@ pub struct CellReport {
     pub first_clamp_share: Stat,
     /// The first tenth's median distance to the notch tip, over seeds.
     pub first_tip_distance: Stat,
+    /// The loaded network's minimum cut between the clamps, over seeds.
+    pub min_cut: Stat,
     /// AWC exponent over seeds and both surfaces.
     pub zeta_awc: Stat,
     /// Min-max exponent over seeds and both surfaces.
@@ -333,6 +338,7 @@ impl CellReport {
             clamp_share: Stat::of(&sites(BreakSites::clamp_share), None),
             first_clamp_share: Stat::of(&sites(BreakSites::first_clamp_share), None),
             first_tip_distance: Stat::of(&runs.iter().map(|r| r.first_tip_distance).collect::<Vec<_>>(), None),
+            min_cut: Stat::of(&runs.iter().map(|r| r.min_cut).collect::<Vec<_>>(), None),
             zeta_awc: Stat::of(&flat(|r| &r.zeta_awc), cell.zeta_awc),
             zeta_minmax: Stat::of(&flat(|r| &r.zeta_minmax), cell.zeta_minmax),
             crossover: Stat::of(&crossover, cell.crossover),
@@ -354,7 +360,7 @@ impl CellReport {
     }
 
     /// The rows of Table 1 for this cell: (name, statistic, format precision).
-    pub fn rows(&self) -> [(&'static str, &Stat, usize); 14] {
+    pub fn rows(&self) -> [(&'static str, &Stat, usize); 15] {
         [
             ("T* (paper lattice)", &self.t_star_paper_lattice, 1),
             ("eps at sigma_max", &self.eps_at_sigma_max, 4),
@@ -363,6 +369,7 @@ impl CellReport {
             ("stiffness", &self.stiffness, 3),
             ("stress offset", &self.stress_offset, 5),
             ("broken bonds", &self.broken_bonds, 0),
+            ("fewest bonds that part the clamps (minimum cut)", &self.min_cut, 0),
             ("of them at the clamps (share)", &self.clamp_share, 2),
             ("of the first tenth at the clamps", &self.first_clamp_share, 2),
             (
@@ -378,8 +385,9 @@ impl CellReport {
     }
 }
 
-/// Reads a finished run directory of `cfg` (its `summary.json` and
-/// `breaks.csv`; the roughness and cavities from `analysis` when given).
+/// Reads a finished run directory of `cfg` (its `summary.json`,
+/// `breaks.csv` and `final.state`; the roughness and cavities from
+/// `analysis` when given).
 pub fn read_run(
     dir: &Path,
     seed: u64,
@@ -398,6 +406,9 @@ pub fn read_run(
     let lat = cfg.lattice.triangular();
     let pairs = read_pairs(&dir.join("breaks.csv"), &lat)?;
     let sites = BreakSites::of(&lat, &pairs);
+    let loaded = crate::output::state::read(&dir.join("final.state"))?.net;
+    let min_cut =
+        crate::min_cut::min_cut(&loaded, crate::min_cut::Bonds::Loaded).map_or(f64::INFINITY, |c| c.bonds.len() as f64);
     Ok(RunResult {
         seed,
         dir: dir.to_path_buf(),
@@ -410,6 +421,7 @@ pub fn read_run(
         tracked_cavity: analysis.map(tracked_cavity).unwrap_or_default(),
         break_sites: sites,
         first_tip_distance: median_tip_distance(&lat, &pairs, sites.first, cfg.lattice.notch),
+        min_cut,
     })
 }
 
