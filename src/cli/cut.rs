@@ -8,7 +8,7 @@ use fracnet::lattice::Network;
 use fracnet::min_cut::{min_cut, Bonds};
 use fracnet::output::state;
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 /// Arguments of `fracnet cut`.
@@ -49,7 +49,7 @@ fn report(what: &str, net: &Network, bonds: Bonds) -> Result<Vec<usize>> {
     Ok(cut.bonds)
 }
 
-fn write_cut(path: &PathBuf, net: &Network, bonds: &[usize]) -> Result<()> {
+fn write_cut(path: &Path, net: &Network, bonds: &[usize]) -> Result<()> {
     let mut f = std::io::BufWriter::new(
         std::fs::File::create(path).with_context(|| format!("cannot write {}", path.display()))?,
     );

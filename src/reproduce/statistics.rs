@@ -369,7 +369,6 @@ impl CellReport {
             ("stiffness", &self.stiffness, 3),
             ("stress offset", &self.stress_offset, 5),
             ("broken bonds", &self.broken_bonds, 0),
-            ("fewest bonds that part the clamps (minimum cut)", &self.min_cut, 0),
             ("of them at the clamps (share)", &self.clamp_share, 2),
             ("of the first tenth at the clamps", &self.first_clamp_share, 2),
             (
@@ -377,6 +376,7 @@ impl CellReport {
                 &self.first_tip_distance,
                 0,
             ),
+            ("fewest bonds that part the clamps (minimum cut)", &self.min_cut, 0),
             ("zeta AWC", &self.zeta_awc, 2),
             ("zeta min-max", &self.zeta_minmax, 2),
             ("crossover length", &self.crossover, 0),
