@@ -385,9 +385,8 @@ impl CellReport {
     }
 }
 
-/// Reads a finished run directory of `cfg` (its `summary.json`,
-/// `breaks.csv` and `final.state`; the roughness and cavities from
-/// `analysis` when given).
+/// Reads a finished run directory of `cfg` (its `summary.json` and
+/// `breaks.csv`; the roughness and cavities from `analysis` when given).
 pub fn read_run(
     dir: &Path,
     seed: u64,
@@ -406,9 +405,11 @@ pub fn read_run(
     let lat = cfg.lattice.triangular();
     let pairs = read_pairs(&dir.join("breaks.csv"), &lat)?;
     let sites = BreakSites::of(&lat, &pairs);
-    let loaded = crate::output::state::read(&dir.join("final.state"))?.net;
+    // The network it was loaded with, built again from its configuration
+    // (the analysis has read `final.state` already; this is cheaper).
+    let loaded = crate::build::network(cfg)?;
     let min_cut =
-        crate::min_cut::min_cut(&loaded, crate::min_cut::Bonds::Loaded).map_or(f64::INFINITY, |c| c.bonds.len() as f64);
+        crate::min_cut::min_cut(&loaded, crate::min_cut::Bonds::Intact).map_or(f64::INFINITY, |c| c.bonds.len() as f64);
     Ok(RunResult {
         seed,
         dir: dir.to_path_buf(),
