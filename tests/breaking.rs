@@ -153,5 +153,5 @@ fn lammps_rule_prefers_the_longest_candidate() {
 
 /// The kernels' vector path: this CPU's fastest, or `FRACNET_SIMD`'s.
 fn simd() -> fracnet::integrate::SimdPath {
-    fracnet::build::simd(fracnet::integrate::Simd::Auto).expect("FRACNET_SIMD is auto, portable or avx512")
+    fracnet::build::simd(fracnet::integrate::Simd::Auto).expect("FRACNET_SIMD names a path this CPU has")
 }

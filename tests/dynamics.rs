@@ -347,11 +347,20 @@ fn a_time_tiled_kernel_refuses_a_state_of_the_wrong_size() {
 
 #[test]
 fn the_vector_kernel_matches_the_plain_one_for_every_column_length() {
-    // Without AVX-512 only the portable path runs; asking for the other is
-    // then the one clear error, not a crash.
-    if !fracnet::integrate::simd::avx512_available() {
-        let e = Simd::Avx512.resolve(None).unwrap_err().to_string();
-        assert!(e.contains("dynamics.simd"), "{e}");
+    // Every path this CPU runs, whatever FRACNET_SIMD says; asking for one it
+    // lacks is the one clear error, not a crash, and is reported as skipped.
+    let mut paths = Vec::new();
+    for choice in [Simd::Portable, Simd::Avx2, Simd::Avx512] {
+        match choice.resolve(None) {
+            Ok(path) => paths.push(path),
+            Err(e) => {
+                assert!(e.to_string().contains("dynamics.simd"), "{e}");
+                skipped(
+                    choice,
+                    "the vector kernel against the plain one for every column length",
+                );
+            }
+        }
     }
     // Columns of 3 to 20 atoms: 1 to 18 mobile rows and 2 to 19 bonds per
     // column chain, so every tail of the 8-lane (f64) and 16-lane (f32)
@@ -390,11 +399,7 @@ fn the_vector_kernel_matches_the_plain_one_for_every_column_length() {
                 .map(|(p, q)| (p - q).abs())
                 .fold(0.0, f64::max)
         };
-        // Both paths this CPU runs, whatever FRACNET_SIMD says.
-        for path in [Simd::Portable, Simd::Avx512]
-            .into_iter()
-            .filter_map(|c| c.resolve(None).ok())
-        {
+        for &path in &paths {
             let (mut n2, mut n3) = (net.clone(), net.clone());
             let name = path.name();
             let vector = run(
@@ -406,8 +411,8 @@ fn the_vector_kernel_matches_the_plain_one_for_every_column_length() {
                     .unwrap(),
                 &mut n3,
             );
-            // f64: the same arithmetic per bond (AVX-512: 1/len to ~1e-16 by
-            // Newton steps instead of the IEEE division), another summation
+            // f64: the same arithmetic per bond (AVX-512 and AVX2: 1/len to
+            // ~1e-16 by Newton steps instead of the IEEE division), another summation
             // order: a few ulps per step over 200 steps of displacements ~0.05,
             // < 1e-13.
             assert!(
@@ -428,20 +433,23 @@ fn the_vector_kernel_matches_the_plain_one_for_every_column_length() {
     }
 }
 
-/// A check of the AVX-512 path on a CPU without it: said, not passed in
-/// silence; and a failure where `FRACNET_REQUIRE_AVX512=1` (CI, whose
-/// machines have AVX-512) says the path must have been checked.
-fn no_avx512(what: &str) {
+/// A check of path `path` on a CPU without it: said, not passed in silence;
+/// and a failure where `FRACNET_REQUIRE_SIMD` names the path (`.ci/run` names
+/// the paths that /proc/cpuinfo says this CPU has), which must then have been
+/// checked.
+fn skipped(path: Simd, what: &str) {
+    let required = std::env::var("FRACNET_REQUIRE_SIMD").unwrap_or_default();
     assert!(
-        std::env::var("FRACNET_REQUIRE_AVX512").as_deref() != Ok("1"),
-        "FRACNET_REQUIRE_AVX512=1 but this CPU has no AVX-512: {what} went unchecked"
+        !required.split(',').any(|p| p.trim() == path.name()),
+        "FRACNET_REQUIRE_SIMD={required} but this CPU has no {}: {what} went unchecked",
+        path.name()
     );
-    eprintln!("SKIPPED on this CPU (no AVX-512): {what}");
+    eprintln!("SKIPPED on this CPU (no {}): {what}", path.name());
 }
 
 /// The kernels' vector path: this CPU's fastest, or `FRACNET_SIMD`'s.
 fn simd() -> fracnet::integrate::SimdPath {
-    fracnet::build::simd(fracnet::integrate::Simd::Auto).expect("FRACNET_SIMD is auto, portable or avx512")
+    fracnet::build::simd(fracnet::integrate::Simd::Auto).expect("FRACNET_SIMD names a path this CPU has")
 }
 
 #[test]
@@ -496,14 +504,22 @@ fn the_phase_times_account_for_every_tile_and_step_and_leave_the_bits_alone() {
 
 #[test]
 fn the_one_pass_column_step_keeps_every_bit_of_the_four_sweeps() {
-    // The one pass is AVX-512 code; without AVX-512 neither path exists here
-    // and asking for the sweeps is the one clear error.
-    if !fracnet::integrate::simd::avx512_available() {
-        let e = Simd::Avx512Sweeps.resolve(None).unwrap_err().to_string();
-        assert!(e.contains("dynamics.simd"), "{e}");
-        no_avx512("the one pass keeps the four sweeps' bits");
-        return;
+    // The one pass is vector code, AVX-512 and AVX2; where the CPU lacks an
+    // instruction set neither of its paths exists and asking for its sweeps
+    // is the one clear error.
+    for (one, sweeps) in [(Simd::Avx512, Simd::Avx512Sweeps), (Simd::Avx2, Simd::Avx2Sweeps)] {
+        match sweeps.resolve(None) {
+            Ok(_) => one_pass_keeps_the_bits_of_the_sweeps(one, sweeps),
+            Err(e) => {
+                assert!(e.to_string().contains("dynamics.simd"), "{e}");
+                skipped(one, "the one pass keeps the four sweeps' bits");
+            }
+        }
     }
+}
+
+/// The one pass `one` against the sweeps `sweeps` of the same instruction set.
+fn one_pass_keeps_the_bits_of_the_sweeps(one: Simd, sweeps: Simd) {
     use fracnet::breaking::BreakRule;
     use fracnet::integrate::Precision;
     use fracnet::protocol::StrainMode;
@@ -556,10 +572,16 @@ fn the_one_pass_column_step_keeps_every_bit_of_the_four_sweeps() {
             let rows: Vec<Row> = (0..12).map(|_| s.strain_step().unwrap()).collect();
             (s.state().clone(), rows)
         };
-        let (one, one_rows) = run(Simd::Avx512);
-        let (sweeps, sweep_rows) = run(Simd::Avx512Sweeps);
-        let case = format!("ny {ny}, damped rows {rows}, columns {cols}, {precision:?}, case {i}");
-        assert!(one == sweeps, "{case}: the one pass moved the atoms differently");
+        let (one_state, one_rows) = run(one);
+        let (sweeps_state, sweep_rows) = run(sweeps);
+        let case = format!(
+            "{}: ny {ny}, damped rows {rows}, columns {cols}, {precision:?}, case {i}",
+            one.name()
+        );
+        assert!(
+            one_state == sweeps_state,
+            "{case}: the one pass moved the atoms differently"
+        );
         for (a, b) in one_rows.iter().zip(&sweep_rows) {
             // The sampled v^2 is summed in another order (one sum per column
             // instead of one per damping band): a few ulps of the mean.
@@ -575,6 +597,7 @@ fn the_one_pass_column_step_keeps_every_bit_of_the_four_sweeps() {
     }
     assert!(
         broke > 0,
-        "no bond broke: the breaking check inside the pass was not met"
+        "{}: no bond broke: the breaking check inside the pass was not met",
+        one.name()
     );
 }

@@ -25,7 +25,7 @@ pub mod bond_list;
 pub mod lattice_kernel;
 pub mod simd;
 
-pub use simd::{Simd, SimdPath, SIMD_ENV};
+pub use simd::{Simd, SimdPath, VectorIsa, SIMD_ENV};
 
 /// Where the time of a kernel's threads went (see [`Kernel::time_phases`];
 /// `fracnet bench --phases`): in time tiles, or at one step per sweep with

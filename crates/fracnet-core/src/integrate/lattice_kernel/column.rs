@@ -212,7 +212,7 @@ impl<T: Real> Worker<T> {
     }
 
     /// [`Self::column_step`] in one pass over the column's rows
-    /// (`column_pass.rs`, AVX-512; no thermostat): the same bits.
+    /// (`column_pass.rs`, AVX-512 and AVX2; no thermostat): the same bits.
     #[cfg(target_arch = "x86_64")]
     fn one_pass(&mut self, ctx: &Ctx, cols: &mut Cols<T>, c: usize, step: &mut ColumnStep) {
         self.one_pass_columns(ctx, cols, c..c + 1, std::slice::from_mut(step));
@@ -256,13 +256,10 @@ impl<T: Real> Worker<T> {
                 damped_column: &ctx.t.damped_column,
                 f: [[&mut ax[..], &mut ay[..]], [&mut bx[..], &mut by[..]]],
             };
-            // SAFETY: `simd.one_pass()` holds only where the CPU has AVX-512 F/BW/VL.
-            unsafe {
-                if ctx.t.mixed {
-                    T::column_pass_sweep::<true>(strip, &p, ends, candidates, outs)
-                } else {
-                    T::column_pass_sweep::<false>(strip, &p, ends, candidates, outs)
-                }
+            if ctx.t.mixed {
+                T::column_pass_sweep::<true>(ctx.t.simd, strip, &p, ends, candidates, outs)
+            } else {
+                T::column_pass_sweep::<false>(ctx.t.simd, strip, &p, ends, candidates, outs)
             }
         }
         // The pass alternates the buffers from `fnext` on: after an odd

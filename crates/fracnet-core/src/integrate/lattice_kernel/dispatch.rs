@@ -1,5 +1,5 @@
 //! The one dispatch of the kernel's arithmetic onto its vector paths: each
-//! step of a column goes to the AVX-512 lanes when the run's
+//! step of a column goes to the AVX-512 or AVX2 lanes when the run's
 //! [`SimdPath`] says the CPU has them, else to the portable ones. Written
 //! once for both float types.
 
@@ -9,10 +9,12 @@ use super::lanes::portable;
 use super::lanes::Paths;
 use super::leapfrog::Rows;
 use crate::breaking::Candidate;
-use crate::integrate::{Precision, SimdPath};
+use crate::integrate::{Precision, SimdPath, VectorIsa};
 
 #[cfg(target_arch = "x86_64")]
-use super::lanes::{avx512, column_pass};
+use super::lanes::column_pass;
+#[cfg(target_arch = "x86_64")]
+use super::lanes::entry_points::{avx2, avx512};
 
 /// A float type the lattice kernel runs in: its state's type ([`Float`])
 /// with every path's arithmetic.
@@ -26,13 +28,21 @@ pub(super) trait Real: Float + Paths {
         scratch: Forces<Self>,
         out: &mut Vec<Candidate>,
     ) {
-        match simd.avx512() {
-            // SAFETY: `SimdPath::avx512` is true only where the CPU has AVX-512 F/BW/VL.
+        // f32 has no mixed arithmetic.
+        let f32 = Self::PRECISION == Precision::F32;
+        match simd.isa() {
+            // SAFETY: `SimdPath::isa` is `Avx512` only where the CPU has AVX-512 F/BW/VL.
             #[cfg(target_arch = "x86_64")]
-            true if Self::PRECISION == Precision::F32 => unsafe { avx512::chain::<Self, false>(b, f, out) },
+            VectorIsa::Avx512 if f32 => unsafe { avx512::chain::<Self, false>(b, f, out) },
             // SAFETY: as above.
             #[cfg(target_arch = "x86_64")]
-            true => unsafe { avx512::chain::<Self, MIXED>(b, f, out) },
+            VectorIsa::Avx512 => unsafe { avx512::chain::<Self, MIXED>(b, f, out) },
+            // SAFETY: `SimdPath::isa` is `Avx2` only where the CPU has AVX2 and FMA.
+            #[cfg(target_arch = "x86_64")]
+            VectorIsa::Avx2 if f32 => unsafe { avx2::chain::<Self, false>(b, f, out) },
+            // SAFETY: as above.
+            #[cfg(target_arch = "x86_64")]
+            VectorIsa::Avx2 => unsafe { avx2::chain::<Self, MIXED>(b, f, out) },
             _ => Self::portable_chain::<MIXED>(b, f, scratch, out),
         }
     }
@@ -46,13 +56,20 @@ pub(super) trait Real: Float + Paths {
         scratch: Forces<Self>,
         out: &mut Vec<Candidate>,
     ) {
-        match simd.avx512() {
-            // SAFETY: `SimdPath::avx512` is true only where the CPU has AVX-512 F/BW/VL.
+        let f32 = Self::PRECISION == Precision::F32;
+        match simd.isa() {
+            // SAFETY: `SimdPath::isa` is `Avx512` only where the CPU has AVX-512 F/BW/VL.
             #[cfg(target_arch = "x86_64")]
-            true if Self::PRECISION == Precision::F32 => unsafe { avx512::cross::<Self, false>(b, fi, fj, out) },
+            VectorIsa::Avx512 if f32 => unsafe { avx512::cross::<Self, false>(b, fi, fj, out) },
             // SAFETY: as above.
             #[cfg(target_arch = "x86_64")]
-            true => unsafe { avx512::cross::<Self, MIXED>(b, fi, fj, out) },
+            VectorIsa::Avx512 => unsafe { avx512::cross::<Self, MIXED>(b, fi, fj, out) },
+            // SAFETY: `SimdPath::isa` is `Avx2` only where the CPU has AVX2 and FMA.
+            #[cfg(target_arch = "x86_64")]
+            VectorIsa::Avx2 if f32 => unsafe { avx2::cross::<Self, false>(b, fi, fj, out) },
+            // SAFETY: as above.
+            #[cfg(target_arch = "x86_64")]
+            VectorIsa::Avx2 => unsafe { avx2::cross::<Self, MIXED>(b, fi, fj, out) },
             _ => Self::portable_cross::<MIXED>(b, fi, fj, scratch, out),
         }
     }
@@ -61,28 +78,35 @@ pub(super) trait Real: Float + Paths {
     /// with `sample = Some(dt / 2)`, also the sum over rows of the full-step
     /// |v(t)|^2 (0 without).
     fn kick_drift(simd: SimdPath, r: Rows<Self>, g: Self, kick: Self, dt: Self, sample: Option<Self>) -> f64 {
-        match simd.avx512() {
-            // SAFETY: `SimdPath::avx512` is true only where the CPU has AVX-512 F/BW/VL.
+        match simd.isa() {
+            // SAFETY: `SimdPath::isa` is `Avx512` only where the CPU has AVX-512 F/BW/VL.
             #[cfg(target_arch = "x86_64")]
-            true => unsafe { avx512::kick_drift::<Self>(r, g, kick, dt, sample) },
+            VectorIsa::Avx512 => unsafe { avx512::kick_drift::<Self>(r, g, kick, dt, sample) },
+            // SAFETY: `SimdPath::isa` is `Avx2` only where the CPU has AVX2 and FMA.
+            #[cfg(target_arch = "x86_64")]
+            VectorIsa::Avx2 => unsafe { avx2::kick_drift::<Self>(r, g, kick, dt, sample) },
             _ => portable::kick_drift(r, g, kick, dt, sample),
         }
     }
 
-    /// Every column's step in one pass each (see [`column_pass::sweep`]).
-    ///
-    /// # Safety
-    /// The CPU has AVX-512 F, BW and VL.
+    /// Every column's step in one pass each (see [`column_pass::sweep`]), on
+    /// path `simd`, which is a vector one ([`SimdPath::one_pass`]).
     #[cfg(target_arch = "x86_64")]
-    unsafe fn column_pass_sweep<const MIXED: bool>(
+    fn column_pass_sweep<const MIXED: bool>(
+        simd: SimdPath,
         s: column_pass::Strip<Self>,
         p: &column_pass::Params,
         ends: &mut column_pass::EndRegisters,
         out: &mut Vec<Candidate>,
         res: &mut [column_pass::Out],
     ) {
-        // SAFETY: the caller's.
-        unsafe { column_pass::sweep::<Self, MIXED>(s, p, ends, out, res) }
+        match simd.isa() {
+            // SAFETY: `SimdPath::isa` is `Avx512` only where the CPU has AVX-512 F/BW/VL.
+            VectorIsa::Avx512 => unsafe { avx512::sweep::<Self, MIXED>(s, p, ends, out, res) },
+            // SAFETY: `SimdPath::isa` is `Avx2` only where the CPU has AVX2 and FMA.
+            VectorIsa::Avx2 => unsafe { avx2::sweep::<Self, MIXED>(s, p, ends, out, res) },
+            VectorIsa::Portable => unreachable!("the one pass runs on the vector paths only"),
+        }
     }
 }
 
@@ -91,7 +115,7 @@ impl<T: Float + Paths> Real for T {}
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::integrate::kicked;
+    use crate::integrate::{kicked, Simd};
     use portable::{lane_sum, V2_LANES};
 
     /// 37 rows of made-up state (not a multiple of 8 or 16: masked tails).
@@ -133,12 +157,20 @@ mod tests {
         assert_eq!(portable.1, lane_sum(&acc));
         // Sampling leaves the step alone.
         assert_eq!(run::<T>(SimdPath::PORTABLE, None).0, portable.0);
-        if SimdPath::detect().avx512() {
-            let wide = run::<T>(SimdPath::detect(), half);
-            assert_eq!(wide.1, portable.1, "the AVX-512 sum is the portable one to the bit");
-            assert_eq!(wide.0, portable.0);
-        } else {
-            eprintln!("note: this CPU has no AVX-512; only the portable path was checked");
+        for choice in [Simd::Avx512, Simd::Avx2] {
+            match choice.resolve(None) {
+                Ok(path) => {
+                    let wide = run::<T>(path, half);
+                    assert_eq!(
+                        wide.1,
+                        portable.1,
+                        "the {} sum is the portable one to the bit",
+                        path.name()
+                    );
+                    assert_eq!(wide.0, portable.0, "{}", path.name());
+                }
+                Err(_) => eprintln!("SKIPPED on this CPU (no {}): its full-step v^2 sum", choice.name()),
+            }
         }
     }
 

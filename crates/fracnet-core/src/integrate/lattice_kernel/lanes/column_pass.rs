@@ -1,4 +1,4 @@
-//! A column's whole step in one pass over its rows (AVX-512): for each
+//! A column's whole step in one pass over its rows (AVX-512 and AVX2): for each
 //! register of rows, the three forward bonds (within the column, and the two
 //! diagonals to the next column), the force of those rows completed in the
 //! register, the kick and drift, and the next column's share of the diagonals
@@ -21,14 +21,14 @@
 //! those one lane up, the last lane of the previous register coming in, as
 //! the chain does for its own partners.
 
-use super::avx512::bond_forces;
+use super::super::float::Float;
 use super::column_shape::{damped_rows, Ends, Masks};
 pub(in crate::integrate::lattice_kernel) use super::column_shape::{Damped, EndRegisters, Out, Params, Strip};
-use super::registers::Lanes;
+use super::registers::{Isa, Lanes};
+use super::vector::bond_forces;
 use crate::breaking::Candidate;
 use crate::integrate::kicked;
 use crate::lattice::triangular::{Triangular, DIRECTIONS};
-use std::arch::x86_64::*;
 
 /// One column of a [`Strip`] for [`step_with`]: `ny` rows of every slice.
 struct Column<'a, T> {
@@ -59,22 +59,23 @@ struct Column<'a, T> {
 /// each. Each column's results into `res`.
 ///
 /// # Safety
-/// The CPU has AVX-512 F, BW and VL.
-#[target_feature(enable = "avx512f,avx512bw,avx512vl")]
-pub(in crate::integrate::lattice_kernel) unsafe fn sweep<L: Lanes, const MIXED: bool>(
+/// The CPU has the instructions of `I`, and this runs inside an entry
+/// point compiled with them (`entry_points.rs`).
+#[inline(always)]
+pub(in crate::integrate::lattice_kernel) unsafe fn sweep<I: Isa, L: Lanes<I>, const MIXED: bool>(
     s: Strip<L>,
     p: &Params,
     ends: &mut EndRegisters,
     out: &mut Vec<Candidate>,
     res: &mut [Out],
 ) {
-    // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
+    // SAFETY: what this function's `# Safety` asks of its caller (the instructions of `I` on this CPU, and the bounds it names) is all that the operations below need.
     unsafe {
         match (p.lim2.is_some(), p.sample) {
-            (true, true) => sweep_with::<L, MIXED, true, true>(s, p, ends, out, res),
-            (true, false) => sweep_with::<L, MIXED, true, false>(s, p, ends, out, res),
-            (false, true) => sweep_with::<L, MIXED, false, true>(s, p, ends, out, res),
-            (false, false) => sweep_with::<L, MIXED, false, false>(s, p, ends, out, res),
+            (true, true) => sweep_with::<I, L, MIXED, true, true>(s, p, ends, out, res),
+            (true, false) => sweep_with::<I, L, MIXED, true, false>(s, p, ends, out, res),
+            (false, true) => sweep_with::<I, L, MIXED, false, true>(s, p, ends, out, res),
+            (false, false) => sweep_with::<I, L, MIXED, false, false>(s, p, ends, out, res),
         }
     }
 }
@@ -82,14 +83,14 @@ pub(in crate::integrate::lattice_kernel) unsafe fn sweep<L: Lanes, const MIXED: 
 /// [`sweep`] with the fused check (`FUSE`) and the sample (`SAMPLE`) decided
 /// once for every column, whose steps are compiled into its loop.
 #[inline(always)]
-unsafe fn sweep_with<L: Lanes, const MIXED: bool, const FUSE: bool, const SAMPLE: bool>(
+unsafe fn sweep_with<I: Isa, L: Lanes<I>, const MIXED: bool, const FUSE: bool, const SAMPLE: bool>(
     s: Strip<L>,
     p: &Params,
     ends: &mut EndRegisters,
     out: &mut Vec<Candidate>,
     res: &mut [Out],
 ) {
-    // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
+    // SAFETY: what this function's `# Safety` asks of its caller (the instructions of `I` on this CPU, and the bounds it names) is all that the operations below need.
     unsafe {
         let Strip {
             c0,
@@ -155,7 +156,7 @@ unsafe fn sweep_with<L: Lanes, const MIXED: bool, const FUSE: bool, const SAMPLE
                 fnext: [buf(nxt, 0), buf(nxt, 1)],
                 ends: ends.of(L::N, ny, s1, &pc),
             };
-            *r = step_with::<L, MIXED, FUSE, SAMPLE>(column, &pc, out);
+            *r = step_with::<I, L, MIXED, FUSE, SAMPLE>(column, &pc, out);
         }
     }
 }
@@ -172,12 +173,12 @@ struct Ptrs<L> {
 
 /// One column's step with the fused check (`FUSE`) and the sample (`SAMPLE`) decided once.
 #[inline(always)]
-unsafe fn step_with<L: Lanes, const MIXED: bool, const FUSE: bool, const SAMPLE: bool>(
+unsafe fn step_with<I: Isa, L: Lanes<I>, const MIXED: bool, const FUSE: bool, const SAMPLE: bool>(
     c: Column<L>,
     p: &Params,
     out: &mut Vec<Candidate>,
 ) -> Out {
-    // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
+    // SAFETY: what this function's `# Safety` asks of its caller (the instructions of `I` on this CPU, and the bounds it names) is all that the operations below need.
     unsafe {
         let ny = c.u[0].len();
         let s1 = c.s1;
@@ -207,8 +208,8 @@ unsafe fn step_with<L: Lanes, const MIXED: bool, const FUSE: bool, const SAMPLE:
         };
         // The masks keep every load and store in the column: they must be this column's.
         assert!(ends.n_lanes == L::N && ends.key == (ny, s1, damped_rows(p, ny)));
-        let cst = Consts::<L>::new(p);
-        let mut run = Running::<L>::new();
+        let cst = Consts::<I, L>::new(p);
+        let mut run = Running::<I, L>::new();
         let mut o = Out::default();
         let last = ny - 1;
         let all = Masks {
@@ -225,12 +226,13 @@ unsafe fn step_with<L: Lanes, const MIXED: bool, const FUSE: bool, const SAMPLE:
         for &(end, masks) in &ends.regs {
             // The interior registers before this end register.
             while k < end {
-                loop_model_marker::<L, MIXED, FUSE, SAMPLE, true>();
-                register::<L, MIXED, FUSE, SAMPLE, false>(&ptrs, base, s1, p, &cst, k, all, &mut run, &mut o, out);
-                loop_model_marker::<L, MIXED, FUSE, SAMPLE, false>();
+                loop_model_marker::<I, L, MIXED, FUSE, SAMPLE, true>();
+                register::<I, L, MIXED, FUSE, SAMPLE, false>(&ptrs, base, s1, p, &cst, k, all, &mut run, &mut o, out);
+                loop_model_marker::<I, L, MIXED, FUSE, SAMPLE, false>();
                 k += L::N;
             }
-            let f = register::<L, MIXED, FUSE, SAMPLE, true>(&ptrs, base, s1, p, &cst, k, masks, &mut run, &mut o, out);
+            let f =
+                register::<I, L, MIXED, FUSE, SAMPLE, true>(&ptrs, base, s1, p, &cst, k, masks, &mut run, &mut o, out);
             // The clamp forces, from the registers that hold rows 0 and ny - 1 only.
             if k == 0 {
                 o.clamp_fy[0] = L::lane(f[1], 0);
@@ -242,9 +244,7 @@ unsafe fn step_with<L: Lanes, const MIXED: bool, const FUSE: bool, const SAMPLE:
         }
         debug_assert!(k >= ny + 1 - s1, "the last register holds an end row");
         if SAMPLE {
-            let mut a = [0.0f64; 8];
-            _mm512_storeu_pd(a.as_mut_ptr(), run.v2);
-            o.v2 = super::portable::lane_sum(&a);
+            o.v2 = I::acc_sum(run.v2);
         }
         o
     }
@@ -255,7 +255,14 @@ unsafe fn step_with<L: Lanes, const MIXED: bool, const FUSE: bool, const SAMPLE:
 /// (`benches/loop_model.py`): the region `interior_<lanes>_<mixed><fuse><sample>`.
 /// Without it, nothing.
 #[inline(always)]
-fn loop_model_marker<L: Lanes, const MIXED: bool, const FUSE: bool, const SAMPLE: bool, const BEGIN: bool>() {
+fn loop_model_marker<
+    I: Isa,
+    L: Lanes<I>,
+    const MIXED: bool,
+    const FUSE: bool,
+    const SAMPLE: bool,
+    const BEGIN: bool,
+>() {
     #[cfg(feature = "loop-model")]
     // SAFETY: a comment: no instruction.
     unsafe {
@@ -276,7 +283,7 @@ fn loop_model_marker<L: Lanes, const MIXED: bool, const FUSE: bool, const SAMPLE
 }
 
 /// Registers of the constants.
-struct Consts<L: Lanes> {
+struct Consts<I: Isa, L: Lanes<I>> {
     zero: L::V,
     gamma: L::V,
     kick: L::V,
@@ -284,10 +291,10 @@ struct Consts<L: Lanes> {
     half: L::V,
 }
 
-impl<L: Lanes> Consts<L> {
+impl<I: Isa, L: Lanes<I>> Consts<I, L> {
     #[inline(always)]
     unsafe fn new(p: &Params) -> Self {
-        // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
+        // SAFETY: what this function's `# Safety` asks of its caller (the instructions of `I` on this CPU, and the bounds it names) is all that the operations below need.
         unsafe {
             Consts {
                 zero: L::splat(L::ZERO),
@@ -302,22 +309,22 @@ impl<L: Lanes> Consts<L> {
 
 /// What one register hands to the next: the last lanes of its chain and +30
 /// deg bonds come in at lane 0 of the next; the sampled v^2 so far.
-struct Running<L: Lanes> {
+struct Running<I: Isa, L: Lanes<I>> {
     chain: [L::V; 2],
     up: [L::V; 2],
-    v2: __m512d,
+    v2: I::Acc,
 }
 
-impl<L: Lanes> Running<L> {
+impl<I: Isa, L: Lanes<I>> Running<I, L> {
     #[inline(always)]
     unsafe fn new() -> Self {
-        // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
+        // SAFETY: what this function's `# Safety` asks of its caller (the instructions of `I` on this CPU, and the bounds it names) is all that the operations below need.
         unsafe {
             let z = L::splat(L::ZERO);
             Running {
                 chain: [z, z],
                 up: [z, z],
-                v2: _mm512_setzero_pd(),
+                v2: I::acc_zero(),
             }
         }
     }
@@ -326,24 +333,24 @@ impl<L: Lanes> Running<L> {
 /// One register of rows `k..k + N` (masks `m`); returns the rows' complete force.
 ///
 /// # Safety
-/// AVX-512 F/BW/VL; `q` from a column as [`step_with`] asserts it. Lanes
+/// The instructions of `I` on this CPU; `q` from a column as [`step_with`] asserts it. Lanes
 /// outside a load's or store's mask are not touched: there the offsets may
 /// point before or past the column (`wrapping_add`).
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-unsafe fn register<L: Lanes, const MIXED: bool, const FUSE: bool, const SAMPLE: bool, const EDGE: bool>(
+unsafe fn register<I: Isa, L: Lanes<I>, const MIXED: bool, const FUSE: bool, const SAMPLE: bool, const EDGE: bool>(
     q: &Ptrs<L>,
     base: usize,
     s1: usize,
     p: &Params,
-    cst: &Consts<L>,
+    cst: &Consts<I, L>,
     k: usize,
     m: Masks,
-    run: &mut Running<L>,
+    run: &mut Running<I, L>,
     o: &mut Out,
     out: &mut Vec<Candidate>,
 ) -> [L::V; 2] {
-    // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
+    // SAFETY: what this function's `# Safety` asks of its caller (the instructions of `I` on this CPU, and the bounds it names) is all that the operations below need.
     unsafe {
         let s2 = 1 - s1;
         let fuse = |dir: usize| {
@@ -353,22 +360,22 @@ unsafe fn register<L: Lanes, const MIXED: bool, const FUSE: bool, const SAMPLE: 
         };
         let at = |p: *const L, off: usize| p.wrapping_add(k + off);
         let ui = [
-            load::<L, EDGE>(m.rows, at(q.u[0], 0)),
-            load::<L, EDGE>(m.rows, at(q.u[1], 0)),
+            load::<I, L, EDGE>(m.rows, at(q.u[0], 0)),
+            load::<I, L, EDGE>(m.rows, at(q.u[1], 0)),
         ];
         // Within the column (`bond_forces::chain`): its lanes past the last bond
         // exactly zero, as that sweep's masked loads make them.
         let ui0 = [L::maskz_mov(m.chain, ui[0]), L::maskz_mov(m.chain, ui[1])];
         let uj0 = [
-            load::<L, EDGE>(m.chain, at(q.u[0], 1)),
-            load::<L, EDGE>(m.chain, at(q.u[1], 1)),
+            load::<I, L, EDGE>(m.chain, at(q.u[0], 1)),
+            load::<I, L, EDGE>(m.chain, at(q.u[1], 1)),
         ];
         let live0 = L::nonzero_bytes(m.chain, q.alive[0].wrapping_add(k));
-        let b0 = bond_forces::<L, MIXED, FUSE>(p.alpha, DIRECTIONS[0], ui0, uj0, live0, fuse(0), out);
+        let b0 = bond_forces::<I, L, MIXED, FUSE>(p.alpha, DIRECTIONS[0], ui0, uj0, live0, fuse(0), out);
         // The rows' force: what the previous column left, the chain, the diagonals.
         let mut f = [
-            load::<L, EDGE>(m.rows, at(q.fcur[0], 0)),
-            load::<L, EDGE>(m.rows, at(q.fcur[1], 0)),
+            load::<I, L, EDGE>(m.rows, at(q.fcur[0], 0)),
+            load::<I, L, EDGE>(m.rows, at(q.fcur[1], 0)),
         ];
         for d in 0..2 {
             f[d] = L::mask_add(m.rows, f[d], b0[d] - L::shift_in(b0[d], run.chain[d]));
@@ -376,49 +383,49 @@ unsafe fn register<L: Lanes, const MIXED: bool, const FUSE: bool, const SAMPLE: 
         run.chain = b0;
         if let Some(next) = q.next {
             let uj1 = [
-                load::<L, EDGE>(m.up, at(next[0], s1)),
-                load::<L, EDGE>(m.up, at(next[1], s1)),
+                load::<I, L, EDGE>(m.up, at(next[0], s1)),
+                load::<I, L, EDGE>(m.up, at(next[1], s1)),
             ];
             let live1 = L::nonzero_bytes(m.up, q.alive[1].wrapping_add(k));
-            let b1 = bond_forces::<L, MIXED, FUSE>(p.alpha, DIRECTIONS[1], ui, uj1, live1, fuse(1), out);
+            let b1 = bond_forces::<I, L, MIXED, FUSE>(p.alpha, DIRECTIONS[1], ui, uj1, live1, fuse(1), out);
             let down = |p: *const L| p.wrapping_add(k).wrapping_sub(s2);
             let uj2 = [
-                load::<L, EDGE>(m.down, down(next[0])),
-                load::<L, EDGE>(m.down, down(next[1])),
+                load::<I, L, EDGE>(m.down, down(next[0])),
+                load::<I, L, EDGE>(m.down, down(next[1])),
             ];
             let live2 = L::nonzero_bytes(m.down, q.alive[2].wrapping_add(k));
-            let b2 = bond_forces::<L, MIXED, FUSE>(p.alpha, DIRECTIONS[2], ui, uj2, live2, fuse(2), out);
+            let b2 = bond_forces::<I, L, MIXED, FUSE>(p.alpha, DIRECTIONS[2], ui, uj2, live2, fuse(2), out);
             for d in 0..2 {
                 f[d] = L::mask_add(m.down, L::mask_add(m.up, f[d], b1[d]), b2[d]);
                 // The next column's rows k - s2 + lane: (0 - b1) - b2, as the two
                 // diagonal sweeps leave them on a cleared accumulator.
                 let up = L::shift_in(b1[d], run.up[d]);
                 let g = L::mask_sub(m.down, L::mask_sub(m.up_partner, cst.zero, up), b2[d]);
-                store::<L, EDGE>(m.partner, q.fnext[d].wrapping_add(k).wrapping_sub(s2), g);
+                store::<I, L, EDGE>(m.partner, q.fnext[d].wrapping_add(k).wrapping_sub(s2), g);
             }
             run.up = b1;
         }
         // Kick and drift of the mobile rows (`leapfrog`), the damping per lane.
         let v = [
-            load::<L, EDGE>(m.mobile, at(q.v[0], 0)),
-            load::<L, EDGE>(m.mobile, at(q.v[1], 0)),
+            load::<I, L, EDGE>(m.mobile, at(q.v[0], 0)),
+            load::<I, L, EDGE>(m.mobile, at(q.v[1], 0)),
         ];
         let g = L::maskz_mov(m.damped, cst.gamma);
         if m.damped != 0 {
-            damping_power::<L>(p, m.damped, v, f, &mut o.damping);
+            damping_power::<I, L>(p, m.damped, v, f, &mut o.damping);
         }
         let mut w2 = cst.zero;
         for d in 0..2 {
             if SAMPLE {
-                let w = kick::<L>(v[d], f[d], g, cst.half, m.damped);
+                let w = kick::<I, L>(v[d], f[d], g, cst.half, m.damped);
                 w2 = w2 + w * w;
             }
-            let nv = kick::<L>(v[d], f[d], g, cst.kick, m.damped);
-            store::<L, EDGE>(m.mobile, q.v[d].wrapping_add(k), nv);
-            store::<L, EDGE>(m.mobile, q.u[d].wrapping_add(k), L::madd(cst.dt, nv, ui[d]));
+            let nv = kick::<I, L>(v[d], f[d], g, cst.kick, m.damped);
+            store::<I, L, EDGE>(m.mobile, q.v[d].wrapping_add(k), nv);
+            store::<I, L, EDGE>(m.mobile, q.u[d].wrapping_add(k), L::madd(cst.dt, nv, ui[d]));
         }
         if SAMPLE {
-            run.v2 = L::add_wide(run.v2, L::maskz_mov(m.mobile, w2));
+            run.v2 = L::add_wide(run.v2, L::maskz_mov(m.mobile, w2), k);
         }
         f
     }
@@ -430,8 +437,8 @@ unsafe fn register<L: Lanes, const MIXED: bool, const FUSE: bool, const SAMPLE: 
 /// # Safety
 /// As [`Lanes::loadu`].
 #[inline(always)]
-unsafe fn load<L: Lanes, const EDGE: bool>(m: u32, p: *const L) -> L::V {
-    // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
+unsafe fn load<I: Isa, L: Lanes<I>, const EDGE: bool>(m: u32, p: *const L) -> L::V {
+    // SAFETY: what this function's `# Safety` asks of its caller (the instructions of `I` on this CPU, and the bounds it names) is all that the operations below need.
     unsafe {
         if EDGE {
             L::loadu_masked(m, p)
@@ -446,8 +453,8 @@ unsafe fn load<L: Lanes, const EDGE: bool>(m: u32, p: *const L) -> L::V {
 /// # Safety
 /// As [`Lanes::storeu`].
 #[inline(always)]
-unsafe fn store<L: Lanes, const EDGE: bool>(m: u32, p: *mut L, v: L::V) {
-    // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
+unsafe fn store<I: Isa, L: Lanes<I>, const EDGE: bool>(m: u32, p: *mut L, v: L::V) {
+    // SAFETY: what this function's `# Safety` asks of its caller (the instructions of `I` on this CPU, and the bounds it names) is all that the operations below need.
     unsafe {
         if EDGE {
             L::storeu_masked(m, p, v)
@@ -466,10 +473,10 @@ unsafe fn store<L: Lanes, const EDGE: bool>(m: u32, p: *mut L, v: L::V) {
 /// in f32).
 ///
 /// # Safety
-/// AVX-512 F.
+/// The instructions of `I` on this CPU.
 #[inline(always)]
-unsafe fn kick<L: Lanes>(v: L::V, f: L::V, g: L::V, kick: L::V, damped: u32) -> L::V {
-    // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
+unsafe fn kick<I: Isa, L: Lanes<I>>(v: L::V, f: L::V, g: L::V, kick: L::V, damped: u32) -> L::V {
+    // SAFETY: what this function's `# Safety` asks of its caller (the instructions of `I` on this CPU, and the bounds it names) is all that the operations below need.
     unsafe {
         if damped == 0 {
             L::kick(v, f, kick)
@@ -482,20 +489,23 @@ unsafe fn kick<L: Lanes>(v: L::V, f: L::V, g: L::V, kick: L::V, damped: u32) -> 
 /// Adds to `acc` the power of the damping force on the lanes `lanes`, row
 /// by row, as `move_column` sums it (f64, on the mean velocity of the step,
 /// `mean_velocity`: a kick of half the step): each lane's term by the same
-/// f64 operations as there, eight lanes at a time (those of the register's
+/// f64 operations as there, a register of f64 lanes at a time (those of the register's
 /// halves that hold damped lanes, widened to f64), then the terms of the
 /// damped lanes added to `acc` in the order of their rows.
 ///
 /// # Safety
-/// AVX-512 F/BW/VL.
+/// The instructions of `I` on this CPU.
 #[inline(always)]
-unsafe fn damping_power<L: Lanes>(p: &Params, lanes: u32, v: [L::V; 2], f: [L::V; 2], acc: &mut f64) {
-    // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
+unsafe fn damping_power<I: Isa, L: Lanes<I>>(p: &Params, lanes: u32, v: [L::V; 2], f: [L::V; 2], acc: &mut f64) {
+    // SAFETY: what this function's `# Safety` asks of its caller (the instructions of `I` on this CPU, and the bounds it names) is all that the operations below need.
     unsafe {
-        let (g, half) = (f64::splat(p.gamma), f64::splat(0.5 * p.kick));
-        let kg = f64::splat(p.kick * p.gamma);
-        for h in 0..L::N / 8 {
-            let mut rest = (lanes >> (8 * h)) & 0xff;
+        type W<I> = <I as Isa>::Wide;
+        let g = W::<I>::splat(W::<I>::of(p.gamma));
+        let half = W::<I>::splat(W::<I>::of(0.5 * p.kick));
+        let kg = W::<I>::splat(W::<I>::of(p.kick * p.gamma));
+        let w = W::<I>::N;
+        for h in 0..L::N / w {
+            let mut rest = (lanes >> (w * h)) & W::<I>::ALL;
             if rest == 0 {
                 continue;
             }
@@ -506,7 +516,7 @@ unsafe fn damping_power<L: Lanes>(p: &Params, lanes: u32, v: [L::V; 2], f: [L::V
             );
             let terms = kg * (ox * mx + oy * my);
             while rest != 0 {
-                *acc += terms.lane(rest.trailing_zeros() as usize);
+                *acc += W::<I>::lane(terms, rest.trailing_zeros() as usize);
                 rest &= rest - 1;
             }
         }

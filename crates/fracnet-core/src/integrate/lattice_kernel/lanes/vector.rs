@@ -1,52 +1,54 @@
-//! The AVX-512 kernels: bond forces and leap-frog, written once over the
-//! [`Lanes`] of a 512-bit register (eight f64 or sixteen f32).
+//! The vector kernels: bond forces and leap-frog, written once over the
+//! [`Lanes`] of a register of an instruction set `I` (AVX-512: eight f64 or
+//! sixteen f32; AVX2: four f64 or eight f32).
 //!
-//! Every entry point is an `unsafe fn` compiled with
-//! `#[target_feature(enable = "avx512f,avx512bw,avx512vl")]`; the generic
-//! bodies and the lane operations are `#[inline(always)]`, so they are
-//! compiled inside the entry points with those features. The kernel calls an
-//! entry point only with a [`SimdPath`](crate::integrate::SimdPath) that
-//! found the features on this CPU.
+//! The generic bodies and the lane operations are `#[inline(always)]`; the
+//! entry points of each instruction set (`entry_points.rs`) are `unsafe fn`s
+//! compiled with its `#[target_feature]`s, so that these bodies are compiled
+//! inside them with those features. The kernel calls an entry point only
+//! with a [`SimdPath`](crate::integrate::SimdPath) that found the features
+//! on this CPU.
 //!
 //! Per block of bonds: `r = e + (u_j - u_i)` and `r^2` (as
 //! [`stretch`](crate::integrate::stretch); see [`Lanes::madd`]), the alive
 //! mask from the bytes,
 //! the fused breaking check, then `s = alpha (1 - y)` with `y = 1/len` from
-//! the hardware's 14-bit reciprocal square root refined by Newton steps
-//! `y <- y (3/2 - r^2 y^2 / 2)` (each doubles the correct bits: two for f64,
-//! relative error ~1e-16; one for `mixed`, ~1e-8, and for f32, ~28 bits,
-//! beyond its 24), the forces added to the atoms in the same pass. No
-//! division, no square root, no scalar tail: the last lanes are masked.
+//! the hardware's estimate of the reciprocal square root ([`Lanes::rsqrt_estimate`]:
+//! 14 bits on AVX-512, 12 on AVX2) refined by Newton steps
+//! `y <- y (3/2 - r^2 y^2 / 2)`, each of which doubles the correct bits
+//! ([`Lanes::newton_steps`]; AVX-512: two for f64, relative error ~1e-16, one
+//! for `mixed`, ~1e-8, and for f32, ~28 bits, beyond its 24; AVX2 one more
+//! where the precision needs it), the forces added to the atoms in the same
+//! pass. No division, no square root, no scalar tail: the last lanes are masked.
 //!
 //! **Fused multiply-add in f32 only.** The f64 lanes round every product
 //! and sum as the bond-list kernel does, so that the f64 kernels keep its
 //! bits; f32 has no such twin (its portable path takes IEEE square roots and
 //! divisions, other bits already), and there `r^2`, the kick and the drift
 //! are fused ([`Lanes::madd`], [`Lanes::kicked`], [`Lanes::kick`]): seven
-//! instructions fewer per register of sixteen atoms (`r^2` in each of the
+//! instructions fewer per register of atoms (`r^2` in each of the
 //! three blocks of bonds, the kick and the drift of each coordinate), one
 //! rounding fewer each.
 
 use super::super::bond_forces::{Block, Forces, INTACT};
 use super::super::float::Float;
 use super::super::leapfrog::Rows;
-use super::registers::{lanes, Lanes};
+use super::registers::{lanes, Isa, Lanes};
 use crate::breaking::Candidate;
-use std::arch::x86_64::*;
 
 /// The forces of bonds `k..k + N` of `b` (lanes `m`): (bx, by), zero on
 /// dead and masked lanes and on bonds over threshold, which are reported.
 ///
 /// # Safety
-/// AVX-512 F/BW/VL; lanes of `m` in bounds of all of `b`'s slices.
+/// The instructions of `I` on this CPU; lanes of `m` in bounds of all of `b`'s slices.
 #[inline(always)]
-unsafe fn bonds<L: Lanes, const MIXED: bool, const FUSE: bool>(
+unsafe fn bonds<I: Isa, L: Lanes<I>, const MIXED: bool, const FUSE: bool>(
     b: &Block<L>,
     k: usize,
     m: u32,
     out: &mut Vec<Candidate>,
 ) -> [L::V; 2] {
-    // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
+    // SAFETY: what this function's `# Safety` asks of its caller (the instructions of `I` on this CPU, and the bounds it names) is all that the operations below need.
     unsafe {
         let load = |v: &[L]| L::loadu(m, v.as_ptr().add(k));
         let ui = [load(b.ui[0]), load(b.ui[1])];
@@ -56,7 +58,7 @@ unsafe fn bonds<L: Lanes, const MIXED: bool, const FUSE: bool>(
             .fuse
             .filter(|_| FUSE)
             .map(|f| (f.lim2, f.dir, f.first_atom + k, b.alive.as_ptr().add(k)));
-        bond_forces::<L, MIXED, FUSE>(b.alpha, b.e, ui, uj, live, fuse, out)
+        bond_forces::<I, L, MIXED, FUSE>(b.alpha, b.e, ui, uj, live, fuse, out)
     }
 }
 
@@ -68,18 +70,23 @@ unsafe fn bonds<L: Lanes, const MIXED: bool, const FUSE: bool>(
 /// call was built on the stack at every register (three stores per block).
 ///
 /// # Safety
-/// AVX-512 F/BW/VL; the alive bytes of `fuse` in bounds on the lanes of `live`.
+/// The instructions of `I` on this CPU; the alive bytes of `fuse` in bounds on the lanes of `live`.
 #[inline(always)]
-pub(in crate::integrate::lattice_kernel) unsafe fn bond_forces<L: Lanes, const MIXED: bool, const FUSE: bool>(
+pub(in crate::integrate::lattice_kernel) unsafe fn bond_forces<
+    I: Isa,
+    L: Lanes<I>,
+    const MIXED: bool,
+    const FUSE: bool,
+>(
     alpha: f64,
     e: [f64; 2],
     ui: [L::V; 2],
     uj: [L::V; 2],
-    mut live: u32,
+    mut live: L::Live,
     fuse: Option<(f64, usize, usize, *const u8)>,
     out: &mut Vec<Candidate>,
 ) -> [L::V; 2] {
-    // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
+    // SAFETY: what this function's `# Safety` asks of its caller (the instructions of `I` on this CPU, and the bounds it names) is all that the operations below need.
     unsafe {
         // `stretch`'s r = e + (uj - ui), r^2 = rx^2 + ry^2, but for the chain
         // (e = (0, 1)) rx = uj - ui: it differs from 0 + (uj - ui) only when that
@@ -98,11 +105,11 @@ pub(in crate::integrate::lattice_kernel) unsafe fn bond_forces<L: Lanes, const M
             if over != 0 {
                 let mut v = [L::ZERO; 16];
                 L::storeu(L::ALL, v.as_mut_ptr(), r2);
-                live &= !report(dir, first, over, &v[..L::N], alive, out);
+                live = L::without(live, report(dir, first, over, &v[..L::N], alive, out));
             }
         }
         // Masked lanes have r^2 = |e|^2 = 1: no infinities.
-        let mut y = L::rsqrt14(r2);
+        let mut y = L::rsqrt_estimate(r2);
         let steps = L::newton_steps(MIXED);
         if steps > 1 {
             let (h, three_halves) = (L::splat(L::of(0.5)) * r2, L::splat(L::of(1.5)));
@@ -154,10 +161,10 @@ unsafe fn report<T: Float>(
 /// `f[k..k + N] += d` on lanes `m`.
 ///
 /// # Safety
-/// AVX-512 F; lanes of `m` in bounds of `f`.
+/// The instructions of `I` on this CPU; lanes of `m` in bounds of `f`.
 #[inline(always)]
-unsafe fn add<L: Lanes>(f: &mut [L], k: usize, m: u32, d: L::V) {
-    // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
+unsafe fn add<I: Isa, L: Lanes<I>>(f: &mut [L], k: usize, m: u32, d: L::V) {
+    // SAFETY: what this function's `# Safety` asks of its caller (the instructions of `I` on this CPU, and the bounds it names) is all that the operations below need.
     unsafe {
         let p = f.as_mut_ptr().add(k);
         L::storeu(m, p, L::loadu(m, p) + d);
@@ -167,10 +174,10 @@ unsafe fn add<L: Lanes>(f: &mut [L], k: usize, m: u32, d: L::V) {
 /// `f[k..k + N] -= d` on lanes `m`.
 ///
 /// # Safety
-/// AVX-512 F; lanes of `m` in bounds of `f`.
+/// The instructions of `I` on this CPU; lanes of `m` in bounds of `f`.
 #[inline(always)]
-unsafe fn sub<L: Lanes>(f: &mut [L], k: usize, m: u32, d: L::V) {
-    // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
+unsafe fn sub<I: Isa, L: Lanes<I>>(f: &mut [L], k: usize, m: u32, d: L::V) {
+    // SAFETY: what this function's `# Safety` asks of its caller (the instructions of `I` on this CPU, and the bounds it names) is all that the operations below need.
     unsafe {
         let p = f.as_mut_ptr().add(k);
         L::storeu(m, p, L::loadu(m, p) - d);
@@ -180,19 +187,20 @@ unsafe fn sub<L: Lanes>(f: &mut [L], k: usize, m: u32, d: L::V) {
 /// Bonds within a column (see [`bond_forces::chain`](super::super::bond_forces)).
 ///
 /// # Safety
-/// The CPU has AVX-512 F, BW and VL.
-#[target_feature(enable = "avx512f,avx512bw,avx512vl")]
-pub(in crate::integrate::lattice_kernel) unsafe fn chain<L: Lanes, const MIXED: bool>(
+/// The CPU has the instructions of `I`, and this runs inside an entry
+/// point compiled with them (`entry_points.rs`).
+#[inline(always)]
+pub(in crate::integrate::lattice_kernel) unsafe fn chain<I: Isa, L: Lanes<I>, const MIXED: bool>(
     b: Block<L>,
     f: Forces<L>,
     out: &mut Vec<Candidate>,
 ) {
-    // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
+    // SAFETY: what this function's `# Safety` asks of its caller (the instructions of `I` on this CPU, and the bounds it names) is all that the operations below need.
     unsafe {
         if b.fuse.is_some() {
-            chain_with::<L, MIXED, true>(b, f, out)
+            chain_with::<I, L, MIXED, true>(b, f, out)
         } else {
-            chain_with::<L, MIXED, false>(b, f, out)
+            chain_with::<I, L, MIXED, false>(b, f, out)
         }
     }
 }
@@ -200,12 +208,12 @@ pub(in crate::integrate::lattice_kernel) unsafe fn chain<L: Lanes, const MIXED: 
 /// [`chain`] with the fused breaking check (`FUSE`) or without, so that the
 /// loop does not ask at every register.
 #[inline(always)]
-unsafe fn chain_with<L: Lanes, const MIXED: bool, const FUSE: bool>(
+unsafe fn chain_with<I: Isa, L: Lanes<I>, const MIXED: bool, const FUSE: bool>(
     b: Block<L>,
     f: Forces<L>,
     out: &mut Vec<Candidate>,
 ) {
-    // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
+    // SAFETY: what this function's `# Safety` asks of its caller (the instructions of `I` on this CPU, and the bounds it names) is all that the operations below need.
     unsafe {
         let n = b.alive.len();
         assert!(b.ui.iter().chain(&b.uj).all(|u| u.len() >= n) && f.iter().all(|f| f.len() > n));
@@ -217,13 +225,13 @@ unsafe fn chain_with<L: Lanes, const MIXED: bool, const FUSE: bool>(
         let mut k = 0;
         // Whole registers first: every lane in range, no mask to compute.
         while k + L::N <= n {
-            chain_register::<L, MIXED, FUSE>(&b, [&mut *fx, &mut *fy], k, L::ALL, L::ALL, &mut prev, out);
+            chain_register::<I, L, MIXED, FUSE>(&b, [&mut *fx, &mut *fy], k, L::ALL, L::ALL, &mut prev, out);
             k += L::N;
         }
         // The tail: the last bonds and the last atom (n bonds move n + 1 atoms).
         while k <= n {
-            let (bond_lanes, atom_lanes) = (lanes::<L>(n, k), lanes::<L>(n + 1, k));
-            chain_register::<L, MIXED, FUSE>(&b, [&mut *fx, &mut *fy], k, bond_lanes, atom_lanes, &mut prev, out);
+            let (bond_lanes, atom_lanes) = (lanes::<I, L>(n, k), lanes::<I, L>(n + 1, k));
+            chain_register::<I, L, MIXED, FUSE>(&b, [&mut *fx, &mut *fy], k, bond_lanes, atom_lanes, &mut prev, out);
             k += L::N;
         }
     }
@@ -235,9 +243,9 @@ unsafe fn chain_with<L: Lanes, const MIXED: bool, const FUSE: bool>(
 /// these bonds.
 ///
 /// # Safety
-/// AVX-512 F/BW/VL; the lanes in bounds.
+/// The instructions of `I` on this CPU; the lanes in bounds.
 #[inline(always)]
-unsafe fn chain_register<L: Lanes, const MIXED: bool, const FUSE: bool>(
+unsafe fn chain_register<I: Isa, L: Lanes<I>, const MIXED: bool, const FUSE: bool>(
     b: &Block<L>,
     f: Forces<L>,
     k: usize,
@@ -246,12 +254,12 @@ unsafe fn chain_register<L: Lanes, const MIXED: bool, const FUSE: bool>(
     prev: &mut [L::V; 2],
     out: &mut Vec<Candidate>,
 ) {
-    // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
+    // SAFETY: what this function's `# Safety` asks of its caller (the instructions of `I` on this CPU, and the bounds it names) is all that the operations below need.
     unsafe {
-        let [bx, by] = bonds::<L, MIXED, FUSE>(b, k, bond_lanes, out);
+        let [bx, by] = bonds::<I, L, MIXED, FUSE>(b, k, bond_lanes, out);
         let [fx, fy] = f;
-        add::<L>(fx, k, atom_lanes, bx - L::shift_in(bx, prev[0]));
-        add::<L>(fy, k, atom_lanes, by - L::shift_in(by, prev[1]));
+        add::<I, L>(fx, k, atom_lanes, bx - L::shift_in(bx, prev[0]));
+        add::<I, L>(fy, k, atom_lanes, by - L::shift_in(by, prev[1]));
         *prev = [bx, by];
     }
 }
@@ -259,21 +267,22 @@ unsafe fn chain_register<L: Lanes, const MIXED: bool, const FUSE: bool>(
 /// Bonds to the next column (see [`bond_forces::cross`](super::super::bond_forces)).
 ///
 /// # Safety
-/// The CPU has AVX-512 F, BW and VL.
-#[target_feature(enable = "avx512f,avx512bw,avx512vl")]
-pub(in crate::integrate::lattice_kernel) unsafe fn cross<L: Lanes, const MIXED: bool>(
+/// The CPU has the instructions of `I`, and this runs inside an entry
+/// point compiled with them (`entry_points.rs`).
+#[inline(always)]
+pub(in crate::integrate::lattice_kernel) unsafe fn cross<I: Isa, L: Lanes<I>, const MIXED: bool>(
     b: Block<L>,
     fi: Option<Forces<L>>,
     fj: Forces<L>,
     out: &mut Vec<Candidate>,
 ) {
-    // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
+    // SAFETY: what this function's `# Safety` asks of its caller (the instructions of `I` on this CPU, and the bounds it names) is all that the operations below need.
     unsafe {
         match (b.fuse.is_some(), fi) {
-            (true, Some(fi)) => cross_with::<L, MIXED, true, true>(b, Some(fi), fj, out),
-            (true, None) => cross_with::<L, MIXED, true, false>(b, None, fj, out),
-            (false, Some(fi)) => cross_with::<L, MIXED, false, true>(b, Some(fi), fj, out),
-            (false, None) => cross_with::<L, MIXED, false, false>(b, None, fj, out),
+            (true, Some(fi)) => cross_with::<I, L, MIXED, true, true>(b, Some(fi), fj, out),
+            (true, None) => cross_with::<I, L, MIXED, true, false>(b, None, fj, out),
+            (false, Some(fi)) => cross_with::<I, L, MIXED, false, true>(b, Some(fi), fj, out),
+            (false, None) => cross_with::<I, L, MIXED, false, false>(b, None, fj, out),
         }
     }
 }
@@ -281,13 +290,13 @@ pub(in crate::integrate::lattice_kernel) unsafe fn cross<L: Lanes, const MIXED: 
 /// [`cross`] with or without the fused check (`FUSE`) and the owners'
 /// forces (`TO_OWN`), decided once per block.
 #[inline(always)]
-unsafe fn cross_with<L: Lanes, const MIXED: bool, const FUSE: bool, const TO_OWN: bool>(
+unsafe fn cross_with<I: Isa, L: Lanes<I>, const MIXED: bool, const FUSE: bool, const TO_OWN: bool>(
     b: Block<L>,
     fi: Option<Forces<L>>,
     fj: Forces<L>,
     out: &mut Vec<Candidate>,
 ) {
-    // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
+    // SAFETY: what this function's `# Safety` asks of its caller (the instructions of `I` on this CPU, and the bounds it names) is all that the operations below need.
     unsafe {
         let n = b.alive.len();
         assert!(b.ui.iter().chain(&b.uj).all(|u| u.len() >= n) && fj.iter().all(|f| f.len() >= n));
@@ -297,11 +306,18 @@ unsafe fn cross_with<L: Lanes, const MIXED: bool, const FUSE: bool, const TO_OWN
         // Lanes stay below n, in bounds by the asserts.
         let mut k = 0;
         while k + L::N <= n {
-            cross_register::<L, MIXED, FUSE, TO_OWN>(&b, fi.as_mut(), [&mut *fjx, &mut *fjy], k, L::ALL, out);
+            cross_register::<I, L, MIXED, FUSE, TO_OWN>(&b, fi.as_mut(), [&mut *fjx, &mut *fjy], k, L::ALL, out);
             k += L::N;
         }
         if k < n {
-            cross_register::<L, MIXED, FUSE, TO_OWN>(&b, fi.as_mut(), [&mut *fjx, &mut *fjy], k, lanes::<L>(n, k), out);
+            cross_register::<I, L, MIXED, FUSE, TO_OWN>(
+                &b,
+                fi.as_mut(),
+                [&mut *fjx, &mut *fjy],
+                k,
+                lanes::<I, L>(n, k),
+                out,
+            );
         }
     }
 }
@@ -310,9 +326,9 @@ unsafe fn cross_with<L: Lanes, const MIXED: bool, const FUSE: bool, const TO_OWN
 /// to their owners (when `TO_OWN`) and taken from their partners.
 ///
 /// # Safety
-/// AVX-512 F/BW/VL; the lanes in bounds.
+/// The instructions of `I` on this CPU; the lanes in bounds.
 #[inline(always)]
-unsafe fn cross_register<L: Lanes, const MIXED: bool, const FUSE: bool, const TO_OWN: bool>(
+unsafe fn cross_register<I: Isa, L: Lanes<I>, const MIXED: bool, const FUSE: bool, const TO_OWN: bool>(
     b: &Block<L>,
     fi: Option<&mut Forces<L>>,
     fj: Forces<L>,
@@ -320,18 +336,18 @@ unsafe fn cross_register<L: Lanes, const MIXED: bool, const FUSE: bool, const TO
     m: u32,
     out: &mut Vec<Candidate>,
 ) {
-    // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
+    // SAFETY: what this function's `# Safety` asks of its caller (the instructions of `I` on this CPU, and the bounds it names) is all that the operations below need.
     unsafe {
-        let [bx, by] = bonds::<L, MIXED, FUSE>(b, k, m, out);
+        let [bx, by] = bonds::<I, L, MIXED, FUSE>(b, k, m, out);
         if TO_OWN {
             if let Some([fix, fiy]) = fi {
-                add::<L>(fix, k, m, bx);
-                add::<L>(fiy, k, m, by);
+                add::<I, L>(fix, k, m, bx);
+                add::<I, L>(fiy, k, m, by);
             }
         }
         let [fjx, fjy] = fj;
-        sub::<L>(fjx, k, m, bx);
-        sub::<L>(fjy, k, m, by);
+        sub::<I, L>(fjx, k, m, bx);
+        sub::<I, L>(fjy, k, m, by);
     }
 }
 
@@ -343,16 +359,17 @@ unsafe fn cross_register<L: Lanes, const MIXED: bool, const FUSE: bool, const TO
 /// in the portable path), then pairwise.
 ///
 /// # Safety
-/// The CPU has AVX-512 F, BW and VL.
-#[target_feature(enable = "avx512f,avx512bw,avx512vl")]
-pub(in crate::integrate::lattice_kernel) unsafe fn kick_drift<L: Lanes>(
+/// The CPU has the instructions of `I`, and this runs inside an entry
+/// point compiled with them (`entry_points.rs`).
+#[inline(always)]
+pub(in crate::integrate::lattice_kernel) unsafe fn kick_drift<I: Isa, L: Lanes<I>>(
     mut r: Rows<L>,
     g: L,
     kick: L,
     dt: L,
     sample: Option<L>,
 ) -> f64 {
-    // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
+    // SAFETY: what this function's `# Safety` asks of its caller (the instructions of `I` on this CPU, and the bounds it names) is all that the operations below need.
     unsafe {
         let n = r.ux.len();
         assert!([r.uy.len(), r.vx.len(), r.vy.len(), r.fx.len(), r.fy.len()]
@@ -361,14 +378,10 @@ pub(in crate::integrate::lattice_kernel) unsafe fn kick_drift<L: Lanes>(
         let c = [L::splat(g), L::splat(kick), L::splat(dt)];
         match sample {
             None => {
-                kick_drift_rows::<L, false>(&mut r, c, c[0]);
+                kick_drift_rows::<I, L, false>(&mut r, c, c[0]);
                 0.0
             }
-            Some(h) => {
-                let mut a = [0.0f64; 8];
-                _mm512_storeu_pd(a.as_mut_ptr(), kick_drift_rows::<L, true>(&mut r, c, L::splat(h)));
-                super::portable::lane_sum(&a)
-            }
+            Some(h) => I::acc_sum(kick_drift_rows::<I, L, true>(&mut r, c, L::splat(h))),
         }
     }
 }
@@ -378,27 +391,31 @@ pub(in crate::integrate::lattice_kernel) unsafe fn kick_drift<L: Lanes>(
 /// lanes (zero without).
 ///
 /// # Safety
-/// AVX-512 F; every slice of `r` as long as `r.ux`.
+/// The instructions of `I` on this CPU; every slice of `r` as long as `r.ux`.
 #[inline(always)]
-unsafe fn kick_drift_rows<L: Lanes, const SAMPLE: bool>(r: &mut Rows<L>, c: [L::V; 3], half: L::V) -> __m512d {
-    // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
+unsafe fn kick_drift_rows<I: Isa, L: Lanes<I>, const SAMPLE: bool>(
+    r: &mut Rows<L>,
+    c: [L::V; 3],
+    half: L::V,
+) -> I::Acc {
+    // SAFETY: what this function's `# Safety` asks of its caller (the instructions of `I` on this CPU, and the bounds it names) is all that the operations below need.
     unsafe {
         let n = r.ux.len();
-        let mut acc = _mm512_setzero_pd();
+        let mut acc = I::acc_zero();
         // Whole registers with the all-lanes mask, then one masked tail (no
         // closure: it would not inherit the entry point's target features).
         let mut k = 0;
         while k + L::N <= n {
-            let w2 = kick_drift_register::<L, SAMPLE>(r, k, L::ALL, c, half);
+            let w2 = kick_drift_register::<I, L, SAMPLE>(r, k, L::ALL, c, half);
             if SAMPLE {
-                acc = L::add_wide(acc, w2);
+                acc = L::add_wide(acc, w2, k);
             }
             k += L::N;
         }
         if k < n {
-            let w2 = kick_drift_register::<L, SAMPLE>(r, k, lanes::<L>(n, k), c, half);
+            let w2 = kick_drift_register::<I, L, SAMPLE>(r, k, lanes::<I, L>(n, k), c, half);
             if SAMPLE {
-                acc = L::add_wide(acc, w2);
+                acc = L::add_wide(acc, w2, k);
             }
         }
         acc
@@ -409,16 +426,16 @@ unsafe fn kick_drift_rows<L: Lanes, const SAMPLE: bool>(r: &mut Rows<L>, c: [L::
 /// `SAMPLE`, the full-step |v|^2 of its lanes (0 on masked lanes).
 ///
 /// # Safety
-/// AVX-512 F; the lanes in bounds.
+/// The instructions of `I` on this CPU; the lanes in bounds.
 #[inline(always)]
-unsafe fn kick_drift_register<L: Lanes, const SAMPLE: bool>(
+unsafe fn kick_drift_register<I: Isa, L: Lanes<I>, const SAMPLE: bool>(
     r: &mut Rows<L>,
     k: usize,
     m: u32,
     [g, kick, dt]: [L::V; 3],
     half: L::V,
 ) -> L::V {
-    // SAFETY: what this function's `# Safety` asks of its caller (AVX-512 F/BW/VL on this CPU, and the bounds it names) is all that the operations below need.
+    // SAFETY: what this function's `# Safety` asks of its caller (the instructions of `I` on this CPU, and the bounds it names) is all that the operations below need.
     unsafe {
         let mut w2 = L::splat(L::ZERO);
         for (u, v, f) in [(&mut *r.ux, &mut *r.vx, r.fx), (&mut *r.uy, &mut *r.vy, r.fy)] {
