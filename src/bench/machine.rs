@@ -1,35 +1,83 @@
 //! What this machine's cores can do for the kernel: the vector
-//! instructions an atom's step takes (counted by hand from the AVX-512
-//! pass), the ports' costs of the slow ones and the clock, measured, and
+//! instructions an atom's step takes on each path (counted by hand from the
+//! source), the ports' costs of the slow ones and the clock, measured, and
 //! from them the compute floor of a step.
 
-use crate::integrate::Precision;
+use crate::integrate::{Precision, VectorIsa};
 use serde::Serialize;
 use std::time::Instant;
 
-/// AVX-512 FP instructions per atom-step of the AVX-512 path in
-/// `precision`, counted in `integrate/lattice_kernel/column_pass.rs` (the
-/// one pass over a column's rows; `objdump -d` of its loop over whole
-/// registers agrees): a register of bonds costs 13 + 3 per Newton step (r:
-/// 4, r^2: 3, the breaking test's compare: 1, 1/len: 1 + 1 and 3 per Newton
-/// step, factor: 1, force: 2; two Newton steps in f64, one in `mixed` and
-/// f32, where the last step folded into the factor leaves no r^2/2 to
-/// take: one less), less one in f32 where r^2 is one multiply and one fused
-/// multiply-add; three registers of bonds per register of atoms, less one
-/// for the chain's r (its rest vector has no x); the chain's share of the
-/// atoms adds 6 (two lane shifts, two subtractions, two additions), the
-/// diagonals' 10 (four additions to the owners; two lane shifts and four
-/// subtractions for the partners), kick and drift 8 (no damping in the
-/// interior: v + kick f, then u + dt v; 4 fused in f32); all per register
-/// of 8 (f64) or 16 (f32) atoms. f64: 10.0, mixed: 8.5, f32: 3.8.
-pub fn vector_ops_per_atom(precision: Precision) -> f64 {
-    let (block, lanes) = block_and_lanes(precision);
-    let kick_drift = if precision == Precision::F32 { 4.0 } else { 8.0 };
-    (3.0 * block - 1.0 + 6.0 + 10.0 + kick_drift) / lanes
+/// Vector FP instructions per atom-step of path `isa` in `precision`, each
+/// counted as one slot of the multiply rate [`vector_rate`] measures for
+/// that path's registers (loads, stores and integer bookkeeping left out).
+///
+/// **AVX-512** (`lanes/column_pass.rs`, the one pass over a column's rows;
+/// `objdump -d` of its loop over whole registers agrees): a register of
+/// bonds costs 13 + 3 per Newton step (r: 4, r^2: 3, the breaking test's
+/// compare: 1, 1/len: 1 + 1 and 3 per Newton step, factor: 1, force: 2; two
+/// Newton steps in f64, one in `mixed` and f32, where the last step folded
+/// into the factor leaves no r^2/2 to take: one less), less one in f32 where
+/// r^2 is one multiply and one fused multiply-add; three registers of bonds
+/// per register of atoms, less one for the chain's r (its rest vector has no
+/// x); the chain's share of the atoms adds 6 (two lane shifts, two
+/// subtractions, two additions), the diagonals' 10 (four additions to the
+/// owners; two lane shifts and four subtractions for the partners), kick and
+/// drift 8 (no damping in the interior: v + kick f, then u + dt v; 4 fused in
+/// f32); all per register of 8 (f64) or 16 (f32) atoms. f64: 10.0, mixed:
+/// 8.5, f32: 3.8.
+///
+/// **AVX2** (the same pass, `avx2_registers.rs`): the same operations, and
+/// per register of bonds 4 more (the alive bytes widened and compared with
+/// zero: 2; the `and` that zeroes the dead lanes, which AVX-512 does in the
+/// masked multiply-add: 1; `vtestp` after the breaking test's compare: 1),
+/// one Newton step more in f64 (three), `mixed` and f32 (two), and in f64
+/// and `mixed` 2 for the conversions to f32 and back around `vrsqrtps`; per
+/// register of atoms 4 more (each of the four lane shifts is two
+/// instructions); per register of 4 (f64) or 8 (f32) atoms. f64: 27.75,
+/// mixed: 25.5, f32: 11.1.
+///
+/// **Portable** (`lanes/portable.rs`, four sweeps per column through a
+/// buffer; `wide` on 128-bit registers: SSE2 on x86-64, NEON on aarch64): a
+/// register of bonds costs 22 (r: 4, r^2: 3, the square root: 1, the factor
+/// alpha (len - 1) / len: 3, the alive bytes to a mask: 3, the breaking
+/// test: 3, the select: 3, force: 2; `mixed`: the same count, its square
+/// root and division in f32 among conversions counted as 2 more), and adding
+/// it to the atoms 4 (two coordinates, owner and partner); three blocks per
+/// atom, then kick and drift 12 per register of atoms (v + kick (f - g v)
+/// and u + dt v in each coordinate, unfused); per register of 2 (f64) or 4
+/// (f32) lanes. f64: 45.0, mixed: 48.0, f32: 22.5. The square root and the
+/// division are counted as one slot each: what they cost beyond it shows
+/// in the ratio.
+pub fn vector_ops_per_atom(isa: VectorIsa, precision: Precision) -> f64 {
+    match isa {
+        VectorIsa::Avx512 => {
+            let (block, lanes) = block_and_lanes(precision);
+            let kick_drift = if precision == Precision::F32 { 4.0 } else { 8.0 };
+            (3.0 * block - 1.0 + 6.0 + 10.0 + kick_drift) / lanes
+        }
+        VectorIsa::Avx2 => {
+            let (newton, fused, convert, lanes) = match precision {
+                Precision::F64 => (3.0, 0.0, 2.0, 4.0),
+                Precision::Mixed => (2.0, 0.0, 2.0, 4.0),
+                Precision::F32 => (2.0, 1.0, 0.0, 8.0),
+            };
+            let block = 12.0 + 1.0 + 3.0 * newton - fused + 4.0 + convert;
+            let kick_drift = if precision == Precision::F32 { 4.0 } else { 8.0 };
+            (3.0 * block - 1.0 + 6.0 + 10.0 + 4.0 + kick_drift) / lanes
+        }
+        VectorIsa::Portable => {
+            let (block, lanes) = match precision {
+                Precision::F64 => (22.0, 2.0),
+                Precision::Mixed => (24.0, 2.0),
+                Precision::F32 => (22.0, 4.0),
+            };
+            (3.0 * (block + 4.0) + 12.0) / lanes
+        }
+    }
 }
 
-/// The instructions of one register of bonds ([`vector_ops_per_atom`]) and
-/// the atoms per register.
+/// The instructions of one register of bonds of the AVX-512 path
+/// ([`vector_ops_per_atom`]) and the atoms per register.
 fn block_and_lanes(precision: Precision) -> (f64, f64) {
     let (newton, fused, lanes) = match precision {
         Precision::F64 => (2.0, 0.0, 8.0),
@@ -53,14 +101,14 @@ pub fn port_slots_per_atom(precision: Precision, c: &PortCosts) -> f64 {
     // Never below the count: a measurement that a neighbour's load made
     // noisy can put an instruction under the slot it takes at least.
     let extra = 3.0 * ((rsqrt - 1.0).max(0.0) + (c.compare_and_test - 1.0).max(0.0) + c.byte_test.max(0.0));
-    vector_ops_per_atom(precision) + extra / lanes
+    vector_ops_per_atom(VectorIsa::Avx512, precision) + extra / lanes
 }
 
-/// The compute floor of `atoms` atom-steps on `threads` cores: the vector
-/// instructions of [`vector_ops_per_atom`] at `rate` per ns per core (see
-/// [`vector_rate`]), ms per step.
-pub fn compute_floor_ms(atoms: usize, precision: Precision, threads: usize, rate: f64) -> f64 {
-    floor_ms_of(atoms, vector_ops_per_atom(precision), threads, rate)
+/// The compute floor of `atoms` atom-steps of path `isa` on `threads`
+/// cores: the vector instructions of [`vector_ops_per_atom`] at `rate` per
+/// ns per core (see [`vector_rate`]), ms per step.
+pub fn compute_floor_ms(atoms: usize, isa: VectorIsa, precision: Precision, threads: usize, rate: f64) -> f64 {
+    floor_ms_of(atoms, vector_ops_per_atom(isa, precision), threads, rate)
 }
 
 /// `per_atom` multiply slots on each of `atoms` at `rate` per ns on each of
@@ -69,28 +117,40 @@ pub(super) fn floor_ms_of(atoms: usize, per_atom: f64, threads: usize, rate: f64
     atoms as f64 * per_atom / (rate * 1e9) * 1e3 / threads.max(1) as f64
 }
 
-/// How many independent 512-bit multiplies one core completes per ns now
-/// (`None` without AVX-512): twelve independent chains of `vmulps` (more
-/// than the two FP ports times their four cycles of latency, so only the
-/// ports limit), the best of seven runs of 4e5 rounds (about 2 ms each, so
-/// that the neighbours' share of the core is mostly left out). Two per
-/// cycle at the clock the core runs 512-bit code at: the issue rate the
-/// floors assume, measured instead of read from the nominal clock.
-pub fn vector_rate() -> Option<f64> {
-    #[cfg(target_arch = "x86_64")]
-    if crate::integrate::simd::avx512_available() {
-        const ROUNDS: usize = 400_000;
-        let best = (0..7)
-            .map(|_| {
-                let t = Instant::now();
-                // SAFETY: the CPU has AVX-512 F (checked above).
-                std::hint::black_box(unsafe { multiply_chains(ROUNDS) });
-                t.elapsed().as_secs_f64()
-            })
-            .fold(f64::INFINITY, f64::min);
-        return Some(12.0 * ROUNDS as f64 / best / 1e9);
-    }
-    None
+/// How many independent multiplies of the registers of path `isa` one core
+/// completes per ns now (`None` where the CPU lacks the path): 512-bit
+/// `vmulps` for AVX-512, 256-bit for AVX2, 128-bit `wide` multiplies (SSE2,
+/// NEON) for the portable path; twelve independent chains (more than the
+/// FP ports times their cycles of latency, so only the ports limit), the
+/// best of seven runs of 4e5 rounds (about 2 ms each, so that the
+/// neighbours' share of the core is mostly left out). Two per cycle on the
+/// cores measured so far, at the clock the core runs that code at: the
+/// issue rate the floors assume, measured instead of read from the nominal
+/// clock.
+pub fn vector_rate(isa: VectorIsa) -> Option<f64> {
+    const ROUNDS: usize = 400_000;
+    let chains: fn(usize) -> f32 = match isa {
+        VectorIsa::Portable => portable_multiply_chains,
+        #[cfg(target_arch = "x86_64")]
+        VectorIsa::Avx2 if crate::integrate::simd::avx2_available() => |n| {
+            // SAFETY: the CPU has AVX2 (checked in the guard).
+            unsafe { multiply_chains_256(n) }
+        },
+        #[cfg(target_arch = "x86_64")]
+        VectorIsa::Avx512 if crate::integrate::simd::avx512_available() => |n| {
+            // SAFETY: the CPU has AVX-512 F (checked in the guard).
+            unsafe { multiply_chains(n) }
+        },
+        _ => return None,
+    };
+    let best = (0..7)
+        .map(|_| {
+            let t = Instant::now();
+            std::hint::black_box(chains(ROUNDS));
+            t.elapsed().as_secs_f64()
+        })
+        .fold(f64::INFINITY, f64::min);
+    Some(12.0 * ROUNDS as f64 / best / 1e9)
 }
 
 /// Twelve chains of `rounds` dependent 512-bit multiplies each.
@@ -110,6 +170,44 @@ unsafe fn multiply_chains(rounds: usize) -> f32 {
     }
     let s = x.iter().fold(_mm512_setzero_ps(), |s, &x| _mm512_add_ps(s, x));
     _mm512_reduce_add_ps(s)
+}
+
+/// Twelve chains of `rounds` dependent 256-bit multiplies each.
+///
+/// # Safety
+/// The CPU has AVX.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+unsafe fn multiply_chains_256(rounds: usize) -> f32 {
+    use std::arch::x86_64::*;
+    let a = _mm256_set1_ps(std::hint::black_box(1.000_000_1));
+    // Twelve different starts: no two chains are the same computation.
+    let mut x: [__m256; 12] = std::array::from_fn(|i| _mm256_set1_ps(1.0 + i as f32 * 1e-3));
+    for _ in 0..rounds {
+        for x in x.iter_mut() {
+            *x = _mm256_mul_ps(*x, a);
+        }
+    }
+    let s = x.iter().fold(_mm256_setzero_ps(), |s, &x| _mm256_add_ps(s, x));
+    let mut l = [0.0f32; 8];
+    // SAFETY: `l` holds eight f32; AVX is enabled here.
+    unsafe { _mm256_storeu_ps(l.as_mut_ptr(), s) };
+    l.iter().sum()
+}
+
+/// Twelve chains of `rounds` dependent multiplies of `wide`'s four f32
+/// lanes each (what the portable path's registers are).
+fn portable_multiply_chains(rounds: usize) -> f32 {
+    use wide::f32x4;
+    let a = f32x4::splat(std::hint::black_box(1.000_000_1));
+    // Twelve different starts: no two chains are the same computation.
+    let mut x: [f32x4; 12] = std::array::from_fn(|i| f32x4::splat(1.0 + i as f32 * 1e-3));
+    for _ in 0..rounds {
+        for x in x.iter_mut() {
+            *x = *x * a;
+        }
+    }
+    x.iter().fold(f32x4::splat(0.0), |s, &x| s + x).reduce_add()
 }
 
 /// What the instructions of the kernel that are not plain 512-bit
@@ -281,7 +379,7 @@ mod tests {
             lane_shift: 1.0,
         };
         for p in [Precision::F64, Precision::Mixed, Precision::F32] {
-            assert_eq!(port_slots_per_atom(p, &free), vector_ops_per_atom(p));
+            assert_eq!(port_slots_per_atom(p, &free), vector_ops_per_atom(VectorIsa::Avx512, p));
         }
         // rsqrt at 3 slots, compare and test at 2, byte tests at 1: 3 (2 + 1 + 1)
         // = 12 slots more per register of 16 f32 atoms.
@@ -303,7 +401,7 @@ mod tests {
         };
         assert_eq!(
             port_slots_per_atom(Precision::F64, &noisy),
-            vector_ops_per_atom(Precision::F64)
+            vector_ops_per_atom(VectorIsa::Avx512, Precision::F64)
         );
     }
 }

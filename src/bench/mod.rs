@@ -3,7 +3,7 @@
 
 use crate::config::{Config, KernelChoice};
 use crate::error::Result;
-use crate::integrate::{Precision, Simd};
+use crate::integrate::{Precision, Simd, VectorIsa};
 use crate::lattice::BondState;
 use crate::simulation::Simulation;
 use serde::Serialize;
@@ -29,7 +29,7 @@ pub struct BenchRow {
     pub kernel: String,
     /// Floating-point precision.
     pub precision: String,
-    /// Vector instructions: "avx512" or "portable".
+    /// Vector instructions: "avx512", "avx512-sweeps", "avx2", "avx2-sweeps" or "portable".
     pub simd: String,
     /// Threads used.
     pub threads: usize,
@@ -48,15 +48,15 @@ pub struct BenchRow {
     /// LAMMPS ms/step on the same lattice in the same run divided by this
     /// row's (absent when LAMMPS did not run).
     pub speedup_vs_lammps: Option<f64>,
-    /// The row's compute floor ([`compute_floor_ms`], at the issue rate
-    /// [`vector_rate`] measures right after the row), for the AVX-512
-    /// lattice kernel; absent elsewhere.
+    /// The row's compute floor ([`compute_floor_ms`] of its path, at the
+    /// issue rate [`vector_rate`] measures for that path right after the
+    /// row), for the lattice kernel; absent for the bond-list kernel.
     pub floor_ms: Option<f64>,
     /// `ms_per_step / floor_ms`.
     pub floor_ratio: Option<f64>,
     /// The floor of the port slots ([`port_slots_per_atom`], the costs
-    /// measured right after the row) at the same rate; absent where
-    /// `floor_ms` is.
+    /// measured right after the row) at the same rate; the AVX-512 path's
+    /// only (the others' slow instructions are not measured).
     pub slot_floor_ms: Option<f64>,
     /// `ms_per_step / slot_floor_ms`.
     pub slot_floor_ratio: Option<f64>,
@@ -80,12 +80,14 @@ pub struct Bandwidth {
     pub time_tile: usize,
     /// The memory floor with that tile: the state streams once per tile.
     pub tiled_floor_ms_per_step: f64,
-    /// Vector floating-point instructions per atom-step of the AVX-512
-    /// path in f64, counted in the source ([`vector_ops_per_atom`]).
+    /// The vector path `simd = "auto"` takes on this CPU ("avx512", "avx2" or "portable").
+    pub simd: String,
+    /// Vector floating-point instructions per atom-step of that path in
+    /// f64, counted in the source ([`vector_ops_per_atom`]).
     pub vector_ops_per_atom: f64,
     /// Nominal clock of this machine (GHz, from /proc/cpuinfo), when known.
     pub clock_ghz: Option<f64>,
-    /// 512-bit multiplies one core completes per ns, measured ([`vector_rate`]).
+    /// Multiplies of that path's registers one core completes per ns, measured ([`vector_rate`]).
     pub vector_rate_per_ns: Option<f64>,
     /// The compute floor on one core: the vector instructions at that rate, ms/step.
     pub compute_floor_ms_per_step: Option<f64>,
@@ -115,7 +117,8 @@ pub fn bandwidth(name: &str, repeats: usize) -> Result<Bandwidth> {
     let kernel_bytes = n as f64 * (64.0 + 4.0);
     let tile = crate::integrate::lattice_kernel::DEFAULT_DEPTH;
     let clock = clock_ghz();
-    let rate = vector_rate();
+    let isa = crate::build::simd(Simd::Auto)?.isa();
+    let rate = vector_rate(isa);
     Ok(Bandwidth {
         lattice: name.to_string(),
         bytes_per_pass: bytes,
@@ -124,10 +127,11 @@ pub fn bandwidth(name: &str, repeats: usize) -> Result<Bandwidth> {
         floor_ms_per_step: kernel_bytes / (gbs * 1e9) * 1e3,
         time_tile: tile,
         tiled_floor_ms_per_step: kernel_bytes / tile as f64 / (gbs * 1e9) * 1e3,
-        vector_ops_per_atom: vector_ops_per_atom(Precision::F64),
+        simd: format!("{isa:?}").to_lowercase(),
+        vector_ops_per_atom: vector_ops_per_atom(isa, Precision::F64),
         clock_ghz: clock,
         vector_rate_per_ns: rate,
-        compute_floor_ms_per_step: rate.map(|r| compute_floor_ms(n, Precision::F64, 1, r)),
+        compute_floor_ms_per_step: rate.map(|r| compute_floor_ms(n, isa, Precision::F64, 1, r)),
     })
 }
 
@@ -207,13 +211,30 @@ pub fn native(name: &str, steps: Option<u64>, repeats: usize) -> Result<Vec<Benc
             }
         }
     }
-    if crate::build::simd(Simd::Auto)?.avx512() {
-        // Each column's step in four sweeps, as before the one pass: the same bits.
-        cases.push((KernelChoice::Lattice, 1, Precision::F64, 1, Simd::Avx512Sweeps));
-        cases.push((KernelChoice::Lattice, 1, Precision::F32, tile, Simd::Avx512Sweeps));
-        // What a CPU without AVX-512 runs, on one thread.
-        cases.push((KernelChoice::Lattice, 1, Precision::F64, tile, Simd::Portable));
-        cases.push((KernelChoice::Lattice, 1, Precision::F32, tile, Simd::Portable));
+    let auto = crate::build::simd(Simd::Auto)?;
+    // Each column's step in four sweeps, as before the one pass: the same bits.
+    let sweeps = match auto.isa() {
+        VectorIsa::Avx512 => Some(Simd::Avx512Sweeps),
+        VectorIsa::Avx2 => Some(Simd::Avx2Sweeps),
+        VectorIsa::Portable => None,
+    };
+    if let Some(sweeps) = sweeps {
+        cases.push((KernelChoice::Lattice, 1, Precision::F64, 1, sweeps));
+        cases.push((KernelChoice::Lattice, 1, Precision::F32, tile, sweeps));
+    }
+    // What a CPU with fewer vector instructions runs: every slower path this
+    // one has, f64 and f32, one thread and every core, one step per sweep.
+    let slower: &[Simd] = match auto.isa() {
+        VectorIsa::Avx512 => &[Simd::Avx2, Simd::Portable],
+        VectorIsa::Avx2 => &[Simd::Portable],
+        VectorIsa::Portable => &[],
+    };
+    for &simd in slower {
+        for precision in [Precision::F64, Precision::F32] {
+            for &t in &threads {
+                cases.push((KernelChoice::Lattice, t, precision, 1, simd));
+            }
+        }
     }
     cases.push((KernelChoice::BondList, 1, Precision::F64, 1, Simd::Auto));
     for (kernel, threads, precision, time_tile, simd) in cases {
@@ -253,11 +274,11 @@ fn time_simulation(name: &str, sim: &mut Simulation, steps: Option<u64>, repeats
     let med = times[times.len() / 2];
     // The issue rate measured right after the row, under the same load.
     let (precision, threads) = (sim.kernel_precision(), sim.kernel_threads());
-    let rate = (sim.kernel_name() == "lattice" && sim.kernel_simd().avx512())
-        .then(vector_rate)
-        .flatten();
-    let floor_ms = rate.map(|r| compute_floor_ms(atoms, precision, threads, r));
+    let isa = sim.kernel_simd().isa();
+    let rate = (sim.kernel_name() == "lattice").then(|| vector_rate(isa)).flatten();
+    let floor_ms = rate.map(|r| compute_floor_ms(atoms, isa, precision, threads, r));
     let slot_floor_ms = rate
+        .filter(|_| isa == VectorIsa::Avx512)
         .zip(port_costs())
         .map(|(r, c)| floor_ms_of(atoms, port_slots_per_atom(precision, &c), threads, r));
     BenchRow {
@@ -378,13 +399,11 @@ pub const COLUMN_SHAPES: [(usize, usize); 5] = [(4096, 51), (2048, 101), (1024, 
 
 /// The column sweep: the same atom count in columns of [`COLUMN_SHAPES`],
 /// one thread, one step per sweep, f64 and f32, on every vector path this
-/// CPU runs (AVX-512 in one pass and in four sweeps, portable): what a
+/// CPU runs (AVX-512 and AVX2, each in one pass and in four sweeps, and
+/// portable): what a
 /// column costs beyond its atoms.
 pub fn columns(steps: Option<u64>, repeats: usize) -> Result<Vec<BenchRow>> {
-    let mut paths = vec![Simd::Portable];
-    if crate::build::simd(Simd::Auto)?.avx512() {
-        paths = vec![Simd::Avx512, Simd::Avx512Sweeps, Simd::Portable];
-    }
+    let paths: Vec<Simd> = Simd::PATHS.into_iter().filter(|p| p.resolve(None).is_ok()).collect();
     let mut rows = Vec::new();
     for (nx, ny) in COLUMN_SHAPES {
         for precision in [Precision::F64, Precision::F32] {

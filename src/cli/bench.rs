@@ -46,30 +46,41 @@ pub struct BenchArgs {
     pub phases: bool,
 }
 
-/// How the floors of the table are counted.
+/// How the floors of the table are counted: per path this CPU runs, the
+/// instructions counted and the multiply rate measured now.
 fn floor_note() -> String {
-    use fracnet::integrate::Precision;
-    let ops = |p| bench::vector_ops_per_atom(p);
-    let rate = match (bench::vector_rate(), bench::clock_ghz()) {
-        (Some(r), Some(g)) => format!(
-            "{r:.2} per ns now ({:.2} per cycle at the {g:.2} GHz /proc/cpuinfo reads)",
-            r / g
-        ),
-        (Some(r), None) => format!("{r:.2} per ns now"),
-        (None, _) => "unknown without AVX-512 (no floors)".to_string(),
-    };
-    let mut note = format!(
-        "/floor: ms/step over the compute floor of the AVX-512 path: {:.2} (f64), {:.2} (mixed), {:.2} (f32) vector FP \
-         instructions per atom-step, counted in the source (src/bench/machine.rs), at the rate one core completes independent \
-         512-bit multiplies, measured after each row: {rate}",
-        ops(Precision::F64),
-        ops(Precision::Mixed),
-        ops(Precision::F32)
-    );
+    use fracnet::integrate::{Precision, Simd, VectorIsa};
+    let clock = bench::clock_ghz();
+    let mut note = "/floor: ms/step over the compute floor of the row's path: its vector FP instructions per \
+                    atom-step, counted in the source (src/bench/machine.rs), at the rate one core completes \
+                    independent multiplies of that path's registers, measured after each row; now:"
+        .to_string();
+    for (isa, simd, bits) in [
+        (VectorIsa::Avx512, Simd::Avx512, 512),
+        (VectorIsa::Avx2, Simd::Avx2, 256),
+        (VectorIsa::Portable, Simd::Portable, 128),
+    ] {
+        let ops = |p| bench::vector_ops_per_atom(isa, p);
+        let counts = format!(
+            "{:.2} (f64), {:.2} (mixed), {:.2} (f32)",
+            ops(Precision::F64),
+            ops(Precision::Mixed),
+            ops(Precision::F32)
+        );
+        note += &match (simd.resolve(None).ok().and_then(|_| bench::vector_rate(isa)), clock) {
+            (Some(r), Some(g)) => format!(
+                "\n  {}: {counts}; {bits}-bit multiplies {r:.2} per ns ({:.2} per cycle at the {g:.2} GHz /proc/cpuinfo reads)",
+                simd.name(),
+                r / g
+            ),
+            (Some(r), None) => format!("\n  {}: {counts}; {bits}-bit multiplies {r:.2} per ns", simd.name()),
+            (None, _) => format!("\n  {}: {counts}; not on this CPU", simd.name()),
+        };
+    }
     if let Some(c) = bench::port_costs() {
         let slots = |p| bench::port_slots_per_atom(p, &c);
         note += &format!(
-            "\n/slots: over the floor of the port slots at that rate: {:.2} (f64), {:.2} (mixed), {:.2} (f32) per \
+            "\n/slots (AVX-512 only): over the floor of the port slots at that rate: {:.2} (f64), {:.2} (mixed), {:.2} (f32) per \
              atom-step, the count above with the costs measured now in multiply slots: vrsqrt14ps {:.2}, vrsqrt14pd \
              {:.2}, compare and kortest {:.2} (counted as 1), vptestmb {:.2} (three alive masks per register, not \
              counted); vpermt2ps {:.2} (counted as 1, not corrected)",
@@ -200,8 +211,9 @@ pub fn run(args: BenchArgs) -> Result<ExitCode> {
             );
             if let (Some(rate), Some(floor)) = (m.vector_rate_per_ns, m.compute_floor_ms_per_step) {
                 println!(
-                    "{}: {:.1} AVX-512 FP instructions per atom-step at {:.2} per ns: a compute floor of {:.3} ms/step on one core",
-                    m.lattice, m.vector_ops_per_atom, rate, floor
+                    "{}: {:.1} FP instructions per atom-step of the {} path at {:.2} per ns: a compute floor of {:.3} ms/step \
+                     on one core",
+                    m.lattice, m.vector_ops_per_atom, m.simd, rate, floor
                 );
             }
         }

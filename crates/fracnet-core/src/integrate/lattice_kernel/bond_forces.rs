@@ -11,11 +11,11 @@
 //! in every path, so the breaking tests see the same bits as the bond-list
 //! kernel and LAMMPS (ties between mirror bonds stay exact ties).
 //!
-//! Two implementations, picked per kernel at run time
-//! ([`SimdPath`](crate::integrate::SimdPath)): [`avx512`](super::lanes::avx512)
-//! (reciprocal square root and Newton steps, eight or sixteen lanes, forces
-//! added in the same pass) and [`portable`](super::lanes::portable) (IEEE square
-//! root and division). [`Real`](super::dispatch::Real) dispatches.
+//! Three implementations, picked per kernel at run time
+//! ([`SimdPath`](crate::integrate::SimdPath)): the AVX-512 and the AVX2 lanes
+//! (`lanes/vector.rs`: reciprocal square root and Newton steps, 8 or 16 and 4
+//! or 8 lanes, forces added in the same pass) and [`portable`](super::lanes::portable)
+//! (IEEE square root and division). [`Real`](super::dispatch::Real) dispatches.
 
 /// An alive mask's byte for an intact bond that may break.
 pub(super) const INTACT: u8 = 1;

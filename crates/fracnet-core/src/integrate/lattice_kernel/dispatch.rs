@@ -43,7 +43,7 @@ pub(super) trait Real: Float + Paths {
             // SAFETY: as above.
             #[cfg(target_arch = "x86_64")]
             VectorIsa::Avx2 => unsafe { avx2::chain::<Self, MIXED>(b, f, out) },
-            _ => Self::portable_chain::<MIXED>(b, f, scratch, out),
+            _ => portable::chain::<Self, MIXED>(b, f, scratch, out),
         }
     }
 
@@ -70,7 +70,7 @@ pub(super) trait Real: Float + Paths {
             // SAFETY: as above.
             #[cfg(target_arch = "x86_64")]
             VectorIsa::Avx2 => unsafe { avx2::cross::<Self, MIXED>(b, fi, fj, out) },
-            _ => Self::portable_cross::<MIXED>(b, fi, fj, scratch, out),
+            _ => portable::cross::<Self, MIXED>(b, fi, fj, scratch, out),
         }
     }
 

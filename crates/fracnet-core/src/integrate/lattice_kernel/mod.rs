@@ -33,10 +33,11 @@
 //! With periodic x, column 0 waits for the last column and moves at the end
 //! (one strip only).
 //!
-//! Where the CPU has AVX-512, a column's steps 1 and 2 are one pass over its
-//! rows (`lanes/column_pass.rs`), the same operations in the same order as the
-//! four sweeps of `column.rs` (kept for the portable path, the thermostat,
-//! the periodic column 0, and `dynamics.simd = "avx512-sweeps"`).
+//! Where the CPU has AVX-512 or AVX2, a column's steps 1 and 2 are one pass
+//! over its rows (`lanes/column_pass.rs`), the same operations in the same
+//! order as the four sweeps of `column.rs` (kept for the portable path, the
+//! thermostat, the periodic column 0, and `dynamics.simd = "avx512-sweeps"`
+//! or `"avx2-sweeps"`).
 //!
 //! Files, each importing only those below it: `column.rs` (a column's step,
 //! a strip's sweep), `strips.rs` (steps of the lattice at one step per
@@ -44,7 +45,8 @@
 //! `sync.rs` (how their threads wait for one another), `breaking_check.rs`
 //! (the bonds against d*, the breaks), `dispatch.rs` (the one dispatch of
 //! the arithmetic onto a vector path), `lanes/` (the paths: `portable.rs`,
-//! `avx512.rs`, and `column_pass.rs`, a column's step in one pass),
+//! the registers of AVX-512 and AVX2, `vector.rs` and `column_pass.rs`, a
+//! column's step in one pass, written once over them, and `entry_points.rs`),
 //! `bond_forces.rs` (a block of bonds), `leapfrog.rs` (kick and drift),
 //! `float.rs` (the f64 or f32 state and its layout); this file holds the
 //! kernel's tables and its [`Kernel`] implementation.
