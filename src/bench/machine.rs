@@ -204,7 +204,7 @@ fn portable_multiply_chains(rounds: usize) -> f32 {
     let mut x: [f32x4; 12] = std::array::from_fn(|i| f32x4::splat(1.0 + i as f32 * 1e-3));
     for _ in 0..rounds {
         for x in x.iter_mut() {
-            *x = *x * a;
+            *x *= a;
         }
     }
     x.iter().fold(f32x4::splat(0.0), |s, &x| s + x).reduce_add()
