@@ -262,6 +262,7 @@ pub fn port_costs() -> Option<PortCosts> {
 }
 
 /// Rounds of each loop of [`port_costs`] (~2 ms each at two multiplies per ns).
+#[cfg(target_arch = "x86_64")]
 const PORT_ROUNDS: u64 = 200_000;
 
 /// The loops [`port_costs`] times: sixteen independent multiplies per

@@ -9,7 +9,9 @@ use super::lanes::portable;
 use super::lanes::Paths;
 use super::leapfrog::Rows;
 use crate::breaking::Candidate;
-use crate::integrate::{Precision, SimdPath, VectorIsa};
+use crate::integrate::SimdPath;
+#[cfg(target_arch = "x86_64")]
+use crate::integrate::{Precision, VectorIsa};
 
 #[cfg(target_arch = "x86_64")]
 use super::lanes::column_pass;
@@ -29,6 +31,7 @@ pub(super) trait Real: Float + Paths {
         out: &mut Vec<Candidate>,
     ) {
         // f32 has no mixed arithmetic.
+        #[cfg(target_arch = "x86_64")]
         let f32 = Self::PRECISION == Precision::F32;
         match simd.isa() {
             // SAFETY: `SimdPath::isa` is `Avx512` only where the CPU has AVX-512 F/BW/VL.
@@ -56,6 +59,7 @@ pub(super) trait Real: Float + Paths {
         scratch: Forces<Self>,
         out: &mut Vec<Candidate>,
     ) {
+        #[cfg(target_arch = "x86_64")]
         let f32 = Self::PRECISION == Precision::F32;
         match simd.isa() {
             // SAFETY: `SimdPath::isa` is `Avx512` only where the CPU has AVX-512 F/BW/VL.

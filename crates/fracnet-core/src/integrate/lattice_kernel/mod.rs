@@ -222,6 +222,7 @@ impl<T> Cols<'_, T> {
     /// move, `(cs.len() - 1) * stride + ny` values from the first's row 0,
     /// and the displacements of column `cn` (in the strip or a halo), to read.
     #[allow(clippy::type_complexity)]
+    #[cfg(target_arch = "x86_64")]
     fn columns_and_next(
         &mut self,
         cs: std::ops::Range<usize>,
@@ -264,6 +265,7 @@ impl<T> Cols<'_, T> {
 
 /// The `len` values from `o` of `a`, to write, and the `ny` from `other`
 /// (another column of `a`, outside them), to read.
+#[cfg(target_arch = "x86_64")]
 fn split_column<T>(a: &mut [T], o: usize, len: usize, ny: usize, other: Option<usize>) -> (&mut [T], Option<&[T]>) {
     match other {
         Some(p) if p > o => {
