@@ -362,6 +362,7 @@ fn the_vector_kernel_matches_the_plain_one_for_every_column_length() {
             }
         }
     }
+    let mut worst = std::collections::BTreeMap::new();
     // Columns of 3 to 20 atoms: 1 to 18 mobile rows and 2 to 19 bonds per
     // column chain, so every tail of the 8-lane (f64) and 16-lane (f32)
     // loops and the one-vector columns are met, damped side columns and a
@@ -427,9 +428,16 @@ fn the_vector_kernel_matches_the_plain_one_for_every_column_length() {
                 dev(&f32)
             );
             assert!(dev(&f32) > 0.0, "ny = {ny}, {name}: the f32 kernel ran in f64?");
+            worst
+                .entry(name)
+                .and_modify(|w: &mut (f64, f64)| *w = (w.0.max(dev(&vector)), w.1.max(dev(&f32))))
+                .or_insert((dev(&vector), dev(&f32)));
         }
         // A wrong tail would leave an atom unmoved: the atoms did move.
         assert!(plain.ux.iter().zip(&s0.ux).any(|(a, b)| a != b));
+    }
+    for (name, (f64_dev, f32_dev)) in worst {
+        eprintln!("{name}: largest deviation from the plain kernel: f64 {f64_dev:.1e}, f32 {f32_dev:.1e}");
     }
 }
 
