@@ -61,5 +61,11 @@ pub use fracnet_core::{
 
 pub use error::{Error, Result};
 
+/// The exit statuses of `fracnet` and `validate`, one convention for both.
+pub const EXIT_CODES: &str = "Exit status: 0 done; 1 what was asked cannot be done (a bad configuration, file or \
+option value, or a file that cannot be read or written: one sentence on stderr, results already written are kept); \
+2 a command line that does not parse (an unknown option, a missing value); 3 (validate only) the checks ran and one \
+failed; 130 or 143 stopped by Ctrl-C or SIGTERM after writing a checkpoint (a second signal ends at once).";
+
 /// The version written into every output.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");

@@ -122,6 +122,21 @@ fn malformed_data_files_are_refused_with_the_line() {
         (good.replace("2 1 4 0.0 1.0", "2 1 1 0.0 1.0"), "4 (top clamp)"),
         (good.replace("1 1 1 2", "1 1 1"), "good.data:19"),
         (good.replace("2 atoms\n", ""), "no `N atoms`"),
+        // A line of words among the bonds is named, not taken for a section
+        // that swallows the rest (then reported as a short count at the end).
+        (
+            good.replace("1 1 1 2", "this is not a bond"),
+            "good.data:19: `this is not a bond` is neither data",
+        ),
+        // A header line that is not LAMMPS's, words or a count of something unknown.
+        (
+            good.replace("1 bond types\n", "1 bond types\nhello world\n"),
+            "good.data:7: `hello world`",
+        ),
+        (
+            good.replace("1 bond types\n", "1 bond types\n3 widgets\n"),
+            "good.data:7: `3 widgets` is not a header line",
+        ),
     ];
     for (text, needle) in cases {
         let err = data::parse(&text, Path::new("good.data")).unwrap_err().to_string();

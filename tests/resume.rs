@@ -7,8 +7,8 @@ use fracnet::simulation::Simulation;
 use std::path::Path;
 use std::process::Command;
 
-/// A small porous notched lattice whose strain steps span three pause
-/// points ([`fracnet::simulation::PIECE`] = 10 000 MD steps), with bonds
+/// A small porous notched lattice whose strain steps span three pieces of
+/// the kernel ([`fracnet::simulation::PIECE`] = 10 000 MD steps), with bonds
 /// breaking from the third strain step on.
 fn config(threads: usize) -> Config {
     let mut c = Config::scene("quick").unwrap();
@@ -24,8 +24,11 @@ fn config(threads: usize) -> Config {
     c
 }
 
+/// `cfg` run to its end in runs of [`PIECE`](fracnet::simulation::PIECE)
+/// MD steps, never paused.
 fn run_through(cfg: &Config) -> Simulation {
     let mut sim = fracnet::build::simulation(cfg).unwrap();
+    sim.fix_pause_chunk(fracnet::simulation::PIECE);
     sim.run_to_end(|_| {}).unwrap();
     sim
 }
@@ -48,13 +51,16 @@ fn a_run_paused_and_resumed_from_its_checkpoint_file_is_bit_identical() {
             whole.rows().last().unwrap().broken_total > 0,
             "the test must break bonds"
         );
-        // Stop at every fifth pause point, save, and go on in a new simulation read from the file.
+        // Runs of 777 steps, not of the whole run's 10 000 (where a run of
+        // steps is cut changes no bit); stop at every fifth pause point, save,
+        // and go on in a new simulation read from the file.
         let dir = tempfile::tempdir().unwrap();
         std::fs::write(dir.path().join("config.toml"), cfg.to_toml()).unwrap();
         let mut sim = fracnet::build::simulation(&cfg).unwrap();
         let mut asked = 0;
         let mut resumes = 0;
         while !sim.finished() {
+            sim.fix_pause_chunk(777);
             let mut pause = || {
                 asked += 1;
                 asked % 5 == 0
@@ -188,6 +194,54 @@ fn sigterm_writes_a_checkpoint_and_names_the_resume_command() {
     assert!(checkpoint::path(&b).is_file());
     resume_to_end(&b);
     assert!(b.join("summary.json").is_file());
+}
+
+#[test]
+fn ctrl_c_on_the_paper_lattice_stops_within_seconds_and_resumes_to_the_same_bits() {
+    // The paper lattice (204 549 atoms), two strain steps of 10 000 MD steps.
+    // (A shorter step than the scene's, so that the test runs in seconds.)
+    let tmp = tempfile::tempdir().unwrap();
+    let mut cfg = Config::scene("paper").unwrap();
+    cfg.strain.steps_between = 10_000;
+    cfg.strain.max_strain = 1.5 * cfg.strain.increment;
+    cfg.output.checkpoint_every = 0;
+    cfg.output.checkpoint_minutes = 0.0;
+    let toml = tmp.path().join("scene.toml");
+    std::fs::write(&toml, cfg.to_toml()).unwrap();
+    let (whole, stopped) = (tmp.path().join("whole"), tmp.path().join("stopped"));
+    assert!(run_config(&toml, &whole).status().unwrap().success());
+    let child = run_config(&toml, &stopped)
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // In the MD of the first strain step: the lattice is built in about a second.
+    std::thread::sleep(std::time::Duration::from_secs(3));
+    let t = std::time::Instant::now();
+    assert!(Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap()
+        .success());
+    let o = child.wait_with_output().unwrap();
+    let took = t.elapsed().as_secs_f64();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(130), "{err}");
+    assert!(err.contains("stopping: writing a checkpoint"), "{err}");
+    // The signal is looked at after about 0.2 s of steps (`PAUSE_SECONDS`),
+    // then the checkpoint of 204 549 atoms is written (a few MB): well under
+    // a second on a quiet machine; 10 s leaves room for a loaded one, where
+    // a check every 10 000 steps took up to a minute on a slow path.
+    assert!(took < 10.0, "the run took {took:.1} s to stop after SIGINT: {err}");
+    assert!(
+        !err.contains("interrupted at MD step 0:"),
+        "stopped before any MD step: {err}"
+    );
+    resume_to_end(&stopped);
+    assert_eq!(
+        std::fs::read(whole.join("final.state")).unwrap(),
+        std::fs::read(stopped.join("final.state")).unwrap()
+    );
+    assert_eq!(steps_without_clock(&whole), steps_without_clock(&stopped));
 }
 
 /// The quasi-static solver has no point inside a strain step to pause at:

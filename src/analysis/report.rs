@@ -23,13 +23,7 @@ fn write_csv(path: &Path, header: &str, rows: impl Iterator<Item = String>) -> R
 
 /// Analyses `run` (its `final.state` and `snapshots/`), writing into `run/analysis/`.
 pub fn analyze_run(run: &Path, min_triangles: usize) -> Result<RunAnalysis> {
-    let final_path = run.join("final.state");
-    if !final_path.is_file() {
-        return Err(Error::Analysis(format!(
-            "{} has no final.state: is it a finished fracnet run?",
-            run.display()
-        )));
-    }
+    let final_path = crate::output::final_state(run)?;
     let out = run.join("analysis");
     std::fs::create_dir_all(&out).map_err(|e| Error::io(&out, e))?;
     let fin = state::read(&final_path)?;

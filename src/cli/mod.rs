@@ -22,7 +22,7 @@ use std::process::ExitCode;
 
 /// Fracture of 2D networks of elastic bonds.
 #[derive(Parser, Debug)]
-#[command(name = "fracnet", version, about, long_about = None)]
+#[command(name = "fracnet", version, about, long_about = None, after_help = fracnet::EXIT_CODES)]
 struct Cli {
     #[command(subcommand)]
     command: Command,

@@ -30,6 +30,8 @@ pub struct RenderArgs {
 pub fn state_file(run: &Path, strain: Option<f64>, snapshot: Option<usize>) -> Result<PathBuf> {
     let file = if run.is_file() {
         run.to_path_buf()
+    } else if !run.is_dir() {
+        return Ok(fracnet::output::final_state(run)?);
     } else if let Some(k) = snapshot {
         run.join("snapshots").join(format!("strain-step-{k:05}.state"))
     } else if let Some(eps) = strain {
@@ -50,7 +52,7 @@ pub fn state_file(run: &Path, strain: Option<f64>, snapshot: Option<usize>) -> R
             None => bail!("no snapshot of {} is at strain {eps} or above", run.display()),
         }
     } else {
-        run.join("final.state")
+        return Ok(fracnet::output::final_state(run)?);
     };
     if !file.is_file() {
         bail!("{} does not exist", file.display());

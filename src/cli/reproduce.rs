@@ -16,9 +16,9 @@ use std::time::Instant;
 /// Arguments of `fracnet reproduce`.
 #[derive(clap::Args, Debug)]
 pub struct ReproduceArgs {
-    /// `reduced` (256 x 41, N / 5: about an hour on two cores), `full` (the paper's lattice and N: a day and more; see `--plan` for a cluster) or `tiny` (64 x 21, N / 250: seconds, a test of the pipeline).
-    #[arg(long, value_enum, default_value = "reduced")]
-    pub scale: ScaleArg,
+    /// `reduced` (256 x 41, N / 5: about an hour on two cores; the default, said when it starts), `full` (the paper's lattice and N: a day and more; see `--plan` for a cluster) or `tiny` (64 x 21, N / 250: seconds, a test of the pipeline).
+    #[arg(long, value_enum)]
+    pub scale: Option<ScaleArg>,
     /// Seeds per cell (default 5 reduced, 3 full).
     #[arg(long)]
     pub seeds: Option<u64>,
@@ -37,10 +37,11 @@ pub struct ReproduceArgs {
     /// Sample the averaging window every K-th step (`strain.sample_every`; it must divide each cell's N).
     #[arg(long, value_name = "K", default_value_t = 1)]
     pub sample_every: u64,
-    /// Directory of the runs and the report (default `runs/reproduce`).
+    /// Directory of the runs and the report.
     #[arg(long, default_value = "runs/reproduce")]
     pub out: PathBuf,
-    /// Cells to run, by scene (comma-separated; default all four).
+    /// Cells to run, by scene (comma-separated; default: all six, the four MD cells of Table 1 and the two
+    /// quasi-static rows).
     #[arg(long, value_delimiter = ',', value_name = "SCENES")]
     pub cells: Vec<String>,
     /// The cost-against-error study: the reproduction in f64 at dt 0.01 (the
@@ -136,15 +137,15 @@ impl Board {
         let (done, total) = (self.done.iter().sum::<f64>(), self.expected());
         let secs = self.started.elapsed().as_secs_f64();
         let eta = if self.fresh > 0.0 {
-            format!("{:.0} min", secs / self.fresh * (total - done) / 60.0)
+            fracnet::units::duration(secs / self.fresh * (total - done))
         } else {
             "-".into()
         };
         let line = format!(
-            "reproduce: {}/{runs} runs done, {:.0}% of the MD steps, {:.0} min so far, ETA {eta}",
+            "reproduce: {}/{runs} runs done, {:.0}% of the MD steps, {} so far, ETA {eta}",
             self.finished(),
             100.0 * done / total.max(1.0),
-            secs / 60.0
+            fracnet::units::duration(secs)
         );
         if tty {
             eprint!("\r{line}   ");
@@ -191,9 +192,18 @@ fn run_one(root: &Path, p: &Planned, threads: usize, board: &Mutex<Board>, k: us
 
 pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
     let scale = match args.scale {
-        ScaleArg::Tiny => Scale::Tiny,
-        ScaleArg::Reduced => Scale::Reduced,
-        ScaleArg::Full => Scale::Full,
+        Some(ScaleArg::Tiny) => Scale::Tiny,
+        Some(ScaleArg::Reduced) => Scale::Reduced,
+        Some(ScaleArg::Full) => Scale::Full,
+        None => {
+            if args.plan.is_none() && !args.report_only {
+                eprintln!(
+                    "reproduce: no --scale given: the reduced scale (256 x 41, about an hour on two cores); \
+                     --scale tiny runs in seconds, --scale full is the paper's lattice"
+                );
+            }
+            Scale::Reduced
+        }
     };
     let opts = Options {
         scale,
@@ -248,7 +258,20 @@ fn execute(args: &ReproduceArgs, opts: &Options) -> Result<Option<Vec<CellReport
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let jobs = args.jobs.unwrap_or(cores).max(1).min(plan.len());
     let threads = args.threads.unwrap_or(cores / jobs).max(1);
-    if !args.report_only {
+    if args.report_only {
+        let begun = plan
+            .iter()
+            .filter(|p| !matches!(status(&args.out.join(&p.dir), &p.config), Ok(Status::Start)))
+            .count();
+        if begun == 0 {
+            bail!(
+                "there is nothing to report in {}: none of the {} runs of this selection has begun (run the same command \
+                 without --report-only, or name their directory with --out)",
+                args.out.display(),
+                plan.len()
+            );
+        }
+    } else {
         // The ETA's guess of each run's work: all its strain steps to max_strain
         // (fracnet's porous samples run there; the paper's eps_max is no guide),
         // until a run of its cell finishes; the runs there are already, counted.

@@ -11,7 +11,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::Arc;
 
 /// Arguments of `fracnet run`.
@@ -47,19 +47,38 @@ pub struct RunArgs {
 static INTERRUPTED: std::sync::LazyLock<Arc<AtomicBool>> =
     std::sync::LazyLock::new(|| Arc::new(AtomicBool::new(false)));
 
-/// The first SIGINT or SIGTERM sets [`INTERRUPTED`] (the run writes a
-/// checkpoint and stops at the next step); a second one ends the process at
-/// once (exit status 128 + the signal), as signal-hook's conditional
-/// shutdown does when registered before the flag.
+/// The first SIGINT or SIGTERM sets [`INTERRUPTED`] and says so on stderr
+/// (the run writes a checkpoint and stops within about
+/// [`PAUSE_SECONDS`](fracnet::simulation::PAUSE_SECONDS) of steps); a second
+/// one says that it ends the process, and ends it at once (exit status
+/// 128 + the signal), the last checkpoint standing.
 pub(super) fn catch_signals() {
     static ONCE: std::sync::Once = std::sync::Once::new();
     #[cfg(unix)]
     ONCE.call_once(|| {
         use signal_hook::consts::{SIGINT, SIGTERM};
         for sig in [SIGINT, SIGTERM] {
-            let armed = signal_hook::flag::register_conditional_shutdown(sig, 128 + sig, Arc::clone(&INTERRUPTED))
-                .and_then(|_| signal_hook::flag::register(sig, Arc::clone(&INTERRUPTED)));
-            if let Err(e) = armed {
+            let flag = Arc::clone(&INTERRUPTED);
+            let handler = move || {
+                const FIRST: &[u8] =
+                    b"\nfracnet: stopping: writing a checkpoint (a second Ctrl-C ends at once, without it)\n";
+                const SECOND: &[u8] = b"\nfracnet: second signal: ending now; the last checkpoint written stands\n";
+                if flag.swap(true, Ordering::SeqCst) {
+                    // SAFETY: write(2) and _exit(2) are async-signal-safe; the
+                    // buffer is a static byte string.
+                    unsafe {
+                        libc::write(2, SECOND.as_ptr().cast(), SECOND.len());
+                        libc::_exit(128 + sig);
+                    }
+                }
+                // SAFETY: as above.
+                unsafe {
+                    libc::write(2, FIRST.as_ptr().cast(), FIRST.len());
+                }
+            };
+            // SAFETY: the handler only swaps an atomic flag and calls the
+            // async-signal-safe write(2) and _exit(2).
+            if let Err(e) = unsafe { signal_hook::low_level::register(sig, handler) } {
                 eprintln!("fracnet: note: cannot catch signal {sig} ({e}): Ctrl-C will not write a checkpoint");
             }
         }
@@ -115,26 +134,9 @@ pub fn run(mut args: RunArgs) -> Result<ExitCode> {
         }
     };
     catch_signals();
-    let total = sim.loading().strain_steps as u64;
-    let bar = if args.quiet || !std::io::stderr().is_terminal() {
-        ProgressBar::hidden()
-    } else {
-        let b = ProgressBar::new(total);
-        b.set_style(
-            ProgressStyle::with_template("{bar:30} {pos}/{len} strain steps  {msg}  ETA {eta}")
-                .expect("the template is valid"),
-        );
-        b.set_position(sim.rows().len() as u64);
-        b
-    };
-    let ended = drive(&mut sim, &cfg, &mut dir, |row| {
-        bar.set_position(row.strain_step as u64);
-        bar.set_message(format!(
-            "eps {:.5}  T* {:.1}  broken {}",
-            row.strain, row.t_star, row.broken_total
-        ));
-    })?;
-    bar.finish_and_clear();
+    let progress = Progress::start(&mut sim, args.quiet);
+    let ended = drive(&mut sim, &cfg, &mut dir, |row| progress.on_row(row))?;
+    progress.finish();
     if ended == Ended::Stopped {
         eprintln!(
             "fracnet: interrupted at MD step {}: checkpoint written; go on with: fracnet run --resume {}",
@@ -210,6 +212,100 @@ pub fn run(mut args: RunArgs) -> Result<ExitCode> {
         }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// What a run shows of its progress on stderr: on a terminal a bar over its
+/// MD steps (within a strain step too) with the last row and the time left
+/// from the pace measured so far; elsewhere (a log file) a line a minute; with
+/// `--quiet` nothing. A thread reads the simulation's count of MD steps
+/// ([`Simulation::report_progress`]) twice a second.
+struct Progress {
+    bar: ProgressBar,
+    done: Arc<AtomicU64>,
+    last_row: Arc<std::sync::Mutex<String>>,
+    n: u64,
+    stop: Arc<AtomicBool>,
+    ticker: Option<std::thread::JoinHandle<()>>,
+}
+
+impl Progress {
+    fn start(sim: &mut Simulation, quiet: bool) -> Progress {
+        let n = sim.loading().steps_between.max(1);
+        let strain_steps = sim.loading().strain_steps as u64;
+        let total = strain_steps * n;
+        let done = Arc::new(AtomicU64::new(sim.rows().len() as u64 * n));
+        sim.report_progress(Arc::clone(&done));
+        let tty = std::io::stderr().is_terminal();
+        let bar = if quiet || !tty {
+            ProgressBar::hidden()
+        } else {
+            let b = ProgressBar::new(total);
+            b.set_style(ProgressStyle::with_template("{bar:30} {msg}").expect("the template is valid"));
+            b
+        };
+        let last_row = Arc::new(std::sync::Mutex::new(String::new()));
+        let stop = Arc::new(AtomicBool::new(false));
+        let ticker = (!quiet).then(|| {
+            let (bar, done, last_row, stop) =
+                (bar.clone(), Arc::clone(&done), Arc::clone(&last_row), Arc::clone(&stop));
+            std::thread::spawn(move || {
+                let (d0, t0) = (done.load(Ordering::Relaxed), std::time::Instant::now());
+                let mut logged = std::time::Instant::now();
+                while !stop.load(Ordering::Relaxed) {
+                    std::thread::sleep(std::time::Duration::from_millis(500));
+                    let d = done.load(Ordering::Relaxed);
+                    let secs = t0.elapsed().as_secs_f64();
+                    // The time left at the pace of this invocation, once it has one.
+                    let eta = if d > d0 && secs > 1.0 {
+                        fracnet::units::duration(secs / (d - d0) as f64 * total.saturating_sub(d) as f64)
+                    } else {
+                        "(measuring the pace)".to_string()
+                    };
+                    let line = format!(
+                        "strain step {}/{strain_steps}, MD {:.1}%{}  ETA {eta}",
+                        (d / n + 1).min(strain_steps),
+                        100.0 * d as f64 / total.max(1) as f64,
+                        last_row.lock().map(|r| r.clone()).unwrap_or_default()
+                    );
+                    if tty {
+                        bar.set_position(d);
+                        bar.set_message(line);
+                    } else if logged.elapsed().as_secs() >= 60 {
+                        eprintln!("fracnet: {line}");
+                        logged = std::time::Instant::now();
+                    }
+                }
+            })
+        });
+        Progress {
+            bar,
+            done,
+            last_row,
+            n,
+            stop,
+            ticker,
+        }
+    }
+
+    /// A strain step ended with `row`.
+    fn on_row(&self, row: &fracnet::measure::Row) {
+        // The quasi-static solver counts strain steps only.
+        self.done.fetch_max(row.strain_step as u64 * self.n, Ordering::Relaxed);
+        if let Ok(mut r) = self.last_row.lock() {
+            *r = format!(
+                "  eps {:.5}  T* {:.1}  broken {}",
+                row.strain, row.t_star, row.broken_total
+            );
+        }
+    }
+
+    fn finish(mut self) {
+        self.stop.store(true, Ordering::Relaxed);
+        if let Some(t) = self.ticker.take() {
+            let _ = t.join();
+        }
+        self.bar.finish_and_clear();
+    }
 }
 
 /// Whether SIGINT or SIGTERM came (see [`catch_signals`]).

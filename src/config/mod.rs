@@ -102,16 +102,38 @@ fn line_column(text: &str, at: usize) -> (usize, usize) {
     (line, col)
 }
 
-/// The parser's message with the place it points at.
+/// The parser's message with the place it points at, in plain words.
 fn toml_message(e: &toml::de::Error, text: &str) -> String {
+    let message = plain_words(e.message().trim());
     match e.span() {
         Some(span) => {
             let (line, col) = line_column(text, span.start);
             let source = text.lines().nth(line - 1).unwrap_or("").trim();
-            format!("line {line}, column {col} (`{source}`): {}", e.message().trim())
+            format!("line {line}, column {col} (`{source}`): {message}")
         }
-        None => e.message().trim().to_string(),
+        None => message,
     }
+}
+
+/// A deserialiser's message with the Rust type names it expects said in
+/// words ("expected usize" reads "expected a whole number >= 0").
+pub(crate) fn plain_words(message: &str) -> String {
+    const WORDS: [(&str, &str); 11] = [
+        ("expected usize", "expected a whole number >= 0"),
+        ("expected u64", "expected a whole number >= 0"),
+        ("expected u32", "expected a whole number >= 0"),
+        ("expected u16", "expected a whole number >= 0"),
+        ("expected u8", "expected a whole number >= 0"),
+        ("expected i64", "expected a whole number"),
+        ("expected i32", "expected a whole number"),
+        ("expected f64", "expected a number"),
+        ("expected f32", "expected a number"),
+        ("expected a boolean", "expected true or false"),
+        ("expected a string", "expected a quoted string"),
+    ];
+    WORDS
+        .iter()
+        .fold(message.to_string(), |m, (rust, plain)| m.replace(rust, plain))
 }
 
 /// Ok if `v` is a finite number above 0, else the error naming `key`.

@@ -67,7 +67,7 @@ pub fn apply_overrides(cfg: &Config, sets: &[String]) -> Result<Config> {
         // named by the override that brought it.
         let text = toml::to_string(&root).expect("a table always serialises");
         if let Err(e) = toml::from_str::<Config>(&text) {
-            return Err(bad(format!("`{key}`: {}", e.message().trim())));
+            return Err(bad(format!("`{key}`: {}", super::plain_words(e.message().trim()))));
         }
     }
     let text = toml::to_string(&root).expect("a table always serialises");

@@ -142,7 +142,66 @@ fn err(path: &Path, line: usize, message: impl Into<String>) -> Error {
     }
 }
 
-/// Parses data file text; `path` names it in errors.
+/// The header keywords of a LAMMPS data file (after the count), but the
+/// box's: those fracnet reads (`atoms`, `bonds`) and those it has no use for.
+const HEADER_KEYWORDS: [&str; 24] = [
+    "atoms",
+    "bonds",
+    "angles",
+    "dihedrals",
+    "impropers",
+    "atom types",
+    "bond types",
+    "angle types",
+    "dihedral types",
+    "improper types",
+    "extra bond per atom",
+    "extra angle per atom",
+    "extra dihedral per atom",
+    "extra improper per atom",
+    "extra special per atom",
+    "ellipsoids",
+    "lines",
+    "triangles",
+    "bodies",
+    "crossterms",
+    "cmap types",
+    "CMAP crossterms",
+    "atom type labels",
+    "bond type labels",
+];
+
+/// The section keywords of a LAMMPS data file: fracnet reads `Atoms`,
+/// `Bonds` and `Bond Coeffs` and passes over the others.
+const SECTIONS: [&str; 24] = [
+    "Atoms",
+    "Velocities",
+    "Masses",
+    "Bonds",
+    "Angles",
+    "Dihedrals",
+    "Impropers",
+    "Pair Coeffs",
+    "PairIJ Coeffs",
+    "Bond Coeffs",
+    "Angle Coeffs",
+    "Dihedral Coeffs",
+    "Improper Coeffs",
+    "BondBond Coeffs",
+    "BondAngle Coeffs",
+    "MiddleBondTorsion Coeffs",
+    "EndBondTorsion Coeffs",
+    "AngleTorsion Coeffs",
+    "AngleAngleTorsion Coeffs",
+    "BondBond13 Coeffs",
+    "AngleAngle Coeffs",
+    "Ellipsoids",
+    "Lines",
+    "Triangles",
+];
+
+/// Parses data file text; `path` names it in errors, with the line that is
+/// wrong: a header line or a section keyword that is not LAMMPS's is refused.
 pub fn parse(text: &str, path: &Path) -> Result<Network> {
     let lines: Vec<&str> = text.lines().collect();
     let title = lines.first().copied().unwrap_or("");
@@ -186,7 +245,15 @@ pub fn parse(text: &str, path: &Path) -> Result<Network> {
                 xlo = num(words[0])?;
                 xhi = num(words[1])?;
             }
-            _ => {}
+            rest if HEADER_KEYWORDS.contains(&rest.join(" ").as_str()) => {}
+            [_, "ylo", "yhi"] | [_, "zlo", "zhi"] | [_, _, "xy", "xz", "yz"] => {}
+            _ => {
+                return Err(err(
+                    path,
+                    k + 1,
+                    format!("`{l}` is not a header line of a LAMMPS data file (`N atoms`, `N bonds`, `xlo xhi`, ...)"),
+                ))
+            }
         }
         k += 1;
     }
@@ -206,6 +273,13 @@ pub fn parse(text: &str, path: &Path) -> Result<Network> {
             continue;
         }
         if l.chars().next().is_some_and(|c| c.is_ascii_alphabetic()) {
+            if !SECTIONS.contains(&l.as_str()) {
+                return Err(err(
+                    path,
+                    line_no,
+                    format!("`{l}` is neither data nor a section keyword of a LAMMPS data file (Atoms, Bonds, ...)"),
+                ));
+            }
             section = l.clone();
             continue;
         }

@@ -286,3 +286,28 @@ fn write_breaks(path: &Path, sim: &Simulation, breaks: &[BreakEvent]) -> Result<
     }
     w.flush().map_err(|e| Error::io(path, e))
 }
+
+/// The `final.state` of run directory `run`, or the one sentence that says
+/// why there is none, the same for every command that reads it (`analyze`,
+/// `render`, `cut --state`): the directory is missing, is no run directory,
+/// or holds an interrupted run (its `checkpoint.state`), which
+/// `fracnet run --resume RUN` finishes.
+pub fn final_state(run: &Path) -> Result<PathBuf> {
+    let file = run.join("final.state");
+    if file.is_file() {
+        return Ok(file);
+    }
+    let r = run.display();
+    let why = if !run.exists() {
+        format!("{r} does not exist (a run directory of `fracnet run` was expected)")
+    } else if !run.is_dir() {
+        format!("{r} is not a run directory (a directory written by `fracnet run` was expected)")
+    } else if checkpoint::path(run).is_file() {
+        format!(
+            "{r} has no final.state: its run was interrupted (it holds a checkpoint.state); finish it with `fracnet run --resume {r}`"
+        )
+    } else {
+        format!("{r} has no final.state: it is not a finished fracnet run")
+    };
+    Err(Error::Analysis(why))
+}

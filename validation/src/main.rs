@@ -10,7 +10,7 @@ use validate::{cross_check, elastic, lammps_run::Lammps, report};
 
 /// Cross-check fracnet against LAMMPS.
 #[derive(Parser, Debug)]
-#[command(name = "validate", version, about)]
+#[command(name = "validate", version, about, after_help = fracnet::EXIT_CODES)]
 struct Args {
     /// Built-in fracnet scene (default `small`).
     scene: Option<String>,
@@ -105,10 +105,12 @@ fn run(args: Args) -> Result<bool> {
 fn main() -> ExitCode {
     match run(Args::parse()) {
         Ok(true) => ExitCode::SUCCESS,
-        Ok(false) => ExitCode::from(1),
+        // A check that failed: 3, apart from the errors of input (1) and of
+        // the command line (clap's 2), as `fracnet --help` states for both.
+        Ok(false) => ExitCode::from(3),
         Err(e) => {
             eprintln!("validate: error: {e:#}");
-            ExitCode::from(2)
+            ExitCode::from(1)
         }
     }
 }

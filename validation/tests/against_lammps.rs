@@ -72,7 +72,8 @@ fn validate_reports_a_missing_lammps_in_one_sentence() {
         .env("LAMMPS_BIN", "/nonexistent/lmp")
         .output()
         .unwrap();
-    assert_eq!(o.status.code(), Some(2));
+    // An input that cannot be used: status 1, as for fracnet (`fracnet --help`).
+    assert_eq!(o.status.code(), Some(1));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("LAMMPS_BIN") && err.trim().lines().count() == 1, "{err}");
 }

@@ -37,9 +37,30 @@ pub fn show_number(v: f64) -> String {
     }
 }
 
+/// A duration of `secs` seconds as a progress line says it: whole seconds
+/// under a minute, whole minutes under two hours, hours with one decimal
+/// after (never "0 min" for 34 s).
+pub fn duration(secs: f64) -> String {
+    match secs.max(0.0) {
+        s if s < 60.0 => format!("{s:.0} s"),
+        s if s < 7200.0 => format!("{:.0} min", s / 60.0),
+        s => format!("{:.1} h", s / 3600.0),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn durations_read_in_the_unit_that_fits() {
+        assert_eq!(duration(34.2), "34 s");
+        assert_eq!(duration(59.4), "59 s");
+        assert_eq!(duration(90.0), "2 min");
+        assert_eq!(duration(7199.0), "120 min");
+        assert_eq!(duration(9000.0), "2.5 h");
+        assert_eq!(duration(-1.0), "0 s");
+    }
 
     #[test]
     fn paper_breaking_energy_is_0_005() {

@@ -45,8 +45,9 @@ pub struct BreakEvent {
     pub strain: f64,
 }
 
-/// MD steps between two points where a strain step may be paused (see
-/// [`Simulation::strain_step_paused`]): a few seconds on the paper lattice.
+/// The most MD steps of one run of the kernel within a strain step (a few
+/// seconds on the paper lattice); its `pause` is asked more often, after
+/// about [`PAUSE_SECONDS`] of steps (see [`Simulation::strain_step_paused`]).
 pub const PIECE: u64 = 10_000;
 
 /// The samples of a run of steps from integer time `a` of an interval of
@@ -94,7 +95,20 @@ pub struct Simulation {
     /// checkpoint that did not keep them).
     ledger_known: bool,
     started: Instant,
+    /// MD steps between two asks of a strain step's `pause` (see
+    /// [`PAUSE_SECONDS`]), from the pace measured so far; where a run of steps
+    /// is cut changes no bit.
+    pause_chunk: u64,
+    /// Whether `pause_chunk` was fixed by [`Simulation::fix_pause_chunk`].
+    pause_chunk_fixed: bool,
+    /// Where the MD steps done so far are told ([`Simulation::report_progress`]).
+    progress: Option<std::sync::Arc<std::sync::atomic::AtomicU64>>,
 }
+
+/// Wall-clock seconds of MD between two asks of a strain step's `pause`
+/// (Ctrl-C, a checkpoint due): whatever the kernel's speed, a signal is seen
+/// within about this long.
+pub const PAUSE_SECONDS: f64 = 0.2;
 
 impl Simulation {
     /// A strain test of `net` (at rest, unstrained) under `dynamics` and
@@ -147,6 +161,9 @@ impl Simulation {
             energy_start,
             ledger_known: true,
             started: Instant::now(),
+            pause_chunk: 1,
+            pause_chunk_fixed: false,
+            progress: None,
             net,
         })
     }
@@ -366,14 +383,16 @@ impl Simulation {
             }
         }
         while iv.done < n {
-            if iv.done > 0 && iv.done % PIECE == 0 && pause() {
+            if iv.done > 0 && pause() {
                 self.interval = Some(iv);
                 return Ok(None);
             }
             let a = iv.done;
-            // The run ends at the next piece boundary, at the start of the
-            // window, after a traced step, or at n, whichever comes first.
-            let mut b = ((a / PIECE + 1) * PIECE).min(n);
+            // The run ends at the next piece boundary, after about
+            // `PAUSE_SECONDS` of steps (where `pause` is asked again), at the
+            // start of the window, after a traced step, or at n, whichever
+            // comes first.
+            let mut b = ((a / PIECE + 1) * PIECE).min(a + self.pause_chunk).min(n);
             if a < first_sampled {
                 b = b.min(first_sampled);
             }
@@ -390,6 +409,7 @@ impl Simulation {
             } else {
                 integrate::Sampling::every_step_from(b - a)
             };
+            let clock = Instant::now();
             if a >= first_sampled {
                 iv.broken += self.advance(b - a, a == 0, sampling, (&mut iv.sum, &mut iv.count), &mut iv.flows);
             } else {
@@ -398,6 +418,13 @@ impl Simulation {
                 if count > 0 {
                     traced.push((b - 1, sum.kinetic_energy));
                 }
+            }
+            if !self.pause_chunk_fixed {
+                let pace = clock.elapsed().as_secs_f64() / (b - a) as f64;
+                self.pause_chunk = ((PAUSE_SECONDS / pace.max(1e-9)) as u64).clamp(1, PIECE);
+            }
+            if let Some(p) = &self.progress {
+                p.store(self.rows.len() as u64 * n + b, std::sync::atomic::Ordering::Relaxed);
             }
             iv.done = b;
         }
@@ -507,6 +534,22 @@ impl Simulation {
             self.loading.stop_stress_fraction,
             self.loading.strain_steps,
         )
+    }
+
+    /// Tells `to` the MD steps of the run done so far (the finished strain
+    /// steps' and this one's), after each run of steps of the kernel (about
+    /// every [`PAUSE_SECONDS`]): a progress display reads it from another thread.
+    pub fn report_progress(&mut self, to: std::sync::Arc<std::sync::atomic::AtomicU64>) {
+        self.progress = Some(to);
+    }
+
+    /// Asks a strain step's `pause` every `steps` MD steps (at most
+    /// [`PIECE`]) instead of after about [`PAUSE_SECONDS`] at the pace
+    /// measured: where a strain step's run of steps is cut changes no bit,
+    /// which the tests check with it.
+    pub fn fix_pause_chunk(&mut self, steps: u64) {
+        self.pause_chunk = steps.clamp(1, PIECE);
+        self.pause_chunk_fixed = true;
     }
 
     /// Runs `n` MD steps at the current strain with no measurement, for
