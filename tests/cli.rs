@@ -111,7 +111,20 @@ fn bad_input_gets_one_clear_line_and_a_non_zero_exit() {
     std::fs::write(tmp.path().join("nan.toml"), "version = 1\n[dynamics]\ndt = nan\n").unwrap();
     std::fs::write(tmp.path().join("no-version.toml"), "[lattice]\nnx = 64\n").unwrap();
     std::fs::write(tmp.path().join("not-utf8.toml"), [0xff, 0xfe, 0x00]).unwrap();
-    let cases: [(&[&str], &str); 21] = [
+    let cases: [(&[&str], &str); 27] = [
+        // Type errors in words, not Rust's type names.
+        (&["run", "--set", "lattice.nx=abc"], "expected a whole number >= 0"),
+        (&["run", "--set", "lattice.porosity=yes"], "expected a number"),
+        // A run directory that is not there, or not finished: one sentence for
+        // every command that reads it.
+        (&["analyze", "nowhere"], "nowhere does not exist (a run directory"),
+        (&["render", "nowhere"], "nowhere does not exist (a run directory"),
+        // Nothing to report is a failure, not an empty report.
+        (
+            &["reproduce", "--scale", "tiny", "--report-only", "--out", "empty"],
+            "there is nothing to report in empty",
+        ),
+        (&["run", "--set", "dynamics.simd=avx9"], "avx9"),
         (&["run", "--set", "lattice.porosity=1.0"], "lattice.porosity"),
         (&["run", "--set", "lattice.porosity=-0.1"], "lattice.porosity"),
         (&["run", "--set", "dynamics.dt=0"], "dynamics.dt"),
@@ -161,6 +174,32 @@ fn bad_input_gets_one_clear_line_and_a_non_zero_exit() {
     assert!(!o.status.success() && stderr(&o).contains("fracnet scenes"));
     // Nothing was written by the failed runs.
     assert!(!tmp.path().join("runs").exists());
+    // Input that cannot be used: status 1 (`fracnet --help`); a command line
+    // that does not parse: 2.
+    assert_eq!(
+        fracnet(tmp.path(), &["run", "--set", "lattice.nx=abc"]).status.code(),
+        Some(1)
+    );
+    assert_eq!(fracnet(tmp.path(), &["run", "--no-such-option"]).status.code(), Some(2));
+    let help = String::from_utf8_lossy(&fracnet(tmp.path(), &["--help"]).stdout).into_owned();
+    assert!(help.contains("Exit status: 0 done; 1 "), "{help}");
+}
+
+#[test]
+fn an_interrupted_run_is_named_as_such_where_its_final_state_is_asked_for() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = tmp.path().join("r");
+    std::fs::create_dir(&run).unwrap();
+    std::fs::write(run.join("checkpoint.state"), "").unwrap();
+    for cmd in ["analyze", "render"] {
+        let o = fracnet(tmp.path(), &[cmd, "r"]);
+        let err = stderr(&o);
+        assert!(!o.status.success(), "{cmd}: {err}");
+        assert!(
+            err.contains("its run was interrupted") && err.contains("fracnet run --resume r"),
+            "{cmd}: {err}"
+        );
+    }
 }
 
 #[test]
@@ -172,6 +211,12 @@ fn scenes_lists_every_built_in_scene() {
     for name in ["quick", "paper", "paper-cold", "paper-intact", "paper-intact-cold"] {
         assert!(out.lines().any(|l| l.starts_with(name)), "{name} missing from:\n{out}");
     }
+    // The descriptions start in one column, however long the name.
+    let columns: std::collections::BTreeSet<usize> = out
+        .lines()
+        .map(|l| l.find(' ').unwrap() + l[l.find(' ').unwrap()..].len() - l[l.find(' ').unwrap()..].trim_start().len())
+        .collect();
+    assert_eq!(columns.len(), 1, "descriptions in several columns:\n{out}");
 }
 
 #[test]

@@ -54,12 +54,14 @@ pub fn run(args: LammpsArgs) -> Result<ExitCode> {
     }
     deck::write(&args.out, &d)?;
     std::fs::write(args.out.join("config.toml"), cfg.to_toml())?;
+    // `deck/` and `deck` name the same directory: said without the slash.
+    let out = args.out.components().collect::<std::path::PathBuf>();
     eprintln!(
         "wrote {}/{{{},{},config.toml}}; run it with: cd {} && lmp -in {}",
-        args.out.display(),
+        out.display(),
         deck::INPUT_FILE,
         deck::DATA_FILE,
-        args.out.display(),
+        out.display(),
         deck::INPUT_FILE
     );
     Ok(ExitCode::SUCCESS)

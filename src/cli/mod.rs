@@ -116,8 +116,10 @@ pub fn main() -> Result<ExitCode> {
     match cli.command {
         Command::Run(args) => run::run(args),
         Command::Scenes => {
+            // The names in one column as wide as the longest.
+            let width = config::SCENES.iter().map(|(n, _)| n.len()).max().unwrap_or(0);
             for (name, about) in config::SCENES {
-                println!("{name:<14} {about}");
+                println!("{name:<width$}  {about}");
             }
             Ok(ExitCode::SUCCESS)
         }

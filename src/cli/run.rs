@@ -194,7 +194,7 @@ pub fn run(mut args: RunArgs) -> Result<ExitCode> {
             String::new()
         };
         println!(
-            "files: {0}/steps.csv, {0}/summary.json, {0}/stress_strain.png, {0}/breaks.csv, {0}/final.state{snapshots}",
+            "files: {0}/config.toml, {0}/steps.csv, {0}/summary.json, {0}/stress_strain.png, {0}/breaks.csv, {0}/final.state{snapshots}",
             dir.path().display()
         );
         if let Some(r) = sim.rows().last().filter(|r| r.work_clamps > 0.0) {

@@ -29,7 +29,7 @@ pub struct DynamicsConfig {
     pub threads: usize,
     /// Arithmetic of the lattice kernel: "f64", "mixed" (f64 state, force factor at f32 precision) or "f32" (state and arithmetic in f32). Default "f64".
     pub precision: crate::integrate::Precision,
-    /// Vector instructions of the lattice kernel: "auto" (AVX-512 where the CPU has it, else portable; the environment variable FRACNET_SIMD overrides it), "portable", "avx512" or "avx512-sweeps" (AVX-512 with each column's step in four sweeps instead of one pass: the same bits, slower, for comparison). Default "auto".
+    /// Vector instructions of the lattice kernel: "auto" (the fastest path the CPU has: AVX-512, else AVX2 with FMA, else portable; the environment variable FRACNET_SIMD overrides it), "avx512", "avx2", "portable", or "avx512-sweeps" and "avx2-sweeps" (each column's step in four sweeps instead of one pass: the same bits, slower, for comparison). Default "auto".
     pub simd: crate::integrate::Simd,
     /// Steps the lattice kernel advances per sweep of memory (0: automatic, 64 with two threads or more on lattices of 2 M atoms or more, else 1; 1 to 256: that many); results do not depend on it. Default 0.
     pub time_tile: usize,

@@ -42,7 +42,7 @@ pub struct Summary {
     pub seed: u64,
     /// Kernel that ran the dynamics.
     pub kernel: String,
-    /// Its vector instructions: "avx512" or "portable" (the last bits of
+    /// Its vector instructions: "avx512", "avx2" or "portable" (the last bits of
     /// every number depend on it; see `integrate::simd`).
     #[serde(default)]
     pub simd: String,
