@@ -22,7 +22,7 @@ pub const LITERAL_LOADING: &str = "jumprows1";
 pub const SCENES: [(&str, &str); 13] = [
     (
         "quick",
-        "128 x 64 porous (c = 0.1) notched lattice, de = 0.0015, N = 8000: fails in about 15 s on one core (default)",
+        "128 x 64 porous (c = 0.1) notched lattice, de = 0.0015, N = 8000: fails in about 5 s on one AMD EPYC Zen 5 core, AVX-512 path (15 s AVX2, 20 s portable) (default)",
     ),
     (
         "small",
