@@ -212,6 +212,74 @@ fn tick_decimals(range: f64) -> usize {
     }
 }
 
+/// A picture with words around it: `title` in a band above, and below it a
+/// key (a swatch of each colour and what it means) and `notes` (one line
+/// each: the axes, the scale). Without the `plots` feature (no font) the
+/// picture alone.
+#[cfg(feature = "plots")]
+pub fn annotated(
+    img: &crate::render::Image,
+    title: &str,
+    key: &[([u8; 3], &str)],
+    notes: &[String],
+) -> crate::render::Image {
+    REGISTER.call_once(|| {
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
+    });
+    let (head, line) = (34u32, 22u32);
+    let foot = line * (1 + notes.len() as u32) + 8;
+    let (w, h) = (img.width.max(480), head + img.height + foot);
+    let mut buf = vec![255u8; (w * h * 3) as usize];
+    for r in 0..img.height as usize {
+        let src = &img.rgb[3 * r * img.width as usize..3 * (r + 1) * img.width as usize];
+        let at = 3 * ((head as usize + r) * w as usize);
+        buf[at..at + src.len()].copy_from_slice(src);
+    }
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+        let text = |s: &str, x: i32, y: i32, size: i32| {
+            root.draw(&Text::new(
+                s.to_string(),
+                (x, y),
+                ("sans-serif", size).into_font().color(&BLACK),
+            ))
+        };
+        // A picture is still a picture if its words cannot be drawn.
+        let _ = text(title, 8, 7, 20);
+        let mut x = 8;
+        let y = (head + img.height + 6) as i32;
+        for (c, what) in key {
+            let _ = root.draw(&Rectangle::new(
+                [(x, y + 3), (x + 22, y + 13)],
+                RGBColor(c[0], c[1], c[2]).filled(),
+            ));
+            let _ = root.draw(&Rectangle::new([(x, y + 3), (x + 22, y + 13)], BLACK));
+            let _ = text(what, x + 28, y, 15);
+            x += 28 + 8 * what.len() as i32 + 24;
+        }
+        for (k, n) in notes.iter().enumerate() {
+            let _ = text(n, 8, y + line as i32 * (k as i32 + 1), 15);
+        }
+        let _ = root.present();
+    }
+    crate::render::Image {
+        width: w,
+        height: h,
+        rgb: buf,
+    }
+}
+
+/// Without the `plots` feature: the picture alone (no font to write with).
+#[cfg(not(feature = "plots"))]
+pub fn annotated(
+    img: &crate::render::Image,
+    _title: &str,
+    _key: &[([u8; 3], &str)],
+    _notes: &[String],
+) -> crate::render::Image {
+    img.clone()
+}
+
 /// Writes `rgb` (8-bit RGB, row by row from the top) as a `width` x `height` PNG.
 pub fn write_rgb(path: &Path, width: u32, height: u32, rgb: &[u8]) -> Result<()> {
     let file = std::fs::File::create(path).map_err(|e| Error::io(path, e))?;

@@ -159,6 +159,27 @@ pub fn damage_map(snap: &Snapshot, width: u32) -> Image {
     img
 }
 
+/// What the colours of a damage map mean.
+pub const KEY: [([u8; 3], &str); 4] = [
+    (INTACT, "intact bond"),
+    (BROKEN, "broken during the test"),
+    (CLAMP, "clamp rows"),
+    ([255, 255, 255], "removed by the porosity (white)"),
+];
+
+/// [`damage_map`] as a figure: `title` above (the caller's: scene, seed,
+/// strain), the colour key and the axes below.
+pub fn damage_figure(snap: &Snapshot, width: u32, title: &str) -> Image {
+    let map = damage_map(snap, width);
+    let net = &snap.net;
+    let notes = [format!(
+        "x: along the notch and the crack, {:.0} spacings; y: across, between the clamps; deformed positions at \
+         their true scale (strain {:.5})",
+        net.length, snap.strain
+    )];
+    crate::plot::annotated(&map, title, &KEY, &notes)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -73,8 +73,8 @@ fn write_profiles(out: &Path, s: &profile::Surfaces) -> Result<()> {
     };
     let fig = Figure {
         title: format!("crack profiles ({})", s.method),
-        x_label: "x".into(),
-        y_label: "y".into(),
+        x_label: "x along the crack (lattice spacings)".into(),
+        y_label: "surface height y (lattice spacings)".into(),
         log_axes: false,
         series: vec![line("upper surface", &s.top), line("lower surface", &s.bottom)],
     };
@@ -98,7 +98,7 @@ fn write_fits(out: &Path, t: &Roughness, b: &Roughness) -> Result<()> {
         series.extend(plot::power_law_series(&fit(b), "bottom"));
         let fig = Figure {
             title: title.into(),
-            x_label: "scale".into(),
+            x_label: "scale a or r (lattice spacings)".into(),
             y_label: y.into(),
             log_axes: true,
             series,
@@ -140,9 +140,12 @@ fn write_cavities(out: &Path, result: &RunAnalysis) -> Result<()> {
         if let Ok(m) = mass::estimate(&c.contour, None, None) {
             let series = plot::power_law_series(&m.fit, &format!("cavity {} ({} triangles)", c.id, c.size));
             let fig = Figure {
-                title: "average mass: <N(r)> ~ r^D".into(),
-                x_label: "r".into(),
-                y_label: "<N(r)>".into(),
+                title: format!(
+                    "cavity {} of the last stage: average mass <N(r)> ~ r^D (D: the fit's slope)",
+                    c.id
+                ),
+                x_label: "radius r (lattice spacings)".into(),
+                y_label: "<N(r)> (fraction of the contour's points)".into(),
                 log_axes: true,
                 series,
             };

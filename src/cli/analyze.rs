@@ -143,8 +143,18 @@ pub fn run(a: AnalyzeArgs) -> Result<ExitCode> {
             );
             for (d, dim, n) in &r.dimension_by_distance {
                 println!(
-                    "  D = {dim:.3} for {n} cavities {d:.0}..{:.0} from the crack tip",
+                    "  mean D = {dim:.3} over the {n} cavities (all stages) {d:.0}..{:.0} spacings from the crack tip",
                     d + 50.0
+                );
+            }
+            // The one cavity `cavity_mass.png` draws (its fit's slope is its D).
+            if let Some(c) = last.cavities.iter().find(|c| !c.is_crack && c.dimension.is_some()) {
+                println!(
+                    "  cavity_mass.png: cavity {} of the last stage alone ({} triangles, {:.0} spacings from the tip): D = {:.3}",
+                    c.id,
+                    c.size,
+                    c.distance_to_tip,
+                    c.dimension.unwrap_or(f64::NAN)
                 );
             }
             println!("written to {}", run.join("analysis").display());

@@ -247,7 +247,8 @@ fn report(out: &Path, planned: &[Planned]) -> Result<()> {
                 ));
                 if !png.exists() {
                     if let Ok(snap) = fracnet::output::state::read(&p.dir.join("final.state")) {
-                        fracnet::render::damage_map(&snap, 1024).write_png(&png)?;
+                        let title = format!("{}: final state, strain {:.5}", p.dir.display(), snap.strain);
+                        fracnet::render::damage_figure(&snap, 1024, &title).write_png(&png)?;
                     }
                 }
                 rows.push((p, m, cell));

@@ -60,13 +60,32 @@ pub fn state_file(run: &Path, strain: Option<f64>, snapshot: Option<usize>) -> R
     Ok(file)
 }
 
+/// The title of the damage map of `file`: the scene and seed of the run it
+/// belongs to (its `config.toml`, beside it or one directory up for a
+/// snapshot), the file and the strain.
+pub fn title_of(file: &Path, strain: f64) -> String {
+    let name = file
+        .file_name()
+        .map_or(String::new(), |n| n.to_string_lossy().into_owned());
+    let run = file
+        .ancestors()
+        .skip(1)
+        .take(2)
+        .find_map(|d| std::fs::read_to_string(d.join("config.toml")).ok())
+        .and_then(|t| fracnet::config::Config::from_toml(&t, "config.toml").ok());
+    match run {
+        Some(c) => format!("{}, seed {}: {name}, strain {strain:.5}", c.name, c.seed),
+        None => format!("{name}, strain {strain:.5}"),
+    }
+}
+
 pub fn run(args: RenderArgs) -> Result<ExitCode> {
     let file = state_file(&args.run, args.strain, args.snapshot)?;
     if args.width < 16 || args.width > 20_000 {
         bail!("--width {} is not in 16..=20000 pixels", args.width);
     }
     let snap = state::read(&file)?;
-    let img = fracnet::render::damage_map(&snap, args.width);
+    let img = fracnet::render::damage_figure(&snap, args.width, &title_of(&file, snap.strain));
     let out = args.out.unwrap_or_else(|| file.with_extension("png"));
     img.write_png(&out)?;
     println!("{} (strain {:.5}): {}", file.display(), snap.strain, out.display());

@@ -83,7 +83,12 @@ pub struct Summary {
 impl Summary {
     /// The summary of a finished (or stopped) simulation of `cfg`; `None` before the first strain step.
     pub fn of(sim: &Simulation, cfg: &Config, wall_seconds: f64) -> Option<Summary> {
-        let outcome = sim.outcome(crate::build::fit_range(cfg))?;
+        let mut outcome = sim.outcome(crate::build::fit_range(cfg))?;
+        // A strain is a whole number of steps: written as those steps give it
+        // (0.036, not 0.036000000000000004).
+        let de = cfg.strain.increment;
+        outcome.eps_at_sigma_max = on_steps(outcome.eps_at_sigma_max, de);
+        outcome.eps_max = on_steps(outcome.eps_max, de);
         Some(Summary {
             version: crate::VERSION.to_string(),
             scene: cfg.name.clone(),
@@ -107,6 +112,26 @@ impl Summary {
             outcome,
         })
     }
+}
+
+/// `strain`, a whole number of steps of `de` reached by sums in f64,
+/// rounded to the decimals of `de` plus those of the step count (which the
+/// exact product has at most): the value those steps give, without the
+/// sums' last-bit noise. A strain that is no multiple of `de` (a
+/// quasi-static run stopped in a step) is left as it is.
+pub fn on_steps(strain: f64, de: f64) -> f64 {
+    let Some(decimals) = (0..=12).find(|&d| {
+        let p = 10f64.powi(d);
+        ((de * p).round() / p - de).abs() <= 1e-15 * de.abs()
+    }) else {
+        return strain;
+    };
+    let k = (strain / de).round();
+    if !(de > 0.0) || !strain.is_finite() || (strain - k * de).abs() > 1e-9 * de {
+        return strain;
+    }
+    let p = 10f64.powi(decimals);
+    (k * (de * p).round()) / p
 }
 
 /// An open run directory.
@@ -310,4 +335,20 @@ pub fn final_state(run: &Path) -> Result<PathBuf> {
         format!("{r} has no final.state: it is not a finished fracnet run")
     };
     Err(Error::Analysis(why))
+}
+
+#[cfg(test)]
+mod strain_digit_tests {
+    use super::on_steps;
+
+    #[test]
+    fn strains_of_whole_steps_have_the_steps_digits() {
+        // 24 x 0.0015 in f64 is 0.036000000000000004.
+        assert_eq!(on_steps(24.0 * 0.0015, 0.0015), 0.036);
+        assert_eq!(on_steps((0..24).map(|_| 0.0015).sum(), 0.0015), 0.036);
+        assert_eq!(on_steps(83.0 * 0.000725, 0.000725), 0.060175);
+        assert_eq!(on_steps(0.0, 0.000725), 0.0);
+        // Not a whole number of steps: left alone.
+        assert_eq!(on_steps(0.0123456, 0.0015), 0.0123456);
+    }
 }

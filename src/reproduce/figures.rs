@@ -57,7 +57,21 @@ pub fn damage_panels(run: &Path, rows: &[crate::measure::Row]) -> Result<Option<
         if !p.is_file() {
             return Ok(None);
         }
-        let panel = crate::render::damage_map(&crate::output::state::read(&p)?, 1600);
+        let snap = crate::output::state::read(&p)?;
+        let broken = rows
+            .iter()
+            .find(|r| r.strain_step == step)
+            .map_or(0, |r| r.broken_total);
+        let panel = crate::render::damage_figure(
+            &snap,
+            1600,
+            &format!(
+                "{}: strain step {step}, strain {:.5}, {broken} of the run's {} broken bonds",
+                run.display(),
+                snap.strain,
+                last.broken_total
+            ),
+        );
         img = Some(match img {
             None => panel,
             Some(above) => above.stacked(&panel, 12),
