@@ -47,6 +47,7 @@ pub mod config;
 pub mod error;
 pub mod export;
 pub mod lammps;
+pub mod loadings;
 pub mod output;
 pub mod plot;
 pub mod render;

@@ -87,7 +87,7 @@ pub(super) fn build(name: &str) -> Result<Config> {
             } else {
                 PAPER_LOADING
             };
-            let cand = crate::break_study::candidate(loading)?;
+            let cand = crate::loadings::candidate(loading)?;
             let sets: Vec<String> = cand.sets.iter().map(|s| s.to_string()).collect();
             c = super::apply_overrides(&c, &sets)?;
             c.strain.convention = cand.convention;
