@@ -75,9 +75,11 @@ const fn quasi_static(scene: &'static str, c: f64) -> Cell {
 }
 
 /// The four cells, with the values of `SPEC.md` section 2 (the paper's
-/// Table 1 and text), then the two quasi-static rows. The paper gives the
-/// stress offset and the broken bonds for c = 0.3 only, and the roughness
-/// without saying which porosity.
+/// Table 1 and text), then the two quasi-static rows. Each value is compared
+/// only on the samples the paper states it for (`CLAIMS.md`): the broken
+/// bonds, the roughness exponents and the crossover on the porous cells
+/// (its profiles and cavities are of c = 0.3), the stress offset, which it
+/// calls independent of the disorder, on all four by their T*.
 pub const CELLS: [Cell; 6] = [
     Cell {
         scene: "paper-intact",
@@ -88,10 +90,12 @@ pub const CELLS: [Cell; 6] = [
         sigma_max: paper(0.029),
         eps_max: paper(0.024),
         stiffness: paper_pm(2.5, 0.2),
-        stress_offset: None,
+        // "Independent of the disorder": the porous cells' offset at this T*.
+        stress_offset: paper(2e-3),
         broken_bonds: None,
-        zeta_awc: paper_pm(0.60, 0.07),
-        zeta_minmax: paper_pm(0.65, 0.1),
+        // The paper's profiles and cavities are of the porous samples only.
+        zeta_awc: None,
+        zeta_minmax: None,
         crossover: None,
     },
     Cell {
@@ -103,11 +107,11 @@ pub const CELLS: [Cell; 6] = [
         sigma_max: paper(0.024),
         eps_max: paper(0.012),
         stiffness: paper_pm(2.5, 0.2),
-        stress_offset: None,
+        stress_offset: paper(2e-4),
         broken_bonds: None,
-        zeta_awc: paper_pm(0.55, 0.1),
-        zeta_minmax: paper_pm(0.55, 0.02),
-        crossover: paper(100.0),
+        zeta_awc: None,
+        zeta_minmax: None,
+        crossover: None,
     },
     Cell {
         scene: "paper",

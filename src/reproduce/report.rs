@@ -197,9 +197,15 @@ pub fn markdown(scale: Scale, cells: &[CellReport], wall_seconds: f64) -> String
                 .iter()
                 .map(|(lo, d, n)| format!("{lo:.0}-{:.0}: {d:.2} ({n})", lo + 50.0))
                 .collect();
+            // The paper measures one cavity of a porous sample at T* = 80 (CLAIMS.md, 26).
+            let paper = if c.scene == "paper" {
+                " (paper, one cavity of a c = 0.3, T* = 80 sample: 1.5 far, 1.35 closer, 1.0 just before coalescence)"
+            } else {
+                " (the paper measures cavities of the c = 0.3, T* = 80 samples only)"
+            };
             let _ = writeln!(
                 md,
-                "\nCavity dimension D against distance to the tip (spacings: D (cavities)), all stages of all seeds: {} (paper: 1.5 far, 1.35 closer, 1.0 just before coalescence).",
+                "\nCavity dimension D against distance to the tip (spacings: D (cavities)), all stages of all seeds: {}{paper}.",
                 bins.join(", ")
             );
         }
