@@ -190,6 +190,8 @@ fn damping_removes_energy_only_through_the_border_atoms() {
 
 fn kernels_agree(rule: fracnet::breaking::BreakRule, damped_rows: usize, grip_rows: usize) {
     let mut cfg = Config::scene("quick").unwrap();
+    // Clamp jumps: the loading whose jumps the increments below are sized for.
+    cfg.strain.mode = fracnet::protocol::StrainMode::Boundary;
     cfg.lattice.damped_rows = damped_rows;
     cfg.lattice.grip_rows = grip_rows;
     cfg.lattice.nx = 48;

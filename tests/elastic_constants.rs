@@ -74,6 +74,10 @@ fn periodic_lattice_relaxes_to_c22_from_a_boundary_step() {
 
     // Damped MD everywhere reaches the same state as the minimisation.
     let mut cfg = Config::scene("quick").unwrap();
+    // Clamp jumps, no damped rows: the loading this test is sized for (not
+    // the `quick` scene's affine steps).
+    cfg.strain.mode = fracnet::protocol::StrainMode::Boundary;
+    cfg.lattice.damped_rows = 0;
     cfg.lattice.periodic_x = true;
     let mut net = Triangular {
         nx: 16,

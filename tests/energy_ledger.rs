@@ -12,6 +12,9 @@ use fracnet::measure::Row;
 /// `steps` strain steps at time step `dt` (N scaled to the same physical time).
 fn lattice(dt: f64, steps: usize, edit: impl Fn(&mut Config)) -> Vec<Row> {
     let mut c = Config::scene("quick").unwrap();
+    // Clamp jumps, no damped rows: the loading this test is sized for (not
+    // the `quick` scene's affine steps).
+    c.strain.mode = fracnet::protocol::StrainMode::Boundary;
     c.lattice.nx = 48;
     c.lattice.ny = 24;
     c.lattice.notch = 6;

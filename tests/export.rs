@@ -24,6 +24,11 @@ fn exported(dir: &Path) -> PathBuf {
             "--out",
             "r",
             "--quiet",
+            // Clamp jumps, no damped rows: the loading this test is sized for.
+            "--set",
+            "strain.mode=boundary",
+            "--set",
+            "lattice.damped_rows=0",
             "--set",
             "lattice.nx=32",
             "--set",

@@ -10,6 +10,10 @@ use fracnet::simulation::Simulation;
 
 fn small(edit: impl Fn(&mut Config)) -> Config {
     let mut c = Config::scene("quick").unwrap();
+    // Clamp jumps, no damped rows: the loading this test is sized for (not
+    // the `quick` scene's affine steps).
+    c.strain.mode = StrainMode::Boundary;
+    c.lattice.damped_rows = 0;
     c.lattice.nx = 32;
     c.lattice.ny = 16;
     c.lattice.notch = 4;

@@ -33,6 +33,10 @@ fn porosity_removes_the_asked_fraction_within_statistical_bounds() {
 
 fn small(seed: u64) -> Config {
     let mut cfg = Config::scene("quick").unwrap();
+    // Clamp jumps, no damped rows: the loading this test is sized for (not
+    // the `quick` scene's affine steps).
+    cfg.strain.mode = fracnet::protocol::StrainMode::Boundary;
+    cfg.lattice.damped_rows = 0;
     cfg.seed = seed;
     cfg.lattice.nx = 40;
     cfg.lattice.ny = 24;

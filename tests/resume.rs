@@ -12,6 +12,10 @@ use std::process::Command;
 /// breaking from the third strain step on.
 fn config(threads: usize) -> Config {
     let mut c = Config::scene("quick").unwrap();
+    // Clamp jumps, no damped rows: the loading this test is sized for (not
+    // the `quick` scene's affine steps).
+    c.strain.mode = fracnet::protocol::StrainMode::Boundary;
+    c.lattice.damped_rows = 0;
     // 64 columns: two strips of the kernel's smallest width (32), so that the
     // two-thread run really runs on two threads.
     c.lattice.nx = 64;

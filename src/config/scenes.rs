@@ -22,7 +22,7 @@ pub const LITERAL_LOADING: &str = "jumprows1";
 pub const SCENES: [(&str, &str); 13] = [
     (
         "quick",
-        "128 x 64 porous (c = 0.1) notched lattice, de = 0.0015, N = 8000: fails in about 5 s on one AMD EPYC Zen 5 core, AVX-512 path (15 s AVX2, 20 s portable) (default)",
+        "128 x 64 porous (c = 0.1) notched lattice, de = 0.0015, N = 8000, the paper scenes' loading (affine steps, the rows next to the clamps damped): the crack grows from the notch; about 5 s on one AMD EPYC Zen 5 core, AVX-512 path (15 s AVX2, 20 s portable) (default)",
     ),
     (
         "small",
@@ -69,6 +69,10 @@ pub(super) fn build(name: &str) -> Result<Config> {
             c.strain.increment = 0.0015;
             c.strain.steps_between = 8000;
             c.measure.fit_start = 0.003;
+            // The `paper*` scenes' loading (docs/break_study.md): affine strain
+            // steps, the rows next to the clamps damped; the crack grows from the notch.
+            c.strain.mode = crate::protocol::StrainMode::Affine;
+            c.lattice.damped_rows = 1;
         }
         "small" | "small-porous" => {
             c.lattice.nx = 64;
