@@ -86,8 +86,8 @@ fn fit_plot(path: &std::path::Path, title: &str, f: &fracnet::analysis::fit::Pow
     plot::write_png(
         &Figure {
             title: title.into(),
-            x_label: "scale".into(),
-            y_label: "measure".into(),
+            x_label: "scale a or r (the input's units)".into(),
+            y_label: "W(a), <dz(r)> or <N(r)>".into(),
             log_axes: true,
             series,
         },
