@@ -76,7 +76,7 @@ fn entry(s: &Stat, digits: usize) -> String {
 pub fn summary_table(cells: &[CellReport]) -> String {
     use std::fmt::Write as _;
     let mut md = String::from(
-        "| cell | c | T* (paper lattice) | runs | eps at sigma_max | sigma_max | eps_max | stiffness | broken bonds | at the clamps | zeta AWC | zeta min-max |\n\
+        "| cell | c | T* (paper lattice) | runs | eps at sigma_max | sigma_max | eps_max | stiffness past the soft stage | broken bonds | at the clamps | zeta AWC | zeta min-max |\n\
          |---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for c in cells {
@@ -90,7 +90,7 @@ pub fn summary_table(cells: &[CellReport]) -> String {
             entry(&c.eps_at_sigma_max, 4),
             entry(&c.sigma_max, 4),
             entry(&c.eps_max, 4),
-            entry(&c.stiffness, 3),
+            entry(&c.stiffness_past_soft_stage, 3),
             entry(&c.broken_bonds, 0),
             entry(&c.clamp_share, 2),
             entry(&c.zeta_awc, 2),
@@ -270,8 +270,8 @@ pub fn markdown(scale: Scale, cells: &[CellReport], wall_seconds: f64) -> String
             differ.join(", "),
             fmt(c.t_star_paper_lattice.mean, 1),
             c.paper_t_star,
-            fmt(c.stiffness.mean, 3),
-            c.stiffness.paper.map_or("-".into(), |v| fmt(v, 2)),
+            fmt(c.stiffness_past_soft_stage.mean, 3),
+            c.stiffness_past_soft_stage.paper.map_or("-".into(), |v| fmt(v, 2)),
             where_it_broke(c),
         );
     }

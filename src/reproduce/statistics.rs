@@ -81,7 +81,15 @@ pub struct RunResult {
     /// The fewest bonds of the network it was loaded with whose loss parts
     /// the clamps: a floor under the bonds its crack broke.
     pub min_cut: f64,
+    /// The stiffness fitted from the end of the paper's soft stage on
+    /// ([`SOFT_STAGE_END`] of the paper's strain, in fracnet's units by the
+    /// run's `strain.convention`) instead of `measure.fit_start`.
+    pub stiffness_past_soft_stage: f64,
 }
+
+/// Where the paper's soft first stage ends, in its own strain: its
+/// stiffness is "after eps = 0.005" (CLAIMS.md, 4).
+pub const SOFT_STAGE_END: f64 = 0.005;
 
 /// One cavity at one stage, for the paper's Figs. 9-10.
 #[derive(Clone, Debug, Serialize)]
@@ -184,6 +192,8 @@ pub struct CellReport {
     pub eps_max: Stat,
     /// Stiffness after eps = 0.005.
     pub stiffness: Stat,
+    /// The stiffness past the paper's soft stage ([`RunResult::stiffness_past_soft_stage`]).
+    pub stiffness_past_soft_stage: Stat,
     /// Its intercept.
     pub stress_offset: Stat,
     /// Bonds broken at the end.
@@ -332,7 +342,14 @@ impl CellReport {
             eps_at_sigma_max: Stat::of(&col("eps_at_sigma_max"), cell.eps_at_sigma_max),
             sigma_max: Stat::of(&col("sigma_max"), cell.sigma_max),
             eps_max: Stat::of(&col("eps_max"), cell.eps_max),
-            stiffness: Stat::of(&col("stiffness"), cell.stiffness),
+            // The paper's stiffness is that past its soft stage; the fit from
+            // `measure.fit_start` is shown beside it with no paper value (the
+            // porous network stiffens as it is pulled: the two differ).
+            stiffness: Stat::of(&col("stiffness"), None),
+            stiffness_past_soft_stage: Stat::of(
+                &runs.iter().map(|r| r.stiffness_past_soft_stage).collect::<Vec<_>>(),
+                cell.stiffness,
+            ),
             stress_offset: Stat::of(&col("stiffness_intercept"), cell.stress_offset),
             broken_bonds: Stat::of(&col("broken_bonds"), cell.broken_bonds),
             clamp_share: Stat::of(&sites(BreakSites::clamp_share), None),
@@ -360,13 +377,18 @@ impl CellReport {
     }
 
     /// The rows of Table 1 for this cell: (name, statistic, format precision).
-    pub fn rows(&self) -> [(&'static str, &Stat, usize); 15] {
+    pub fn rows(&self) -> [(&'static str, &Stat, usize); 16] {
         [
             ("T* (paper lattice)", &self.t_star_paper_lattice, 1),
             ("eps at sigma_max", &self.eps_at_sigma_max, 4),
             ("sigma_max", &self.sigma_max, 4),
             ("eps_max", &self.eps_max, 4),
-            ("stiffness", &self.stiffness, 3),
+            ("stiffness (fit from measure.fit_start)", &self.stiffness, 3),
+            (
+                "stiffness past the paper's soft stage (its eps 0.005 on)",
+                &self.stiffness_past_soft_stage,
+                3,
+            ),
             ("stress offset", &self.stress_offset, 5),
             ("broken bonds", &self.broken_bonds, 0),
             ("of them at the clamps (share)", &self.clamp_share, 2),
@@ -410,6 +432,18 @@ pub fn read_run(
     let loaded = crate::build::network(cfg)?;
     let min_cut =
         crate::min_cut::min_cut(&loaded, crate::min_cut::Bonds::Intact).map_or(f64::INFINITY, |c| c.bonds.len() as f64);
+    let rows = crate::output::steps::read_rows(dir)?;
+    let past_soft_stage = crate::failure::FitRange {
+        start: SOFT_STAGE_END * cfg.strain.convention.paper_factor(),
+        ..crate::build::fit_range(cfg)
+    };
+    let stiffness_past_soft_stage = crate::failure::outcome(
+        &rows,
+        past_soft_stage,
+        cfg.strain.stop_stress_fraction,
+        cfg.strain.steps(),
+    )
+    .map_or(f64::NAN, |o| o.stiffness);
     Ok(RunResult {
         seed,
         dir: dir.to_path_buf(),
@@ -423,6 +457,7 @@ pub fn read_run(
         break_sites: sites,
         first_tip_distance: median_tip_distance(&lat, &pairs, sites.first, cfg.lattice.notch),
         min_cut,
+        stiffness_past_soft_stage,
     })
 }
 
