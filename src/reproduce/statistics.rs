@@ -82,7 +82,7 @@ pub struct RunResult {
     /// the clamps: a floor under the bonds its crack broke.
     pub min_cut: f64,
     /// The stiffness fitted from the end of the paper's soft stage on
-    /// ([`SOFT_STAGE_END`] of the paper's strain, in fracnet's units by the
+    /// (`SOFT_STAGE_END` of the paper's strain, in fracnet's units by the
     /// run's `strain.convention`) instead of `measure.fit_start`.
     pub stiffness_past_soft_stage: f64,
 }
