@@ -50,6 +50,7 @@ impl Scale {
 mod cells;
 pub mod cost_error;
 mod figures;
+pub mod loading_history;
 mod report;
 mod statistics;
 

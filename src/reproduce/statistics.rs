@@ -85,6 +85,8 @@ pub struct RunResult {
     /// (`SOFT_STAGE_END` of the paper's strain, in fracnet's units by the
     /// run's `strain.convention`) instead of `measure.fit_start`.
     pub stiffness_past_soft_stage: f64,
+    /// Its loading history (`steps.csv`, `breaks.csv`).
+    pub history: super::loading_history::History,
 }
 
 /// Where the paper's soft first stage ends, in its own strain: its
@@ -194,6 +196,18 @@ pub struct CellReport {
     pub stiffness: Stat,
     /// The stiffness past the paper's soft stage ([`RunResult::stiffness_past_soft_stage`]).
     pub stiffness_past_soft_stage: Stat,
+    /// Strain of the first broken bond (Fig. 5's onset).
+    pub first_break_strain: Stat,
+    /// Strains by which a tenth and nine tenths of the bonds had broken (Fig. 5's spread).
+    pub break_window_start: Stat,
+    /// See `break_window_start`.
+    pub break_window_end: Stat,
+    /// T* (this lattice) before the first break.
+    pub t_star_before_first_break: Stat,
+    /// Relative fluctuation of the window-mean kinetic energy over the test.
+    pub kinetic_energy_fluctuation: Stat,
+    /// The largest fall of the stress in one strain step after the peak, over sigma_max (Fig. 2's shape).
+    pub largest_drop_after_peak: Stat,
     /// Its intercept.
     pub stress_offset: Stat,
     /// Bonds broken at the end.
@@ -322,6 +336,8 @@ impl CellReport {
             |f: fn(&RunResult) -> &Vec<f64>| runs.iter().flat_map(|r| f(r).iter().copied()).collect::<Vec<f64>>();
         let crossover = flat(|r| &r.crossover);
         let sites = |f: fn(&BreakSites) -> f64| runs.iter().map(|r| f(&r.break_sites)).collect::<Vec<f64>>();
+        let hist =
+            |f: fn(&super::loading_history::History) -> f64| runs.iter().map(|r| f(&r.history)).collect::<Vec<f64>>();
         CellReport {
             scene: cell.scene,
             convention: crate::protocol::Convention::Separation.name(),
@@ -350,6 +366,12 @@ impl CellReport {
                 &runs.iter().map(|r| r.stiffness_past_soft_stage).collect::<Vec<_>>(),
                 cell.stiffness,
             ),
+            first_break_strain: Stat::of(&hist(|h| h.first_break_strain), None),
+            break_window_start: Stat::of(&hist(|h| h.break_window[0]), None),
+            break_window_end: Stat::of(&hist(|h| h.break_window[1]), None),
+            t_star_before_first_break: Stat::of(&hist(|h| h.t_star_before_first_break), None),
+            kinetic_energy_fluctuation: Stat::of(&hist(|h| h.kinetic_energy_fluctuation), None),
+            largest_drop_after_peak: Stat::of(&hist(|h| h.largest_drop_after_peak), None),
             stress_offset: Stat::of(&col("stiffness_intercept"), cell.stress_offset),
             broken_bonds: Stat::of(&col("broken_bonds"), cell.broken_bonds),
             clamp_share: Stat::of(&sites(BreakSites::clamp_share), None),
@@ -377,7 +399,7 @@ impl CellReport {
     }
 
     /// The rows of Table 1 for this cell: (name, statistic, format precision).
-    pub fn rows(&self) -> [(&'static str, &Stat, usize); 16] {
+    pub fn rows(&self) -> [(&'static str, &Stat, usize); 22] {
         [
             ("T* (paper lattice)", &self.t_star_paper_lattice, 1),
             ("eps at sigma_max", &self.eps_at_sigma_max, 4),
@@ -403,6 +425,28 @@ impl CellReport {
             ("zeta min-max", &self.zeta_minmax, 2),
             ("crossover length", &self.crossover, 0),
             ("T* (this lattice)", &self.t_star, 1),
+            (
+                "T* (this lattice) before the first break",
+                &self.t_star_before_first_break,
+                1,
+            ),
+            (
+                "kinetic energy: std / mean over the test",
+                &self.kinetic_energy_fluctuation,
+                2,
+            ),
+            ("strain of the first break", &self.first_break_strain, 4),
+            (
+                "strain by which a tenth of the bonds broke",
+                &self.break_window_start,
+                4,
+            ),
+            ("strain by which nine tenths broke", &self.break_window_end, 4),
+            (
+                "largest stress fall in a strain step after the peak / sigma_max",
+                &self.largest_drop_after_peak,
+                2,
+            ),
         ]
     }
 }
@@ -444,6 +488,7 @@ pub fn read_run(
         cfg.strain.steps(),
     )
     .map_or(f64::NAN, |o| o.stiffness);
+    let history = super::loading_history::History::read(dir)?;
     Ok(RunResult {
         seed,
         dir: dir.to_path_buf(),
@@ -458,6 +503,7 @@ pub fn read_run(
         first_tip_distance: median_tip_distance(&lat, &pairs, sites.first, cfg.lattice.notch),
         min_cut,
         stiffness_past_soft_stage,
+        history,
     })
 }
 
