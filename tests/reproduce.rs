@@ -91,6 +91,7 @@ fn a_tiny_reproduction_writes_every_row_number_and_figure() {
             "t_star_before_first_break",
             "kinetic_energy_fluctuation",
             "largest_drop_after_peak",
+            "cavities_at_peak",
             "stress_offset",
             "broken_bonds",
             "clamp_share",

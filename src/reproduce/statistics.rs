@@ -87,7 +87,16 @@ pub struct RunResult {
     pub stiffness_past_soft_stage: f64,
     /// Its loading history (`steps.csv`, `breaks.csv`).
     pub history: super::loading_history::History,
+    /// Cavities (not the crack) of at least [`CAVITY_MIN_TRIANGLES`]
+    /// triangles in the saved state nearest the peak (NaN without one).
+    pub cavities_at_peak: f64,
 }
+
+/// The smallest cavity counted at the peak, in triangles of missing or
+/// broken bonds: above the single pores the porosity leaves (a bond-diluted
+/// lattice at c = 0.3 has many holes of one to a few triangles), a cavity
+/// the loading opened.
+pub const CAVITY_MIN_TRIANGLES: usize = 10;
 
 /// Where the paper's soft first stage ends, in its own strain: its
 /// stiffness is "after eps = 0.005" (CLAIMS.md, 4).
@@ -208,6 +217,8 @@ pub struct CellReport {
     pub kinetic_energy_fluctuation: Stat,
     /// The largest fall of the stress in one strain step after the peak, over sigma_max (Fig. 2's shape).
     pub largest_drop_after_peak: Stat,
+    /// Cavities of 10 triangles or more in the saved state nearest the peak (Figs. 3-4).
+    pub cavities_at_peak: Stat,
     /// Its intercept.
     pub stress_offset: Stat,
     /// Bonds broken at the end.
@@ -372,6 +383,7 @@ impl CellReport {
             t_star_before_first_break: Stat::of(&hist(|h| h.t_star_before_first_break), None),
             kinetic_energy_fluctuation: Stat::of(&hist(|h| h.kinetic_energy_fluctuation), None),
             largest_drop_after_peak: Stat::of(&hist(|h| h.largest_drop_after_peak), None),
+            cavities_at_peak: Stat::of(&runs.iter().map(|r| r.cavities_at_peak).collect::<Vec<_>>(), None),
             stress_offset: Stat::of(&col("stiffness_intercept"), cell.stress_offset),
             broken_bonds: Stat::of(&col("broken_bonds"), cell.broken_bonds),
             clamp_share: Stat::of(&sites(BreakSites::clamp_share), None),
@@ -399,7 +411,7 @@ impl CellReport {
     }
 
     /// The rows of Table 1 for this cell: (name, statistic, format precision).
-    pub fn rows(&self) -> [(&'static str, &Stat, usize); 22] {
+    pub fn rows(&self) -> [(&'static str, &Stat, usize); 23] {
         [
             ("T* (paper lattice)", &self.t_star_paper_lattice, 1),
             ("eps at sigma_max", &self.eps_at_sigma_max, 4),
@@ -447,6 +459,11 @@ impl CellReport {
                 &self.largest_drop_after_peak,
                 2,
             ),
+            (
+                "cavities of 10 triangles or more at the peak",
+                &self.cavities_at_peak,
+                1,
+            ),
         ]
     }
 }
@@ -489,6 +506,22 @@ pub fn read_run(
     )
     .map_or(f64::NAN, |o| o.stiffness);
     let history = super::loading_history::History::read(dir)?;
+    let peak = summary
+        .get("eps_at_sigma_max")
+        .and_then(|v| v.as_f64())
+        .unwrap_or(f64::NAN);
+    let cavities_at_peak = analysis
+        .and_then(|a| {
+            a.stages
+                .iter()
+                .min_by(|x, y| (x.strain - peak).abs().total_cmp(&(y.strain - peak).abs()))
+        })
+        .map_or(f64::NAN, |s| {
+            s.cavities
+                .iter()
+                .filter(|c| !c.is_crack && c.size >= CAVITY_MIN_TRIANGLES)
+                .count() as f64
+        });
     Ok(RunResult {
         seed,
         dir: dir.to_path_buf(),
@@ -504,6 +537,7 @@ pub fn read_run(
         min_cut,
         stiffness_past_soft_stage,
         history,
+        cavities_at_peak,
     })
 }
 
