@@ -87,7 +87,7 @@ pub struct RunResult {
     pub stiffness_past_soft_stage: f64,
     /// Its loading history (`steps.csv`, `breaks.csv`).
     pub history: super::loading_history::History,
-    /// Cavities (not the crack) of at least [`CAVITY_MIN_TRIANGLES`]
+    /// Cavities (not the crack) of at least `CAVITY_MIN_TRIANGLES`
     /// triangles in the saved state nearest the peak (NaN without one).
     pub cavities_at_peak: f64,
 }
