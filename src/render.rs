@@ -239,4 +239,49 @@ mod tests {
             "the bonds of a freed atom that left its place are drawn"
         );
     }
+
+    /// The figure holds the map whole, with words above it and the key below.
+    #[cfg(feature = "plots")]
+    #[test]
+    fn a_damage_figure_has_a_title_band_the_map_and_a_key() {
+        let net = Triangular {
+            nx: 8,
+            ny: 6,
+            periodic_x: false,
+        }
+        .build(1);
+        let snap = Snapshot {
+            state: State::at_rest(net.atoms()),
+            net,
+            strain: 0.01,
+            progress: None,
+        };
+        let map = damage_map(&snap, 600);
+        let fig = damage_figure(&snap, 600, "a title");
+        assert_eq!(fig.width, map.width);
+        assert!(fig.height > map.height + 40, "{} against {}", fig.height, map.height);
+        let dark = |rows: std::ops::Range<u32>| {
+            rows.flat_map(|r| (0..fig.width).map(move |c| (r, c)))
+                .filter(|&(r, c)| {
+                    let k = 3 * (r * fig.width + c) as usize;
+                    fig.rgb[k..k + 3].iter().all(|&v| v < 100)
+                })
+                .count()
+        };
+        // Text in the title band and in the key band below the map; the
+        // key's swatches in the map's colours.
+        assert!(dark(0..30) > 20, "no title drawn");
+        let below = fig.height - 50..fig.height;
+        assert!(dark(below.clone()) > 20, "no key drawn");
+        let swatch = |c: [u8; 3]| {
+            below
+                .clone()
+                .flat_map(|r| (0..fig.width).map(move |x| (r, x)))
+                .any(|(r, x)| {
+                    let k = 3 * (r * fig.width + x) as usize;
+                    fig.rgb[k..k + 3] == c
+                })
+        };
+        assert!(swatch(BROKEN) && swatch(CLAMP) && swatch(INTACT));
+    }
 }

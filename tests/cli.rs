@@ -186,6 +186,21 @@ fn bad_input_gets_one_clear_line_and_a_non_zero_exit() {
 }
 
 #[test]
+fn a_floppy_network_has_a_modulus_of_zero_said_as_such() {
+    let tmp = tempfile::tempdir().unwrap();
+    // c = 0.5: past rigidity percolation, the clamps still joined.
+    let o = fracnet(tmp.path(), &["modulus", "quick", "--set", "lattice.porosity=0.5"]);
+    let out = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(out.contains("static modulus: 0 (") && out.contains("floppy"), "{out}");
+    assert!(!out.contains("-0.0000"), "{out}");
+    // A rigid one prints its number.
+    let o = fracnet(tmp.path(), &["modulus", "quick"]);
+    let out = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(out.contains("static modulus (stress_sum / strain): "), "{out}");
+}
+
+#[test]
 fn an_interrupted_run_is_named_as_such_where_its_final_state_is_asked_for() {
     let tmp = tempfile::tempdir().unwrap();
     let run = tmp.path().join("r");

@@ -34,6 +34,19 @@ pub fn run(a: ModulusArgs) -> Result<ExitCode> {
         return Ok(ExitCode::SUCCESS);
     }
     let m = fracnet::static_modulus::static_modulus(&net, cfg.strain.mode, cfg.dynamics.alpha)?;
+    // A floppy network's modulus is zero; the solve (residual ~1e-12) leaves
+    // rounding of ~1e-10. 1e-6 is far above that and far below the modulus
+    // of any rigid network measured (0.25 at c = 0.3, 2.5 intact).
+    if m.modulus.abs() < 1e-6 {
+        println!(
+            "static modulus: 0 (stress_sum / strain = {:.1e}, rounding: the clamps are joined, but by no rigid path of \
+             intact bonds: the network is floppy, past rigidity percolation; {} CG iterations, {:.1} s)",
+            m.modulus,
+            m.iterations,
+            t.elapsed().as_secs_f64()
+        );
+        return Ok(ExitCode::SUCCESS);
+    }
     println!(
         "static modulus (stress_sum / strain): {:.4}  (top {:.4}, bottom {:.4}; {} CG iterations, residual {:.1e}, {:.1} s)",
         m.modulus,
