@@ -19,10 +19,9 @@
 //! 24 bits; one would leave 2e-7, two ulps).
 
 use super::portable::lane_sum;
-use super::registers::{Avx2, Isa, Lanes};
+use super::registers::{register_operators, Avx2, Isa, Lanes};
 use crate::integrate::kicked;
 use std::arch::x86_64::*;
-use std::ops::{Add, Mul, Sub};
 
 // SAFETY: its registers' methods are AVX2 and FMA instructions.
 unsafe impl Isa for Avx2 {
@@ -54,38 +53,8 @@ pub(in crate::integrate::lattice_kernel) struct F64x4(__m256d);
 #[derive(Clone, Copy)]
 pub(in crate::integrate::lattice_kernel) struct F32x8(__m256);
 
-/// The arithmetic operators of a register (IEEE, one rounding each).
-macro_rules! operators {
-    ($v:ident, $add:ident, $sub:ident, $mul:ident) => {
-        impl Add for $v {
-            type Output = $v;
-            #[inline(always)]
-            fn add(self, o: $v) -> $v {
-                // SAFETY: a register exists only in code running with AVX2 (see `Lanes`).
-                $v(unsafe { $add(self.0, o.0) })
-            }
-        }
-        impl Sub for $v {
-            type Output = $v;
-            #[inline(always)]
-            fn sub(self, o: $v) -> $v {
-                // SAFETY: as for `add`.
-                $v(unsafe { $sub(self.0, o.0) })
-            }
-        }
-        impl Mul for $v {
-            type Output = $v;
-            #[inline(always)]
-            fn mul(self, o: $v) -> $v {
-                // SAFETY: as for `add`.
-                $v(unsafe { $mul(self.0, o.0) })
-            }
-        }
-    };
-}
-
-operators!(F64x4, _mm256_add_pd, _mm256_sub_pd, _mm256_mul_pd);
-operators!(F32x8, _mm256_add_ps, _mm256_sub_ps, _mm256_mul_ps);
+register_operators!(F64x4, _mm256_add_pd, _mm256_sub_pd, _mm256_mul_pd);
+register_operators!(F32x8, _mm256_add_ps, _mm256_sub_ps, _mm256_mul_ps);
 
 /// The four lanes of the bits of `m` as all-ones 64-bit lanes.
 ///

@@ -4,10 +4,9 @@
 //! registers, so the alive lanes are bits like every other mask.
 
 use super::portable::lane_sum;
-use super::registers::{Avx512, Isa, Lanes};
+use super::registers::{register_operators, Avx512, Isa, Lanes};
 use crate::integrate::kicked;
 use std::arch::x86_64::*;
-use std::ops::{Add, Mul, Sub};
 
 // SAFETY: its registers' methods are AVX-512 F/BW/VL instructions.
 unsafe impl Isa for Avx512 {
@@ -47,38 +46,8 @@ impl F64x8 {
 #[derive(Clone, Copy)]
 pub(in crate::integrate::lattice_kernel) struct F32x16(__m512);
 
-/// The arithmetic operators of a register (IEEE, one rounding each).
-macro_rules! operators {
-    ($v:ident, $add:ident, $sub:ident, $mul:ident) => {
-        impl Add for $v {
-            type Output = $v;
-            #[inline(always)]
-            fn add(self, o: $v) -> $v {
-                // SAFETY: a register exists only in code running with AVX-512 (see `Lanes`).
-                $v(unsafe { $add(self.0, o.0) })
-            }
-        }
-        impl Sub for $v {
-            type Output = $v;
-            #[inline(always)]
-            fn sub(self, o: $v) -> $v {
-                // SAFETY: as for `add`.
-                $v(unsafe { $sub(self.0, o.0) })
-            }
-        }
-        impl Mul for $v {
-            type Output = $v;
-            #[inline(always)]
-            fn mul(self, o: $v) -> $v {
-                // SAFETY: as for `add`.
-                $v(unsafe { $mul(self.0, o.0) })
-            }
-        }
-    };
-}
-
-operators!(F64x8, _mm512_add_pd, _mm512_sub_pd, _mm512_mul_pd);
-operators!(F32x16, _mm512_add_ps, _mm512_sub_ps, _mm512_mul_ps);
+register_operators!(F64x8, _mm512_add_pd, _mm512_sub_pd, _mm512_mul_pd);
+register_operators!(F32x16, _mm512_add_ps, _mm512_sub_ps, _mm512_mul_ps);
 
 // SAFETY: every method is an AVX-512 F/BW/VL instruction (or a fixed few) on its arguments.
 unsafe impl Lanes<Avx512> for f64 {

@@ -113,6 +113,40 @@ pub(in crate::integrate::lattice_kernel) unsafe trait Lanes<I: Isa>:
     unsafe fn maskz_mov(m: u32, v: Self::V) -> Self::V;
 }
 
+/// The arithmetic operators of a register type `$v` wrapping an intrinsic
+/// vector (IEEE, one rounding each), from its add, subtract and multiply
+/// intrinsics.
+macro_rules! register_operators {
+    ($v:ident, $add:ident, $sub:ident, $mul:ident) => {
+        impl std::ops::Add for $v {
+            type Output = $v;
+            #[inline(always)]
+            fn add(self, o: $v) -> $v {
+                // SAFETY: a register exists only in code running with its
+                // instruction set (see `Lanes`), whose intrinsic this is.
+                $v(unsafe { $add(self.0, o.0) })
+            }
+        }
+        impl std::ops::Sub for $v {
+            type Output = $v;
+            #[inline(always)]
+            fn sub(self, o: $v) -> $v {
+                // SAFETY: as for `add`.
+                $v(unsafe { $sub(self.0, o.0) })
+            }
+        }
+        impl std::ops::Mul for $v {
+            type Output = $v;
+            #[inline(always)]
+            fn mul(self, o: $v) -> $v {
+                // SAFETY: as for `add`.
+                $v(unsafe { $mul(self.0, o.0) })
+            }
+        }
+    };
+}
+pub(super) use register_operators;
+
 /// Lanes `k..k + N` that are below `n`.
 #[inline(always)]
 pub(in crate::integrate::lattice_kernel) fn lanes<I: Isa, L: Lanes<I>>(n: usize, k: usize) -> u32 {
