@@ -92,6 +92,7 @@ fn a_tiny_reproduction_writes_every_row_number_and_figure() {
             "kinetic_energy_fluctuation",
             "largest_drop_after_peak",
             "cavities_at_peak",
+            "profile_amplitude",
             "stress_offset",
             "broken_bonds",
             "clamp_share",

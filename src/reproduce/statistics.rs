@@ -90,6 +90,10 @@ pub struct RunResult {
     /// Cavities (not the crack) of at least `CAVITY_MIN_TRIANGLES`
     /// triangles in the saved state nearest the peak (NaN without one).
     pub cavities_at_peak: f64,
+    /// The crack profiles' amplitude: the standard deviation of each
+    /// surface's heights past the notch columns (`analysis/profiles.csv`),
+    /// the mean of the two surfaces (spacings; NaN without profiles).
+    pub profile_amplitude: f64,
 }
 
 /// The smallest cavity counted at the peak, in triangles of missing or
@@ -219,6 +223,8 @@ pub struct CellReport {
     pub largest_drop_after_peak: Stat,
     /// Cavities of 10 triangles or more in the saved state nearest the peak (Figs. 3-4).
     pub cavities_at_peak: Stat,
+    /// The crack profiles' amplitude ([`RunResult::profile_amplitude`], Fig. 6).
+    pub profile_amplitude: Stat,
     /// Its intercept.
     pub stress_offset: Stat,
     /// Bonds broken at the end.
@@ -384,6 +390,7 @@ impl CellReport {
             kinetic_energy_fluctuation: Stat::of(&hist(|h| h.kinetic_energy_fluctuation), None),
             largest_drop_after_peak: Stat::of(&hist(|h| h.largest_drop_after_peak), None),
             cavities_at_peak: Stat::of(&runs.iter().map(|r| r.cavities_at_peak).collect::<Vec<_>>(), None),
+            profile_amplitude: Stat::of(&runs.iter().map(|r| r.profile_amplitude).collect::<Vec<_>>(), None),
             stress_offset: Stat::of(&col("stiffness_intercept"), cell.stress_offset),
             broken_bonds: Stat::of(&col("broken_bonds"), cell.broken_bonds),
             clamp_share: Stat::of(&sites(BreakSites::clamp_share), None),
@@ -411,7 +418,7 @@ impl CellReport {
     }
 
     /// The rows of Table 1 for this cell: (name, statistic, format precision).
-    pub fn rows(&self) -> [(&'static str, &Stat, usize); 23] {
+    pub fn rows(&self) -> [(&'static str, &Stat, usize); 24] {
         [
             ("T* (paper lattice)", &self.t_star_paper_lattice, 1),
             ("eps at sigma_max", &self.eps_at_sigma_max, 4),
@@ -463,6 +470,11 @@ impl CellReport {
                 "cavities of 10 triangles or more at the peak",
                 &self.cavities_at_peak,
                 1,
+            ),
+            (
+                "profile amplitude (std of the heights past the notch, spacings)",
+                &self.profile_amplitude,
+                2,
             ),
         ]
     }
@@ -522,6 +534,10 @@ pub fn read_run(
                 .filter(|c| !c.is_crack && c.size >= CAVITY_MIN_TRIANGLES)
                 .count() as f64
         });
+    let profile_amplitude = analysis
+        .map(|a| profile_amplitude(&dir.join("analysis").join("profiles.csv"), a.notch_columns))
+        .transpose()?
+        .unwrap_or(f64::NAN);
     Ok(RunResult {
         seed,
         dir: dir.to_path_buf(),
@@ -538,7 +554,32 @@ pub fn read_run(
         stiffness_past_soft_stage,
         history,
         cavities_at_peak,
+        profile_amplitude,
     })
+}
+
+/// The mean over the two surfaces of `profiles.csv` (`column,x,top,bottom`)
+/// of the standard deviation of their heights, the first `notch` columns
+/// left out (the notch's own faces); NaN for a file with fewer than two
+/// columns past the notch, or none at all (a run without profiles).
+fn profile_amplitude(path: &Path, notch: usize) -> Result<f64> {
+    if !path.is_file() {
+        return Ok(f64::NAN);
+    }
+    #[derive(serde::Deserialize)]
+    struct Column {
+        top: f64,
+        bottom: f64,
+    }
+    let bad = |e: csv::Error| Error::Analysis(format!("{}: {e}", path.display()));
+    let mut r = csv::Reader::from_path(path).map_err(bad)?;
+    let cols = r
+        .deserialize::<Column>()
+        .skip(notch)
+        .map(|c| c.map_err(bad))
+        .collect::<Result<Vec<Column>>>()?;
+    let std = |f: fn(&Column) -> f64| crate::statistics::Summary::of(cols.iter().map(f)).std;
+    Ok(0.5 * (std(|c| c.top) + std(|c| c.bottom)))
 }
 
 #[cfg(test)]
@@ -546,6 +587,17 @@ mod tests {
     use super::*;
     use crate::analysis::cavity::Cavity;
     use crate::analysis::run_analysis::{RunAnalysis, Stage};
+
+    #[test]
+    fn the_profile_amplitude_is_the_heights_spread_past_the_notch() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("profiles.csv");
+        // Two notch columns far off, then top 1, 3 (std sqrt 2) and bottom 0, 0 (std 0).
+        std::fs::write(&p, "column,x,top,bottom\n0,0,50,-50\n1,1,50,-50\n2,2,1,0\n3,3,3,0\n").unwrap();
+        let a = profile_amplitude(&p, 2).unwrap();
+        assert!((a - 0.5 * 2f64.sqrt()).abs() < 1e-15, "{a}");
+        assert!(profile_amplitude(&dir.path().join("none.csv"), 2).unwrap().is_nan());
+    }
 
     fn cavity(id: usize, size: usize, is_crack: bool) -> Cavity {
         Cavity {
