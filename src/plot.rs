@@ -114,12 +114,18 @@ pub fn write_png(_fig: &Figure, path: &Path, _width: u32, _height: u32) -> Resul
     ))
 }
 
-/// Draws `fig` as a `width` x `height` PNG at `path`.
+/// The embedded font, registered once as "sans-serif".
 #[cfg(feature = "plots")]
-pub fn write_png(fig: &Figure, path: &Path, width: u32, height: u32) -> Result<()> {
+fn register_font() {
     REGISTER.call_once(|| {
         let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
     });
+}
+
+/// Draws `fig` as a `width` x `height` PNG at `path`.
+#[cfg(feature = "plots")]
+pub fn write_png(fig: &Figure, path: &Path, width: u32, height: u32) -> Result<()> {
+    register_font();
     let tr = |v: f64| if fig.log_axes { v.log10() } else { v };
     let series: Vec<Drawn> = fig
         .series
@@ -223,9 +229,7 @@ pub fn annotated(
     key: &[([u8; 3], &str)],
     notes: &[String],
 ) -> crate::render::Image {
-    REGISTER.call_once(|| {
-        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
-    });
+    register_font();
     let (head, line) = (34u32, 22u32);
     let foot = line * (1 + notes.len() as u32) + 8;
     let (w, h) = (img.width.max(480), head + img.height + foot);

@@ -75,9 +75,9 @@ impl History {
         }
     }
 
-    /// [`History::of`] the run directory `dir` (its `steps.csv` and `breaks.csv`).
-    pub fn read(dir: &Path) -> Result<History> {
-        let rows = crate::output::steps::read_rows(dir)?;
+    /// [`History::of`] the rows `rows` of the run directory `dir` (its
+    /// `steps.csv`, read by the caller) and its `breaks.csv`.
+    pub fn read(dir: &Path, rows: &[Row]) -> Result<History> {
         let path = dir.join("breaks.csv");
         let bad = |e: csv::Error| Error::Analysis(format!("{}: {e}", path.display()));
         let mut r = csv::Reader::from_path(&path).map_err(bad)?;
@@ -89,7 +89,7 @@ impl History {
             .deserialize::<Break>()
             .map(|b| b.map(|b| b.strain).map_err(bad))
             .collect::<Result<Vec<f64>>>()?;
-        Ok(History::of(&rows, &strains))
+        Ok(History::of(rows, &strains))
     }
 }
 
