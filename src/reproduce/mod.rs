@@ -52,15 +52,15 @@ pub mod cost_error;
 mod figures;
 pub mod loading_history;
 mod report;
+mod run_result;
 mod statistics;
 
 use cells::paper;
 pub use cells::{Cell, PaperValue, CELLS};
 pub use figures::{damage_panels, write_figures, FIGURES};
 pub use report::markdown;
-pub use statistics::{
-    read_run, read_unfinished, tracked_cavity, CavityStage, CellReport, RunResult, Stat, Unfinished, PAPER_ATOMS,
-};
+pub use run_result::{read_run, tracked_cavity, CavityStage, RunResult};
+pub use statistics::{read_unfinished, CellReport, Stat, Unfinished, PAPER_ATOMS};
 
 /// The reduced lattice: columns, atoms per column, notch, and the divisor of N.
 pub const REDUCED: (usize, usize, usize, u64) = (256, 41, 10, 5);
