@@ -7,6 +7,9 @@ use fracnet::config::Config;
 use fracnet::integrate::{bond_list::BondListKernel, lattice_kernel::LatticeKernel, Kernel, State};
 use fracnet::lattice::{role, BondState, Network, Triangular};
 
+mod common;
+use common::simd;
+
 /// A chain of `n` atoms along x with unit bonds; the first atom is a bottom
 /// clamp and the last a top clamp (so it is a valid network).
 fn chain(n: usize) -> Network {
@@ -149,9 +152,4 @@ fn lammps_rule_prefers_the_longest_candidate() {
     // Atom 1 and atom 2 both pick bond 1 (longest); atom 3's only bond 2 is
     // not picked by atom 2, atom 0's bond 0 not by atom 1.
     assert_eq!(broken, vec![1]);
-}
-
-/// The kernels' vector path: this CPU's fastest, or `FRACNET_SIMD`'s.
-fn simd() -> fracnet::integrate::SimdPath {
-    fracnet::build::simd(fracnet::integrate::Simd::Auto).expect("FRACNET_SIMD names a path this CPU has")
 }
