@@ -37,7 +37,7 @@ fn kernels(c: &mut Criterion) {
             ("lattice-f32-1t", KernelChoice::Lattice, Precision::F32, 1),
             ("lattice-f64-2t", KernelChoice::Lattice, Precision::F64, 2),
             ("lattice-f32-2t", KernelChoice::Lattice, Precision::F32, 2),
-            ("bond-list-f64", KernelChoice::BondList, Precision::F64, 1),
+            ("bond-list-f64", KernelChoice::Reference, Precision::F64, 1),
         ] {
             let mut s = sim(scene, kernel, precision, threads);
             g.bench_function(name, |b| b.iter(|| s.advance_plain(STEPS)));

@@ -214,7 +214,7 @@ pub fn report() -> Result<Report> {
         plans.push((dt, KernelChoice::Lattice, Precision::Mixed, Solver::Md));
         plans.push((dt, KernelChoice::Lattice, Precision::F32, Solver::Md));
         if dt == 0.01 || dt == 0.04 {
-            plans.push((dt, KernelChoice::BondList, Precision::F64, Solver::Md));
+            plans.push((dt, KernelChoice::Reference, Precision::F64, Solver::Md));
         }
     }
     plans.push((0.01, KernelChoice::Lattice, Precision::F64, Solver::QuasiStatic));
@@ -241,7 +241,7 @@ pub fn report() -> Result<Report> {
         let simulated = rows.len() as f64 * interval;
         cases.push(Case {
             kernel: match kernel {
-                KernelChoice::BondList => "bond-list".into(),
+                KernelChoice::Reference => "reference".into(),
                 _ => "lattice".into(),
             },
             precision: precision.name().to_string(),
@@ -352,7 +352,7 @@ pub fn write(dir: &Path, r: &Report) -> Result<String> {
         ("lattice", "f64"),
         ("lattice", "mixed"),
         ("lattice", "f32"),
-        ("bond-list", "f64"),
+        ("reference", "f64"),
     ] {
         let pts: Vec<(f64, f64)> = r
             .cases

@@ -4,7 +4,7 @@
 use fracnet::breaking::{select, BreakRule, Candidate, Scratch};
 use fracnet::build::dynamics;
 use fracnet::config::Config;
-use fracnet::integrate::{bond_list::BondListKernel, lattice_kernel::LatticeKernel, Kernel, State};
+use fracnet::integrate::{lattice_kernel::LatticeKernel, reference::ReferenceKernel, Kernel, State};
 use fracnet::lattice::{role, BondState, Network, Triangular};
 
 mod common;
@@ -53,7 +53,7 @@ fn a_bond_breaks_just_above_the_threshold_and_never_below() {
             let mut s = State::at_rest(2);
             s.ux[1] = stretch - 1.0; // bond length = stretch
             let d = dyn_with(rule);
-            let mut k = BondListKernel::new(&net);
+            let mut k = ReferenceKernel::new(&net);
             // Both atoms are clamps: the step moves nothing and checks the bond.
             let r = k.step(&mut net, &mut s, &d, d.dt, false);
             assert_eq!(!r.broken.is_empty(), breaks, "rule {rule:?}, length {stretch}");
@@ -110,7 +110,7 @@ fn lammps_rule_breaks_one_bond_per_atom_per_step_on_a_stretched_chain() {
         net.flags[a] = role::CLAMP_BOTTOM; // hold everything still
     }
     let d = dyn_with(BreakRule::Lammps);
-    let mut k = BondListKernel::new(&net);
+    let mut k = ReferenceKernel::new(&net);
     let mut steps = 0;
     let mut per_step = Vec::new();
     while net.count(BondState::Intact) > 0 {
@@ -133,7 +133,7 @@ fn lammps_rule_breaks_one_bond_per_atom_per_step_on_a_stretched_chain() {
     assert_eq!(per_step, expected);
     // The paper's rule breaks them all at once.
     let mut net = chain(n);
-    let r = BondListKernel::new(&net).step(&mut net, &mut s.clone(), &dyn_with(BreakRule::All), 0.01, false);
+    let r = ReferenceKernel::new(&net).step(&mut net, &mut s.clone(), &dyn_with(BreakRule::All), 0.01, false);
     assert_eq!(r.broken.len(), n - 1);
 }
 

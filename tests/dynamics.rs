@@ -8,7 +8,7 @@ use fracnet::build::dynamics;
 use fracnet::config::{Config, KernelChoice};
 use fracnet::integrate::Simd;
 use fracnet::integrate::{
-    bond_list::BondListKernel, lattice_kernel::LatticeKernel, potential_energy, spring_forces, Dynamics, Kernel, State,
+    lattice_kernel::LatticeKernel, potential_energy, reference::ReferenceKernel, spring_forces, Dynamics, Kernel, State,
 };
 use fracnet::lattice::{porosity, role, Network, Triangular};
 use fracnet::measure::Row;
@@ -139,7 +139,7 @@ fn damping_removes_energy_only_through_the_border_atoms() {
     let mut d = dynamics(&cfg, &net);
     d.break_length = 1e9;
     d.gamma = 0.5;
-    let mut k = BondListKernel::new(&net);
+    let mut k = ReferenceKernel::new(&net);
     let mut net2 = net.clone();
     let e0 = total_energy(&net, &s, &mut k, &d, &mut net2);
     let dt = d.dt;
@@ -186,8 +186,8 @@ fn damping_removes_energy_only_through_the_border_atoms() {
     let (mut s1, mut s2) = (s_b.clone(), s_b.clone());
     let mut d0 = d;
     d0.gamma = 0.0;
-    BondListKernel::new(&n1).step(&mut n1, &mut s1, &d, dt, false);
-    BondListKernel::new(&n2).step(&mut n2, &mut s2, &d0, dt, false);
+    ReferenceKernel::new(&n1).step(&mut n1, &mut s1, &d, dt, false);
+    ReferenceKernel::new(&n2).step(&mut n2, &mut s2, &d0, dt, false);
     assert_eq!(s1, s2, "damping acted on an atom outside the border");
 }
 
@@ -217,9 +217,9 @@ fn kernels_agree(rule: fracnet::breaking::BreakRule, damped_rows: usize, grip_ro
         (sim, row)
     };
     let (a, ra) = run(KernelChoice::Lattice);
-    let (b, rb) = run(KernelChoice::BondList);
+    let (b, rb) = run(KernelChoice::Reference);
     assert_eq!(a.kernel_name(), "lattice");
-    assert_eq!(b.kernel_name(), "bond-list");
+    assert_eq!(b.kernel_name(), "reference");
     let dev = a
         .state()
         .ux
@@ -247,7 +247,7 @@ fn kernels_agree(rule: fracnet::breaking::BreakRule, damped_rows: usize, grip_ro
 }
 
 #[test]
-fn lattice_and_bond_list_kernels_agree_to_rounding() {
+fn lattice_and_reference_kernels_agree_to_rounding() {
     // The LAMMPS rule (lagged check in the lattice kernel) and the paper's
     // rule (check fused into the force pass): both must match the plain kernel.
     kernels_agree(fracnet::breaking::BreakRule::Lammps, 0, 0);
@@ -397,7 +397,7 @@ fn the_vector_kernel_matches_the_plain_one_for_every_column_length() {
             s
         };
         let mut n1 = net.clone();
-        let plain = run(&mut BondListKernel::new(&net), &mut n1);
+        let plain = run(&mut ReferenceKernel::new(&net), &mut n1);
         let dev = |a: &State| {
             a.ux.iter()
                 .zip(&plain.ux)

@@ -58,8 +58,13 @@ fn before_any_break_the_balance_is_the_leap_frogs_dt_squared_error() {
 
 #[test]
 fn every_kernel_and_precision_keeps_the_same_ledger() {
-    let reference = lattice(0.01, 3, |c| c.dynamics.kernel = KernelChoice::BondList);
+    let reference = lattice(0.01, 3, |c| c.dynamics.kernel = KernelChoice::Reference);
     let fused = lattice(0.01, 3, |c| c.dynamics.kernel = KernelChoice::Lattice);
+    let network = lattice(0.01, 3, |c| c.dynamics.kernel = KernelChoice::Network);
+    let network_two = lattice(0.01, 3, |c| {
+        c.dynamics.kernel = KernelChoice::Network;
+        c.dynamics.threads = 2;
+    });
     let two = lattice(0.01, 3, |c| c.dynamics.threads = 2);
     let f32 = lattice(0.01, 3, |c| c.dynamics.precision = Precision::F32);
     let terms = |r: &Row| {
@@ -75,6 +80,7 @@ fn every_kernel_and_precision_keeps_the_same_ledger() {
         for (b, tol) in [
             // Two f64 kernels: the trajectories agree to rounding, ~1e-12.
             (&fused[k], 1e-9),
+            (&network[k], 1e-9),
             // f32 state and arithmetic: the trajectory itself moves by ~1e-5.
             (&f32[k], 1e-3),
         ] {
@@ -84,6 +90,10 @@ fn every_kernel_and_precision_keeps_the_same_ledger() {
         }
         // Threads change no bit.
         assert_eq!(fused[k].energy_balance.to_bits(), two[k].energy_balance.to_bits());
+        assert_eq!(
+            network[k].energy_balance.to_bits(),
+            network_two[k].energy_balance.to_bits()
+        );
     }
 }
 

@@ -92,7 +92,7 @@ fn a_data_file_runs_on_the_native_engine_as_the_lattice_does() {
     file_cfg.lattice.porosity = 0.0;
     let mut a = fracnet::build::simulation(&cfg).unwrap();
     let mut b = fracnet::build::simulation_with_network(&file_cfg, read).unwrap();
-    assert_eq!(b.kernel_name(), "bond-list");
+    assert_eq!(b.kernel_name(), "network");
     for _ in 0..4 {
         let (ra, rb) = (a.strain_step().unwrap(), b.strain_step().unwrap());
         // Same network, same arithmetic up to the order of force sums and the
@@ -171,7 +171,7 @@ fn fracnet_run_reads_a_lattice_file() {
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let summary = std::fs::read_to_string(tmp.path().join("r/summary.json")).unwrap();
-    assert!(summary.contains("\"kernel\": \"bond-list\""), "{summary}");
+    assert!(summary.contains("\"kernel\": \"network\""), "{summary}");
     std::fs::write(tmp.path().join("bad.data"), "fracnet\n\n2 atoms\n").unwrap();
     let o = std::process::Command::new(exe)
         .args(["run", "--lattice", "bad.data", "--out", "r2", "--quiet"])

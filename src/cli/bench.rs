@@ -44,6 +44,11 @@ pub struct BenchArgs {
     /// and f32, one thread and every core, at one step per sweep and in time tiles, on `--lattice`.
     #[arg(long, conflicts_with_all = ["interleave", "sizes"])]
     pub phases: bool,
+    /// Only the networks read from data files: the network kernel (every precision, one thread and every
+    /// core) and the reference loop on `--lattice`'s own data file, beside the lattice kernel on the
+    /// lattice (f64 and f32, one thread) and serial LAMMPS.
+    #[arg(long, conflicts_with_all = ["interleave", "sizes", "columns", "phases"])]
+    pub networks: bool,
 }
 
 /// How the floors of the table are counted: per path this CPU runs, the
@@ -177,7 +182,11 @@ pub fn run(args: BenchArgs) -> Result<ExitCode> {
     let mut rows: Vec<BenchRow> = Vec::new();
     let mut memory = Vec::new();
     for l in lattices {
-        let mut native = bench::native(l, args.steps, args.repeats)?;
+        let mut native = if args.networks {
+            bench::networks(l, args.steps, args.repeats)?
+        } else {
+            bench::native(l, args.steps, args.repeats)?
+        };
         if !args.no_lammps {
             let steps = if l == "paper" { 300 } else { 3000 };
             if let Some(lmp) = bench::lammps(l, steps)? {

@@ -23,7 +23,7 @@ pub struct DynamicsConfig {
     pub break_length: f64,
     /// Breaking rule: "all" (paper) or "lammps" (mutual longest, one per atom per step). Default "all".
     pub breaking: BreakRule,
-    /// Kernel: "auto", "lattice" (fused, triangular only) or "bond-list". Default "auto".
+    /// Kernel: "auto" (the lattice kernel on a triangular lattice, the network kernel on any other network), "lattice" (fused, triangular only), "network" (any network) or "reference" (the plain f64 loop the others are tested against). Default "auto".
     pub kernel: KernelChoice,
     /// Threads of the lattice kernel (0: all cores, a thread per 16 000 atoms at most: one on the quick scene, two on the paper lattice); results do not depend on it. Default 0.
     pub threads: usize,

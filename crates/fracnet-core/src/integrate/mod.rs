@@ -16,13 +16,17 @@
 //! `kick = dt/2`, exactly as LAMMPS does across two `run` commands (see
 //! [`crate::simulation`]). Clamped and removed atoms never move.
 //!
-//! Two kernels implement [`Kernel`]: [`lattice_kernel::LatticeKernel`], fused
-//! and found by index arithmetic on the triangular lattice, and
-//! [`bond_list::BondListKernel`], for any network. Both give the same results
-//! to rounding.
+//! Three kernels implement [`Kernel`]: [`lattice_kernel::LatticeKernel`],
+//! fused and found by index arithmetic on the triangular lattice;
+//! [`network_kernel::NetworkKernel`], for any network (a table of each
+//! atom's bonds, vectorised and threaded); and [`reference::ReferenceKernel`],
+//! the plain loop over the bonds the other two are tested against. All give
+//! the same results to rounding (the network kernel in f64 the reference's
+//! trajectory to the bit).
 
-pub mod bond_list;
 pub mod lattice_kernel;
+pub mod network_kernel;
+pub mod reference;
 pub mod simd;
 
 pub use simd::{Simd, SimdPath, VectorIsa, SIMD_ENV};
@@ -68,12 +72,19 @@ use crate::lattice::{role, BondState, Network};
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
 pub enum KernelChoice {
-    /// The fastest that handles the network.
+    /// The fastest that handles the network: the lattice kernel on a plain
+    /// triangular lattice, the network kernel on any other.
     Auto,
     /// The fused triangular-lattice kernel.
     Lattice,
-    /// The general bond-list kernel.
-    BondList,
+    /// The network kernel: any network, vectorised and threaded
+    /// ([`network_kernel`]).
+    Network,
+    /// The reference: one plain f64 loop over the bonds in id order, on one
+    /// thread ([`reference`]), the kernel the others are tested against.
+    /// (Also read as `"bond-list"`, its former name.)
+    #[cfg_attr(feature = "serde", serde(alias = "bond-list"))]
+    Reference,
 }
 
 /// The kernel a simulation runs on, and how (none of it changes a result).
@@ -532,7 +543,7 @@ pub fn damping_of(flags: u8, gamma: f64) -> f64 {
     }
 }
 
-/// Arithmetic of the lattice kernel (the bond-list kernel is always f64).
+/// Arithmetic of the lattice and network kernels (the reference kernel is always f64).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
@@ -564,7 +575,7 @@ impl Precision {
 
 /// Builds the fastest kernel that handles `net`: the fused lattice kernel on
 /// a triangular lattice with unit rest lengths (on `threads` threads, 0: all
-/// cores, `time_tile` steps per sweep), the bond-list kernel otherwise.
+/// cores, `time_tile` steps per sweep), the network kernel otherwise.
 pub fn best_kernel(
     net: &Network,
     threads: usize,
@@ -574,6 +585,6 @@ pub fn best_kernel(
 ) -> Box<dyn Kernel> {
     match lattice_kernel::build(net, threads, precision, time_tile, simd) {
         Some(k) => k,
-        None => Box::new(bond_list::BondListKernel::new(net)),
+        None => network_kernel::build(net, threads, precision, simd),
     }
 }

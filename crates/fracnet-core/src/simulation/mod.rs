@@ -15,7 +15,7 @@
 use crate::error::{Error, Result};
 use crate::failure::{self, FitRange, Outcome};
 use crate::integrate::{
-    self, bond_list::BondListKernel, Dynamics, EnergyFlows, Kernel, KernelChoice, KernelSpec, Sample, State,
+    self, reference::ReferenceKernel, Dynamics, EnergyFlows, Kernel, KernelChoice, KernelSpec, Sample, State,
 };
 use crate::lattice::Network;
 use crate::measure::{self, Row};
@@ -125,13 +125,14 @@ impl Simulation {
         } = kernel;
         let kernel: Box<dyn Kernel> = match choice {
             KernelChoice::Auto => integrate::best_kernel(&net, threads, precision, time_tile, simd),
-            KernelChoice::BondList => Box::new(BondListKernel::new(&net)),
+            KernelChoice::Reference => Box::new(ReferenceKernel::new(&net)),
+            KernelChoice::Network => integrate::network_kernel::build(&net, threads, precision, simd),
             KernelChoice::Lattice => integrate::lattice_kernel::build(&net, threads, precision, time_tile, simd)
                 .ok_or_else(|| {
                     Error::invalid(
                         "dynamics.kernel",
                         "lattice",
-                        "the network is not a plain triangular lattice; use \"auto\" or \"bond-list\"",
+                        "the network is not a plain triangular lattice; use \"auto\" or \"network\"",
                     )
                 })?,
         };

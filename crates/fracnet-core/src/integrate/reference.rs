@@ -1,6 +1,8 @@
-//! The general kernel: any network given as a list of bonds (for lattices read
-//! from LAMMPS data files). Three plain passes per step: forces, kick and
-//! drift, breaking check.
+//! The reference kernel: any network given as a list of bonds, in three
+//! plain f64 passes per step on one thread (forces bond by bond in id order,
+//! kick and drift atom by atom, the breaking check), the model as written,
+//! which the lattice and network kernels are tested against
+//! (`dynamics.kernel = "reference"`).
 
 use super::{
     damping_of, kicked, mean_velocity, spring_forces, Dynamics, EnergyFlows, Kernel, Sample, State, StepReport,
@@ -8,19 +10,19 @@ use super::{
 use crate::breaking::{self, Candidate};
 use crate::lattice::{role, Network};
 
-/// Leap-frog over a bond list.
+/// Leap-frog over the bond list, plainly.
 #[derive(Clone, Debug)]
-pub struct BondListKernel {
+pub struct ReferenceKernel {
     fx: Vec<f64>,
     fy: Vec<f64>,
     candidates: Vec<Candidate>,
     scratch: breaking::Scratch,
 }
 
-impl BondListKernel {
+impl ReferenceKernel {
     /// A kernel with work space for `net`.
     pub fn new(net: &Network) -> Self {
-        BondListKernel {
+        ReferenceKernel {
             fx: vec![0.0; net.atoms()],
             fy: vec![0.0; net.atoms()],
             candidates: Vec::new(),
@@ -29,7 +31,7 @@ impl BondListKernel {
     }
 }
 
-impl Kernel for BondListKernel {
+impl Kernel for ReferenceKernel {
     fn step(&mut self, net: &mut Network, s: &mut State, d: &Dynamics, kick: f64, want_sample: bool) -> StepReport {
         spring_forces(net, s, &d.spring, &mut self.fx, &mut self.fy);
         let dt = d.dt;
@@ -97,6 +99,6 @@ impl Kernel for BondListKernel {
     fn sync_bonds(&mut self, _net: &Network) {}
 
     fn name(&self) -> &'static str {
-        "bond-list"
+        "reference"
     }
 }

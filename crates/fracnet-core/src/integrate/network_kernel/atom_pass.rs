@@ -1,0 +1,297 @@
+//! One step of the mobile atoms, block by block: the forces of a block's
+//! slots summed row by row (the breaking test of the step's start positions
+//! fused in under rule `all`), then its kick and drift from the old
+//! positions into the other buffer. Written once over the float type and
+//! the path (`paths.rs`: the gathers and 1/len) and compiled three times:
+//! inside an AVX-512 entry point, an AVX2 one and a plain one, where the
+//! compiler turns each row's loops over the [`BLOCK`] lanes into vector
+//! instructions of the path. Outside 1/len no fused multiply-add is written
+//! or contracted, so the portable path computes the reference kernel's
+//! operations (its trajectory to the bit in f64), and every path gives the
+//! same bits for any thread count.
+
+use super::neighbour_table::{RestLength, Table, BREAKABLE};
+use super::paths::{self, Path};
+use super::{Real, BLOCK};
+use crate::breaking::Candidate;
+use crate::integrate::{kicked, mean_velocity, Langevin, VectorIsa};
+
+/// What every block of a step reads.
+pub(super) struct Pass<'a, T> {
+    /// The table.
+    pub t: &'a Table<T>,
+    /// Damping coefficient of each mobile place.
+    pub g: &'a [T],
+    /// Network atom of each place (the thermostat's noise is drawn per atom).
+    pub order: &'a [u32],
+    /// Positions at the step's start, every place.
+    pub ux: &'a [T],
+    /// y of the same.
+    pub uy: &'a [T],
+    /// d*^2.
+    pub lim2: T,
+    /// Whether the breaking test of the start positions is fused in.
+    pub fuse: bool,
+    /// Spring constant.
+    pub alpha: T,
+    /// The kick (dt, or dt/2 after a measurement).
+    pub kick: T,
+    /// The kick in f64, for the energy flows.
+    pub kick64: f64,
+    /// Time step.
+    pub dt: T,
+    /// dt/2: the full-step velocity of the sampled kinetic energy.
+    pub half: T,
+    /// Whether the kinetic energy is summed.
+    pub want_sample: bool,
+    /// The thermostat and its noise amplitude.
+    pub thermostat: Option<(Langevin, f64)>,
+    /// The integer step the positions are at.
+    pub step: u64,
+}
+
+/// Sums of one block, added block by block in order (so that they do not
+/// depend on the threads).
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct Sums {
+    /// Sum of |v|^2 of the full-step velocities (want_sample).
+    pub v2: f64,
+    /// Energy the damping took.
+    pub damping: f64,
+    /// Energy the thermostat took.
+    pub thermostat: f64,
+}
+
+/// What a run of consecutive blocks writes.
+pub(super) struct Out<'a, T> {
+    /// The first block.
+    pub first_block: usize,
+    /// New positions of the blocks' places.
+    pub ux: &'a mut [T],
+    /// y of the same.
+    pub uy: &'a mut [T],
+    /// Velocities of the blocks' places, updated in place.
+    pub vx: &'a mut [T],
+    /// y of the same.
+    pub vy: &'a mut [T],
+    /// One per block.
+    pub sums: &'a mut [Sums],
+    /// The bonds over d* (fused test), unsorted, a bond maybe twice.
+    pub over: &'a mut Vec<Candidate>,
+}
+
+/// Force factor `alpha (len - r0) / len` (f64 and f32, as
+/// [`crate::bond::Harmonic::force`]), or in mixed precision from f32 square
+/// root and division.
+#[inline(always)]
+fn factor<T: Real, const MIXED: bool>(alpha: T, r2: T, r0: T) -> T {
+    if MIXED {
+        T::mixed_factor(alpha, r2, r0)
+    } else {
+        let len = r2.sqrt();
+        alpha * (len - r0) / len
+    }
+}
+
+/// The arrays of one row of slots or of one block's places.
+#[inline(always)]
+fn row<T>(v: &[T], at: usize) -> &[T; BLOCK] {
+    v[at..at + BLOCK].try_into().expect("a row holds a block")
+}
+
+/// One row of a block.
+struct Lanes<'a, 'p, T> {
+    p: &'a Pass<'p, T>,
+    nbr: &'a [u32; BLOCK],
+    state: &'a [u8; BLOCK],
+    /// The row's first slot.
+    s: usize,
+    uix: &'a [T; BLOCK],
+    uiy: &'a [T; BLOCK],
+}
+
+impl<T: Real> Lanes<'_, '_, T> {
+    /// Adds the row's forces to `fx`, `fy`; whether a bond was over d* (fused test).
+    #[inline(always)]
+    fn forces<P: Path, const MIXED: bool>(&self, fx: &mut [T; BLOCK], fy: &mut [T; BLOCK]) -> bool {
+        let p = self.p;
+        // SAFETY: `Table::new` writes only kernel places (below 2^31: the
+        // kernel refuses more) into `nbr`, and the position arrays hold every
+        // place; the path is the one the entry point was compiled for.
+        let (xj, yj) = unsafe { (P::gather(self.nbr, p.ux), P::gather(self.nbr, p.uy)) };
+        let (ex, ey) = (row(&p.t.ex, self.s), row(&p.t.ey, self.s));
+        let r0: [T; BLOCK] = match &p.t.r0 {
+            RestLength::All(r0) => [*r0; BLOCK],
+            RestLength::Slots(r0) => *row(r0, self.s),
+        };
+        let mut rx = [T::ZERO; BLOCK];
+        let mut ry = [T::ZERO; BLOCK];
+        let mut r2 = [T::ZERO; BLOCK];
+        for l in 0..BLOCK {
+            rx[l] = ex[l] + (xj[l] - self.uix[l]);
+            ry[l] = ey[l] + (yj[l] - self.uiy[l]);
+            r2[l] = rx[l] * rx[l] + ry[l] * ry[l];
+        }
+        let f: [T; BLOCK] = if P::EXACT {
+            std::array::from_fn(|l| factor::<T, MIXED>(p.alpha, r2[l], r0[l]))
+        } else {
+            // SAFETY: as above.
+            let y = unsafe { P::inv_len(&r2, MIXED) };
+            std::array::from_fn(|l| p.alpha * (T::ONE - r0[l] * y[l]))
+        };
+        let mut over = false;
+        for l in 0..BLOCK {
+            let st = self.state[l];
+            let gone = p.fuse & (st & BREAKABLE != 0) & (r2[l] > p.lim2);
+            over |= gone;
+            let keep = (st != 0) & !gone;
+            fx[l] += if keep { f[l] * rx[l] } else { T::ZERO };
+            fy[l] += if keep { f[l] * ry[l] } else { T::ZERO };
+        }
+        over
+    }
+}
+
+/// Steps the blocks of `o`.
+#[inline(always)]
+fn blocks<T: Real, P: Path, const MIXED: bool>(p: &Pass<T>, o: &mut Out<T>) {
+    let t = p.t;
+    for i in 0..o.sums.len() {
+        let blk = o.first_block + i;
+        let base = blk * BLOCK;
+        let (uix, uiy) = (row(p.ux, base), row(p.uy, base));
+        let mut fx = [T::ZERO; BLOCK];
+        let mut fy = [T::ZERO; BLOCK];
+        let mut over = false;
+        let rows = t.block_row[blk] as usize..t.block_row[blk + 1] as usize;
+        for k in rows.clone() {
+            let s = k * BLOCK;
+            let lanes = Lanes {
+                p,
+                nbr: t.nbr[s..s + BLOCK].try_into().expect("a row holds a block"),
+                state: t.state[s..s + BLOCK].try_into().expect("a row holds a block"),
+                s,
+                uix,
+                uiy,
+            };
+            over |= lanes.forces::<P, MIXED>(&mut fx, &mut fy);
+        }
+        if over {
+            for k in rows {
+                for l in 0..BLOCK {
+                    let s = k * BLOCK + l;
+                    let j = t.nbr[s] as usize;
+                    let rx = t.ex[s] + (p.ux[j] - uix[l]);
+                    let ry = t.ey[s] + (p.uy[j] - uiy[l]);
+                    let r2 = rx * rx + ry * ry;
+                    if t.state[s] & BREAKABLE != 0 && r2 > p.lim2 {
+                        o.over.push(Candidate {
+                            bond: t.bond[s],
+                            r2: r2.wide(),
+                        });
+                    }
+                }
+            }
+        }
+        let loc = i * BLOCK;
+        let g = row(p.g, base);
+        let vx: &mut [T; BLOCK] = (&mut o.vx[loc..loc + BLOCK]).try_into().expect("a block");
+        let vy: &mut [T; BLOCK] = (&mut o.vy[loc..loc + BLOCK]).try_into().expect("a block");
+        let nux: &mut [T; BLOCK] = (&mut o.ux[loc..loc + BLOCK]).try_into().expect("a block");
+        let nuy: &mut [T; BLOCK] = (&mut o.uy[loc..loc + BLOCK]).try_into().expect("a block");
+        let mut sums = Sums::default();
+        if let Some((l, amp)) = p.thermostat {
+            for k in 0..BLOCK {
+                let a = p.order[base + k];
+                if a == super::renumber::PADDING {
+                    continue;
+                }
+                let (v0x, v0y, gk) = (vx[k].wide(), vy[k].wide(), g[k].wide());
+                let [lx, ly] = l.force(amp, [v0x, v0y], p.step, a as usize, 0);
+                let f_x = T::of(fx[k].wide() + lx);
+                let f_y = T::of(fy[k].wide() + ly);
+                let (mx, my) = (
+                    mean_velocity(v0x, f_x.wide(), gk, p.kick64),
+                    mean_velocity(v0y, f_y.wide(), gk, p.kick64),
+                );
+                sums.thermostat -= p.kick64 * (lx * mx + ly * my);
+                sums.damping += p.kick64 * gk * (v0x * mx + v0y * my);
+                if p.want_sample {
+                    let (wx, wy) = (kicked(vx[k], f_x, g[k], p.half), kicked(vy[k], f_y, g[k], p.half));
+                    sums.v2 += (wx * wx + wy * wy).wide();
+                }
+                let (nvx, nvy) = (kicked(vx[k], f_x, g[k], p.kick), kicked(vy[k], f_y, g[k], p.kick));
+                vx[k] = nvx;
+                vy[k] = nvy;
+                nux[k] = uix[k] + p.dt * nvx;
+                nuy[k] = uiy[k] + p.dt * nvy;
+            }
+        } else {
+            let mut v2 = [0.0f64; BLOCK];
+            let mut damping = [0.0f64; BLOCK];
+            for k in 0..BLOCK {
+                let (v0x, v0y) = (vx[k], vy[k]);
+                if p.want_sample {
+                    let (wx, wy) = (kicked(v0x, fx[k], g[k], p.half), kicked(v0y, fy[k], g[k], p.half));
+                    v2[k] = (wx * wx + wy * wy).wide();
+                }
+                let gk = g[k].wide();
+                let (mx, my) = (
+                    mean_velocity(v0x.wide(), fx[k].wide(), gk, p.kick64),
+                    mean_velocity(v0y.wide(), fy[k].wide(), gk, p.kick64),
+                );
+                damping[k] = p.kick64 * gk * (v0x.wide() * mx + v0y.wide() * my);
+                let (nvx, nvy) = (kicked(v0x, fx[k], g[k], p.kick), kicked(v0y, fy[k], g[k], p.kick));
+                vx[k] = nvx;
+                vy[k] = nvy;
+                nux[k] = uix[k] + p.dt * nvx;
+                nuy[k] = uiy[k] + p.dt * nvy;
+            }
+            for k in 0..BLOCK {
+                sums.v2 += v2[k];
+                sums.damping += damping[k];
+            }
+        }
+        o.sums[i] = sums;
+    }
+}
+
+/// Entry points compiled with an instruction set's features.
+macro_rules! entry_point {
+    ($name:ident, $path:ident, $features:literal) => {
+        /// [`blocks`] compiled for the features named.
+        ///
+        /// # Safety
+        /// The CPU must have the features.
+        #[target_feature(enable = $features)]
+        unsafe fn $name<T: Real, const MIXED: bool>(p: &Pass<T>, o: &mut Out<T>) {
+            blocks::<T, paths::$path, MIXED>(p, o)
+        }
+    };
+}
+
+#[cfg(target_arch = "x86_64")]
+entry_point!(avx512, Avx512, "avx512f,avx512bw,avx512vl,avx512dq,fma");
+#[cfg(target_arch = "x86_64")]
+entry_point!(avx2, Avx2, "avx2,fma");
+
+/// Steps the blocks of `o` on the path `isa` (resolved against the CPU by
+/// [`crate::integrate::Simd::resolve`]).
+pub(super) fn run<T: Real>(isa: VectorIsa, mixed: bool, p: &Pass<T>, o: &mut Out<T>) {
+    match (isa, mixed) {
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: a path names AVX-512 only where the CPU has it (`SimdPath`).
+        (VectorIsa::Avx512, false) => unsafe { avx512::<T, false>(p, o) },
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: as above.
+        (VectorIsa::Avx512, true) => unsafe { avx512::<T, true>(p, o) },
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: a path names AVX2 only where the CPU has AVX2 and FMA.
+        (VectorIsa::Avx2, false) => unsafe { avx2::<T, false>(p, o) },
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: as above.
+        (VectorIsa::Avx2, true) => unsafe { avx2::<T, true>(p, o) },
+        (_, false) => blocks::<T, paths::Plain, false>(p, o),
+        (_, true) => blocks::<T, paths::Plain, true>(p, o),
+    }
+}

@@ -1,0 +1,687 @@
+//! The network kernel: leap-frog on any network of bonds (a network read
+//! from a LAMMPS data file: random, diluted, a lattice of another code).
+//!
+//! At build the atoms are put in an order of their own (`renumber.rs`: a
+//! Hilbert curve through the sites, mobile atoms in whole blocks of
+//! [`BLOCK`]), and the bonds into a table of slots per block of atoms
+//! (`neighbour_table.rs`: every bond once per mobile end, rows of `BLOCK`
+//! lanes). A step is one pass over the blocks (`atom_pass.rs`): a block's
+//! force is the sum over its rows, then its kick and drift write the other
+//! of two position buffers, so no block waits for another and blocks run
+//! on any thread. The frozen atoms (clamps, removed atoms) move after the
+//! pass; the clamps' reactions are summed from their own bonds when a step
+//! is sampled or the clamps are moving.
+//!
+//! Breaking as in the lattice kernel: under rule `all` the test of a step's
+//! start positions is fused into its pass (the bond over d* exerts no force
+//! and breaks), a step after a measurement (kick dt/2) and every step under
+//! rule `lammps` is followed by a test of its end positions over all bonds
+//! (the reference kernel's and LAMMPS's check).
+//!
+//! The order is invisible: the state is moved into the kernel's order when
+//! a run of steps starts and back when it ends, bonds keep their ids, the
+//! thermostat's noise is drawn per network atom, the clamp reactions are
+//! summed in network order. The f64 kernel's trajectory is the reference
+//! kernel's to the bit (an atom's bonds are summed in bond id order); its
+//! sampled kinetic energy and energy flows are sums in another order, equal
+//! to rounding. Every path (AVX-512, AVX2, portable) gives the same bits,
+//! and so does every thread count.
+
+use super::{Advance, Dynamics, EnergyFlows, Kernel, Precision, Sample, Sampling, SimdPath, State, StepReport};
+use crate::breaking::{self, BreakRule, Candidate};
+use crate::lattice::{role, BondState, Network};
+use atom_pass::{Out, Pass, Sums};
+use neighbour_table::{bond_counts, clamp_of, tabled, Table};
+use renumber::Numbering;
+use std::ops::{Add, AddAssign, Div, Mul, Sub};
+
+mod atom_pass;
+mod neighbour_table;
+mod paths;
+mod renumber;
+
+/// Atoms per block: the lanes of one row of the table. Four AVX-512 f64
+/// registers (two f32) a row, so that the compiler's loop over the lanes is
+/// whole vectors; the force accumulators of a block stay in L1.
+pub const BLOCK: usize = 32;
+
+/// Smallest share of the atoms the automatic thread count hands a thread
+/// (as the lattice kernel's strips: below it a thread's start costs about
+/// what its share of a step does).
+const AUTO_THREAD_ATOMS: usize = 16_000;
+
+/// A float type of the kernel's state.
+pub(super) trait Real:
+    Copy
+    + Send
+    + Sync
+    + PartialOrd
+    + std::fmt::Debug
+    + 'static
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + AddAssign
+{
+    /// Zero.
+    const ZERO: Self;
+    /// One.
+    const ONE: Self;
+    /// The precision of this type (f64 leaves `mixed` to the kernel).
+    const PRECISION: Precision;
+    /// Rounds an f64.
+    fn of(x: f64) -> Self;
+    /// Widens to f64 (exact).
+    fn wide(self) -> f64;
+    /// IEEE square root.
+    fn sqrt(self) -> Self;
+    /// `alpha (len - r0) / len` as `alpha (r^2 - r0^2) / (len (len + r0))`,
+    /// the numerator in this type, the square root and the division in f32.
+    fn mixed_factor(alpha: Self, r2: Self, r0: Self) -> Self;
+    /// [`paths::Path::gather`] on AVX-512.
+    ///
+    /// # Safety
+    /// As [`paths::x86::gather_f64_avx512`].
+    #[cfg(target_arch = "x86_64")]
+    unsafe fn gather_avx512(idx: &[u32; BLOCK], base: &[Self]) -> [Self; BLOCK];
+    /// [`paths::Path::gather`] on AVX2.
+    ///
+    /// # Safety
+    /// As [`paths::x86::gather_f64_avx2`].
+    #[cfg(target_arch = "x86_64")]
+    unsafe fn gather_avx2(idx: &[u32; BLOCK], base: &[Self]) -> [Self; BLOCK];
+    /// [`paths::Path::inv_len`] on AVX-512.
+    ///
+    /// # Safety
+    /// AVX-512 F and FMA on.
+    #[cfg(target_arch = "x86_64")]
+    unsafe fn inv_len_avx512(r2: &[Self; BLOCK], mixed: bool) -> [Self; BLOCK];
+    /// [`paths::Path::inv_len`] on AVX2.
+    ///
+    /// # Safety
+    /// AVX2 and FMA on.
+    #[cfg(target_arch = "x86_64")]
+    unsafe fn inv_len_avx2(r2: &[Self; BLOCK], mixed: bool) -> [Self; BLOCK];
+}
+
+/// The x86 methods of [`Real`] for `$t`, from the functions of `paths::x86`.
+macro_rules! x86_paths {
+    ($gather512:ident, $gather2:ident, $inv512:expr, $inv2:expr) => {
+        #[cfg(target_arch = "x86_64")]
+        #[inline(always)]
+        unsafe fn gather_avx512(idx: &[u32; BLOCK], base: &[Self]) -> [Self; BLOCK] {
+            // SAFETY: the caller's contract is the function's.
+            unsafe { paths::x86::$gather512(idx, base) }
+        }
+        #[cfg(target_arch = "x86_64")]
+        #[inline(always)]
+        unsafe fn gather_avx2(idx: &[u32; BLOCK], base: &[Self]) -> [Self; BLOCK] {
+            // SAFETY: the caller's contract is the function's.
+            unsafe { paths::x86::$gather2(idx, base) }
+        }
+        #[cfg(target_arch = "x86_64")]
+        #[inline(always)]
+        unsafe fn inv_len_avx512(r2: &[Self; BLOCK], mixed: bool) -> [Self; BLOCK] {
+            // SAFETY: the caller's contract is the function's.
+            unsafe { $inv512(r2, mixed) }
+        }
+        #[cfg(target_arch = "x86_64")]
+        #[inline(always)]
+        unsafe fn inv_len_avx2(r2: &[Self; BLOCK], mixed: bool) -> [Self; BLOCK] {
+            // SAFETY: the caller's contract is the function's.
+            unsafe { $inv2(r2, mixed) }
+        }
+    };
+}
+
+impl Real for f64 {
+    const ZERO: f64 = 0.0;
+    const ONE: f64 = 1.0;
+    const PRECISION: Precision = Precision::F64;
+    #[inline(always)]
+    fn of(x: f64) -> f64 {
+        x
+    }
+    #[inline(always)]
+    fn wide(self) -> f64 {
+        self
+    }
+    #[inline(always)]
+    fn sqrt(self) -> f64 {
+        f64::sqrt(self)
+    }
+    #[inline(always)]
+    fn mixed_factor(alpha: f64, r2: f64, r0: f64) -> f64 {
+        let len = (r2 as f32).sqrt();
+        let num = (alpha * (r2 - r0 * r0)) as f32;
+        f64::from(num / (len * (len + r0 as f32)))
+    }
+    x86_paths!(
+        gather_f64_avx512,
+        gather_f64_avx2,
+        paths::x86::inv_len_f64_avx512,
+        paths::x86::inv_len_f64_avx2
+    );
+}
+
+impl Real for f32 {
+    const ZERO: f32 = 0.0;
+    const ONE: f32 = 1.0;
+    const PRECISION: Precision = Precision::F32;
+    #[inline(always)]
+    fn of(x: f64) -> f32 {
+        x as f32
+    }
+    #[inline(always)]
+    fn wide(self) -> f64 {
+        f64::from(self)
+    }
+    #[inline(always)]
+    fn sqrt(self) -> f32 {
+        f32::sqrt(self)
+    }
+    #[inline(always)]
+    fn mixed_factor(alpha: f32, r2: f32, r0: f32) -> f32 {
+        let len = r2.sqrt();
+        alpha * (len - r0) / len
+    }
+    x86_paths!(
+        gather_f32_avx512,
+        gather_f32_avx2,
+        |r2, _| paths::x86::inv_len_f32_avx512(r2),
+        |r2, _| paths::x86::inv_len_f32_avx2(r2)
+    );
+}
+
+/// The network kernel for `precision` (f32 state for [`Precision::F32`])
+/// on `threads` threads (0: one per [`AUTO_THREAD_ATOMS`] atoms, at most the cores).
+pub fn build(net: &Network, threads: usize, precision: Precision, simd: SimdPath) -> Box<dyn Kernel> {
+    match precision {
+        Precision::F32 => Box::new(NetworkKernel::<f32>::new(net, threads, precision, simd)),
+        _ => Box::new(NetworkKernel::<f64>::new(net, threads, precision, simd)),
+    }
+}
+
+/// The network kernel on an f64 state (precisions `f64` and `mixed`) or an f32 one.
+#[allow(private_bounds)]
+pub struct NetworkKernel<T: Real> {
+    num: Numbering,
+    table: Table<T>,
+    /// Damping coefficient of each mobile place, for the damping `g_of`.
+    g: Vec<T>,
+    g_of: f64,
+    /// Whether each mobile place is damped.
+    damped: Vec<bool>,
+    /// The two position buffers, x and y; `cur` is the one of the current positions.
+    ux: [Vec<T>; 2],
+    uy: [Vec<T>; 2],
+    cur: usize,
+    vx: Vec<T>,
+    vy: Vec<T>,
+    /// Per frozen place (from `num.mobile` on): 0 still, 1 bottom clamp, 2 top clamp.
+    clamp: Vec<u8>,
+    /// The clamp atoms (network ids, in order) and their tabled bonds.
+    clamp_atoms: Vec<u32>,
+    clamp_bonds: Vec<Vec<u32>>,
+    /// Bonds between atoms of different frozen groups (they stretch as the clamps move).
+    frozen_bonds: Vec<u32>,
+    /// The y forces of the clamp atoms, zero elsewhere (network order).
+    fy_clamp: Vec<f64>,
+    sums: Vec<Sums>,
+    candidates: Vec<Candidate>,
+    scratch: breaking::Scratch,
+    threads: usize,
+    mixed: bool,
+    simd: SimdPath,
+}
+
+#[allow(private_bounds)]
+impl<T: Real> NetworkKernel<T> {
+    /// A kernel for `net` (`precision` `mixed` on an f64 state).
+    pub fn new(net: &Network, threads: usize, precision: Precision, simd: SimdPath) -> Self {
+        let num = Numbering::new(net, &bond_counts(net));
+        let places = num.places();
+        // The gathers take 32-bit signed indices.
+        assert!(
+            places < i32::MAX as usize,
+            "{places} atoms: the network kernel takes fewer than 2^31"
+        );
+        let table = Table::new(net, &num);
+        let clamp = num.order[num.mobile..]
+            .iter()
+            .map(|&a| clamp_of(net.flags[a as usize]))
+            .collect();
+        let clamp_atoms: Vec<u32> = (0..net.atoms() as u32)
+            .filter(|&a| net.flags[a as usize] & role::CLAMPED != 0)
+            .collect();
+        let mut clamp_bonds = vec![Vec::new(); clamp_atoms.len()];
+        let mut frozen_bonds = Vec::new();
+        let at: std::collections::HashMap<u32, usize> = clamp_atoms.iter().enumerate().map(|(k, &a)| (a, k)).collect();
+        for b in (0..net.slots()).filter(|&b| tabled(net, b)) {
+            let (i, j) = (net.bond_i[b], net.bond_j[b]);
+            for a in [i, j] {
+                if let Some(&k) = at.get(&a) {
+                    clamp_bonds[k].push(b as u32);
+                }
+            }
+            let (fi, fj) = (net.flags[i as usize], net.flags[j as usize]);
+            if fi & role::FROZEN != 0 && fj & role::FROZEN != 0 && clamp_of(fi) != clamp_of(fj) {
+                frozen_bonds.push(b as u32);
+            }
+        }
+        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+        let blocks = table.blocks();
+        let threads = match threads {
+            0 => (net.atoms() / AUTO_THREAD_ATOMS).clamp(1, cores),
+            t => t,
+        }
+        .clamp(1, blocks.max(1));
+        NetworkKernel {
+            g: Vec::new(),
+            g_of: f64::NAN,
+            damped: (0..num.mobile)
+                .map(|p| num.order[p] != renumber::PADDING && net.flags[num.order[p] as usize] & role::DAMPED != 0)
+                .collect(),
+            ux: [vec![T::ZERO; places], vec![T::ZERO; places]],
+            uy: [vec![T::ZERO; places], vec![T::ZERO; places]],
+            cur: 0,
+            vx: vec![T::ZERO; places],
+            vy: vec![T::ZERO; places],
+            clamp,
+            clamp_atoms,
+            clamp_bonds,
+            frozen_bonds,
+            fy_clamp: vec![0.0; net.atoms()],
+            sums: vec![Sums::default(); blocks],
+            candidates: Vec::new(),
+            scratch: breaking::Scratch::default(),
+            threads,
+            mixed: T::PRECISION == Precision::F64 && precision == Precision::Mixed,
+            simd,
+            num,
+            table,
+        }
+    }
+
+    /// Copies the state into the kernel's order and type.
+    fn load(&mut self, s: &State) {
+        let num = &self.num;
+        num.load(&s.ux, &mut self.ux[self.cur], T::ZERO, T::of);
+        num.load(&s.uy, &mut self.uy[self.cur], T::ZERO, T::of);
+        num.load(&s.vx, &mut self.vx, T::ZERO, T::of);
+        num.load(&s.vy, &mut self.vy, T::ZERO, T::of);
+        let (cur, other) = pair(&mut self.ux, self.cur, 1 - self.cur);
+        other.copy_from_slice(cur);
+        let (cur, other) = pair(&mut self.uy, self.cur, 1 - self.cur);
+        other.copy_from_slice(cur);
+    }
+
+    /// Writes the state back into the network's order (the frozen atoms
+    /// only where they moved, so that an f32 kernel leaves a still clamp's
+    /// f64 position as it was).
+    fn store(&self, s: &mut State, moved: bool) {
+        let m = if moved { self.num.places() } else { self.num.mobile };
+        let order = &self.num.order[..m];
+        let put = |src: &[T], dst: &mut [f64]| {
+            for (&a, &v) in order.iter().zip(src) {
+                if a != renumber::PADDING {
+                    dst[a as usize] = v.wide();
+                }
+            }
+        };
+        put(&self.ux[self.cur], &mut s.ux);
+        put(&self.uy[self.cur], &mut s.uy);
+        put(&self.vx, &mut s.vx);
+        put(&self.vy, &mut s.vy);
+    }
+
+    /// r^2 of bond `b` at the positions `ux`, `uy` (kernel order), as the
+    /// slot of its first atom computes it.
+    fn r2(&self, net: &Network, ux: &[T], uy: &[T], b: usize) -> T {
+        let (i, j) = (
+            self.num.rank[net.bond_i[b] as usize] as usize,
+            self.num.rank[net.bond_j[b] as usize] as usize,
+        );
+        let [ex, ey] = net.bond_rest[b];
+        let rx = T::of(ex) + (ux[j] - ux[i]);
+        let ry = T::of(ey) + (uy[j] - uy[i]);
+        rx * rx + ry * ry
+    }
+
+    /// The breaking test of every bond at the current positions; pushes the candidates.
+    fn check_all(&mut self, net: &Network, lim2: T) {
+        let (ux, uy) = (&self.ux[self.cur], &self.uy[self.cur]);
+        for b in 0..net.slots() {
+            if net.bond_state[b] == BondState::Intact && net.breakable(b) {
+                let r2 = self.r2(net, ux, uy, b);
+                if r2 > lim2 {
+                    self.candidates.push(Candidate {
+                        bond: b as u32,
+                        r2: r2.wide(),
+                    });
+                }
+            }
+        }
+    }
+
+    /// The breaking test of the bonds between frozen atoms that move apart.
+    fn check_frozen(&mut self, net: &Network, lim2: T) {
+        let (ux, uy) = (&self.ux[self.cur], &self.uy[self.cur]);
+        for &b in &self.frozen_bonds {
+            let b = b as usize;
+            if net.bond_state[b] == BondState::Intact && net.breakable(b) {
+                let r2 = self.r2(net, ux, uy, b);
+                if r2 > lim2 {
+                    self.candidates.push(Candidate {
+                        bond: b as u32,
+                        r2: r2.wide(),
+                    });
+                }
+            }
+        }
+    }
+
+    /// Breaks the chosen candidates; their ids and the energy they held.
+    fn apply_breaks(&mut self, net: &mut Network, d: &Dynamics) -> (Vec<u32>, f64) {
+        if self.candidates.is_empty() {
+            return (Vec::new(), 0.0);
+        }
+        let broken = breaking::select(net, &mut self.candidates, d.rule, &mut self.scratch);
+        let (ids, energy) = breaking::ids_and_energy(net, &broken, &d.spring);
+        self.table.cut(&ids);
+        (ids, energy)
+    }
+
+    /// The y spring forces on the clamp atoms at the current positions,
+    /// each summed over its bonds in id order (as the reference kernel).
+    fn clamp_forces(&mut self, net: &Network, d: &Dynamics) {
+        let (ux, uy) = (&self.ux[self.cur], &self.uy[self.cur]);
+        for (k, &a) in self.clamp_atoms.iter().enumerate() {
+            let mut fy = 0.0;
+            for &b in &self.clamp_bonds[k] {
+                let b = b as usize;
+                if net.bond_state[b] != BondState::Intact {
+                    continue;
+                }
+                let (i, j) = (
+                    self.num.rank[net.bond_i[b] as usize] as usize,
+                    self.num.rank[net.bond_j[b] as usize] as usize,
+                );
+                let [ex, ey] = net.bond_rest[b];
+                let rx = ex + (ux[j].wide() - ux[i].wide());
+                let ry = ey + (uy[j].wide() - uy[i].wide());
+                let (_, f) = d.spring.force(rx, ry, net.rest_length[b]);
+                if net.bond_i[b] == a {
+                    fy += f;
+                } else {
+                    fy -= f;
+                }
+            }
+            self.fy_clamp[a as usize] = fy;
+        }
+    }
+
+    /// One step of the kernel's arrays from integer time `step`.
+    fn step_arrays(&mut self, net: &mut Network, step: u64, d: &Dynamics, kick: f64, want_sample: bool) -> StepReport {
+        let fuse = d.rule == BreakRule::All && kick == d.dt;
+        let lim2 = T::of(d.break_length * d.break_length);
+        // The fused test of the frozen atoms' bonds, which have no slots.
+        if fuse && !self.frozen_bonds.is_empty() {
+            self.check_frozen(net, lim2);
+        }
+        if self.g_of.to_bits() != d.gamma.to_bits() {
+            self.g = self
+                .damped
+                .iter()
+                .map(|&on| if on { T::of(d.gamma) } else { T::ZERO })
+                .collect();
+            self.g_of = d.gamma;
+        }
+        self.pass(step, d, kick, want_sample, fuse, lim2);
+        let mut flows = EnergyFlows::default();
+        let mut v2 = 0.0;
+        for s in &self.sums {
+            v2 += s.v2;
+            flows.damping += s.damping;
+            flows.thermostat += s.thermostat;
+        }
+        let (mut broken, mut energy) = if fuse {
+            self.apply_breaks(net, d)
+        } else {
+            (Vec::new(), 0.0)
+        };
+        let moving = d.clamp_velocity != [0.0, 0.0];
+        let reactions = (want_sample || moving).then(|| {
+            self.clamp_forces(net, d);
+            crate::measure::clamp_reactions(net, &self.fy_clamp)
+        });
+        if moving {
+            for &a in &self.clamp_atoms {
+                let v = d.clamp_velocity[usize::from(net.flags[a as usize] & role::CLAMP_TOP != 0)];
+                flows.clamp_work -= self.fy_clamp[a as usize] * v * kick;
+            }
+        }
+        self.move_frozen(d);
+        if !fuse {
+            self.check_all(net, lim2);
+            (broken, energy) = self.apply_breaks(net, d);
+        }
+        flows.breaking = energy;
+        let sample = match reactions {
+            Some((top_force, bottom_force)) if want_sample => Some(Sample {
+                kinetic_energy: 0.5 * v2,
+                top_force,
+                bottom_force,
+            }),
+            _ => None,
+        };
+        StepReport { broken, sample, flows }
+    }
+
+    /// The pass over the blocks, cut into one run of blocks per thread;
+    /// leaves the new positions of the mobile places in the other buffer
+    /// and the fused test's candidates in `candidates`.
+    fn pass(&mut self, step: u64, d: &Dynamics, kick: f64, want_sample: bool, fuse: bool, lim2: T) {
+        let (isa, mixed) = (self.simd.isa(), self.mixed);
+        let blocks = self.table.blocks();
+        let mobile = self.num.mobile;
+        let other = 1 - self.cur;
+        let (cur_x, new_x) = pair(&mut self.ux, self.cur, other);
+        let (cur_y, new_y) = pair(&mut self.uy, self.cur, other);
+        let pass = Pass {
+            t: &self.table,
+            g: &self.g,
+            order: &self.num.order,
+            ux: cur_x,
+            uy: cur_y,
+            lim2,
+            fuse,
+            alpha: T::of(d.spring.alpha),
+            kick: T::of(kick),
+            kick64: kick,
+            dt: T::of(d.dt),
+            half: T::of(0.5 * d.dt),
+            want_sample,
+            thermostat: d.langevin.map(|l| (l, l.amplitude(d.dt))),
+            step,
+        };
+        let per = blocks.div_ceil(self.threads).max(1);
+        let mut overs: Vec<Vec<Candidate>> = (0..blocks.div_ceil(per)).map(|_| Vec::new()).collect();
+        let mut outs = Vec::with_capacity(overs.len());
+        let (mut nx, mut ny) = (&mut new_x[..mobile], &mut new_y[..mobile]);
+        let (mut vx, mut vy) = (&mut self.vx[..mobile], &mut self.vy[..mobile]);
+        let mut sums = &mut self.sums[..];
+        for (t, over) in overs.iter_mut().enumerate() {
+            let n = per.min(blocks - t * per);
+            let (ux, uy, vx, vy) = (
+                split(&mut nx, n * BLOCK),
+                split(&mut ny, n * BLOCK),
+                split(&mut vx, n * BLOCK),
+                split(&mut vy, n * BLOCK),
+            );
+            let (s, rest) = std::mem::take(&mut sums).split_at_mut(n);
+            sums = rest;
+            outs.push(Out {
+                first_block: t * per,
+                ux,
+                uy,
+                vx,
+                vy,
+                sums: s,
+                over,
+            });
+        }
+        let pass = &pass;
+        let mut outs = outs.into_iter();
+        let mine = outs.next();
+        std::thread::scope(|scope| {
+            for mut o in outs {
+                scope.spawn(move || atom_pass::run(isa, mixed, pass, &mut o));
+            }
+            if let Some(mut o) = mine {
+                atom_pass::run(isa, mixed, pass, &mut o);
+            }
+        });
+        for o in overs {
+            self.candidates.extend(o);
+        }
+    }
+
+    /// The frozen places into the other buffer (the clamps moved by dt
+    /// times their velocity), which becomes the current one.
+    fn move_frozen(&mut self, d: &Dynamics) {
+        let (cur, other, mobile) = (self.cur, 1 - self.cur, self.num.mobile);
+        for (k, &c) in self.clamp.iter().enumerate() {
+            let p = mobile + k;
+            self.ux[other][p] = self.ux[cur][p];
+            let v = match c {
+                0 => 0.0,
+                c => d.clamp_velocity[usize::from(c - 1)],
+            };
+            self.uy[other][p] = if v == 0.0 {
+                self.uy[cur][p]
+            } else {
+                T::of(self.uy[cur][p].wide() + d.dt * v)
+            };
+        }
+        self.cur = other;
+    }
+
+    /// Whether the clamps move under `d` (a frozen place then changes).
+    fn moves(d: &Dynamics) -> bool {
+        d.clamp_velocity != [0.0, 0.0]
+    }
+
+    /// The breaking test of every bond at the positions of `s` (network order).
+    fn check_state(&mut self, net: &Network, s: &State, lim2: T) {
+        for b in 0..net.slots() {
+            if net.bond_state[b] == BondState::Intact && net.breakable(b) {
+                let (i, j) = (net.bond_i[b] as usize, net.bond_j[b] as usize);
+                let [ex, ey] = net.bond_rest[b];
+                let rx = T::of(ex) + (T::of(s.ux[j]) - T::of(s.ux[i]));
+                let ry = T::of(ey) + (T::of(s.uy[j]) - T::of(s.uy[i]));
+                let r2 = rx * rx + ry * ry;
+                if r2 > lim2 {
+                    self.candidates.push(Candidate {
+                        bond: b as u32,
+                        r2: r2.wide(),
+                    });
+                }
+            }
+        }
+    }
+}
+
+impl<T: Real> Kernel for NetworkKernel<T> {
+    fn step(&mut self, net: &mut Network, s: &mut State, d: &Dynamics, kick: f64, want_sample: bool) -> StepReport {
+        self.load(s);
+        let report = self.step_arrays(net, s.step, d, kick, want_sample);
+        s.step += 1;
+        self.store(s, Self::moves(d));
+        report
+    }
+
+    fn advance(
+        &mut self,
+        net: &mut Network,
+        s: &mut State,
+        d: &Dynamics,
+        n: u64,
+        kick_first: bool,
+        sampling: Sampling,
+        out: &mut Advance,
+    ) {
+        self.load(s);
+        for k in 0..n {
+            let first_half = kick_first && k == 0;
+            let kick = if first_half { 0.5 * d.dt } else { d.dt };
+            let fused = d.rule == BreakRule::All && kick == d.dt;
+            let report = self.step_arrays(net, s.step, d, kick, sampling.takes(k) && !first_half);
+            s.step += 1;
+            // A fused test broke its bonds at the step's start positions.
+            out.add(if fused { s.step - 1 } else { s.step }, report);
+        }
+        self.store(s, Self::moves(d));
+    }
+
+    fn sync_bonds(&mut self, net: &Network) {
+        self.table.sync(net);
+    }
+
+    fn name(&self) -> &'static str {
+        "network"
+    }
+
+    fn threads(&self) -> usize {
+        self.threads
+    }
+
+    fn simd(&self) -> SimdPath {
+        self.simd
+    }
+
+    fn precision(&self) -> Precision {
+        if T::PRECISION == Precision::F32 {
+            Precision::F32
+        } else if self.mixed {
+            Precision::Mixed
+        } else {
+            Precision::F64
+        }
+    }
+
+    fn check_pending(&mut self, net: &mut Network, s: &State, d: &Dynamics) -> StepReport {
+        if d.rule != BreakRule::All {
+            return StepReport::default(); // each step's end was tested already
+        }
+        self.check_state(net, s, T::of(d.break_length * d.break_length));
+        let (broken, energy) = self.apply_breaks(net, d);
+        StepReport {
+            broken,
+            sample: None,
+            flows: EnergyFlows {
+                breaking: energy,
+                ..EnergyFlows::default()
+            },
+        }
+    }
+}
+
+/// The first `n` values of `v`, `v` left with the rest.
+fn split<'a, T>(v: &mut &'a mut [T], n: usize) -> &'a mut [T] {
+    let (head, rest) = std::mem::take(v).split_at_mut(n);
+    *v = rest;
+    head
+}
+
+/// The buffers `cur` (shared) and `other` (mutable) of a pair.
+fn pair<T>(v: &mut [Vec<T>; 2], cur: usize, other: usize) -> (&[T], &mut [T]) {
+    debug_assert_ne!(cur, other);
+    let (a, b) = v.split_at_mut(1);
+    if cur == 0 {
+        (&a[0], &mut b[0])
+    } else {
+        (&b[0], &mut a[0])
+    }
+}
