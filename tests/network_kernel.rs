@@ -60,9 +60,12 @@ fn breaks(s: &Simulation) -> Vec<(u32, u64)> {
     s.breaks().iter().map(|e| (e.bond, e.md_step)).collect()
 }
 
+/// A variant of the scene: its name, its rule and its change.
+type Case = (&'static str, BreakRule, fn(&mut Config));
+
 #[test]
 fn the_network_kernel_follows_the_reference_loop() {
-    let cases: [(&str, BreakRule, fn(&mut Config)); 6] = [
+    let cases: [Case; 6] = [
         ("rule all", BreakRule::All, |_| {}),
         ("rule lammps", BreakRule::Lammps, |_| {}),
         ("damped rows", BreakRule::All, |c| c.lattice.damped_rows = 2),
