@@ -50,6 +50,7 @@ pub mod lammps;
 pub mod loadings;
 pub mod output;
 pub mod plot;
+pub mod random_network;
 pub mod render;
 pub mod reproduce;
 

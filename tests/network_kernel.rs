@@ -185,3 +185,54 @@ fn a_lattice_read_back_from_its_data_file_runs_as_on_the_lattice_kernel() {
     assert!(dev < 1e-10, "positions differ by {dev}");
     assert_eq!(lattice.breaks().len(), network.breaks().len());
 }
+
+/// A random network (Delaunay of random points, `fracnet network random`)
+/// as `fracnet run --lattice` reads it: bonds of many lengths and
+/// directions, atoms of 3 to 9 or more neighbours.
+fn random_network(seed: u64) -> (Config, tempfile::TempDir) {
+    let net = fracnet::random_network::RandomStrip {
+        nx: 40,
+        ny: 30,
+        notch: 8,
+        seed,
+    }
+    .build()
+    .unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    let path = tmp.path().join("random.data");
+    fracnet::lammps::data::write(&path, &net, &fracnet::integrate::State::at_rest(net.atoms()), "test").unwrap();
+    let mut cfg = Config::scene("quick").unwrap();
+    cfg.lattice.file = Some(path);
+    cfg.lattice.porosity = 0.0;
+    cfg.strain.steps_between = 400;
+    // Affine steps of 0.01: bonds break from the second step on.
+    cfg.strain.increment = 0.01;
+    (cfg, tmp)
+}
+
+#[test]
+fn on_a_random_network_the_kernel_follows_the_reference_on_any_thread_count() {
+    for seed in [1, 2] {
+        let (cfg, _tmp) = random_network(seed);
+        let reference = run(&cfg, KernelChoice::Reference, Precision::F64, 1);
+        let rest = &reference.net().rest_length;
+        assert!(rest.iter().any(|&r| (r - 1.0).abs() > 0.2), "bonds of many lengths");
+        let network = run(&cfg, KernelChoice::Network, Precision::F64, 1);
+        assert!(!reference.breaks().is_empty(), "seed {seed}: the test must break bonds");
+        if network.kernel_simd().isa() == VectorIsa::Portable {
+            assert_eq!(reference.state(), network.state(), "seed {seed}");
+        } else {
+            let dev = deviation(&reference, &network);
+            eprintln!("random network seed {seed}: largest position difference {dev:.1e}");
+            // As on the lattice (the same arithmetic per bond; measured 7.8e-16
+            // on AVX-512 for both seeds).
+            assert!(dev < 1e-10, "seed {seed}: positions differ by {dev}");
+        }
+        assert_eq!(breaks(&reference), breaks(&network), "seed {seed}");
+        for threads in [2, 3] {
+            let many = run(&cfg, KernelChoice::Network, Precision::F64, threads);
+            assert_eq!(network.state(), many.state(), "seed {seed}, {threads} threads");
+            assert_eq!(breaks(&network), breaks(&many));
+        }
+    }
+}

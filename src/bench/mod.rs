@@ -4,7 +4,7 @@
 use crate::config::{Config, KernelChoice};
 use crate::error::Result;
 use crate::integrate::{Precision, Simd, VectorIsa};
-use crate::lattice::BondState;
+use crate::lattice::{BondState, Network};
 use crate::simulation::Simulation;
 use serde::Serialize;
 use std::time::Instant;
@@ -269,10 +269,17 @@ pub fn networks(name: &str, steps: Option<u64>, repeats: usize) -> Result<Vec<Be
 }
 
 /// Lattice `name` read back from its LAMMPS data file (what a user's own
-/// network runs on): the network kernel in every precision on each thread
-/// count of `threads`, and the reference loop.
+/// network runs on), then a random network of the same strip and size
+/// ([`crate::random_network`]): the network kernel in every precision on
+/// each thread count of `threads`, and the reference loop.
 fn data_file_rows(name: &str, threads: &[usize], steps: Option<u64>, repeats: usize) -> Result<Vec<BenchRow>> {
-    let file = DataFile::of_lattice(name)?;
+    let mut rows = data_rows(&DataFile::of_lattice(name)?, threads, steps, repeats)?;
+    rows.extend(data_rows(&DataFile::random_like(name)?, threads, steps, repeats)?);
+    Ok(rows)
+}
+
+/// The rows of one data file.
+fn data_rows(file: &DataFile, threads: &[usize], steps: Option<u64>, repeats: usize) -> Result<Vec<BenchRow>> {
     let mut cases = Vec::new();
     for precision in [Precision::F64, Precision::Mixed, Precision::F32] {
         for &t in threads {
@@ -304,8 +311,28 @@ pub struct DataFile {
 impl DataFile {
     /// Lattice `name`'s network in a data file in a temporary directory.
     pub fn of_lattice(name: &str) -> Result<DataFile> {
-        let mut cfg = lattice_config(name)?;
+        let cfg = lattice_config(name)?;
         let net = crate::build::network(&cfg)?;
+        Self::of_network(name, cfg, &net)
+    }
+
+    /// A random network in the strip of lattice `name`, as many points as
+    /// its sites, its notch, seed 1 (`random-NAME.data`).
+    pub fn random_like(name: &str) -> Result<DataFile> {
+        let cfg = lattice_config(name)?;
+        let l = &cfg.lattice;
+        let net = crate::random_network::RandomStrip {
+            nx: l.nx,
+            ny: l.ny,
+            notch: l.notch,
+            seed: 1,
+        }
+        .build()?;
+        Self::of_network(&format!("random-{name}"), cfg, &net)
+    }
+
+    /// `net` in a data file `NAME.data`, run as `cfg` runs its lattice.
+    fn of_network(name: &str, mut cfg: Config, net: &Network) -> Result<DataFile> {
         let dir = tempfile::tempdir().map_err(|e| crate::error::Error::io(std::env::temp_dir(), e))?;
         let path = dir.path().join(format!("{name}.data"));
         crate::lammps::data::write(

@@ -190,7 +190,10 @@ pub fn run(args: BenchArgs) -> Result<ExitCode> {
         if !args.no_lammps {
             let steps = if l == "paper" { 300 } else { 3000 };
             if let Some(lmp) = bench::lammps(l, steps)? {
-                for r in native.iter_mut() {
+                // LAMMPS runs the lattice (and its own data file), not the
+                // random network: its bonds have a rest length each, which
+                // LAMMPS's harmonic bonds take per bond type.
+                for r in native.iter_mut().filter(|r| !r.lattice.starts_with("random")) {
                     r.speedup_vs_lammps = Some(lmp.ms_per_step / r.ms_per_step);
                 }
                 native.push(lmp);

@@ -41,6 +41,7 @@ pub fn run(args: LammpsArgs) -> Result<ExitCode> {
         anyhow::bail!("--dump-every must be at least 1");
     }
     let net = build_network(&cfg)?;
+    deck::check_network(&net)?;
     let opts = DeckOptions {
         strain_steps: args.strain_steps,
         dump_every: args.dump_every,

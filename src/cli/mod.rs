@@ -10,6 +10,7 @@ mod cut;
 mod export;
 mod lammps;
 mod modulus;
+mod network;
 mod render;
 mod reproduce;
 mod run;
@@ -108,6 +109,8 @@ enum Command {
     Render(render::RenderArgs),
     /// Write a run's snapshots as a trajectory (LAMMPS dump + bonds, or extended XYZ) for OVITO.
     Export(export::ExportArgs),
+    /// Write a network that is not a lattice (the Delaunay triangulation of random points) as a LAMMPS data file for `run --lattice`.
+    Network(network::NetworkArgs),
 }
 
 /// Parses the command line and runs it.
@@ -142,5 +145,6 @@ pub fn main() -> Result<ExitCode> {
         Command::Render(args) => render::run(args),
         Command::Cut(args) => cut::run(args),
         Command::Export(args) => export::run(args),
+        Command::Network(args) => network::run(args),
     }
 }

@@ -4,7 +4,9 @@
 //! Written files hold the present atoms (ids 1.. in native index order), the
 //! intact bonds (ids 1.. in slot order), 4 atom types (see
 //! [`super::atom_type`]) and one bond type, or two when the network has grip
-//! bonds (type 2: never broken, outside `fix bond/break`). The title line starts with
+//! bonds (type 2: never broken, outside `fix bond/break`); their `Bond
+//! Coeffs` give the rest length 1, or are left out where the rest lengths
+//! are others (then the initial distances, as a random network's are). The title line starts with
 //! `fracnet` and carries `periodic_x` when x is periodic.
 //!
 //! Read files need an `Atoms` section (`id mol type x y [z ...]`, types 1-4 as
@@ -85,12 +87,18 @@ pub fn write_string(net: &Network, state: &State, title: &str) -> String {
     let _ = writeln!(s, "{:.17e} {:.17e} ylo yhi", ymin - 1.0, ymax + 1.0);
     let _ = writeln!(s, "-0.5 0.5 zlo zhi\n");
     let _ = writeln!(s, "Masses\n\n1 1.0\n2 1.0\n3 1.0\n4 1.0\n");
-    let _ = writeln!(s, "Bond Coeffs # harmonic\n");
-    let _ = writeln!(s, "1 0.5 1.0");
-    if grips {
-        let _ = writeln!(s, "2 0.5 1.0");
+    // Unit rest lengths (the lattice's) as coefficients; other rest lengths
+    // (a random network's) are the initial distances, which a file without
+    // coefficients gives (`read`).
+    let unit = (0..net.slots()).all(|b| net.bond_state[b] != BondState::Intact || net.rest_length[b] == 1.0);
+    if unit {
+        let _ = writeln!(s, "Bond Coeffs # harmonic\n");
+        let _ = writeln!(s, "1 0.5 1.0");
+        if grips {
+            let _ = writeln!(s, "2 0.5 1.0");
+        }
+        let _ = writeln!(s);
     }
-    let _ = writeln!(s);
     let _ = writeln!(s, "Atoms # bond\n");
     for a in 0..net.atoms() {
         if ids[a] == 0 {

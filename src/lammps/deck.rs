@@ -49,6 +49,26 @@ fn num(v: f64) -> String {
     format!("{v:?}")
 }
 
+/// Refuses a network the deck cannot hold: one whose bonds have rest
+/// lengths other than 1 (the deck's `bond_coeff` gives every bond r0 = 1,
+/// and LAMMPS's `bond_style harmonic` and `fix bond/break` take one r0 and
+/// one Rmax per bond type, where a random network has a rest length per bond).
+pub fn check_network(net: &Network) -> crate::error::Result<()> {
+    let intact = |b: &usize| net.bond_state[*b] == crate::lattice::BondState::Intact;
+    let other = (0..net.slots())
+        .filter(intact)
+        .filter(|&b| net.rest_length[b] != 1.0)
+        .count();
+    if other == 0 {
+        return Ok(());
+    }
+    Err(crate::error::Error::invalid(
+        "lattice.file",
+        format!("{other} bonds of rest length other than 1"),
+        "a LAMMPS deck gives every bond the rest length 1 (bond_style harmonic and fix bond/break take one r0 and one Rmax per bond type, and this network's bonds have many): no deck is written for it",
+    ))
+}
+
 /// Fills the template for `cfg` and the network `net` (at rest).
 pub fn generate(cfg: &Config, net: &Network, opts: &DeckOptions) -> Deck {
     let state = State::at_rest(net.atoms());

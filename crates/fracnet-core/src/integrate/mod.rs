@@ -111,7 +111,10 @@ pub struct Dynamics {
     pub gamma: f64,
     /// The spring.
     pub spring: Harmonic,
-    /// Breaking length d* (an absolute length, like LAMMPS `fix bond/break` Rmax).
+    /// Breaking length d* in units of a bond's rest length: a bond breaks
+    /// past `break_length r0` (on the lattice, r0 = 1: the absolute length
+    /// of LAMMPS `fix bond/break`'s Rmax). The lattice kernel, whose bonds
+    /// all have r0 = 1, tests `r^2 > d*^2`.
     pub break_length: f64,
     /// Which candidates break at a check.
     pub rule: BreakRule,
@@ -463,16 +466,19 @@ pub fn bond_vector(net: &Network, state: &State, b: usize) -> (f64, f64) {
     (rx, ry)
 }
 
-/// The intact bonds longer than sqrt(`lim2`), in slot order: the candidates
-/// of a breaking check over the whole network.
-pub fn over_threshold(net: &Network, state: &State, lim2: f64, out: &mut Vec<crate::breaking::Candidate>) {
+/// The intact bonds longer than `break_length` times their rest length, in
+/// slot order: the candidates of a breaking check over the whole network.
+/// A bond's threshold is `lim = break_length r0`, tested as `r^2 > lim lim`
+/// (on the lattice, r0 = 1: d*^2).
+pub fn over_threshold(net: &Network, state: &State, break_length: f64, out: &mut Vec<crate::breaking::Candidate>) {
     for b in 0..net.slots() {
         if net.bond_state[b] != BondState::Intact {
             continue;
         }
         let (rx, ry) = bond_vector(net, state, b);
         let r2 = rx * rx + ry * ry;
-        if r2 > lim2 {
+        let lim = break_length * net.rest_length[b];
+        if r2 > lim * lim {
             out.push(crate::breaking::Candidate { bond: b as u32, r2 });
         }
     }

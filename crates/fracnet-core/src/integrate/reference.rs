@@ -89,7 +89,7 @@ impl Kernel for ReferenceKernel {
             }
         });
         s.step += 1;
-        super::over_threshold(net, s, d.break_length * d.break_length, &mut self.candidates);
+        super::over_threshold(net, s, d.break_length, &mut self.candidates);
         let broken = breaking::select(net, &mut self.candidates, d.rule, &mut self.scratch);
         let (broken, energy) = breaking::ids_and_energy(net, &broken, &d.spring);
         flows.breaking = energy;

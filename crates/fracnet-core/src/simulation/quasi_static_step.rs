@@ -59,7 +59,6 @@ impl Simulation {
         pause: &mut dyn FnMut() -> bool,
         stop: &mut dyn FnMut() -> bool,
     ) -> Rounds {
-        let lim2 = self.dynamics.break_length * self.dynamics.break_length;
         let mut first = fresh;
         loop {
             if !first && pause() {
@@ -74,7 +73,7 @@ impl Simulation {
                 self.unconverged += 1;
             }
             let mut candidates = Vec::new();
-            integrate::over_threshold(&self.net, &self.state, lim2, &mut candidates);
+            integrate::over_threshold(&self.net, &self.state, self.dynamics.break_length, &mut candidates);
             let now = crate::breaking::select(
                 &mut self.net,
                 &mut candidates,

@@ -28,8 +28,8 @@ pub(super) struct Pass<'a, T> {
     pub ux: &'a [T],
     /// y of the same.
     pub uy: &'a [T],
-    /// d*^2.
-    pub lim2: T,
+    /// d*, in rest lengths.
+    pub dstar: T,
     /// Whether the breaking test of the start positions is fused in.
     pub fuse: bool,
     /// Spring constant.
@@ -142,7 +142,8 @@ impl<T: Real> Lanes<'_, '_, T> {
         let mut over = false;
         for l in 0..BLOCK {
             let st = self.state[l];
-            let gone = p.fuse & (st & BREAKABLE != 0) & (r2[l] > p.lim2);
+            let lim = p.dstar * r0[l];
+            let gone = p.fuse & (st & BREAKABLE != 0) & (r2[l] > lim * lim);
             over |= gone;
             let keep = (st != 0) & !gone;
             fx[l] += if keep { f[l] * rx[l] } else { T::ZERO };
@@ -184,7 +185,8 @@ fn blocks<T: Real, P: Path, const MIXED: bool>(p: &Pass<T>, o: &mut Out<T>) {
                     let rx = t.ex[s] + (p.ux[j] - uix[l]);
                     let ry = t.ey[s] + (p.uy[j] - uiy[l]);
                     let r2 = rx * rx + ry * ry;
-                    if t.state[s] & BREAKABLE != 0 && r2 > p.lim2 {
+                    let lim = p.dstar * t.rest_length(s);
+                    if t.state[s] & BREAKABLE != 0 && r2 > lim * lim {
                         o.over.push(Candidate {
                             bond: t.bond[s],
                             r2: r2.wide(),

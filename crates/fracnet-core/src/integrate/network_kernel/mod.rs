@@ -350,12 +350,13 @@ impl<T: Real> NetworkKernel<T> {
     }
 
     /// The breaking test of every bond at the current positions; pushes the candidates.
-    fn check_all(&mut self, net: &Network, lim2: T) {
+    fn check_all(&mut self, net: &Network, dstar: T) {
         let (ux, uy) = (&self.ux[self.cur], &self.uy[self.cur]);
         for b in 0..net.slots() {
             if net.bond_state[b] == BondState::Intact && net.breakable(b) {
                 let r2 = self.r2(net, ux, uy, b);
-                if r2 > lim2 {
+                let lim = dstar * T::of(net.rest_length[b]);
+                if r2 > lim * lim {
                     self.candidates.push(Candidate {
                         bond: b as u32,
                         r2: r2.wide(),
@@ -366,13 +367,14 @@ impl<T: Real> NetworkKernel<T> {
     }
 
     /// The breaking test of the bonds between frozen atoms that move apart.
-    fn check_frozen(&mut self, net: &Network, lim2: T) {
+    fn check_frozen(&mut self, net: &Network, dstar: T) {
         let (ux, uy) = (&self.ux[self.cur], &self.uy[self.cur]);
         for &b in &self.frozen_bonds {
             let b = b as usize;
             if net.bond_state[b] == BondState::Intact && net.breakable(b) {
                 let r2 = self.r2(net, ux, uy, b);
-                if r2 > lim2 {
+                let lim = dstar * T::of(net.rest_length[b]);
+                if r2 > lim * lim {
                     self.candidates.push(Candidate {
                         bond: b as u32,
                         r2: r2.wide(),
@@ -425,10 +427,10 @@ impl<T: Real> NetworkKernel<T> {
     /// One step of the kernel's arrays from integer time `step`.
     fn step_arrays(&mut self, net: &mut Network, step: u64, d: &Dynamics, kick: f64, want_sample: bool) -> StepReport {
         let fuse = d.rule == BreakRule::All && kick == d.dt;
-        let lim2 = T::of(d.break_length * d.break_length);
+        let dstar = T::of(d.break_length);
         // The fused test of the frozen atoms' bonds, which have no slots.
         if fuse && !self.frozen_bonds.is_empty() {
-            self.check_frozen(net, lim2);
+            self.check_frozen(net, dstar);
         }
         if self.g_of.to_bits() != d.gamma.to_bits() {
             self.g = self
@@ -438,7 +440,7 @@ impl<T: Real> NetworkKernel<T> {
                 .collect();
             self.g_of = d.gamma;
         }
-        self.pass(step, d, kick, want_sample, fuse, lim2);
+        self.pass(step, d, kick, want_sample, fuse, dstar);
         let mut flows = EnergyFlows::default();
         let mut v2 = 0.0;
         for s in &self.sums {
@@ -464,7 +466,7 @@ impl<T: Real> NetworkKernel<T> {
         }
         self.move_frozen(d);
         if !fuse {
-            self.check_all(net, lim2);
+            self.check_all(net, dstar);
             (broken, energy) = self.apply_breaks(net, d);
         }
         flows.breaking = energy;
@@ -482,7 +484,7 @@ impl<T: Real> NetworkKernel<T> {
     /// The pass over the blocks, cut into one run of blocks per thread;
     /// leaves the new positions of the mobile places in the other buffer
     /// and the fused test's candidates in `candidates`.
-    fn pass(&mut self, step: u64, d: &Dynamics, kick: f64, want_sample: bool, fuse: bool, lim2: T) {
+    fn pass(&mut self, step: u64, d: &Dynamics, kick: f64, want_sample: bool, fuse: bool, dstar: T) {
         let (isa, mixed) = (self.simd.isa(), self.mixed);
         let blocks = self.table.blocks();
         let mobile = self.num.mobile;
@@ -495,7 +497,7 @@ impl<T: Real> NetworkKernel<T> {
             order: &self.num.order,
             ux: cur_x,
             uy: cur_y,
-            lim2,
+            dstar,
             fuse,
             alpha: T::of(d.spring.alpha),
             kick: T::of(kick),
@@ -574,7 +576,7 @@ impl<T: Real> NetworkKernel<T> {
     }
 
     /// The breaking test of every bond at the positions of `s` (network order).
-    fn check_state(&mut self, net: &Network, s: &State, lim2: T) {
+    fn check_state(&mut self, net: &Network, s: &State, dstar: T) {
         for b in 0..net.slots() {
             if net.bond_state[b] == BondState::Intact && net.breakable(b) {
                 let (i, j) = (net.bond_i[b] as usize, net.bond_j[b] as usize);
@@ -582,7 +584,8 @@ impl<T: Real> NetworkKernel<T> {
                 let rx = T::of(ex) + (T::of(s.ux[j]) - T::of(s.ux[i]));
                 let ry = T::of(ey) + (T::of(s.uy[j]) - T::of(s.uy[i]));
                 let r2 = rx * rx + ry * ry;
-                if r2 > lim2 {
+                let lim = dstar * T::of(net.rest_length[b]);
+                if r2 > lim * lim {
                     self.candidates.push(Candidate {
                         bond: b as u32,
                         r2: r2.wide(),
@@ -655,7 +658,7 @@ impl<T: Real> Kernel for NetworkKernel<T> {
         if d.rule != BreakRule::All {
             return StepReport::default(); // each step's end was tested already
         }
-        self.check_state(net, s, T::of(d.break_length * d.break_length));
+        self.check_state(net, s, T::of(d.break_length));
         let (broken, energy) = self.apply_breaks(net, d);
         StepReport {
             broken,

@@ -168,6 +168,15 @@ impl<T: Real> Table<T> {
         t
     }
 
+    /// The rest length of slot `s`.
+    #[inline]
+    pub fn rest_length(&self, s: usize) -> T {
+        match &self.r0 {
+            RestLength::All(r0) => *r0,
+            RestLength::Slots(r0) => r0[s],
+        }
+    }
+
     /// Blocks of the table.
     pub fn blocks(&self) -> usize {
         self.block_row.len() - 1
