@@ -337,7 +337,7 @@ impl DataFile {
         let path = dir.path().join(format!("{name}.data"));
         crate::lammps::data::write(
             &path,
-            &net,
+            net,
             &crate::integrate::State::at_rest(net.atoms()),
             "fracnet bench",
         )?;

@@ -255,6 +255,7 @@ pub fn run_seed(cfg: &Config, lmp: &Lammps, dir: &Path, mpi: Option<usize>) -> R
     // LAMMPS on the same network.
     let nsteps = sim.rows().len() + EXTRA_STEPS;
     let net = fracnet::build::network(cfg)?;
+    deck::check_network(&net)?;
     let d = deck::generate(
         cfg,
         &net,
