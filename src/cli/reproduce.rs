@@ -416,6 +416,7 @@ fn report(root: &Path, opts: &Options, plan: &[Planned]) -> Result<(PathBuf, Vec
         "dt": opts.dt.unwrap_or(0.01),
         "sample_every": opts.sample_every,
         "wall_seconds": wall,
+        "claims": reproduce::claims::judge(&cells),
         "cells": cells,
     });
     let p = out.join("report.json");

@@ -48,6 +48,7 @@ impl Scale {
 }
 
 mod cells;
+pub mod claims;
 pub mod cost_error;
 mod figures;
 pub mod loading_history;

@@ -136,6 +136,7 @@ pub fn markdown(scale: Scale, cells: &[CellReport], wall_seconds: f64) -> String
         "## Summary\n\nMean +- standard error over the finished runs (the paper's value in brackets, in fracnet's units); the cells' sections below give the verdicts.\n\n{}",
         summary_table(cells)
     );
+    let _ = writeln!(md, "{}", super::claims::markdown(&super::claims::judge(cells)));
     for c in cells {
         let what = if c.quasi_static {
             "quasi-static: T* -> 0, a row the paper does not have".to_string()
