@@ -13,6 +13,9 @@
 //!   where it lies the other way;
 //! - **"does not depend on"** agrees where the difference is within two
 //!   standard errors, and differs where it is resolved;
+//! - a cell of one run counts as exact in a difference (the intact cells:
+//!   an intact lattice has nothing random, its one run is its value); a
+//!   porous cell of one seed would then resolve any difference: run more;
 //! - a claim of several parts (both T*, both c, a direction and its numbers)
 //!   agrees where every part agrees, differs where every part differs, and
 //!   is `partly` otherwise; a direction resolved with numbers that differ is
@@ -125,9 +128,10 @@ fn value(s: &Stat) -> Verdict {
     }
 }
 
-/// a - b and its standard error (NaN where either has one seed).
+/// a - b and its standard error, a cell of one run taken as exact.
 fn difference(a: &Stat, b: &Stat) -> (f64, f64) {
-    (a.mean - b.mean, a.stderr.hypot(b.stderr))
+    let err = |s: &Stat| if s.n_seeds == 1 { 0.0 } else { s.stderr };
+    (a.mean - b.mean, err(a).hypot(err(b)))
 }
 
 /// The direction rule: `a` above `b` (`up`) or below it.
@@ -957,11 +961,12 @@ mod tests {
             direction(&stat(0.9, 0.1, 5), &stat(1.0, 0.1, 5), false),
             Verdict::Partly
         );
-        // One seed: no error, never resolved.
+        // One run a side: taken as exact, any difference resolved.
         assert_eq!(
             direction(&stat(2.0, f64::NAN, 1), &stat(1.0, f64::NAN, 1), true),
-            Verdict::Partly
+            Verdict::Agree
         );
+        assert_eq!(same(&stat(2.0, f64::NAN, 1), &stat(2.0, f64::NAN, 1)), Verdict::Agree);
         assert_eq!(same(&stat(1.1, 0.1, 5), &stat(1.0, 0.1, 5)), Verdict::Agree);
         assert_eq!(same(&stat(1.5, 0.1, 5), &stat(1.0, 0.1, 5)), Verdict::Differ);
     }
