@@ -16,6 +16,7 @@
 //! - a cell of one run counts as exact in a difference (the intact cells:
 //!   an intact lattice has nothing random, its one run is its value); a
 //!   porous cell of one seed would then resolve any difference: run more;
+//!   two single runs are "the same" within 1% of their size;
 //! - a claim of several parts (both T*, both c, a direction and its numbers)
 //!   agrees where every part agrees, differs where every part differs, and
 //!   is `partly` otherwise; a direction resolved with numbers that differ is
@@ -156,7 +157,9 @@ fn same(a: &Stat, b: &Stat) -> Verdict {
         return Verdict::NotMeasurable;
     }
     let (d, se) = difference(a, b);
-    if se.is_finite() && d.abs() <= 2.0 * se {
+    // Two single runs have no error: the same within 1% of their size.
+    let tol = if se == 0.0 { 0.01 * a.mean.abs().max(b.mean.abs()) } else { 2.0 * se };
+    if tol.is_finite() && d.abs() <= tol {
         Verdict::Agree
     } else {
         Verdict::Differ
