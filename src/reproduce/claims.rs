@@ -158,7 +158,11 @@ fn same(a: &Stat, b: &Stat) -> Verdict {
     }
     let (d, se) = difference(a, b);
     // Two single runs have no error: the same within 1% of their size.
-    let tol = if se == 0.0 { 0.01 * a.mean.abs().max(b.mean.abs()) } else { 2.0 * se };
+    let tol = if se == 0.0 {
+        0.01 * a.mean.abs().max(b.mean.abs())
+    } else {
+        2.0 * se
+    };
     if tol.is_finite() && d.abs() <= tol {
         Verdict::Agree
     } else {
