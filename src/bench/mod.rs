@@ -250,8 +250,10 @@ pub fn native(name: &str, steps: Option<u64>, repeats: usize) -> Result<Vec<Benc
 }
 
 /// The rows of `fracnet bench --networks`: the lattice kernel on lattice
-/// `name` (f64 and f32, one thread, the CPU's path) beside the rows of
-/// [`data_file_rows`].
+/// `name` (f64 and f32, one thread, the CPU's path) beside the network
+/// kernel (every precision, one thread and every core) and the reference
+/// loop on `name`'s own data file and on a random network of its strip and
+/// size ([`DataFile`]).
 pub fn networks(name: &str, steps: Option<u64>, repeats: usize) -> Result<Vec<BenchRow>> {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let threads = if cores > 1 { vec![1, cores] } else { vec![1] };

@@ -81,7 +81,7 @@ pub enum KernelChoice {
     /// ([`network_kernel`]).
     Network,
     /// The reference: one plain f64 loop over the bonds in id order, on one
-    /// thread ([`reference`]), the kernel the others are tested against.
+    /// thread ([`reference`](mod@reference)), the kernel the others are tested against.
     /// (Also read as `"bond-list"`, its former name.)
     #[cfg_attr(feature = "serde", serde(alias = "bond-list"))]
     Reference,

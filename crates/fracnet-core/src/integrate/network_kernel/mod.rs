@@ -48,7 +48,7 @@ pub const BLOCK: usize = 32;
 /// Smallest share of the atoms the automatic thread count hands a thread
 /// (as the lattice kernel's strips: below it a thread's start costs about
 /// what its share of a step does).
-const AUTO_THREAD_ATOMS: usize = 16_000;
+pub const AUTO_THREAD_ATOMS: usize = 16_000;
 
 /// A float type of the kernel's state.
 pub(super) trait Real:
@@ -349,10 +349,11 @@ impl<T: Real> NetworkKernel<T> {
         rx * rx + ry * ry
     }
 
-    /// The breaking test of every bond at the current positions; pushes the candidates.
-    fn check_all(&mut self, net: &Network, dstar: T) {
+    /// The breaking test of the bonds `bonds` at the current positions;
+    /// pushes the candidates.
+    fn check(&mut self, net: &Network, dstar: T, bonds: impl Iterator<Item = usize>) {
         let (ux, uy) = (&self.ux[self.cur], &self.uy[self.cur]);
-        for b in 0..net.slots() {
+        for b in bonds {
             if net.bond_state[b] == BondState::Intact && net.breakable(b) {
                 let r2 = self.r2(net, ux, uy, b);
                 let lim = dstar * T::of(net.rest_length[b]);
@@ -366,22 +367,16 @@ impl<T: Real> NetworkKernel<T> {
         }
     }
 
+    /// The breaking test of every bond.
+    fn check_all(&mut self, net: &Network, dstar: T) {
+        self.check(net, dstar, 0..net.slots());
+    }
+
     /// The breaking test of the bonds between frozen atoms that move apart.
     fn check_frozen(&mut self, net: &Network, dstar: T) {
-        let (ux, uy) = (&self.ux[self.cur], &self.uy[self.cur]);
-        for &b in &self.frozen_bonds {
-            let b = b as usize;
-            if net.bond_state[b] == BondState::Intact && net.breakable(b) {
-                let r2 = self.r2(net, ux, uy, b);
-                let lim = dstar * T::of(net.rest_length[b]);
-                if r2 > lim * lim {
-                    self.candidates.push(Candidate {
-                        bond: b as u32,
-                        r2: r2.wide(),
-                    });
-                }
-            }
-        }
+        let frozen = std::mem::take(&mut self.frozen_bonds);
+        self.check(net, dstar, frozen.iter().map(|&b| b as usize));
+        self.frozen_bonds = frozen;
     }
 
     /// Breaks the chosen candidates; their ids and the energy they held.
