@@ -5,7 +5,7 @@
 //!
 //! The rules, fixed before looking at the numbers:
 //! - **a value** agrees where fracnet's mean lies within the paper's stated
-//!   spread or two standard errors of the paper's value ([`Stat::verdict`]);
+//!   spread or two standard errors of the paper's value ([`Stat::verdict`](super::Stat::verdict));
 //! - **a direction** ("A is larger than B") agrees where the difference lies
 //!   in the paper's direction by more than two standard errors of the
 //!   difference (the two means' errors added in quadrature), is `partly`
