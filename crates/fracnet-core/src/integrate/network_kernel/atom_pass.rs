@@ -259,6 +259,7 @@ fn blocks<T: Real, P: Path, const MIXED: bool>(p: &Pass<T>, o: &mut Out<T>) {
 }
 
 /// Entry points compiled with an instruction set's features.
+#[cfg(target_arch = "x86_64")]
 macro_rules! entry_point {
     ($name:ident, $path:ident, $features:literal) => {
         /// [`blocks`] compiled for the features named.
