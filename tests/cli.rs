@@ -471,3 +471,49 @@ fn cut_counts_the_bonds_a_run_must_break() {
         "{err}"
     );
 }
+
+#[test]
+fn network_random_writes_a_network_that_runs_and_that_no_deck_takes() {
+    let tmp = tempfile::tempdir().unwrap();
+    let args = [
+        "network", "random", "--nx", "24", "--ny", "16", "--notch", "4", "--out", "net.data",
+    ];
+    let o = fracnet(tmp.path(), &args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    // A second time without --force: refused, the file kept.
+    let before = std::fs::read(tmp.path().join("net.data")).unwrap();
+    let o = fracnet(tmp.path(), &args);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("pass --force"), "{}", stderr(&o));
+    assert_eq!(std::fs::read(tmp.path().join("net.data")).unwrap(), before);
+    // Too small a strip: one sentence, exit 1.
+    let o = fracnet(
+        tmp.path(),
+        &["network", "random", "--nx", "2", "--ny", "10", "--out", "small.data"],
+    );
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("at least 4 x 4"), "{}", stderr(&o));
+    // It runs, on the network kernel.
+    let o = fracnet(
+        tmp.path(),
+        &[
+            "run",
+            "--lattice",
+            "net.data",
+            "--out",
+            "r",
+            "--quiet",
+            "--set",
+            "strain.steps_between=300",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(tmp.path().join("r/summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["kernel"], "network");
+    // Its bonds have many rest lengths: `fracnet lammps` writes no deck of it.
+    let o = fracnet(tmp.path(), &["lammps", "--lattice", "net.data", "--out", "deck"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("rest length other than 1"), "{}", stderr(&o));
+    assert!(!tmp.path().join("deck/in.fracnet").exists());
+}
