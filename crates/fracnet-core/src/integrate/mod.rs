@@ -569,6 +569,16 @@ pub enum Precision {
 }
 
 impl Precision {
+    /// A kernel's precision from the type of its state (`F32` or `F64`)
+    /// and whether an f64 state takes the force factor at f32 precision.
+    pub fn of_kernel(state: Precision, mixed: bool) -> Precision {
+        match state {
+            Precision::F32 => Precision::F32,
+            _ if mixed => Precision::Mixed,
+            _ => Precision::F64,
+        }
+    }
+
     /// The name used in configurations and reports.
     pub fn name(self) -> &'static str {
         match self {

@@ -543,13 +543,7 @@ impl<T: Real> Kernel for Lattice<T> {
     }
 
     fn precision(&self) -> Precision {
-        if T::PRECISION == Precision::F32 {
-            Precision::F32
-        } else if self.t.mixed {
-            Precision::Mixed
-        } else {
-            Precision::F64
-        }
+        Precision::of_kernel(T::PRECISION, self.t.mixed)
     }
 
     fn check_pending(&mut self, net: &mut Network, s: &State, d: &Dynamics) -> StepReport {

@@ -33,12 +33,14 @@ use crate::lattice::{role, BondState, Network};
 use atom_pass::{Out, Pass, Sums};
 use neighbour_table::{bond_counts, clamp_of, tabled, Table};
 use renumber::Numbering;
-use std::ops::{Add, AddAssign, Div, Mul, Sub};
 
 mod atom_pass;
 mod neighbour_table;
 mod paths;
+mod real;
 mod renumber;
+
+use real::Real;
 
 /// Atoms per block: the lanes of one row of the table. Four AVX-512 f64
 /// registers (two f32) a row, so that the compiler's loop over the lanes is
@@ -49,150 +51,6 @@ pub const BLOCK: usize = 32;
 /// (as the lattice kernel's strips: below it a thread's start costs about
 /// what its share of a step does).
 pub const AUTO_THREAD_ATOMS: usize = 16_000;
-
-/// A float type of the kernel's state.
-pub(super) trait Real:
-    Copy
-    + Send
-    + Sync
-    + PartialOrd
-    + std::fmt::Debug
-    + 'static
-    + Add<Output = Self>
-    + Sub<Output = Self>
-    + Mul<Output = Self>
-    + Div<Output = Self>
-    + AddAssign
-{
-    /// Zero.
-    const ZERO: Self;
-    /// One.
-    const ONE: Self;
-    /// The precision of this type (f64 leaves `mixed` to the kernel).
-    const PRECISION: Precision;
-    /// Rounds an f64.
-    fn of(x: f64) -> Self;
-    /// Widens to f64 (exact).
-    fn wide(self) -> f64;
-    /// IEEE square root.
-    fn sqrt(self) -> Self;
-    /// `alpha (len - r0) / len` as `alpha (r^2 - r0^2) / (len (len + r0))`,
-    /// the numerator in this type, the square root and the division in f32.
-    fn mixed_factor(alpha: Self, r2: Self, r0: Self) -> Self;
-    /// [`paths::Path::gather`] on AVX-512.
-    ///
-    /// # Safety
-    /// As [`paths::x86::gather_f64_avx512`].
-    #[cfg(target_arch = "x86_64")]
-    unsafe fn gather_avx512(idx: &[u32; BLOCK], base: &[Self]) -> [Self; BLOCK];
-    /// [`paths::Path::gather`] on AVX2.
-    ///
-    /// # Safety
-    /// As [`paths::x86::gather_f64_avx2`].
-    #[cfg(target_arch = "x86_64")]
-    unsafe fn gather_avx2(idx: &[u32; BLOCK], base: &[Self]) -> [Self; BLOCK];
-    /// [`paths::Path::inv_len`] on AVX-512.
-    ///
-    /// # Safety
-    /// AVX-512 F and FMA on.
-    #[cfg(target_arch = "x86_64")]
-    unsafe fn inv_len_avx512(r2: &[Self; BLOCK], mixed: bool) -> [Self; BLOCK];
-    /// [`paths::Path::inv_len`] on AVX2.
-    ///
-    /// # Safety
-    /// AVX2 and FMA on.
-    #[cfg(target_arch = "x86_64")]
-    unsafe fn inv_len_avx2(r2: &[Self; BLOCK], mixed: bool) -> [Self; BLOCK];
-}
-
-/// The x86 methods of [`Real`] for `$t`, from the functions of `paths::x86`.
-macro_rules! x86_paths {
-    ($gather512:ident, $gather2:ident, $inv512:expr, $inv2:expr) => {
-        #[cfg(target_arch = "x86_64")]
-        #[inline(always)]
-        unsafe fn gather_avx512(idx: &[u32; BLOCK], base: &[Self]) -> [Self; BLOCK] {
-            // SAFETY: the caller's contract is the function's.
-            unsafe { paths::x86::$gather512(idx, base) }
-        }
-        #[cfg(target_arch = "x86_64")]
-        #[inline(always)]
-        unsafe fn gather_avx2(idx: &[u32; BLOCK], base: &[Self]) -> [Self; BLOCK] {
-            // SAFETY: the caller's contract is the function's.
-            unsafe { paths::x86::$gather2(idx, base) }
-        }
-        #[cfg(target_arch = "x86_64")]
-        #[inline(always)]
-        unsafe fn inv_len_avx512(r2: &[Self; BLOCK], mixed: bool) -> [Self; BLOCK] {
-            // SAFETY: the caller's contract is the function's.
-            unsafe { $inv512(r2, mixed) }
-        }
-        #[cfg(target_arch = "x86_64")]
-        #[inline(always)]
-        unsafe fn inv_len_avx2(r2: &[Self; BLOCK], mixed: bool) -> [Self; BLOCK] {
-            // SAFETY: the caller's contract is the function's.
-            unsafe { $inv2(r2, mixed) }
-        }
-    };
-}
-
-impl Real for f64 {
-    const ZERO: f64 = 0.0;
-    const ONE: f64 = 1.0;
-    const PRECISION: Precision = Precision::F64;
-    #[inline(always)]
-    fn of(x: f64) -> f64 {
-        x
-    }
-    #[inline(always)]
-    fn wide(self) -> f64 {
-        self
-    }
-    #[inline(always)]
-    fn sqrt(self) -> f64 {
-        f64::sqrt(self)
-    }
-    #[inline(always)]
-    fn mixed_factor(alpha: f64, r2: f64, r0: f64) -> f64 {
-        let len = (r2 as f32).sqrt();
-        let num = (alpha * (r2 - r0 * r0)) as f32;
-        f64::from(num / (len * (len + r0 as f32)))
-    }
-    x86_paths!(
-        gather_f64_avx512,
-        gather_f64_avx2,
-        paths::x86::inv_len_f64_avx512,
-        paths::x86::inv_len_f64_avx2
-    );
-}
-
-impl Real for f32 {
-    const ZERO: f32 = 0.0;
-    const ONE: f32 = 1.0;
-    const PRECISION: Precision = Precision::F32;
-    #[inline(always)]
-    fn of(x: f64) -> f32 {
-        x as f32
-    }
-    #[inline(always)]
-    fn wide(self) -> f64 {
-        f64::from(self)
-    }
-    #[inline(always)]
-    fn sqrt(self) -> f32 {
-        f32::sqrt(self)
-    }
-    #[inline(always)]
-    fn mixed_factor(alpha: f32, r2: f32, r0: f32) -> f32 {
-        let len = r2.sqrt();
-        alpha * (len - r0) / len
-    }
-    x86_paths!(
-        gather_f32_avx512,
-        gather_f32_avx2,
-        |r2, _| paths::x86::inv_len_f32_avx512(r2),
-        |r2, _| paths::x86::inv_len_f32_avx2(r2)
-    );
-}
 
 /// The network kernel for `precision` (f32 state for [`Precision::F32`])
 /// on `threads` threads (0: one per [`AUTO_THREAD_ATOMS`] atoms, at most the cores).
@@ -640,13 +498,7 @@ impl<T: Real> Kernel for NetworkKernel<T> {
     }
 
     fn precision(&self) -> Precision {
-        if T::PRECISION == Precision::F32 {
-            Precision::F32
-        } else if self.mixed {
-            Precision::Mixed
-        } else {
-            Precision::F64
-        }
+        Precision::of_kernel(T::PRECISION, self.mixed)
     }
 
     fn check_pending(&mut self, net: &mut Network, s: &State, d: &Dynamics) -> StepReport {
