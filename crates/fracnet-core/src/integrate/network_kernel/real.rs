@@ -2,6 +2,7 @@
 //! lanes per register, half the bytes), with the x86 paths' gathers and
 //! reciprocal square roots of each type (`paths.rs`).
 
+#[cfg(target_arch = "x86_64")]
 use super::{paths, BLOCK};
 use crate::integrate::Precision;
 use std::ops::{Add, AddAssign, Div, Mul, Sub};
