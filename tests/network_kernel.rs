@@ -236,3 +236,32 @@ fn on_a_random_network_the_kernel_follows_the_reference_on_any_thread_count() {
         }
     }
 }
+
+#[test]
+fn a_lattice_reads_its_neighbours_with_vector_loads_and_a_random_network_gathers() {
+    use fracnet::integrate::network_kernel::{NetworkKernel, Order};
+    let simd = fracnet::build::simd(fracnet::integrate::Simd::Auto).unwrap();
+    let lattice = fracnet::build::network(&scene(BreakRule::All, |_| {})).unwrap();
+    let share = |net, order| NetworkKernel::<f64>::with_order(net, 1, Precision::F64, simd, order).offset_share();
+    // The 48 x 30 porous lattice in slabs: every row of one offset but those
+    // of the blocks that hold the end of one column of 28 mobile atoms and
+    // the start of the next (most blocks here), the notch's and the clamps'
+    // (measured 0.83; 0.97 on the paper lattice's columns of 199).
+    let on_lattice = share(&lattice, Order::Auto);
+    eprintln!("rows of one offset: lattice {on_lattice:.3}");
+    assert!(on_lattice > 0.75, "lattice: {on_lattice}");
+    let random = fracnet::random_network::RandomStrip {
+        nx: 40,
+        ny: 30,
+        notch: 8,
+        seed: 1,
+    }
+    .build()
+    .unwrap();
+    // Delaunay neighbours share offsets by chance only (measured 0.002):
+    // `Auto` then takes the order by bond count, whose rows gather.
+    let slabs = share(&random, Order::Slabs);
+    eprintln!("rows of one offset: random network in slabs {slabs:.3}");
+    assert!(slabs < 0.5, "random network in slabs: {slabs}");
+    assert_eq!(share(&random, Order::Auto), share(&random, Order::ByBonds));
+}

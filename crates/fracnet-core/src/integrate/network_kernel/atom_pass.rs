@@ -10,7 +10,7 @@
 //! operations (its trajectory to the bit in f64), and every path gives the
 //! same bits for any thread count.
 
-use super::neighbour_table::{RestLength, Table, BREAKABLE};
+use super::neighbour_table::{RestLength, Table, BREAKABLE, GATHER};
 use super::paths::{self, Path};
 use super::{Real, BLOCK};
 use crate::breaking::Candidate;
@@ -106,6 +106,8 @@ struct Lanes<'a, 'p, T> {
     state: &'a [u8; BLOCK],
     /// The row's first slot.
     s: usize,
+    /// Where the row's neighbours start, if they are `BLOCK` places in a row.
+    at: Option<usize>,
     uix: &'a [T; BLOCK],
     uiy: &'a [T; BLOCK],
 }
@@ -115,11 +117,19 @@ impl<T: Real> Lanes<'_, '_, T> {
     #[inline(always)]
     fn forces<P: Path, const MIXED: bool>(&self, fx: &mut [T; BLOCK], fy: &mut [T; BLOCK]) -> bool {
         let p = self.p;
-        // SAFETY: `Table::new` writes only kernel places (below 2^31: the
-        // kernel refuses more) into `nbr`, and the position arrays hold every
-        // place; the path is the one the entry point was compiled for.
-        let (xj, yj) = unsafe { (P::gather(self.nbr, p.ux), P::gather(self.nbr, p.uy)) };
-        let (ex, ey) = (row(&p.t.ex, self.s), row(&p.t.ey, self.s));
+        // A row of one offset: `BLOCK` places from `at` (within the places:
+        // `Table::new`; the slice is checked).
+        let (xj, yj) = match self.at {
+            Some(at) => (*row(p.ux, at), *row(p.uy, at)),
+            // SAFETY: `Table::new` writes only kernel places (below 2^31: the
+            // kernel refuses more) into `nbr`, and the position arrays hold
+            // every place; the path is the one the entry point was compiled for.
+            None => unsafe { (P::gather(self.nbr, p.ux), P::gather(self.nbr, p.uy)) },
+        };
+        let (ex, ey) = match p.t.row_rest[self.s / BLOCK] {
+            (at, true) => ([p.t.ex[at as usize]; BLOCK], [p.t.ey[at as usize]; BLOCK]),
+            (at, false) => (*row(&p.t.ex, at as usize), *row(&p.t.ey, at as usize)),
+        };
         let r0: [T; BLOCK] = match &p.t.r0 {
             RestLength::All(r0) => [*r0; BLOCK],
             RestLength::Slots(r0) => *row(r0, self.s),
@@ -167,8 +177,10 @@ fn blocks<T: Real, P: Path, const MIXED: bool>(p: &Pass<T>, o: &mut Out<T>) {
         let rows = t.block_row[blk] as usize..t.block_row[blk + 1] as usize;
         for k in rows.clone() {
             let s = k * BLOCK;
+            let d = t.row_offset[k];
             let lanes = Lanes {
                 p,
+                at: (d != GATHER).then(|| (base as i64 + i64::from(d)) as usize),
                 nbr: t.nbr[s..s + BLOCK].try_into().expect("a row holds a block"),
                 state: t.state[s..s + BLOCK].try_into().expect("a row holds a block"),
                 s,
@@ -182,8 +194,9 @@ fn blocks<T: Real, P: Path, const MIXED: bool>(p: &Pass<T>, o: &mut Out<T>) {
                 for l in 0..BLOCK {
                     let s = k * BLOCK + l;
                     let j = t.nbr[s] as usize;
-                    let rx = t.ex[s] + (p.ux[j] - uix[l]);
-                    let ry = t.ey[s] + (p.uy[j] - uiy[l]);
+                    let (ex, ey) = t.rest_of(s);
+                    let rx = ex + (p.ux[j] - uix[l]);
+                    let ry = ey + (p.uy[j] - uiy[l]);
                     let r2 = rx * rx + ry * ry;
                     let lim = p.dstar * t.rest_length(s);
                     if t.state[s] & BREAKABLE != 0 && r2 > lim * lim {

@@ -1,11 +1,15 @@
 //! The network kernel: leap-frog on any network of bonds (a network read
 //! from a LAMMPS data file: random, diluted, a lattice of another code).
 //!
-//! At build the atoms are put in an order of their own (`renumber.rs`: a
-//! Hilbert curve through the sites, mobile atoms in whole blocks of
-//! [`BLOCK`]), and the bonds into a table of slots per block of atoms
+//! At build the atoms are put in an order of their own (`renumber.rs`:
+//! slabs across the long axis, mobile atoms in whole blocks of [`BLOCK`]),
+//! and the bonds into a table of slots per block of atoms
 //! (`neighbour_table.rs`: every bond once per mobile end, rows of `BLOCK`
-//! lanes). A step is one pass over the blocks (`atom_pass.rs`): a block's
+//! lanes, rows whose lanes meet their neighbours at one offset read them
+//! with vector loads, the others gather). Where fewer than
+//! [`MIN_OFFSET_SHARE`] of the slots lie in rows of one offset (a random
+//! network), the table is built again on the order sorted by bond count
+//! within windows, whose gathering rows have little padding. A step is one pass over the blocks (`atom_pass.rs`): a block's
 //! force is the sum over its rows, then its kick and drift write the other
 //! of two position buffers, so no block waits for another and blocks run
 //! on any thread. The frozen atoms (clamps, removed atoms) move after the
@@ -47,6 +51,10 @@ use real::Real;
 /// whole vectors; the force accumulators of a block stay in L1.
 pub const BLOCK: usize = 32;
 
+/// Below this share of the slots in rows of one offset, the table is built
+/// on the order sorted by bond count, whose rows have less padding.
+pub const MIN_OFFSET_SHARE: f64 = 0.5;
+
 /// Smallest share of the atoms the automatic thread count hands a thread
 /// (as the lattice kernel's strips: below it a thread's start costs about
 /// what its share of a step does).
@@ -59,6 +67,18 @@ pub fn build(net: &Network, threads: usize, precision: Precision, simd: SimdPath
         Precision::F32 => Box::new(NetworkKernel::<f32>::new(net, threads, precision, simd)),
         _ => Box::new(NetworkKernel::<f64>::new(net, threads, precision, simd)),
     }
+}
+
+/// The kernel's order of the atoms (`renumber.rs`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Order {
+    /// Slabs, unless fewer than [`MIN_OFFSET_SHARE`] of the slots then lie
+    /// in rows of one offset: then sorted by bond count ([`NetworkKernel::new`]).
+    Auto,
+    /// Slabs, each in order along the short axis.
+    Slabs,
+    /// Slabs, the atoms sorted by bond count within windows of blocks.
+    ByBonds,
 }
 
 /// The network kernel on an f64 state (precisions `f64` and `mixed`) or an f32 one.
@@ -98,14 +118,24 @@ pub struct NetworkKernel<T: Real> {
 impl<T: Real> NetworkKernel<T> {
     /// A kernel for `net` (`precision` `mixed` on an f64 state).
     pub fn new(net: &Network, threads: usize, precision: Precision, simd: SimdPath) -> Self {
-        let num = Numbering::new(net, &bond_counts(net));
+        Self::with_order(net, threads, precision, simd, Order::Auto)
+    }
+
+    /// [`NetworkKernel::new`] on the order `order`.
+    pub fn with_order(net: &Network, threads: usize, precision: Precision, simd: SimdPath, order: Order) -> Self {
+        let bonds = bond_counts(net);
+        let mut num = Numbering::new(net, &bonds, order == Order::ByBonds);
+        let mut table = Table::new(net, &num);
+        if order == Order::Auto && table.offset_share() < MIN_OFFSET_SHARE {
+            num = Numbering::new(net, &bonds, true);
+            table = Table::new(net, &num);
+        }
         let places = num.places();
         // The gathers take 32-bit signed indices.
         assert!(
             places < i32::MAX as usize,
             "{places} atoms: the network kernel takes fewer than 2^31"
         );
-        let table = Table::new(net, &num);
         let clamp = num.order[num.mobile..]
             .iter()
             .map(|&a| clamp_of(net.flags[a as usize]))
@@ -160,6 +190,12 @@ impl<T: Real> NetworkKernel<T> {
             num,
             table,
         }
+    }
+
+    /// The share of the bonds' slots in rows of one offset (read with vector
+    /// loads; the others are gathered).
+    pub fn offset_share(&self) -> f64 {
+        self.table.offset_share()
     }
 
     /// Copies the state into the kernel's order and type.

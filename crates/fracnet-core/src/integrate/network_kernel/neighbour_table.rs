@@ -1,23 +1,27 @@
 //! The bonds as the network kernel reads them: for each block of
 //! [`BLOCK`] atoms (in the kernel's order, see `renumber.rs`), rows of
-//! `BLOCK` slots, row k holding the k-th bond of every atom of the block
-//! (its neighbour's place, its rest vector seen from the atom, its rest
-//! length, its state). Every bond is in the table twice, once per mobile
-//! atom, with opposite rest vectors: the force on an atom is the sum over
-//! its own row entries, written by no other atom, so blocks run on any
-//! thread without atomics, and a row's lanes are one vector instruction.
-//! An atom's bonds lie in increasing bond id, so its force is summed in the
-//! order of the reference kernel's (`reference.rs`). A block has as many
-//! rows as its atom of most bonds; the slots an atom does not fill are
-//! padding (state 0: no force, whatever its arithmetic; the atom's own place).
+//! `BLOCK` slots, each lane holding one bond of its atom (the neighbour's
+//! place, the rest vector seen from the atom, the rest length, the state).
+//! Every bond is in the table twice, once per mobile atom, with opposite
+//! rest vectors: the force on an atom is the sum over its own lanes, written
+//! by no other atom, so blocks run on any thread without atomics, and a
+//! row's lanes are vector instructions. Each lane takes its atom's bonds in
+//! increasing bond id, row after row, so an atom's force is summed in the
+//! order of the reference kernel's (`reference.rs`); lanes without a bond
+//! in a row are padding (state 0: no force, whatever their arithmetic).
 //!
-//! One rest length serves all bonds where they share it
-//! ([`RestLength::All`]: a lattice's data file), else each slot carries its
-//! own. (The rest vectors could be gathered as differences of the sites'
-//! reference positions, a slot then 5 bytes: measured on the paper
-//! lattice's data file, AMD EPYC Zen 5, AVX-512, that is 2.15 ms a step
-//! against 1.43 with the vectors in the slots: the two more gathers cost
-//! more than the bytes they save.)
+//! Rows are built greedily, block by block. Where at least
+//! [`MIN_OFFSET_LANES`] lanes' next bonds reach their neighbours at the
+//! same offset `d` in places, those bonds make a row **of one offset**: its
+//! neighbours' positions are the `BLOCK` places from `base + d`, read with
+//! plain vector loads; otherwise the row takes every lane's next bond and
+//! gathers the neighbours' positions ([`GATHER`]). A row whose bonds share
+//! one rest vector (bit for bit) stores it once. On a lattice (its data
+//! file) in the kernel's order almost every row is of one offset and one
+//! rest vector, so a row reads its atoms' positions, their neighbours' and
+//! a state byte a lane; a random network's rows gather and carry a rest
+//! vector a slot. One rest length serves all bonds where they share it
+//! ([`RestLength::All`]), else each slot carries its own.
 
 use super::renumber::Numbering;
 use super::{Real, BLOCK};
@@ -27,6 +31,12 @@ use crate::lattice::{role, BondState, Network};
 pub(super) const INTACT: u8 = 1;
 /// Slot state bit: the bond may break (not a grip).
 pub(super) const BREAKABLE: u8 = 2;
+/// A row whose lanes meet their neighbours at different offsets.
+pub(super) const GATHER: i32 = i32::MIN;
+/// Fewest lanes of one offset that make a row of it: a row costs its
+/// arithmetic on all `BLOCK` lanes, so one of few lanes is worth less than
+/// the gathers it saves (measured: see docs/network_kernel.md).
+pub(super) const MIN_OFFSET_LANES: usize = 8;
 /// No slot: a bond's end on a frozen atom, which has no row in the table.
 pub(super) const NO_SLOT: u32 = u32::MAX;
 
@@ -35,12 +45,20 @@ pub(super) const NO_SLOT: u32 = u32::MAX;
 pub(super) struct Table<T> {
     /// First row of each block, and the rows of all blocks at the end.
     pub block_row: Vec<u32>,
+    /// Per row: the offset `d` of its neighbours in places (lane `l` of a
+    /// block at place `base` meets place `base + l + d`), or [`GATHER`].
+    pub row_offset: Vec<i32>,
     /// Kernel place of the slot's neighbour.
     pub nbr: Vec<u32>,
-    /// Rest vector from the slot's atom to its neighbour, x.
+    /// Rest vectors from the slots' atoms to their neighbours, x: one per
+    /// row where every bond of the row has the same ([`Table::rest_of`]),
+    /// else one per slot.
     pub ex: Vec<T>,
-    /// Rest vector, y.
+    /// Rest vectors, y.
     pub ey: Vec<T>,
+    /// Per row: where its rest vectors start in `ex`, `ey`, and whether it
+    /// has one for all its lanes.
+    pub row_rest: Vec<(u32, bool)>,
     /// The rest lengths.
     pub r0: RestLength<T>,
     /// [`INTACT`] | [`BREAKABLE`] bits (0: broken, or padding).
@@ -105,19 +123,64 @@ impl<T: Real> Table<T> {
         }
         let ends = |a: u32| &list[start[a as usize]..start[a as usize + 1]];
         let blocks = num.mobile / BLOCK;
-        // Each block's rows: the ends of each lane's atom on each row.
+        let places = num.places() as i64;
+        // Each block's rows: the end of each lane's atom on each row, and
+        // the row's offset where every lane of it meets its neighbour at
+        // the same distance in places.
         let mut rows: Vec<Vec<Option<End>>> = Vec::new();
+        let mut row_offset = Vec::new();
         let mut block_row = Vec::with_capacity(blocks + 1);
         for blk in 0..blocks {
             block_row.push(rows.len() as u32);
+            let base = (blk * BLOCK) as i64;
             let atoms = &num.order[blk * BLOCK..(blk + 1) * BLOCK];
-            let lane_ends = |lane: usize| match atoms[lane] {
-                super::renumber::PADDING => &[][..],
-                a => ends(a),
-            };
-            let most = (0..BLOCK).map(|l| lane_ends(l).len()).max().unwrap_or(0);
-            for k in 0..most {
-                rows.push((0..BLOCK).map(|l| lane_ends(l).get(k).copied()).collect());
+            let lane_ends: Vec<&[End]> = (0..BLOCK)
+                .map(|lane| match atoms[lane] {
+                    super::renumber::PADDING => &[][..],
+                    a => ends(a),
+                })
+                .collect();
+            let offset = |lane: usize, e: &End| i64::from(num.rank[e.1 as usize]) - (base + lane as i64);
+            let mut next = [0usize; BLOCK];
+            loop {
+                // The offset most lanes' next bonds share (the smallest of equals).
+                let mut count: Vec<(i64, usize)> = Vec::new();
+                for lane in 0..BLOCK {
+                    if let Some(e) = lane_ends[lane].get(next[lane]) {
+                        let d = offset(lane, e);
+                        match count.iter_mut().find(|c| c.0 == d) {
+                            Some(c) => c.1 += 1,
+                            None => count.push((d, 1)),
+                        }
+                    }
+                }
+                let Some(&(d, n)) = count.iter().max_by(|a, b| a.1.cmp(&b.1).then(b.0.cmp(&a.0))) else {
+                    break;
+                };
+                // A row of one offset loads `BLOCK` places from `base + d`.
+                let fits = base + d >= 0 && base + d + BLOCK as i64 <= places;
+                let row: Vec<Option<End>> = if n >= MIN_OFFSET_LANES && fits {
+                    row_offset.push(d as i32);
+                    (0..BLOCK)
+                        .map(|lane| match lane_ends[lane].get(next[lane]) {
+                            Some(e) if offset(lane, e) == d => {
+                                next[lane] += 1;
+                                Some(*e)
+                            }
+                            _ => None,
+                        })
+                        .collect()
+                } else {
+                    row_offset.push(GATHER);
+                    (0..BLOCK)
+                        .map(|lane| {
+                            let e = lane_ends[lane].get(next[lane]).copied();
+                            next[lane] += usize::from(e.is_some());
+                            e
+                        })
+                        .collect()
+                };
+                rows.push(row);
             }
         }
         block_row.push(rows.len() as u32);
@@ -150,11 +213,13 @@ impl<T: Real> Table<T> {
                 }
             }
         }
-        let mut t = Table {
+        let mut t = Table::<T> {
             block_row,
+            row_offset,
             nbr,
-            ex,
-            ey,
+            ex: Vec::new(),
+            ey: Vec::new(),
+            row_rest: Vec::with_capacity(rows.len()),
             r0: match one_length {
                 Some(bits) if shared_length => RestLength::All(T::of(f64::from_bits(bits))),
                 None => RestLength::All(T::ONE),
@@ -164,8 +229,32 @@ impl<T: Real> Table<T> {
             bond,
             slots_of,
         };
+        // One rest vector for a row whose bonds all have the same.
+        for k in 0..rows.len() {
+            let lanes = k * BLOCK..(k + 1) * BLOCK;
+            let mut present = lanes.clone().filter(|&s| t.bond[s] != u32::MAX);
+            let first = present.next().map(|s| (ex[s].wide().to_bits(), ey[s].wide().to_bits()));
+            let uniform = present.all(|s| Some((ex[s].wide().to_bits(), ey[s].wide().to_bits())) == first);
+            t.row_rest.push((t.ex.len() as u32, uniform));
+            if uniform {
+                let s = lanes.clone().find(|&s| t.bond[s] != u32::MAX).unwrap_or(lanes.start);
+                t.ex.push(ex[s]);
+                t.ey.push(ey[s]);
+            } else {
+                t.ex.extend_from_slice(&ex[lanes.clone()]);
+                t.ey.extend_from_slice(&ey[lanes]);
+            }
+        }
         t.sync(net);
         t
+    }
+
+    /// The rest vector of slot `s`.
+    #[inline]
+    pub fn rest_of(&self, s: usize) -> (T, T) {
+        let (at, uniform) = self.row_rest[s / BLOCK];
+        let i = at as usize + if uniform { 0 } else { s % BLOCK };
+        (self.ex[i], self.ey[i])
     }
 
     /// The rest length of slot `s`.
@@ -174,6 +263,26 @@ impl<T: Real> Table<T> {
         match &self.r0 {
             RestLength::All(r0) => *r0,
             RestLength::Slots(r0) => r0[s],
+        }
+    }
+
+    /// The share of the bonds' slots that lie in rows of one offset.
+    pub fn offset_share(&self) -> f64 {
+        let (mut on, mut all) = (0usize, 0usize);
+        for (k, &d) in self.row_offset.iter().enumerate() {
+            let n = self.bond[k * BLOCK..(k + 1) * BLOCK]
+                .iter()
+                .filter(|&&b| b != u32::MAX)
+                .count();
+            all += n;
+            if d != GATHER {
+                on += n;
+            }
+        }
+        if all == 0 {
+            0.0
+        } else {
+            on as f64 / all as f64
         }
     }
 

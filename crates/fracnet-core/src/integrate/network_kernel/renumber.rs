@@ -1,13 +1,25 @@
-//! The order the network kernel keeps its atoms in: along a Hilbert curve
-//! through the reference sites (atoms near in space near in memory, so
-//! that the positions a block of atoms reads of its neighbours share cache
-//! lines), the mobile atoms first and in whole blocks, then the frozen ones.
-//! Within windows of [`WINDOW_BLOCKS`] blocks the mobile atoms are sorted by
-//! their number of bonds, so that a block's atoms have about as many bonds
-//! and few slots of the table are padding. The order is the kernel's
-//! alone: [`Numbering::load`] moves the state into it and the kernel's
-//! `store` back into the network's own numbering, which every output keeps.
+//! The order the network kernel keeps its atoms in: slabs across the
+//! network's long axis, half a mean bond length wide, each slab's atoms in
+//! order along the short axis; the mobile atoms first and in whole blocks,
+//! then the frozen ones. Every bond then joins atoms at most a few slabs
+//! apart (on the paper lattice's data file 99% of the bonds within 850
+//! places, against 9 200 along a Hilbert curve), so that the positions a
+//! block reads of its neighbours were read a moment before and are still in
+//! the cache. On the triangular lattice (columns sqrt(3)/2 apart) each
+//! column is a slab of its own, its sites in order along it, so that the
+//! atoms of a block see their neighbours at the same six offsets in places
+//! (the columns are alike): the table's rows of one offset read them with
+//! plain vector loads (`neighbour_table.rs`).
+//!
+//! [`Numbering::new`] with `by_bonds` sorts the mobile atoms by their number
+//! of bonds within windows of [`WINDOW_BLOCKS`] blocks, so that a block's
+//! atoms have about as many bonds and few slots of the table are padding:
+//! the order for networks without such offsets (random ones). The order is
+//! the kernel's alone: [`Numbering::load`] moves the state into it and the
+//! kernel's `store` back into the network's own numbering, which every
+//! output keeps.
 
+use super::neighbour_table::tabled as bonds_tabled;
 use super::BLOCK;
 use crate::lattice::{role, Network};
 
@@ -29,32 +41,10 @@ pub(super) struct Numbering {
     pub mobile: usize,
 }
 
-/// Index of (x, y) along the Hilbert curve of a 2^`bits` square grid.
-fn hilbert_index(bits: u32, mut x: u64, mut y: u64) -> u64 {
-    let n = 1u64 << bits;
-    let mut d = 0;
-    let mut s = n / 2;
-    while s > 0 {
-        let rx = u64::from(x & s != 0);
-        let ry = u64::from(y & s != 0);
-        d += s * s * ((3 * rx) ^ ry);
-        // Rotate the quadrant so that the curve inside it runs as at the top level.
-        if ry == 0 {
-            if rx == 1 {
-                x = n - 1 - x;
-                y = n - 1 - y;
-            }
-            std::mem::swap(&mut x, &mut y);
-        }
-        s /= 2;
-    }
-    d
-}
-
 impl Numbering {
-    /// The order of `net`'s atoms, `bonds[a]` being the table's bonds of atom `a`.
-    pub fn new(net: &Network, bonds: &[usize]) -> Numbering {
-        const BITS: u32 = 16;
+    /// The order of `net`'s atoms, `bonds[a]` being the table's bonds of
+    /// atom `a`; sorted by bond count within windows where `by_bonds`.
+    pub fn new(net: &Network, bonds: &[usize], by_bonds: bool) -> Numbering {
         let n = net.atoms();
         let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
         for a in 0..n {
@@ -63,20 +53,42 @@ impl Numbering {
             y0 = y0.min(net.ref_y[a]);
             y1 = y1.max(net.ref_y[a]);
         }
-        // One scale for both axes, so that the curve's cells are squares.
-        let span = (x1 - x0).max(y1 - y0).max(f64::MIN_POSITIVE);
-        let cells = ((1u64 << BITS) - 1) as f64;
+        let (mut sum, mut count) = (0.0, 0usize);
+        for b in (0..net.slots()).filter(|&b| bonds_tabled(net, b)) {
+            sum += net.rest_length[b];
+            count += 1;
+        }
+        let mean = if count > 0 && sum > 0.0 {
+            sum / count as f64
+        } else {
+            1.0
+        };
+        let along_x = x1 - x0 >= y1 - y0;
+        // Slab k holds the long coordinates [k - 1/4, k + 3/4) half-lengths
+        // from the start: sites at whole half-lengths (a square lattice's
+        // columns) sit inside their slabs, not on an edge rounding could
+        // move them across.
         let key = |a: usize| {
-            let q = |v: f64, v0: f64| (((v - v0) / span * cells).round() as u64).min((1 << BITS) - 1);
-            hilbert_index(BITS, q(net.ref_x[a], x0), q(net.ref_y[a], y0))
+            let (long, short) = if along_x {
+                (net.ref_x[a] - x0, net.ref_y[a] - y0)
+            } else {
+                (net.ref_y[a] - y0, net.ref_x[a] - x0)
+            };
+            ((long / (0.5 * mean) + 0.25).floor() as i64, short)
         };
         let frozen = |a: usize| net.flags[a] & role::FROZEN != 0;
+        let by_key = |a: &u32, b: &u32| {
+            let (ka, kb) = (key(*a as usize), key(*b as usize));
+            ka.0.cmp(&kb.0).then(ka.1.total_cmp(&kb.1)).then(a.cmp(b))
+        };
         let mut mobile: Vec<u32> = (0..n as u32).filter(|&a| !frozen(a as usize)).collect();
         let mut still: Vec<u32> = (0..n as u32).filter(|&a| frozen(a as usize)).collect();
-        mobile.sort_by_key(|&a| (key(a as usize), a));
-        still.sort_by_key(|&a| (key(a as usize), a));
-        for w in mobile.chunks_mut(WINDOW_BLOCKS * BLOCK) {
-            w.sort_by_key(|&a| std::cmp::Reverse(bonds[a as usize]));
+        mobile.sort_by(by_key);
+        still.sort_by(by_key);
+        if by_bonds {
+            for w in mobile.chunks_mut(WINDOW_BLOCKS * BLOCK) {
+                w.sort_by_key(|&a| std::cmp::Reverse(bonds[a as usize]));
+            }
         }
         let padded = mobile.len().next_multiple_of(BLOCK);
         let mut order = mobile;
@@ -108,30 +120,5 @@ impl Numbering {
                 .iter()
                 .map(|&a| if a == PADDING { zero } else { of(src[a as usize]) }),
         );
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_hilbert_curve_visits_every_cell_once_and_steps_to_a_neighbour() {
-        let bits = 4;
-        let side = 1u64 << bits;
-        let mut at = vec![(0, 0); (side * side) as usize];
-        let mut seen = vec![false; at.len()];
-        for x in 0..side {
-            for y in 0..side {
-                let d = hilbert_index(bits, x, y) as usize;
-                assert!(!seen[d], "cell index {d} twice");
-                seen[d] = true;
-                at[d] = (x as i64, y as i64);
-            }
-        }
-        for w in at.windows(2) {
-            let step = (w[0].0 - w[1].0).abs() + (w[0].1 - w[1].1).abs();
-            assert_eq!(step, 1, "{:?} to {:?} is not one cell", w[0], w[1]);
-        }
     }
 }
