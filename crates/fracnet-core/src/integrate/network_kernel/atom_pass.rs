@@ -22,6 +22,8 @@ pub(super) struct Pass<'a, T> {
     pub t: &'a Table<T>,
     /// Damping coefficient of each mobile place.
     pub g: &'a [T],
+    /// Whether each block has a damped place (else its `g` is not read).
+    pub g_block: &'a [bool],
     /// Network atom of each place (the thermostat's noise is drawn per atom).
     pub order: &'a [u32],
     /// Positions at the step's start, every place.
@@ -209,7 +211,8 @@ fn blocks<T: Real, P: Path, const MIXED: bool>(p: &Pass<T>, o: &mut Out<T>) {
             }
         }
         let loc = i * BLOCK;
-        let g = row(p.g, base);
+        let undamped = [T::ZERO; BLOCK];
+        let g = if p.g_block[blk] { row(p.g, base) } else { &undamped };
         let vx: &mut [T; BLOCK] = (&mut o.vx[loc..loc + BLOCK]).try_into().expect("a block");
         let vy: &mut [T; BLOCK] = (&mut o.vy[loc..loc + BLOCK]).try_into().expect("a block");
         let nux: &mut [T; BLOCK] = (&mut o.ux[loc..loc + BLOCK]).try_into().expect("a block");

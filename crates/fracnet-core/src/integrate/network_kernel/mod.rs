@@ -89,6 +89,8 @@ pub struct NetworkKernel<T: Real> {
     /// Damping coefficient of each mobile place, for the damping `g_of`.
     g: Vec<T>,
     g_of: f64,
+    /// Whether each block has a damped place (a nonzero `g`).
+    g_block: Vec<bool>,
     /// Whether each mobile place is damped.
     damped: Vec<bool>,
     /// The two position buffers, x and y; `cur` is the one of the current positions.
@@ -168,6 +170,7 @@ impl<T: Real> NetworkKernel<T> {
         NetworkKernel {
             g: Vec::new(),
             g_of: f64::NAN,
+            g_block: Vec::new(),
             damped: (0..num.mobile)
                 .map(|p| num.order[p] != renumber::PADDING && net.flags[num.order[p] as usize] & role::DAMPED != 0)
                 .collect(),
@@ -328,6 +331,7 @@ impl<T: Real> NetworkKernel<T> {
                 .map(|&on| if on { T::of(d.gamma) } else { T::ZERO })
                 .collect();
             self.g_of = d.gamma;
+            self.g_block = self.g.chunks(BLOCK).map(|g| g.iter().any(|&x| x != T::ZERO)).collect();
         }
         self.pass(step, d, kick, want_sample, fuse, dstar);
         let mut flows = EnergyFlows::default();
@@ -383,6 +387,7 @@ impl<T: Real> NetworkKernel<T> {
         let pass = Pass {
             t: &self.table,
             g: &self.g,
+            g_block: &self.g_block,
             order: &self.num.order,
             ux: cur_x,
             uy: cur_y,
