@@ -23,6 +23,43 @@ pub struct Roughness {
     pub contour_dimension: Option<f64>,
     /// The crossover of the profile (absent when it is too short for one).
     pub crossover: Option<crossover::Crossover>,
+    /// Where the AWC and min-max power laws start.
+    pub lower_cutoffs: LowerCutoffs,
+}
+
+/// The lower cut-offs of the profile's AWC (db4) and min-max power laws and
+/// of fractional Brownian motion of its length and h = 0.6, all in the
+/// profile's x units ([`fracnet_analysis::lower_cutoff`]).
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct LowerCutoffs {
+    /// AWC's on the profile.
+    pub awc: f64,
+    /// Min-max's on the profile.
+    pub minmax: f64,
+    /// AWC's on fBm: the geometric mean over [`FBM_SEEDS`] profiles.
+    pub fbm_awc: f64,
+    /// Min-max's on fBm, the same.
+    pub fbm_minmax: f64,
+}
+
+/// Profiles of fractional Brownian motion the cut-offs are read against.
+pub const FBM_SEEDS: u64 = 20;
+
+impl LowerCutoffs {
+    fn of(z: &[f64], dx: f64, awc: &awc::AwcResult, minmax: &minmax::MinMaxResult) -> LowerCutoffs {
+        use fracnet_analysis::lower_cutoff::{fbm_cutoffs, lower_cutoff, TOLERANCE};
+        let fbm = fbm_cutoffs(z.len(), 0.6, FBM_SEEDS);
+        let geo = |k: usize| {
+            let n = fbm.len().max(1) as f64;
+            dx * 2f64.powf(fbm.iter().map(|c| c[k].log2()).sum::<f64>() / n)
+        };
+        LowerCutoffs {
+            awc: lower_cutoff(&awc.fit, TOLERANCE),
+            minmax: lower_cutoff(&minmax.fit, TOLERANCE),
+            fbm_awc: if fbm.is_empty() { f64::NAN } else { geo(0) },
+            fbm_minmax: if fbm.is_empty() { f64::NAN } else { geo(1) },
+        }
+    }
 }
 
 /// Cavity statistics of one stage.
@@ -64,8 +101,11 @@ pub struct RunAnalysis {
 }
 
 fn roughness(z: &[f64], dx: f64, contour: &[[f64; 2]]) -> Result<Roughness> {
+    let awc = awc::estimate(z, dx, &awc::Awc::default())?;
+    let minmax = minmax::estimate(z, dx, None, None)?;
     Ok(Roughness {
-        awc: awc::estimate(z, dx, &awc::Awc::default())?,
+        lower_cutoffs: LowerCutoffs::of(z, dx, &awc, &minmax),
+        awc,
         awc_db12: awc::estimate(
             z,
             dx,
@@ -74,7 +114,7 @@ fn roughness(z: &[f64], dx: f64, contour: &[[f64; 2]]) -> Result<Roughness> {
                 ..awc::Awc::default()
             },
         )?,
-        minmax: minmax::estimate(z, dx, None, None)?,
+        minmax,
         contour_dimension: mass::estimate(contour, None, None).ok().map(|m| m.dimension),
         crossover: crossover::estimate(z, dx).ok(),
     })

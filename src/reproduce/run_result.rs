@@ -20,6 +20,9 @@ pub struct RunResult {
     /// Crossover lengths of the two surfaces (spacings; NaN where the
     /// surface is self-affine over every width measured).
     pub crossover: Vec<f64>,
+    /// The lower cut-offs of the two surfaces' AWC and min-max laws, with
+    /// fBm's of their length (spacings).
+    pub lower_cutoffs: Vec<crate::analysis::run_analysis::LowerCutoffs>,
     /// Mean cavity dimension by distance to the tip: (bin start, D, count).
     pub dimension_by_distance: Vec<(f64, f64, usize)>,
     /// Why the analysis gave no roughness, if it gave none.
@@ -43,6 +46,9 @@ pub struct RunResult {
     /// Cavities (not the crack) of at least `CAVITY_MIN_TRIANGLES`
     /// triangles in the saved state nearest the peak (NaN without one).
     pub cavities_at_peak: f64,
+    /// The upper and lower sides of the tracked cavity at its last stage
+    /// (Fig. 10's stage 3): AWC exponent and average-mass dimension of each.
+    pub cavity_sides: Vec<fracnet_analysis::cavity_sides::SideMeasure>,
     /// The crack profiles' amplitude: the standard deviation of each
     /// surface's heights past the notch columns (`analysis/profiles.csv`),
     /// the mean of the two surfaces (spacings; NaN without profiles).
@@ -184,6 +190,7 @@ pub fn read_run(
                 .filter(|c| !c.is_crack && c.size >= CAVITY_MIN_TRIANGLES)
                 .count() as f64
         });
+    let tracked = analysis.map(tracked_cavity).unwrap_or_default();
     let profile_amplitude = analysis
         .map(|a| profile_amplitude(&dir.join("analysis").join("profiles.csv"), a.notch_columns))
         .transpose()?
@@ -194,10 +201,19 @@ pub fn read_run(
         summary,
         zeta_awc: zetas(|r| r.awc.zeta),
         zeta_minmax: zetas(|r| r.minmax.zeta),
+        lower_cutoffs: analysis
+            .map(|a| {
+                [&a.top, &a.bottom]
+                    .iter()
+                    .filter_map(|r| r.as_ref().map(|r| r.lower_cutoffs))
+                    .collect()
+            })
+            .unwrap_or_default(),
         crossover: zetas(|r| r.crossover.as_ref().and_then(|c| c.length).unwrap_or(f64::NAN)),
         dimension_by_distance: analysis.map(|a| a.dimension_by_distance.clone()).unwrap_or_default(),
         analysis_note: analysis.and_then(|a| a.profile_note.clone()),
-        tracked_cavity: analysis.map(tracked_cavity).unwrap_or_default(),
+        cavity_sides: tracked.last().map(|t| cavity_sides(&t.contour)).unwrap_or_default(),
+        tracked_cavity: tracked,
         break_sites: sites,
         first_tip_distance: median_tip_distance(&lat, &pairs, sites.first, cfg.lattice.notch),
         min_cut,
@@ -206,6 +222,14 @@ pub fn read_run(
         cavities_at_peak,
         profile_amplitude,
     })
+}
+
+/// The two sides of a cavity's contour (current positions), in the
+/// lattice's columns.
+fn cavity_sides(contour: &[[f64; 2]]) -> Vec<fracnet_analysis::cavity_sides::SideMeasure> {
+    use fracnet_analysis::cavity_sides::{sides, SideMeasure};
+    let dx = crate::units::COLUMN_SPACING;
+    sides(contour, dx).map_or_else(Vec::new, |s| s.iter().map(|side| SideMeasure::of(side, dx)).collect())
 }
 
 /// The mean over the two surfaces of `profiles.csv` (`column,x,top,bottom`)

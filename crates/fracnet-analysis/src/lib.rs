@@ -24,10 +24,12 @@
 //! ```
 
 pub mod awc;
+pub mod cavity_sides;
 pub mod contour;
 pub mod crossover;
 pub mod estimator_accuracy;
 pub mod fit;
+pub mod lower_cutoff;
 pub mod mass;
 pub mod minmax;
 pub mod synthetic;

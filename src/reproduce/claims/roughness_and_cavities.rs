@@ -3,7 +3,7 @@
 //! amplitude.
 
 use super::rules::*;
-use super::{row, Cells, Claim};
+use super::{each, per_cell, row, Cells, Claim};
 use crate::reproduce::statistics::{CellReport, Stat};
 
 /// Claims 18-29.
@@ -128,14 +128,60 @@ pub(super) fn roughness_and_cavities(k: &Cells) -> Vec<Claim> {
         "cold: value rule, and no crossover up to a quarter of the profile (a lower bound past ~100) differs; hot: a crossover below 886 differs, no crossover up to a quarter of the profile is a lower bound short of 886 (partly)".into(),
         "Figs. 7-8; fig7_awc-CELL.png",
     ));
+    // 24: per surface, how many octaves min-max's cut-off lies above AWC's,
+    // less the same on fBm of the profile's length (the methods' own).
+    let parting = |c: &CellReport| {
+        let v: Vec<f64> = c
+            .runs
+            .iter()
+            .flat_map(|r| &r.lower_cutoffs)
+            .map(|l| (l.minmax / l.awc).log2() - (l.fbm_minmax / l.fbm_awc).log2())
+            .filter(|v| v.is_finite())
+            .collect();
+        Stat::of(&v, None)
+    };
+    let cut_text = |c: &CellReport| {
+        let geo = |f: fn(&crate::analysis::run_analysis::LowerCutoffs) -> f64| {
+            let v: Vec<f64> = c
+                .runs
+                .iter()
+                .flat_map(|r| &r.lower_cutoffs)
+                .map(|l| f(l).log2())
+                .collect();
+            2f64.powf(v.iter().sum::<f64>() / v.len().max(1) as f64)
+        };
+        if c.runs.iter().all(|r| r.lower_cutoffs.is_empty()) {
+            return "no profiles".to_string();
+        }
+        format!(
+            "AWC from {:.1}, min-max from {:.1} spacings (fBm of the same length: {:.1}, {:.1}); min-max over AWC beyond fBm's: {} octaves",
+            geo(|l| l.awc),
+            geo(|l| l.minmax),
+            geo(|l| l.fbm_awc),
+            geo(|l| l.fbm_minmax),
+            show(&parting(c), 2)
+        )
+    };
+    let parts_them = |c: &CellReport| {
+        let p = parting(c);
+        if !measured(&p) {
+            Verdict::NotMeasurable
+        } else if p.mean.abs() > 2.0 * p.stderr {
+            Verdict::Agree
+        } else if 2.0 * p.stderr >= 1.0 {
+            Verdict::Partly
+        } else {
+            Verdict::Differ
+        }
+    };
     out.push(row(
         24,
         "the lower cut-offs of AWC and min-max differ (overhangs)",
         "c = 0.3 profiles",
         "-".into(),
-        "-".into(),
-        Verdict::NotMeasurable,
-        "fracnet fits both exponents over a fixed range of scales (docs/analysis.md) and does not fit where each method's power law starts".into(),
+        per_cell(&[k.cold, k.hot], &cut_text),
+        Verdict::all(&each(&[k.cold, k.hot], &parts_them)),
+        "per surface, log2 of min-max's cut-off over AWC's less fBm's (the methods' own parting); differ from 0 by 2 SE = agree, not resolved with 2 SE >= one octave = partly, else differ; a cut-off: the smallest scale from which the curve stays within 0.1 decades of its fit (crates/fracnet-analysis/src/lower_cutoff.rs)".into(),
         "Figs. 7-8",
     ));
     // 25-27: the tracked cavity (hot porous cell).
@@ -219,14 +265,38 @@ pub(super) fn roughness_and_cavities(k: &Cells) -> Vec<Claim> {
         "the direction of the tracked cavity's D from its first stage to its last, over seeds".into(),
         "Figs. 9-10; fig10_cavity_mass-CELL.png",
     ));
+    // 27: the tracked cavity's two sides at its last stage, over seeds x sides.
+    let sides: Vec<&fracnet_analysis::cavity_sides::SideMeasure> = k
+        .hot
+        .map(|c| c.runs.iter().flat_map(|r| &r.cavity_sides).collect())
+        .unwrap_or_default();
+    let of = |v: Vec<f64>, paper: f64| Stat::of(&v, crate::reproduce::cells::paper(paper));
+    let side_zeta = of(sides.iter().filter_map(|s| s.zeta).collect(), 0.6);
+    let side_d = of(sides.iter().filter_map(|s| s.dimension).collect(), 1.0);
+    let columns = Stat::of(&sides.iter().map(|s| s.columns as f64).collect::<Vec<_>>(), None);
+    let v27 = if !measured(&side_zeta) && !measured(&side_d) {
+        Verdict::NotMeasurable
+    } else {
+        Verdict::all(&[value(&side_zeta), value(&side_d)])
+    };
     out.push(row(
         27,
         "the cavity's two sides are D = 1 and self-affine with zeta ~ 0.6 over 6-50 spacings",
         "c = 0.3, T* = 80",
         "1, 0.6".into(),
-        "-".into(),
-        Verdict::NotMeasurable,
-        "fracnet's analysis measures the average-mass D of a cavity's whole contour; it does not cut the contour into its two sides nor fit their roughness".into(),
+        if sides.is_empty() {
+            "no tracked cavity".into()
+        } else {
+            format!(
+                "the tracked cavity's upper and lower sides at its last stage ({} columns): D {}, zeta (AWC, 6.9-55 spacings) {}{}",
+                show(&columns, 0),
+                show(&side_d, 2),
+                show(&side_zeta, 2),
+                if measured(&side_zeta) { "" } else { " (sides under 128 columns: no exponent)" }
+            )
+        },
+        v27,
+        "value rule for D and for zeta over seeds x sides (a side: the contour's highest, resp. lowest, point of each column; zeta needs 128 columns); both agree = agree".into(),
         "Fig. 10",
     ));
     // 28: where the damage lies.
