@@ -274,11 +274,8 @@ pub(super) fn roughness_and_cavities(k: &Cells) -> Vec<Claim> {
     let side_zeta = of(sides.iter().filter_map(|s| s.zeta).collect(), 0.6);
     let side_d = of(sides.iter().filter_map(|s| s.dimension).collect(), 1.0);
     let columns = Stat::of(&sides.iter().map(|s| s.columns as f64).collect::<Vec<_>>(), None);
-    let v27 = if !measured(&side_zeta) && !measured(&side_d) {
-        Verdict::NotMeasurable
-    } else {
-        Verdict::all(&[value(&side_zeta), value(&side_d)])
-    };
+    // Both unmeasured: `all` says not measurable.
+    let v27 = Verdict::all(&[value(&side_zeta), value(&side_d)]);
     out.push(row(
         27,
         "the cavity's two sides are D = 1 and self-affine with zeta ~ 0.6 over 6-50 spacings",
