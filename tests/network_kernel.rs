@@ -243,13 +243,14 @@ fn a_lattice_reads_its_neighbours_with_vector_loads_and_a_random_network_gathers
     let simd = fracnet::build::simd(fracnet::integrate::Simd::Auto).unwrap();
     let lattice = fracnet::build::network(&scene(BreakRule::All, |_| {})).unwrap();
     let share = |net, order| NetworkKernel::<f64>::with_order(net, 1, Precision::F64, simd, order).offset_share();
-    // The 48 x 30 porous lattice in slabs: every row of one offset but those
+    // The 48 x 30 porous lattice in slabs: every row of one offset but a few
     // of the blocks that hold the end of one column of 28 mobile atoms and
-    // the start of the next (most blocks here), the notch's and the clamps'
-    // (measured 0.83; 0.97 on the paper lattice's columns of 199).
+    // the start of the next (most blocks here), the notch's and the clamps'.
+    // Measured 0.965; 0.83 when the bonds such a block has left at a few
+    // offsets are gathered instead (`GATHER_ROWS`), hence the bound between.
     let on_lattice = share(&lattice, Order::Auto);
     eprintln!("rows of one offset: lattice {on_lattice:.3}");
-    assert!(on_lattice > 0.75, "lattice: {on_lattice}");
+    assert!(on_lattice > 0.9, "lattice: {on_lattice}");
     let random = fracnet::random_network::RandomStrip {
         nx: 40,
         ny: 30,
@@ -258,7 +259,7 @@ fn a_lattice_reads_its_neighbours_with_vector_loads_and_a_random_network_gathers
     }
     .build()
     .unwrap();
-    // Delaunay neighbours share offsets by chance only (measured 0.002):
+    // Delaunay neighbours share offsets by chance only (measured 0.018):
     // `Auto` then takes the order by bond count, whose rows gather.
     let slabs = share(&random, Order::Slabs);
     eprintln!("rows of one offset: random network in slabs {slabs:.3}");

@@ -12,10 +12,13 @@
 //!
 //! Rows are built greedily, block by block. Where at least
 //! [`MIN_OFFSET_LANES`] lanes' next bonds reach their neighbours at the
-//! same offset `d` in places, those bonds make a row **of one offset**: its
-//! neighbours' positions are the `BLOCK` places from `base + d`, read with
-//! plain vector loads; otherwise the row takes every lane's next bond and
-//! gathers the neighbours' positions ([`GATHER`]). A row whose bonds share
+//! same offset `d` in places, or the lanes' next bonds reach them at no
+//! more than [`GATHER_ROWS`] offsets in all (the few bonds a block's lanes
+//! have left where it spans two columns of a lattice), the bonds of the most
+//! common offset make a row **of one offset**: its neighbours' positions are
+//! the `BLOCK` places from `base + d`, read with plain vector loads;
+//! otherwise the row takes every lane's next bond and gathers the
+//! neighbours' positions ([`GATHER`]). A row whose bonds share
 //! one rest vector (bit for bit) stores it once. On a lattice (its data
 //! file) in the kernel's order almost every row is of one offset and one
 //! rest vector, so a row reads its atoms' positions, their neighbours' and
@@ -37,6 +40,12 @@ pub(super) const GATHER: i32 = i32::MIN;
 /// arithmetic on all `BLOCK` lanes, so one of few lanes is worth less than
 /// the gathers it saves (measured: see docs/network_kernel.md).
 pub(super) const MIN_OFFSET_LANES: usize = 8;
+/// What a gathering row costs in rows of one offset: the next bonds of a
+/// block's lanes at no more than this many offsets in all are served by
+/// rows of one offset, however few lanes each has (on the paper lattice's
+/// data file, f64 on AVX-512, a gathering row took about four times a row
+/// of one offset; see docs/network_kernel.md).
+pub(super) const GATHER_ROWS: usize = 4;
 /// No slot: a bond's end on a frozen atom, which has no row in the table.
 pub(super) const NO_SLOT: u32 = u32::MAX;
 
@@ -159,7 +168,7 @@ impl<T: Real> Table<T> {
                 };
                 // A row of one offset loads `BLOCK` places from `base + d`.
                 let fits = base + d >= 0 && base + d + BLOCK as i64 <= places;
-                let row: Vec<Option<End>> = if n >= MIN_OFFSET_LANES && fits {
+                let row: Vec<Option<End>> = if (n >= MIN_OFFSET_LANES || count.len() <= GATHER_ROWS) && fits {
                     row_offset.push(d as i32);
                     (0..BLOCK)
                         .map(|lane| match lane_ends[lane].get(next[lane]) {
