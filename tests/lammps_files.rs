@@ -195,3 +195,66 @@ fn a_deck_says_when_it_cannot_express_the_scene_breaking_rule() {
         d.input
     );
 }
+
+#[test]
+fn a_deck_of_a_bond_type_per_bond_holds_every_rest_length_of_a_random_network() {
+    let net = fracnet::random_network::RandomStrip {
+        nx: 24,
+        ny: 12,
+        notch: 4,
+        seed: 3,
+    }
+    .build()
+    .unwrap();
+    let cfg = Config::scene("quick").unwrap();
+    let opts = deck::DeckOptions {
+        bond_type_per_bond: true,
+        ..Default::default()
+    };
+    let d = deck::generate(&cfg, &net, &opts);
+    let intact: Vec<usize> = (0..net.slots())
+        .filter(|&b| net.bond_state[b] == fracnet::lattice::BondState::Intact)
+        .collect();
+    assert!(d.data.contains(&format!("\n{} bond types\n", intact.len())));
+    // Each bond id is its own type, and its coefficients are K = alpha/2 and
+    // the bond's rest length, which must read back to the same f64 (the
+    // springs LAMMPS holds are then exactly the network's).
+    let section = |name: &str| -> Vec<Vec<String>> {
+        let start = d.data.find(&format!("\n{name}")).expect(name);
+        d.data[start..]
+            .lines()
+            .skip(3)
+            .take_while(|l| !l.trim().is_empty())
+            .map(|l| l.split_whitespace().map(String::from).collect())
+            .collect()
+    };
+    let coeffs = section("Bond Coeffs");
+    let bonds = section("Bonds");
+    assert_eq!(coeffs.len(), intact.len());
+    assert_eq!(bonds.len(), intact.len());
+    let lengths: std::collections::BTreeSet<u64> = intact.iter().map(|&b| net.rest_length[b].to_bits()).collect();
+    assert!(
+        lengths.len() > intact.len() / 2,
+        "a random network has many rest lengths"
+    );
+    for (k, &b) in intact.iter().enumerate() {
+        assert_eq!(coeffs[k][0], (k + 1).to_string());
+        assert_eq!(coeffs[k][1].parse::<f64>().unwrap(), 0.5 * cfg.dynamics.alpha);
+        assert_eq!(
+            coeffs[k][2].parse::<f64>().unwrap().to_bits(),
+            net.rest_length[b].to_bits()
+        );
+        assert_eq!(
+            bonds[k][1],
+            (k + 1).to_string(),
+            "bond {} of type {}",
+            bonds[k][0],
+            bonds[k][1]
+        );
+    }
+    // The input sets no coefficient of its own, and fix bond/break still runs
+    // (on type 1: the deck times a step, it is no model run).
+    assert!(!d.input.contains("\nbond_coeff"), "{}", d.input);
+    assert!(d.input.contains("fix             breaking all bond/break 1 1 ${rmax}"));
+    assert!(d.input.contains("tests bond 1 alone"));
+}

@@ -141,18 +141,44 @@ pub fn bandwidth(name: &str, repeats: usize) -> Result<Bandwidth> {
 /// Serial LAMMPS (`fix bond/break` every step) on the same lattice: `steps`
 /// MD steps of one strain step, its loop time only. `Ok(None)` without `lmp`.
 pub fn lammps(name: &str, steps: u64) -> Result<Option<BenchRow>> {
+    let cfg = lattice_config(name)?;
+    let net = crate::build::network(&cfg)?;
+    lammps_on(name, &cfg, &net, steps, false)
+}
+
+/// Serial LAMMPS on the random network of lattice `name`'s strip and size
+/// (`random-NAME.data`, [`DataFile::random_like`]), timed as [`lammps`]:
+/// one bond type per bond, the only way its harmonic bonds take a rest
+/// length each, and `fix bond/break` every step on bond 1 alone (it takes
+/// one Rmax per type): a loop over every bond each step, as on the lattice,
+/// but one length tested where the model tests all, so its time is a lower
+/// bound of a LAMMPS run of the network.
+pub fn lammps_random(name: &str, steps: u64) -> Result<Option<BenchRow>> {
+    let cfg = lattice_config(name)?;
+    let net = networks::random_strip(&cfg)?;
+    lammps_on(&format!("random-{name}.data"), &cfg, &net, steps, true)
+}
+
+/// Serial LAMMPS on `net` with the parameters of `cfg` (row label `label`).
+fn lammps_on(
+    label: &str,
+    cfg: &Config,
+    net: &crate::lattice::Network,
+    steps: u64,
+    per_bond: bool,
+) -> Result<Option<BenchRow>> {
     let Ok(lmp) = crate::lammps::run::Lammps::find() else {
         return Ok(None);
     };
-    let mut cfg = lattice_config(name)?;
+    let mut cfg = cfg.clone();
     cfg.strain.steps_between = steps;
-    let net = crate::build::network(&cfg)?;
-    let dir = std::env::temp_dir().join(format!("fracnet-bench-{}-{name}", std::process::id()));
+    let dir = std::env::temp_dir().join(format!("fracnet-bench-{}-{label}", std::process::id()));
     let deck = crate::lammps::deck::generate(
         &cfg,
-        &net,
+        net,
         &crate::lammps::deck::DeckOptions {
             strain_steps: Some(1),
+            bond_type_per_bond: per_bond,
             ..Default::default()
         },
     );
@@ -165,7 +191,7 @@ pub fn lammps(name: &str, steps: u64) -> Result<Option<BenchRow>> {
     let ms = run.loop_seconds * 1e3 / run.loop_steps.max(1) as f64;
     let bonds = net.count(BondState::Intact);
     Ok(Some(BenchRow {
-        lattice: name.to_string(),
+        lattice: label.to_string(),
         atoms: net.present_atoms(),
         bonds,
         kernel: "LAMMPS".into(),

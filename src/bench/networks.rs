@@ -64,6 +64,18 @@ fn data_rows(file: &DataFile, threads: &[usize], steps: Option<u64>, repeats: us
     Ok(rows)
 }
 
+/// The random network of `cfg`'s strip, as many points as its sites, its notch, seed 1.
+pub(super) fn random_strip(cfg: &Config) -> Result<Network> {
+    let l = &cfg.lattice;
+    crate::random_network::RandomStrip {
+        nx: l.nx,
+        ny: l.ny,
+        notch: l.notch,
+        seed: 1,
+    }
+    .build()
+}
+
 /// A bench lattice written to a LAMMPS data file, and the configuration
 /// that runs it from there (the file holds the porosity and the notch).
 pub struct DataFile {
@@ -86,14 +98,7 @@ impl DataFile {
     /// its sites, its notch, seed 1 (`random-NAME.data`).
     pub fn random_like(name: &str) -> Result<DataFile> {
         let cfg = lattice_config(name)?;
-        let l = &cfg.lattice;
-        let net = crate::random_network::RandomStrip {
-            nx: l.nx,
-            ny: l.ny,
-            notch: l.notch,
-            seed: 1,
-        }
-        .build()?;
+        let net = random_strip(&cfg)?;
         Self::of_network(&format!("random-{name}"), cfg, &net)
     }
 

@@ -190,13 +190,20 @@ pub fn run(args: BenchArgs) -> Result<ExitCode> {
         if !args.no_lammps {
             let steps = if l == "paper" { 300 } else { 3000 };
             if let Some(lmp) = bench::lammps(l, steps)? {
-                // LAMMPS runs the lattice (and its own data file), not the
-                // random network: its bonds have a rest length each, which
-                // LAMMPS's harmonic bonds take per bond type.
                 for r in native.iter_mut().filter(|r| !r.lattice.starts_with("random")) {
                     r.speedup_vs_lammps = Some(lmp.ms_per_step / r.ms_per_step);
                 }
                 native.push(lmp);
+            }
+            // The random network's rows against LAMMPS on the same network
+            // (a bond type per bond: a lower bound of its time).
+            if native.iter().any(|r| r.lattice.starts_with("random")) {
+                if let Some(lmp) = bench::lammps_random(l, steps)? {
+                    for r in native.iter_mut().filter(|r| r.lattice == lmp.lattice) {
+                        r.speedup_vs_lammps = Some(lmp.ms_per_step / r.ms_per_step);
+                    }
+                    native.push(lmp);
+                }
             }
         }
         rows.extend(native);

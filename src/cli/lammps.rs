@@ -46,6 +46,7 @@ pub fn run(args: LammpsArgs) -> Result<ExitCode> {
         strain_steps: args.strain_steps,
         dump_every: args.dump_every,
         minimize: args.minimize,
+        bond_type_per_bond: false,
     };
     let d = deck::generate(&cfg, &net, &opts);
     if cfg.dynamics.breaking == fracnet::breaking::BreakRule::All {

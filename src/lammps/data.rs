@@ -6,7 +6,9 @@
 //! [`super::atom_type`]) and one bond type, or two when the network has grip
 //! bonds (type 2: never broken, outside `fix bond/break`); their `Bond
 //! Coeffs` give the rest length 1, or are left out where the rest lengths
-//! are others (then the initial distances, as a random network's are). The title line starts with
+//! are others (then the initial distances, as a random network's are); or,
+//! for timing LAMMPS on such a network, one bond type per bond with its rest
+//! length ([`write_string_with`]). The title line starts with
 //! `fracnet` and carries `periodic_x` when x is periodic.
 //!
 //! Read files need an `Atoms` section (`id mol type x y [z ...]`, types 1-4 as
@@ -56,6 +58,15 @@ pub fn atom_ids(net: &Network) -> Vec<u32> {
 
 /// The data file text of `net` at the positions of `state`.
 pub fn write_string(net: &Network, state: &State, title: &str) -> String {
+    write_string_with(net, state, title, None)
+}
+
+/// [`write_string`], or with `per_bond = Some(K)` one bond type per bond
+/// (type = bond id), its `Bond Coeffs` line `K` and its rest length: how
+/// LAMMPS's harmonic bonds hold a network of many rest lengths (a random
+/// network's), for which `fix bond/break` can then test one bond alone.
+/// Such a file is for LAMMPS: read back here, its bond of type 2 would be a grip.
+pub fn write_string_with(net: &Network, state: &State, title: &str, per_bond: Option<f64>) -> String {
     let ids = atom_ids(net);
     let atoms = ids.iter().filter(|&&i| i > 0).count();
     let bonds = net.count(BondState::Intact);
@@ -78,7 +89,11 @@ pub fn write_string(net: &Network, state: &State, title: &str) -> String {
     let mut s = String::with_capacity(64 * (atoms + bonds) + 512);
     let periodic = if net.periodic_x.is_some() { " periodic_x" } else { "" };
     let _ = writeln!(s, "fracnet {title}{periodic}\n");
-    let bond_types = if grips { 2 } else { 1 };
+    let bond_types = match per_bond {
+        Some(_) => bonds,
+        None if grips => 2,
+        None => 1,
+    };
     let _ = writeln!(
         s,
         "{atoms} atoms\n{bonds} bonds\n4 atom types\n{bond_types} bond types\n"
@@ -91,7 +106,14 @@ pub fn write_string(net: &Network, state: &State, title: &str) -> String {
     // (a random network's) are the initial distances, which a file without
     // coefficients gives (`read`).
     let unit = (0..net.slots()).all(|b| net.bond_state[b] != BondState::Intact || net.rest_length[b] == 1.0);
-    if unit {
+    if let Some(k) = per_bond {
+        let _ = writeln!(s, "Bond Coeffs # harmonic\n");
+        let intact = (0..net.slots()).filter(|&b| net.bond_state[b] == BondState::Intact);
+        for (id, b) in intact.enumerate() {
+            let _ = writeln!(s, "{} {k:?} {:?}", id + 1, net.rest_length[b]);
+        }
+        let _ = writeln!(s);
+    } else if unit {
         let _ = writeln!(s, "Bond Coeffs # harmonic\n");
         let _ = writeln!(s, "1 0.5 1.0");
         if grips {
@@ -123,7 +145,11 @@ pub fn write_string(net: &Network, state: &State, title: &str) -> String {
         let _ = writeln!(
             s,
             "{id} {} {} {}",
-            if net.breakable(b) { 1 } else { 2 },
+            match per_bond {
+                Some(_) => id,
+                None if net.breakable(b) => 1,
+                None => 2,
+            },
             ids[net.bond_i[b] as usize],
             ids[net.bond_j[b] as usize]
         );

@@ -33,6 +33,12 @@ pub struct DeckOptions {
     /// Relax each strain step by energy minimisation (`minimize`, force
     /// tolerance 1e-13) instead of N MD steps: the static limit.
     pub minimize: bool,
+    /// One bond type per bond, its rest length in the data file
+    /// ([`super::data::write_string_with`]): LAMMPS then holds a network of
+    /// many rest lengths, but `fix bond/break` (one Rmax per type) tests
+    /// bond 1 alone, so such a deck times a step and is no model run
+    /// (`fracnet bench`'s random network).
+    pub bond_type_per_bond: bool,
 }
 
 /// A generated deck: input text and data file text.
@@ -72,7 +78,9 @@ pub fn check_network(net: &Network) -> crate::error::Result<()> {
 /// Fills the template for `cfg` and the network `net` (at rest).
 pub fn generate(cfg: &Config, net: &Network, opts: &DeckOptions) -> Deck {
     let state = State::at_rest(net.atoms());
-    let data = super::data::write_string(net, &state, &format!("scene {} seed {}", cfg.name, cfg.seed));
+    let k = 0.5 * cfg.dynamics.alpha;
+    let per_bond = opts.bond_type_per_bond.then_some(k);
+    let data = super::data::write_string_with(net, &state, &format!("scene {} seed {}", cfg.name, cfg.seed), per_bond);
     let nsteps = opts.strain_steps.unwrap_or_else(|| cfg.strain.steps());
     let boundary = if net.periodic_x.is_some() { "p s p" } else { "s s p" };
     let thermostat = match cfg.thermostat.t_star {
@@ -177,7 +185,7 @@ pub fn generate(cfg: &Config, net: &Network, opts: &DeckOptions) -> Deck {
         }
     };
     // Grip bonds are type 2: the same spring, never passed to fix bond/break.
-    let grip_coeff = if net.unbreakable.is_empty() {
+    let grip_coeff = if net.unbreakable.is_empty() || opts.bond_type_per_bond {
         String::new()
     } else {
         format!(
@@ -203,12 +211,21 @@ pub fn generate(cfg: &Config, net: &Network, opts: &DeckOptions) -> Deck {
         .replace("{{L}}", &num(net.length))
         .replace("{{BOUNDARY}}", boundary)
         .replace("{{GRIP_COEFF}}", &grip_coeff)
-        .replace("{{K}}", &num(0.5 * cfg.dynamics.alpha))
+        .replace("{{K}}", &num(k))
         .replace("{{THERMOSTAT}}", thermostat.trim_end())
         .replace("{{STRAIN_SETUP}}", &strain_setup)
         .replace("{{TRAJECTORY}}", &trajectory)
         .replace("{{DISPLACE}}", &displace)
         .replace("{{AFTER_RUN}}", after_run);
+    let input = if opts.bond_type_per_bond {
+        input.replace(
+            &format!("bond_coeff      1 {} 1.0\n", num(k)),
+            "# One bond type per bond, its K and r0 in the data file's Bond Coeffs: fix bond/break\n\
+             # below tests bond 1 alone (a deck that times a step, not a model run).\n",
+        )
+    } else {
+        input
+    };
     let input = if opts.minimize {
         input.replace(
             "run             ${N} post no",

@@ -263,6 +263,7 @@ pub fn run_seed(cfg: &Config, lmp: &Lammps, dir: &Path, mpi: Option<usize>) -> R
             strain_steps: Some(nsteps),
             dump_every: Some(cfg.strain.steps_between),
             minimize: false,
+            bond_type_per_bond: false,
         },
     );
     type Frames = Vec<(u64, Vec<f64>, Vec<f64>)>;

@@ -71,6 +71,7 @@ fn lammps_top_slope(cfg: &Config, lmp: &Lammps, dir: &Path) -> Result<f64> {
             strain_steps: Some(1),
             dump_every: None,
             minimize: true,
+            bond_type_per_bond: false,
         },
     );
     deck::write(dir, &d)?;
