@@ -104,6 +104,11 @@ pub struct SeedRun {
     pub mpi_common_rows: Option<usize>,
     /// The same, serial vs MPI LAMMPS.
     pub mpi_trajectory_devs: Option<Vec<f64>>,
+    /// Whether LAMMPS held the network with a bond type per bond (its bonds
+    /// have many rest lengths, `DeckOptions::bond_type_per_bond`): its
+    /// `fix bond/break` then tests bond 1 alone, so only the history before
+    /// the first break compares.
+    pub per_bond: bool,
 }
 
 /// Most strain-step frames of positions kept per run (for the report).
@@ -255,7 +260,8 @@ pub fn run_seed(cfg: &Config, lmp: &Lammps, dir: &Path, mpi: Option<usize>) -> R
     // LAMMPS on the same network.
     let nsteps = sim.rows().len() + EXTRA_STEPS;
     let net = fracnet::build::network(cfg)?;
-    deck::check_network(&net)?;
+    // A network of many rest lengths (a random one): a bond type per bond.
+    let per_bond = deck::check_network(&net).is_err();
     let d = deck::generate(
         cfg,
         &net,
@@ -263,7 +269,7 @@ pub fn run_seed(cfg: &Config, lmp: &Lammps, dir: &Path, mpi: Option<usize>) -> R
             strain_steps: Some(nsteps),
             dump_every: Some(cfg.strain.steps_between),
             minimize: false,
-            bond_type_per_bond: false,
+            bond_type_per_bond: per_bond,
         },
     );
     type Frames = Vec<(u64, Vec<f64>, Vec<f64>)>;
@@ -323,6 +329,7 @@ pub fn run_seed(cfg: &Config, lmp: &Lammps, dir: &Path, mpi: Option<usize>) -> R
         trajectory_devs,
         mpi_common_rows,
         mpi_trajectory_devs,
+        per_bond,
     })
 }
 
@@ -450,6 +457,22 @@ pub fn checks(cfg: &Config, runs: &[SeedRun]) -> Vec<Check> {
         0.02 * mean_k.abs(),
         "2% of the stiffness",
     ));
+    if runs.iter().any(|r| r.per_bond) {
+        // LAMMPS tested bond 1 alone for breaking: nothing after the first
+        // break is the same model on both sides, so it is not compared.
+        out.push(Check {
+            name: "quantities after the first break".into(),
+            figure: f64::NAN,
+            tolerance: f64::NAN,
+            passed: true,
+            undecided: true,
+            note: "not compared: the network's bonds have many rest lengths, which LAMMPS holds with a bond type per \
+                   bond, and fix bond/break takes one Rmax per type (it tested bond 1 alone); the checks above cover \
+                   the history before the first break"
+                .into(),
+        });
+        return out;
+    }
     out.push(stat(
         "eps at sigma_max",
         &|e| e.outcome.eps_at_sigma_max,

@@ -89,9 +89,8 @@ fn run(args: Args) -> Result<bool> {
         );
     }
     let passed = checks.iter().all(|c| c.passed);
-    let undecided = checks.iter().filter(|c| c.undecided).count();
-    if undecided > 0 {
-        println!("{undecided} check(s) undecided: statistics of one seed past the first break (run --seeds 3 or more to decide them)");
+    for c in checks.iter().filter(|c| c.undecided) {
+        println!("?? {}: {}", c.name, c.note);
     }
     println!(
         "{}: {} ({})",

@@ -119,3 +119,37 @@ fn validate_passes_with_the_rows_next_to_the_clamps_damped() {
     ]);
     assert!(ok, "{text}");
 }
+
+#[test]
+#[ignore = "needs lmp: run with --include-ignored, as .ci/run does"]
+fn validate_passes_on_a_random_network_before_its_first_break() {
+    lammps();
+    // A Delaunay network of many rest lengths (3 to 9 neighbours an atom):
+    // LAMMPS holds it with a bond type per bond, and the positions, T* and
+    // stresses of the strain steps before the first break must agree to the
+    // same bounds as on the lattice.
+    let tmp = tempfile::tempdir().unwrap();
+    let file = tmp.path().join("random.data");
+    let net = fracnet::random_network::RandomStrip {
+        nx: 40,
+        ny: 20,
+        notch: 6,
+        seed: 2,
+    }
+    .build()
+    .unwrap();
+    fracnet::lammps::data::write(&file, &net, &fracnet::integrate::State::at_rest(net.atoms()), "random").unwrap();
+    let (ok, text) = validate(&[
+        "small",
+        "--set",
+        &format!("lattice.file=\"{}\"", file.display()),
+        "--set",
+        "strain.max_strain=0.02",
+    ]);
+    assert!(ok, "{text}");
+    assert!(text.contains("positions, first strain steps"), "{text}");
+    assert!(
+        text.contains("quantities after the first break: not compared"),
+        "{text}"
+    );
+}
