@@ -45,8 +45,9 @@ pub struct BenchArgs {
     #[arg(long, conflicts_with_all = ["interleave", "sizes"])]
     pub phases: bool,
     /// Only the networks read from data files: the network kernel (every precision, one thread and every
-    /// core) and the reference loop on `--lattice`'s own data file, beside the lattice kernel on the
-    /// lattice (f64 and f32, one thread) and serial LAMMPS.
+    /// core) and the reference loop on `--lattice`'s own data file and on a random network of its size,
+    /// beside the lattice kernel on the lattice (f64 and f32, one thread) and serial LAMMPS on the lattice
+    /// and on the random network (a bond type per bond, its break test on bond 1 alone: a lower bound).
     #[arg(long, conflicts_with_all = ["interleave", "sizes", "columns", "phases"])]
     pub networks: bool,
 }
