@@ -184,13 +184,18 @@ pub fn generate(cfg: &Config, net: &Network, opts: &DeckOptions) -> Deck {
                 .to_string()
         }
     };
-    // Grip bonds are type 2: the same spring, never passed to fix bond/break.
-    let grip_coeff = if net.unbreakable.is_empty() || opts.bond_type_per_bond {
-        String::new()
+    // One bond type (grip bonds type 2: the same spring, never passed to fix
+    // bond/break), or one per bond with its coefficients in the data file.
+    let bond_coeffs = if opts.bond_type_per_bond {
+        "# One bond type per bond, its K and r0 in the data file's Bond Coeffs: fix bond/break\n\
+         # below tests bond 1 alone (a deck that times a step, not a model run).\n"
+            .to_string()
+    } else if net.unbreakable.is_empty() {
+        format!("bond_coeff      1 {} 1.0\n", num(k))
     } else {
         format!(
-            "# Grips: the bonds next to the clamps (type 2) never break.\nbond_coeff      2 {} 1.0\n",
-            num(0.5 * cfg.dynamics.alpha)
+            "bond_coeff      1 {k} 1.0\n# Grips: the bonds next to the clamps (type 2) never break.\nbond_coeff      2 {k} 1.0\n",
+            k = num(k)
         )
     };
     let input = TEMPLATE
@@ -210,22 +215,12 @@ pub fn generate(cfg: &Config, net: &Network, opts: &DeckOptions) -> Deck {
         .replace("{{H}}", &num(net.height))
         .replace("{{L}}", &num(net.length))
         .replace("{{BOUNDARY}}", boundary)
-        .replace("{{GRIP_COEFF}}", &grip_coeff)
-        .replace("{{K}}", &num(k))
+        .replace("{{BOND_COEFFS}}", &bond_coeffs)
         .replace("{{THERMOSTAT}}", thermostat.trim_end())
         .replace("{{STRAIN_SETUP}}", &strain_setup)
         .replace("{{TRAJECTORY}}", &trajectory)
         .replace("{{DISPLACE}}", &displace)
         .replace("{{AFTER_RUN}}", after_run);
-    let input = if opts.bond_type_per_bond {
-        input.replace(
-            &format!("bond_coeff      1 {} 1.0\n", num(k)),
-            "# One bond type per bond, its K and r0 in the data file's Bond Coeffs: fix bond/break\n\
-             # below tests bond 1 alone (a deck that times a step, not a model run).\n",
-        )
-    } else {
-        input
-    };
     let input = if opts.minimize {
         input.replace(
             "run             ${N} post no",
