@@ -95,6 +95,16 @@ fn factor<T: Real, const MIXED: bool>(alpha: T, r2: T, r0: T) -> T {
     }
 }
 
+/// [`kicked`]`(v, f, 0, kick)` as `v + kick f`, the same to the bit: `f - 0 v`
+/// differs from `f` only in the sign of a zero force, and `v + kick (+-0) = v`
+/// for every `v` but -0, which no velocity is (each starts at +0 or a drawn
+/// value and only has kicks added to it; a sum is -0 only when both terms
+/// are). As the lattice kernel kicks its undamped rows.
+#[inline(always)]
+fn undamped_kick<T: Real>(v: T, f: T, kick: T) -> T {
+    v + kick * f
+}
+
 /// The arrays of one row of slots or of one block's places.
 #[inline(always)]
 fn row<T>(v: &[T], at: usize) -> &[T; BLOCK] {
@@ -243,6 +253,27 @@ fn blocks<T: Real, P: Path, const MIXED: bool>(p: &Pass<T>, o: &mut Out<T>) {
                 vy[k] = nvy;
                 nux[k] = uix[k] + p.dt * nvx;
                 nuy[k] = uiy[k] + p.dt * nvy;
+            }
+        } else if !p.g_block[blk] {
+            // No damped place: v + kick f, the bits of `kicked` with g = 0
+            // (see `undamped_kick`), and no damping power to sum.
+            let mut v2 = [0.0f64; BLOCK];
+            for k in 0..BLOCK {
+                let (v0x, v0y) = (vx[k], vy[k]);
+                if p.want_sample {
+                    let (wx, wy) = (undamped_kick(v0x, fx[k], p.half), undamped_kick(v0y, fy[k], p.half));
+                    v2[k] = (wx * wx + wy * wy).wide();
+                }
+                let (nvx, nvy) = (undamped_kick(v0x, fx[k], p.kick), undamped_kick(v0y, fy[k], p.kick));
+                vx[k] = nvx;
+                vy[k] = nvy;
+                nux[k] = uix[k] + p.dt * nvx;
+                nuy[k] = uiy[k] + p.dt * nvy;
+            }
+            if p.want_sample {
+                for v in v2 {
+                    sums.v2 += v;
+                }
             }
         } else {
             let mut v2 = [0.0f64; BLOCK];
