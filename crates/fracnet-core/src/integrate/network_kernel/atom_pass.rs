@@ -111,73 +111,136 @@ fn row<T>(v: &[T], at: usize) -> &[T; BLOCK] {
     v[at..at + BLOCK].try_into().expect("a row holds a block")
 }
 
-/// One row of a block.
-struct Lanes<'a, 'p, T> {
-    p: &'a Pass<'p, T>,
-    nbr: &'a [u32; BLOCK],
-    state: &'a [u8; BLOCK],
-    /// The row's first slot.
-    s: usize,
-    /// Where the row's neighbours start, if they are `BLOCK` places in a row.
-    at: Option<usize>,
-    uix: &'a [T; BLOCK],
-    uiy: &'a [T; BLOCK],
+/// The rest lengths of a row's lanes, the squares of their break lengths,
+/// and `alpha r0` (the force factor's on the vector paths).
+struct Lengths<T> {
+    r0: [T; BLOCK],
+    lim2: [T; BLOCK],
+    alpha_r0: [T; BLOCK],
 }
 
-impl<T: Real> Lanes<'_, '_, T> {
-    /// Adds the row's forces to `fx`, `fy`; whether a bond was over d* (fused test).
+impl<T: Real> Lengths<T> {
+    /// `r0` on every lane, `(d* r0)^2` as each lane would compute it, and `alpha r0`.
     #[inline(always)]
-    fn forces<P: Path, const MIXED: bool>(&self, fx: &mut [T; BLOCK], fy: &mut [T; BLOCK]) -> bool {
-        let p = self.p;
-        // A row of one offset: `BLOCK` places from `at` (within the places:
-        // `Table::new`; the slice is checked).
-        let (xj, yj) = match self.at {
-            Some(at) => (*row(p.ux, at), *row(p.uy, at)),
-            // SAFETY: `Table::new` writes only kernel places (below 2^31: the
-            // kernel refuses more) into `nbr`, and the position arrays hold
-            // every place; the path is the one the entry point was compiled for.
-            None => unsafe { (P::gather(self.nbr, p.ux), P::gather(self.nbr, p.uy)) },
-        };
-        let (ex, ey) = match p.t.row_rest[self.s / BLOCK] {
-            (at, true) => ([p.t.ex[at as usize]; BLOCK], [p.t.ey[at as usize]; BLOCK]),
-            (at, false) => (*row(&p.t.ex, at as usize), *row(&p.t.ey, at as usize)),
-        };
-        let r0: [T; BLOCK] = match &p.t.r0 {
-            RestLength::All(r0) => [*r0; BLOCK],
-            RestLength::Slots(r0) => *row(r0, self.s),
-        };
-        let mut rx = [T::ZERO; BLOCK];
-        let mut ry = [T::ZERO; BLOCK];
-        let mut r2 = [T::ZERO; BLOCK];
-        for l in 0..BLOCK {
-            rx[l] = ex[l] + (xj[l] - self.uix[l]);
-            ry[l] = ey[l] + (yj[l] - self.uiy[l]);
-            r2[l] = rx[l] * rx[l] + ry[l] * ry[l];
+    fn of(dstar: T, alpha: T, r0: &[T; BLOCK]) -> Self {
+        Self {
+            r0: *r0,
+            lim2: std::array::from_fn(|l| {
+                let lim = dstar * r0[l];
+                lim * lim
+            }),
+            alpha_r0: std::array::from_fn(|l| alpha * r0[l]),
         }
-        let f: [T; BLOCK] = if P::EXACT {
-            std::array::from_fn(|l| factor::<T, MIXED>(p.alpha, r2[l], r0[l]))
-        } else {
-            // SAFETY: as above.
-            let y = unsafe { P::inv_len(&r2, MIXED) };
-            std::array::from_fn(|l| p.alpha * (T::ONE - r0[l] * y[l]))
-        };
-        let mut over = false;
-        for l in 0..BLOCK {
-            let st = self.state[l];
-            let lim = p.dstar * r0[l];
-            let gone = p.fuse & (st & BREAKABLE != 0) & (r2[l] > lim * lim);
-            over |= gone;
-            let keep = (st != 0) & !gone;
+    }
+}
+
+/// Adds the forces of one row's lanes to `fx`, `fy`, from its neighbours'
+/// positions `xj`, `yj` and rest vectors `ex`, `ey`; whether a bond was
+/// over d* (fused test).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn row_forces<T: Real, P: Path, const MIXED: bool>(
+    p: &Pass<T>,
+    xj: &[T; BLOCK],
+    yj: &[T; BLOCK],
+    (ex, ey): (&[T; BLOCK], &[T; BLOCK]),
+    len: &Lengths<T>,
+    state: &[u8; BLOCK],
+    (uix, uiy): (&[T; BLOCK], &[T; BLOCK]),
+    (fx, fy): (&mut [T; BLOCK], &mut [T; BLOCK]),
+) -> bool {
+    let mut rx = [T::ZERO; BLOCK];
+    let mut ry = [T::ZERO; BLOCK];
+    let mut r2 = [T::ZERO; BLOCK];
+    for l in 0..BLOCK {
+        rx[l] = ex[l] + (xj[l] - uix[l]);
+        ry[l] = ey[l] + (yj[l] - uiy[l]);
+        r2[l] = rx[l] * rx[l] + ry[l] * ry[l];
+    }
+    let f: [T; BLOCK] = if P::EXACT {
+        std::array::from_fn(|l| factor::<T, MIXED>(p.alpha, r2[l], len.r0[l]))
+    } else {
+        // SAFETY: the path is the one the entry point was compiled for.
+        let y = unsafe { P::inv_len(&r2, MIXED) };
+        // alpha - (alpha r0) / len, fused.
+        std::array::from_fn(|l| (T::ZERO - len.alpha_r0[l]).mul_add(y[l], p.alpha))
+    };
+    let mut over = false;
+    for l in 0..BLOCK {
+        let st = state[l];
+        let gone = p.fuse & (st & BREAKABLE != 0) & (r2[l] > len.lim2[l]);
+        over |= gone;
+        let keep = (st != 0) & !gone;
+        if P::EXACT {
             fx[l] += if keep { f[l] * rx[l] } else { T::ZERO };
             fy[l] += if keep { f[l] * ry[l] } else { T::ZERO };
+        } else {
+            // A lane kept out adds 0 rx = +-0, which leaves a force sum as it
+            // is (a sum from +0 is never -0).
+            let f = if keep { f[l] } else { T::ZERO };
+            fx[l] = f.mul_add(rx[l], fx[l]);
+            fy[l] = f.mul_add(ry[l], fy[l]);
         }
-        over
+    }
+    over
+}
+
+/// The rest lengths of the rows' lanes, one for all or a row's own.
+trait Lens<T> {
+    /// The lengths of the row whose first slot is `s`.
+    fn at(&self, s: usize) -> Lengths<T>;
+}
+
+/// One rest length for every bond, its lanes and break length computed once.
+struct SharedLength<T>(Lengths<T>);
+
+impl<T: Real> Lens<T> for SharedLength<T> {
+    #[inline(always)]
+    fn at(&self, _s: usize) -> Lengths<T> {
+        Lengths {
+            r0: self.0.r0,
+            lim2: self.0.lim2,
+            alpha_r0: self.0.alpha_r0,
+        }
+    }
+}
+
+/// A rest length per slot.
+struct SlotLengths<'a, T> {
+    r0: &'a [T],
+    dstar: T,
+    alpha: T,
+}
+
+impl<T: Real> Lens<T> for SlotLengths<'_, T> {
+    #[inline(always)]
+    fn at(&self, s: usize) -> Lengths<T> {
+        Lengths::of(self.dstar, self.alpha, row(self.r0, s))
     }
 }
 
 /// Steps the blocks of `o`.
 #[inline(always)]
 fn blocks<T: Real, P: Path, const MIXED: bool>(p: &Pass<T>, o: &mut Out<T>) {
+    match &p.t.r0 {
+        RestLength::All(r0) => {
+            blocks_with::<T, P, MIXED>(p, o, SharedLength(Lengths::of(p.dstar, p.alpha, &[*r0; BLOCK])))
+        }
+        RestLength::Slots(r0) => blocks_with::<T, P, MIXED>(
+            p,
+            o,
+            SlotLengths {
+                r0,
+                dstar: p.dstar,
+                alpha: p.alpha,
+            },
+        ),
+    }
+}
+
+/// [`blocks`] with the rest lengths `lens`.
+#[inline(always)]
+fn blocks_with<T: Real, P: Path, const MIXED: bool>(p: &Pass<T>, o: &mut Out<T>, lens: impl Lens<T>) {
     let t = p.t;
     for i in 0..o.sums.len() {
         let blk = o.first_block + i;
@@ -187,19 +250,32 @@ fn blocks<T: Real, P: Path, const MIXED: bool>(p: &Pass<T>, o: &mut Out<T>) {
         let mut fy = [T::ZERO; BLOCK];
         let mut over = false;
         let rows = t.block_row[blk] as usize..t.block_row[blk + 1] as usize;
-        for k in rows.clone() {
+        let heads = t.row_offset[rows.clone()].iter().zip(&t.row_rest[rows.clone()]);
+        let states = t.state[rows.start * BLOCK..rows.end * BLOCK].chunks_exact(BLOCK);
+        for (k, ((&d, &(at, uniform)), state)) in rows.clone().zip(heads.zip(states)) {
             let s = k * BLOCK;
-            let d = t.row_offset[k];
-            let lanes = Lanes {
-                p,
-                at: (d != GATHER).then(|| (base as i64 + i64::from(d)) as usize),
-                nbr: t.nbr[s..s + BLOCK].try_into().expect("a row holds a block"),
-                state: t.state[s..s + BLOCK].try_into().expect("a row holds a block"),
-                s,
-                uix,
-                uiy,
+            let (xj, yj) = if d != GATHER {
+                // A row of one offset: `BLOCK` places from `base + d`
+                // (within the places: `Table::new`; the slice is checked).
+                let at = (base as i64 + i64::from(d)) as usize;
+                (*row(p.ux, at), *row(p.uy, at))
+            } else {
+                let nbr = row(&t.nbr, s);
+                // SAFETY: `Table::new` writes only kernel places (below 2^31:
+                // the kernel refuses more) into `nbr`, and the position arrays
+                // hold every place; the path is the one the entry point was
+                // compiled for.
+                unsafe { (P::gather(nbr, p.ux), P::gather(nbr, p.uy)) }
             };
-            over |= lanes.forces::<P, MIXED>(&mut fx, &mut fy);
+            let at = at as usize;
+            let (ex, ey) = if uniform {
+                ([t.ex[at]; BLOCK], [t.ey[at]; BLOCK])
+            } else {
+                (*row(&t.ex, at), *row(&t.ey, at))
+            };
+            let len = lens.at(s);
+            let state: &[u8; BLOCK] = state.try_into().expect("a row holds a block");
+            over |= row_forces::<T, P, MIXED>(p, &xj, &yj, (&ex, &ey), &len, state, (uix, uiy), (&mut fx, &mut fy));
         }
         if over {
             for k in rows {

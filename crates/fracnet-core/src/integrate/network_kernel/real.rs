@@ -33,6 +33,8 @@ pub(super) trait Real:
     fn wide(self) -> f64;
     /// IEEE square root.
     fn sqrt(self) -> Self;
+    /// `self * a + b` rounded once (the vector paths, compiled with FMA, only).
+    fn mul_add(self, a: Self, b: Self) -> Self;
     /// `alpha (len - r0) / len` as `alpha (r^2 - r0^2) / (len (len + r0))`,
     /// the numerator in this type, the square root and the division in f32.
     fn mixed_factor(alpha: Self, r2: Self, r0: Self) -> Self;
@@ -109,6 +111,10 @@ impl Real for f64 {
         f64::sqrt(self)
     }
     #[inline(always)]
+    fn mul_add(self, a: f64, b: f64) -> f64 {
+        f64::mul_add(self, a, b)
+    }
+    #[inline(always)]
     fn mixed_factor(alpha: f64, r2: f64, r0: f64) -> f64 {
         let len = (r2 as f32).sqrt();
         let num = (alpha * (r2 - r0 * r0)) as f32;
@@ -137,6 +143,10 @@ impl Real for f32 {
     #[inline(always)]
     fn sqrt(self) -> f32 {
         f32::sqrt(self)
+    }
+    #[inline(always)]
+    fn mul_add(self, a: f32, b: f32) -> f32 {
+        f32::mul_add(self, a, b)
     }
     #[inline(always)]
     fn mixed_factor(alpha: f32, r2: f32, r0: f32) -> f32 {
