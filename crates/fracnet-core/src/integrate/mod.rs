@@ -28,6 +28,7 @@ pub mod lattice_kernel;
 pub mod network_kernel;
 pub mod reference;
 pub mod simd;
+mod sync;
 
 pub use simd::{Simd, SimdPath, VectorIsa, SIMD_ENV};
 

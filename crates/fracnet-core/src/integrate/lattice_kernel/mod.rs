@@ -42,7 +42,7 @@
 //! Files, each importing only those below it: `column.rs` (a column's step,
 //! a strip's sweep), `strips.rs` (steps of the lattice at one step per
 //! sweep, on the threads), `time_tiling.rs` (several steps per sweep),
-//! `sync.rs` (how their threads wait for one another), `breaking_check.rs`
+//! `../sync.rs` (how their threads wait for one another, shared with the network kernel), `breaking_check.rs`
 //! (the bonds against d*, the breaks), `dispatch.rs` (the one dispatch of
 //! the arithmetic onto a vector path), `lanes/` (the paths: `portable.rs`,
 //! the registers of AVX-512 and AVX2, `vector.rs` and `column_pass.rs`, a
@@ -75,7 +75,6 @@ mod float;
 mod lanes;
 mod leapfrog;
 mod strips;
-mod sync;
 mod time_tiling;
 
 /// Narrowest strip, in columns.

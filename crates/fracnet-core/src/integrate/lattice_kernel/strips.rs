@@ -7,9 +7,9 @@
 //! hand-overs between cores, not a thread pool's wake-up and sleep; and the
 //! bits do not depend on the thread count.
 
-use super::sync::{wait_for, Abandon};
 use super::time_tiling::Plan;
 use super::*;
+use crate::integrate::sync::{wait_for, Abandon};
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 use std::sync::{Mutex, MutexGuard, RwLock};
 use std::time::Instant;

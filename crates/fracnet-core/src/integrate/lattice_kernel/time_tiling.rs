@@ -27,9 +27,9 @@
 
 use super::dispatch::Real;
 use super::float::Arrays;
-use super::sync::{wait_for, Abandon};
 use super::{apply_breaks, fuses_check, report, Cols, ColumnStep, Lattice, Tables, Worker};
 use crate::breaking::BreakRule;
+use crate::integrate::sync::{wait_for, Abandon};
 use crate::integrate::{Dynamics, StepReport};
 use crate::lattice::Network;
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};

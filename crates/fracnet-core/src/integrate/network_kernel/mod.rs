@@ -34,11 +34,13 @@
 use super::{Advance, Dynamics, EnergyFlows, Kernel, Precision, Sample, Sampling, SimdPath, State, StepReport};
 use crate::breaking::{self, BreakRule, Candidate};
 use crate::lattice::{role, BondState, Network};
-use atom_pass::{Out, Pass, Sums};
+use atom_pass::{Pass, Sums};
+use crew::{Crew, Job};
 use neighbour_table::{bond_counts, clamp_of, tabled, Table};
 use renumber::Numbering;
 
 mod atom_pass;
+mod crew;
 mod neighbour_table;
 mod paths;
 mod real;
@@ -112,6 +114,8 @@ pub struct NetworkKernel<T: Real> {
     candidates: Vec<Candidate>,
     scratch: breaking::Scratch,
     threads: usize,
+    /// The blocks of each thread (the calling thread's first).
+    runs: Vec<std::ops::Range<usize>>,
     mixed: bool,
     simd: SimdPath,
 }
@@ -167,6 +171,7 @@ impl<T: Real> NetworkKernel<T> {
             t => t,
         }
         .clamp(1, blocks.max(1));
+        let runs = runs_of(&table.block_row, threads);
         NetworkKernel {
             g: Vec::new(),
             g_of: f64::NAN,
@@ -188,6 +193,7 @@ impl<T: Real> NetworkKernel<T> {
             candidates: Vec::new(),
             scratch: breaking::Scratch::default(),
             threads,
+            runs,
             mixed: T::PRECISION == Precision::F64 && precision == Precision::Mixed,
             simd,
             num,
@@ -317,7 +323,16 @@ impl<T: Real> NetworkKernel<T> {
     }
 
     /// One step of the kernel's arrays from integer time `step`.
-    fn step_arrays(&mut self, net: &mut Network, step: u64, d: &Dynamics, kick: f64, want_sample: bool) -> StepReport {
+    #[allow(clippy::too_many_arguments)]
+    fn step_arrays(
+        &mut self,
+        crew: Option<&Crew<T>>,
+        net: &mut Network,
+        step: u64,
+        d: &Dynamics,
+        kick: f64,
+        want_sample: bool,
+    ) -> StepReport {
         let fuse = d.rule == BreakRule::All && kick == d.dt;
         let dstar = T::of(d.break_length);
         // The fused test of the frozen atoms' bonds, which have no slots.
@@ -333,7 +348,7 @@ impl<T: Real> NetworkKernel<T> {
             self.g_of = d.gamma;
             self.g_block = self.g.chunks(BLOCK).map(|g| g.iter().any(|&x| x != T::ZERO)).collect();
         }
-        self.pass(step, d, kick, want_sample, fuse, dstar);
+        self.pass(crew, step, d, kick, want_sample, fuse, dstar);
         let mut flows = EnergyFlows::default();
         let mut v2 = 0.0;
         for s in &self.sums {
@@ -374,13 +389,21 @@ impl<T: Real> NetworkKernel<T> {
         StepReport { broken, sample, flows }
     }
 
-    /// The pass over the blocks, cut into one run of blocks per thread;
-    /// leaves the new positions of the mobile places in the other buffer
-    /// and the fused test's candidates in `candidates`.
-    fn pass(&mut self, step: u64, d: &Dynamics, kick: f64, want_sample: bool, fuse: bool, dstar: T) {
-        let (isa, mixed) = (self.simd.isa(), self.mixed);
-        let blocks = self.table.blocks();
-        let mobile = self.num.mobile;
+    /// The pass over the blocks, one run of blocks per thread (the calling
+    /// thread's, and the crew's); leaves the new positions of the mobile
+    /// places in the other buffer and the fused test's candidates in
+    /// `candidates`.
+    #[allow(clippy::too_many_arguments)]
+    fn pass(
+        &mut self,
+        crew: Option<&Crew<T>>,
+        step: u64,
+        d: &Dynamics,
+        kick: f64,
+        want_sample: bool,
+        fuse: bool,
+        dstar: T,
+    ) {
         let other = 1 - self.cur;
         let (cur_x, new_x) = pair(&mut self.ux, self.cur, other);
         let (cur_y, new_y) = pair(&mut self.uy, self.cur, other);
@@ -402,46 +425,56 @@ impl<T: Real> NetworkKernel<T> {
             thermostat: d.langevin.map(|l| (l, l.amplitude(d.dt))),
             step,
         };
-        let per = blocks.div_ceil(self.threads).max(1);
-        let mut overs: Vec<Vec<Candidate>> = (0..blocks.div_ceil(per)).map(|_| Vec::new()).collect();
-        let mut outs = Vec::with_capacity(overs.len());
-        let (mut nx, mut ny) = (&mut new_x[..mobile], &mut new_y[..mobile]);
-        let (mut vx, mut vy) = (&mut self.vx[..mobile], &mut self.vy[..mobile]);
-        let mut sums = &mut self.sums[..];
-        for (t, over) in overs.iter_mut().enumerate() {
-            let n = per.min(blocks - t * per);
-            let (ux, uy, vx, vy) = (
-                split(&mut nx, n * BLOCK),
-                split(&mut ny, n * BLOCK),
-                split(&mut vx, n * BLOCK),
-                split(&mut vy, n * BLOCK),
-            );
-            let (s, rest) = std::mem::take(&mut sums).split_at_mut(n);
-            sums = rest;
-            outs.push(Out {
-                first_block: t * per,
-                ux,
-                uy,
-                vx,
-                vy,
-                sums: s,
-                over,
-            });
+        let job = Job {
+            pass: std::ptr::from_ref(&pass).cast::<Pass<'static, T>>(),
+            ux: new_x.as_mut_ptr(),
+            uy: new_y.as_mut_ptr(),
+            vx: self.vx.as_mut_ptr(),
+            vy: self.vy.as_mut_ptr(),
+            sums: self.sums.as_mut_ptr(),
+            isa: self.simd.isa(),
+            mixed: self.mixed,
+        };
+        let crew = crew.filter(|c| c.workers() > 0);
+        if let Some(crew) = crew {
+            // SAFETY: the crew's last step was waited for (below); `pass` and
+            // the arrays outlive the wait below, and this thread steps only
+            // its own run, which no worker has.
+            unsafe { crew.hand_out(Some(job)) };
         }
-        let pass = &pass;
-        let mut outs = outs.into_iter();
-        let mine = outs.next();
+        let mine = if crew.is_some() {
+            self.runs[0].clone()
+        } else {
+            0..self.table.blocks()
+        };
+        // SAFETY: the arrays hold every block (`sums` one per block, the
+        // others every place), `pass` lives past this call, and the crew's
+        // workers step only their own runs.
+        unsafe { crew::run_blocks(&job, mine, &mut self.candidates) };
+        if let Some(crew) = crew {
+            crew.wait(&mut self.candidates);
+        }
+    }
+
+    /// Runs `f` with a crew of the kernel's threads past the first (none on
+    /// one thread), started once for all the steps `f` takes.
+    fn with_crew<R>(&mut self, f: impl FnOnce(&mut Self, Option<&Crew<T>>) -> R) -> R {
+        if self.runs.len() < 2 {
+            return f(self, None);
+        }
+        let crew = Crew::new(self.runs[1..].to_vec());
         std::thread::scope(|scope| {
-            for mut o in outs {
-                scope.spawn(move || atom_pass::run(isa, mixed, pass, &mut o));
+            for w in 0..crew.workers() {
+                let crew = &crew;
+                scope.spawn(move || crew.work(w));
             }
-            if let Some(mut o) = mine {
-                atom_pass::run(isa, mixed, pass, &mut o);
-            }
-        });
-        for o in overs {
-            self.candidates.extend(o);
-        }
+            let abandon = crate::integrate::sync::Abandon(crew.go());
+            let r = f(self, Some(&crew));
+            // SAFETY: `f` waited for every step it handed out; the stop has no pointers.
+            unsafe { crew.hand_out(None) };
+            drop(abandon);
+            r
+        })
     }
 
     /// The frozen places into the other buffer (the clamps moved by dt
@@ -493,7 +526,7 @@ impl<T: Real> NetworkKernel<T> {
 impl<T: Real> Kernel for NetworkKernel<T> {
     fn step(&mut self, net: &mut Network, s: &mut State, d: &Dynamics, kick: f64, want_sample: bool) -> StepReport {
         self.load(s);
-        let report = self.step_arrays(net, s.step, d, kick, want_sample);
+        let report = self.with_crew(|k, crew| k.step_arrays(crew, net, s.step, d, kick, want_sample));
         s.step += 1;
         self.store(s, Self::moves(d));
         report
@@ -510,15 +543,17 @@ impl<T: Real> Kernel for NetworkKernel<T> {
         out: &mut Advance,
     ) {
         self.load(s);
-        for k in 0..n {
-            let first_half = kick_first && k == 0;
-            let kick = if first_half { 0.5 * d.dt } else { d.dt };
-            let fused = d.rule == BreakRule::All && kick == d.dt;
-            let report = self.step_arrays(net, s.step, d, kick, sampling.takes(k) && !first_half);
-            s.step += 1;
-            // A fused test broke its bonds at the step's start positions.
-            out.add(if fused { s.step - 1 } else { s.step }, report);
-        }
+        self.with_crew(|kernel, crew| {
+            for k in 0..n {
+                let first_half = kick_first && k == 0;
+                let kick = if first_half { 0.5 * d.dt } else { d.dt };
+                let fused = d.rule == BreakRule::All && kick == d.dt;
+                let report = kernel.step_arrays(crew, net, s.step, d, kick, sampling.takes(k) && !first_half);
+                s.step += 1;
+                // A fused test broke its bonds at the step's start positions.
+                out.add(if fused { s.step - 1 } else { s.step }, report);
+            }
+        });
         self.store(s, Self::moves(d));
     }
 
@@ -559,11 +594,25 @@ impl<T: Real> Kernel for NetworkKernel<T> {
     }
 }
 
-/// The first `n` values of `v`, `v` left with the rest.
-fn split<'a, T>(v: &mut &'a mut [T], n: usize) -> &'a mut [T] {
-    let (head, rest) = std::mem::take(v).split_at_mut(n);
-    *v = rest;
-    head
+/// The blocks cut into `threads` runs of about equal work (a row, or a
+/// block's kick and drift, counted as one), in order.
+fn runs_of(block_row: &[u32], threads: usize) -> Vec<std::ops::Range<usize>> {
+    let blocks = block_row.len() - 1;
+    let work = |b: usize| (block_row[b] + b as u32) as usize;
+    let total = work(blocks);
+    let mut runs = Vec::with_capacity(threads);
+    let mut start = 0;
+    for t in 1..=threads {
+        let goal = total * t / threads;
+        let mut end = start;
+        while end < blocks && (t == threads || work(end + 1) <= goal) {
+            end += 1;
+        }
+        runs.push(start..end);
+        start = end;
+    }
+    runs.retain(|r| !r.is_empty());
+    runs
 }
 
 /// The buffers `cur` (shared) and `other` (mutable) of a pair.

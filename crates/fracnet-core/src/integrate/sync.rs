@@ -1,4 +1,4 @@
-//! How the kernel's threads wait for one another: a counter each thread
+//! How the kernels' threads wait for one another: a counter each thread
 //! raises as it finishes a step (or a tile's step), waited for by spinning
 //! and then yielding, and set to "failed" when a thread panics so that the
 //! others stop waiting and fail too.
