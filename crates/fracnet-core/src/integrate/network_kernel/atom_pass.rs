@@ -5,10 +5,13 @@
 //! the path (`paths.rs`: the gathers and 1/len) and compiled three times:
 //! inside an AVX-512 entry point, an AVX2 one and a plain one, where the
 //! compiler turns each row's loops over the [`BLOCK`] lanes into vector
-//! instructions of the path. Outside 1/len no fused multiply-add is written
-//! or contracted, so the portable path computes the reference kernel's
-//! operations (its trajectory to the bit in f64), and every path gives the
-//! same bits for any thread count.
+//! instructions of the path. The portable path writes no fused multiply-add
+//! (none is contracted), so it computes the reference kernel's operations
+//! (its trajectory to the bit in f64); the vector paths take 1/len from the
+//! hardware's estimate and fuse the force factor and the force sums. Every
+//! path gives the same bits for any thread count. A block with no damped
+//! place kicks without the damping terms and sums no damping power (the same
+//! bits, see `undamped_kick`).
 
 use super::neighbour_table::{RestLength, Table, BREAKABLE, GATHER};
 use super::paths::{self, Path};

@@ -12,7 +12,8 @@
 //! within windows, whose gathering rows have little padding. A step is one pass over the blocks (`atom_pass.rs`): a block's
 //! force is the sum over its rows, then its kick and drift write the other
 //! of two position buffers, so no block waits for another and blocks run
-//! on any thread. The frozen atoms (clamps, removed atoms) move after the
+//! on any thread (`crew.rs`: the threads, started once for a run of steps,
+//! each on a run of blocks of about equal work). The frozen atoms (clamps, removed atoms) move after the
 //! pass; the clamps' reactions are summed from their own bonds when a step
 //! is sampled or the clamps are moving.
 //!
