@@ -115,15 +115,15 @@ fn row<T>(v: &[T], at: usize) -> &[T; BLOCK] {
 }
 
 /// The rest lengths of a row's lanes, the squares of their break lengths,
-/// and `alpha r0` (the force factor's on the vector paths).
+/// and `-alpha r0` (the force factor's on the vector paths).
 struct Lengths<T> {
     r0: [T; BLOCK],
     lim2: [T; BLOCK],
-    alpha_r0: [T; BLOCK],
+    minus_alpha_r0: [T; BLOCK],
 }
 
 impl<T: Real> Lengths<T> {
-    /// `r0` on every lane, `(d* r0)^2` as each lane would compute it, and `alpha r0`.
+    /// `r0` on every lane, `(d* r0)^2` as each lane would compute it, and `-alpha r0`.
     #[inline(always)]
     fn of(dstar: T, alpha: T, r0: &[T; BLOCK]) -> Self {
         Self {
@@ -132,7 +132,7 @@ impl<T: Real> Lengths<T> {
                 let lim = dstar * r0[l];
                 lim * lim
             }),
-            alpha_r0: std::array::from_fn(|l| alpha * r0[l]),
+            minus_alpha_r0: std::array::from_fn(|l| T::ZERO - alpha * r0[l]),
         }
     }
 }
@@ -166,7 +166,7 @@ fn row_forces<T: Real, P: Path, const MIXED: bool>(
         // SAFETY: the path is the one the entry point was compiled for.
         let y = unsafe { P::inv_len(&r2, MIXED) };
         // alpha - (alpha r0) / len, fused.
-        std::array::from_fn(|l| (T::ZERO - len.alpha_r0[l]).mul_add(y[l], p.alpha))
+        std::array::from_fn(|l| len.minus_alpha_r0[l].mul_add(y[l], p.alpha))
     };
     let mut over = false;
     for l in 0..BLOCK {
@@ -203,7 +203,7 @@ impl<T: Real> Lens<T> for SharedLength<T> {
         Lengths {
             r0: self.0.r0,
             lim2: self.0.lim2,
-            alpha_r0: self.0.alpha_r0,
+            minus_alpha_r0: self.0.minus_alpha_r0,
         }
     }
 }
