@@ -336,23 +336,23 @@ fn blocks_with<T: Real, P: Path, const MIXED: bool>(p: &Pass<T>, o: &mut Out<T>,
         } else if !p.g_block[blk] {
             // No damped place: v + kick f, the bits of `kicked` with g = 0
             // (see `undamped_kick`), and no damping power to sum.
-            let mut v2 = [0.0f64; BLOCK];
-            for k in 0..BLOCK {
-                let (v0x, v0y) = (vx[k], vy[k]);
-                if p.want_sample {
-                    let (wx, wy) = (undamped_kick(v0x, fx[k], p.half), undamped_kick(v0y, fy[k], p.half));
-                    v2[k] = (wx * wx + wy * wy).wide();
+            // The sampled |v|^2 in a loop of its own, so that the kick's runs
+            // on whole registers of `T` (not on the f64 lanes of the sum).
+            if p.want_sample {
+                let v2: [f64; BLOCK] = std::array::from_fn(|k| {
+                    let (wx, wy) = (undamped_kick(vx[k], fx[k], p.half), undamped_kick(vy[k], fy[k], p.half));
+                    (wx * wx + wy * wy).wide()
+                });
+                for v in v2 {
+                    sums.v2 += v;
                 }
-                let (nvx, nvy) = (undamped_kick(v0x, fx[k], p.kick), undamped_kick(v0y, fy[k], p.kick));
+            }
+            for k in 0..BLOCK {
+                let (nvx, nvy) = (undamped_kick(vx[k], fx[k], p.kick), undamped_kick(vy[k], fy[k], p.kick));
                 vx[k] = nvx;
                 vy[k] = nvy;
                 nux[k] = uix[k] + p.dt * nvx;
                 nuy[k] = uiy[k] + p.dt * nvy;
-            }
-            if p.want_sample {
-                for v in v2 {
-                    sums.v2 += v;
-                }
             }
         } else {
             let mut v2 = [0.0f64; BLOCK];
