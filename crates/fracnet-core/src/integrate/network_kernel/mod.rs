@@ -448,12 +448,20 @@ impl<T: Real> NetworkKernel<T> {
         } else {
             0..self.table.blocks()
         };
-        // SAFETY: the arrays hold every block (`sums` one per block, the
-        // others every place), `pass` lives past this call, and the crew's
-        // workers step only their own runs.
-        unsafe { crew::run_blocks(&job, mine, &mut self.candidates) };
+        let candidates = &mut self.candidates;
+        // The workers read `pass` until their ends are waited for: this
+        // thread waits for them even if its own run panics.
+        let own = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            // SAFETY: the arrays hold every block (`sums` one per block, the
+            // others every place), `pass` lives past this call, and the
+            // crew's workers step only their own runs.
+            unsafe { crew::run_blocks(&job, mine, candidates) }
+        }));
         if let Some(crew) = crew {
-            crew.wait(&mut self.candidates);
+            crew.wait(candidates);
+        }
+        if let Err(panic) = own {
+            std::panic::resume_unwind(panic);
         }
     }
 
