@@ -120,11 +120,53 @@ impl<T: Real> Crew<T> {
             to.append(&mut over.lock().unwrap_or_else(|e| e.into_inner()));
         }
     }
+}
 
-    /// The counter the workers wait on (marked failed if the caller unwinds).
-    pub fn go(&self) -> &AtomicUsize {
-        &self.go
+/// Runs `f` on `kernel` with a crew for the runs of blocks `runs` past the
+/// first (none for one run), started once for all the steps `f` takes.
+pub(super) fn with_crew<T: Real, K, R>(
+    runs: &[Range<usize>],
+    kernel: &mut K,
+    f: impl FnOnce(&mut K, Option<&Crew<T>>) -> R,
+) -> R {
+    if runs.len() < 2 {
+        return f(kernel, None);
     }
+    let crew = Crew::new(runs[1..].to_vec());
+    std::thread::scope(|scope| {
+        for w in 0..crew.workers() {
+            let crew = &crew;
+            scope.spawn(move || crew.work(w));
+        }
+        // The workers fail instead of waiting on if `f` unwinds.
+        let abandon = Abandon(&crew.go);
+        let r = f(kernel, Some(&crew));
+        // SAFETY: `f` waited for every step it handed out; the stop has no pointers.
+        unsafe { crew.hand_out(None) };
+        drop(abandon);
+        r
+    })
+}
+
+/// The blocks cut into `threads` runs of about equal work (a row, or a
+/// block's kick and drift, counted as one), in order.
+pub(super) fn runs_of(block_row: &[u32], threads: usize) -> Vec<Range<usize>> {
+    let blocks = block_row.len() - 1;
+    let work = |b: usize| (block_row[b] + b as u32) as usize;
+    let total = work(blocks);
+    let mut runs = Vec::with_capacity(threads);
+    let mut start = 0;
+    for t in 1..=threads {
+        let goal = total * t / threads;
+        let mut end = start;
+        while end < blocks && (t == threads || work(end + 1) <= goal) {
+            end += 1;
+        }
+        runs.push(start..end);
+        start = end;
+    }
+    runs.retain(|r| !r.is_empty());
+    runs
 }
 
 /// Steps the blocks `blocks` of `job`.

@@ -26,11 +26,10 @@
 //! The order is invisible: the state is moved into the kernel's order when
 //! a run of steps starts and back when it ends, bonds keep their ids, the
 //! thermostat's noise is drawn per network atom, the clamp reactions are
-//! summed in network order. The f64 kernel's trajectory is the reference
-//! kernel's to the bit (an atom's bonds are summed in bond id order); its
-//! sampled kinetic energy and energy flows are sums in another order, equal
-//! to rounding. Every path (AVX-512, AVX2, portable) gives the same bits,
-//! and so does every thread count.
+//! summed in network order. On the portable path the f64 kernel's
+//! trajectory is the reference kernel's to the bit (an atom's bonds summed
+//! in bond id order; its sampled kinetic energy and energy flows are sums in
+//! another order, equal to rounding); on every path any thread count gives the same bits.
 
 use super::{Advance, Dynamics, EnergyFlows, Kernel, Precision, Sample, Sampling, SimdPath, State, StepReport};
 use crate::breaking::{self, BreakRule, Candidate};
@@ -172,7 +171,7 @@ impl<T: Real> NetworkKernel<T> {
             t => t,
         }
         .clamp(1, blocks.max(1));
-        let runs = runs_of(&table.block_row, threads);
+        let runs = crew::runs_of(&table.block_row, threads);
         NetworkKernel {
             g: Vec::new(),
             g_of: f64::NAN,
@@ -468,22 +467,8 @@ impl<T: Real> NetworkKernel<T> {
     /// Runs `f` with a crew of the kernel's threads past the first (none on
     /// one thread), started once for all the steps `f` takes.
     fn with_crew<R>(&mut self, f: impl FnOnce(&mut Self, Option<&Crew<T>>) -> R) -> R {
-        if self.runs.len() < 2 {
-            return f(self, None);
-        }
-        let crew = Crew::new(self.runs[1..].to_vec());
-        std::thread::scope(|scope| {
-            for w in 0..crew.workers() {
-                let crew = &crew;
-                scope.spawn(move || crew.work(w));
-            }
-            let abandon = crate::integrate::sync::Abandon(crew.go());
-            let r = f(self, Some(&crew));
-            // SAFETY: `f` waited for every step it handed out; the stop has no pointers.
-            unsafe { crew.hand_out(None) };
-            drop(abandon);
-            r
-        })
+        let runs = self.runs.clone();
+        crew::with_crew(&runs, self, f)
     }
 
     /// The frozen places into the other buffer (the clamps moved by dt
@@ -601,27 +586,6 @@ impl<T: Real> Kernel for NetworkKernel<T> {
             },
         }
     }
-}
-
-/// The blocks cut into `threads` runs of about equal work (a row, or a
-/// block's kick and drift, counted as one), in order.
-fn runs_of(block_row: &[u32], threads: usize) -> Vec<std::ops::Range<usize>> {
-    let blocks = block_row.len() - 1;
-    let work = |b: usize| (block_row[b] + b as u32) as usize;
-    let total = work(blocks);
-    let mut runs = Vec::with_capacity(threads);
-    let mut start = 0;
-    for t in 1..=threads {
-        let goal = total * t / threads;
-        let mut end = start;
-        while end < blocks && (t == threads || work(end + 1) <= goal) {
-            end += 1;
-        }
-        runs.push(start..end);
-        start = end;
-    }
-    runs.retain(|r| !r.is_empty());
-    runs
 }
 
 /// The buffers `cur` (shared) and `other` (mutable) of a pair.
