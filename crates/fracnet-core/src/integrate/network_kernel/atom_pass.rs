@@ -116,6 +116,7 @@ fn row<T>(v: &[T], at: usize) -> &[T; BLOCK] {
 
 /// The rest lengths of a row's lanes, the squares of their break lengths,
 /// and `-alpha r0` (the force factor's on the vector paths).
+#[derive(Clone, Copy)]
 struct Lengths<T> {
     r0: [T; BLOCK],
     lim2: [T; BLOCK],
@@ -200,11 +201,7 @@ struct SharedLength<T>(Lengths<T>);
 impl<T: Real> Lens<T> for SharedLength<T> {
     #[inline(always)]
     fn at(&self, _s: usize) -> Lengths<T> {
-        Lengths {
-            r0: self.0.r0,
-            lim2: self.0.lim2,
-            minus_alpha_r0: self.0.minus_alpha_r0,
-        }
+        self.0
     }
 }
 

@@ -435,7 +435,6 @@ impl<T: Real> NetworkKernel<T> {
             isa: self.simd.isa(),
             mixed: self.mixed,
         };
-        let crew = crew.filter(|c| c.workers() > 0);
         if let Some(crew) = crew {
             // SAFETY: the crew's last step was waited for (below); `pass` and
             // the arrays outlive the wait below, and this thread steps only
