@@ -161,3 +161,45 @@ fn a_porosity_past_connectivity_is_refused() {
     let err = fracnet::build::simulation(&cfg).err().expect("refused").to_string();
     assert!(err.contains("no path of intact bonds"), "{err}");
 }
+
+/// A network that is not a lattice: its time step is cleared by the bond
+/// bound `sqrt(2 alpha n_max)` where it lies far below it (no power
+/// iteration), and refused by the power iteration just past `2 / omega_max`.
+#[test]
+fn a_random_network_s_time_step_is_cleared_by_its_bond_bound_and_refused_past_its_frequency() {
+    let net = fracnet::random_network::RandomStrip {
+        nx: 30,
+        ny: 16,
+        notch: 4,
+        seed: 5,
+    }
+    .build()
+    .unwrap();
+    let cfg = Config::scene("quick").unwrap();
+    let d = fracnet::build::dynamics(&cfg, &net);
+    let omega = fracnet::quasistatic::omega_max(&net, &d.spring);
+    let bound = fracnet::quasistatic::omega_bound(&net, &d.spring);
+    // The bound is proven (see `omega_bound`) and the power iteration
+    // approaches omega_max from below, so no tolerance is needed.
+    assert!(
+        omega > 0.0 && omega <= bound,
+        "omega_max {omega} against its bound {bound}"
+    );
+    let at =
+        |dt: f64| fracnet::simulation::check_stability(&net, &fracnet::integrate::Dynamics { dt, ..d }, Solver::Md);
+    assert!(
+        cfg.dynamics.dt < 2.0 / bound,
+        "the scene's dt is cleared by the bound alone"
+    );
+    assert!(at(cfg.dynamics.dt).is_ok());
+    // 0.1% either side of the limit: the power iteration's 400 steps
+    // converge to far better than that (it is 2.444 against 2.449 for the
+    // clamped lattice, whose spectrum is denser at its top).
+    let err = at(2.0 / omega * 1.001).unwrap_err().to_string();
+    assert!(err.contains("stability limit"), "{err}");
+    assert!(
+        2.0 / omega * 0.999 >= 2.0 / bound,
+        "the case below takes the power iteration"
+    );
+    assert!(at(2.0 / omega * 0.999).is_ok());
+}

@@ -6,7 +6,7 @@
 
 use crate::bond::Harmonic;
 use crate::integrate::{spring_forces, State};
-use crate::lattice::{role, Network};
+use crate::lattice::{role, BondState, Network};
 
 pub mod newton;
 
@@ -142,6 +142,24 @@ pub fn relax_until(
         max_force,
         converged: false,
     })
+}
+
+/// An upper bound of [`omega_max`] (unit mass), from the bonds alone: at
+/// rest a bond's stiffness is `alpha e e^T` along its direction `e`, so
+/// `u.K u = sum_b alpha (e.(u_i - u_j))^2 <= sum_b 2 alpha (|u_i|^2 + |u_j|^2)
+/// <= 2 alpha n_max |u|^2`, `n_max` the most intact bonds at one atom (a
+/// frozen end's `u` is 0, which only lowers the sum): `omega_max <= sqrt(2
+/// alpha n_max)`. On the triangular lattice, sqrt(12) against its sqrt(6).
+pub fn omega_bound(net: &Network, spring: &Harmonic) -> f64 {
+    let mut bonds = vec![0u32; net.atoms()];
+    for b in 0..net.slots() {
+        if net.bond_state[b] == BondState::Intact {
+            bonds[net.bond_i[b] as usize] += 1;
+            bonds[net.bond_j[b] as usize] += 1;
+        }
+    }
+    let most = bonds.iter().copied().max().unwrap_or(0);
+    (2.0 * spring.alpha * f64::from(most)).sqrt()
 }
 
 /// The highest frequency omega_max of `net` with its frozen atoms held (unit

@@ -10,7 +10,9 @@ use super::*;
 /// from the triangular lattice omega_max is at most sqrt(6 alpha), the
 /// highest frequency of the infinite lattice (removing bonds or clamping
 /// atoms only lowers it; the clamped 40 x 24 lattice has 2.444 against
-/// sqrt(6) = 2.449); any other network gets a power iteration.
+/// sqrt(6) = 2.449); any other network is stable below 2 / its bound
+/// [`crate::quasistatic::omega_bound`] (no more to compute: the scenes' dt
+/// are far below it), and gets a power iteration above it.
 pub fn check_stability(net: &Network, d: &Dynamics, solver: Solver) -> Result<()> {
     if solver == Solver::QuasiStatic {
         return Ok(());
@@ -18,7 +20,12 @@ pub fn check_stability(net: &Network, d: &Dynamics, solver: Solver) -> Result<()
     let omega = if net.lattice.is_some() {
         (6.0 * d.spring.alpha).sqrt()
     } else {
-        crate::quasistatic::omega_max(net, &d.spring)
+        let bound = crate::quasistatic::omega_bound(net, &d.spring);
+        if d.dt < 2.0 / bound {
+            bound
+        } else {
+            crate::quasistatic::omega_max(net, &d.spring)
+        }
     };
     let limit = 2.0 / omega;
     if d.dt >= limit {
