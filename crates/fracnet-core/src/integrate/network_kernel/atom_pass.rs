@@ -149,7 +149,7 @@ fn row_forces<T: Real, P: Path, const MIXED: bool>(
     yj: &[T; BLOCK],
     (ex, ey): (&[T; BLOCK], &[T; BLOCK]),
     len: &Lengths<T>,
-    state: &[u8; BLOCK],
+    (live, brk): (u32, u32),
     (uix, uiy): (&[T; BLOCK], &[T; BLOCK]),
     (fx, fy): (&mut [T; BLOCK], &mut [T; BLOCK]),
 ) -> bool {
@@ -171,10 +171,9 @@ fn row_forces<T: Real, P: Path, const MIXED: bool>(
     };
     let mut over = false;
     for l in 0..BLOCK {
-        let st = state[l];
-        let gone = p.fuse & (st & BREAKABLE != 0) & (r2[l] > len.lim2[l]);
+        let gone = p.fuse & ((brk >> l) & 1 != 0) & (r2[l] > len.lim2[l]);
         over |= gone;
-        let keep = (st != 0) & !gone;
+        let keep = ((live >> l) & 1 != 0) & !gone;
         if P::EXACT {
             fx[l] += if keep { f[l] * rx[l] } else { T::ZERO };
             fy[l] += if keep { f[l] * ry[l] } else { T::ZERO };
@@ -251,8 +250,8 @@ fn blocks_with<T: Real, P: Path, const MIXED: bool>(p: &Pass<T>, o: &mut Out<T>,
         let mut over = false;
         let rows = t.block_row[blk] as usize..t.block_row[blk + 1] as usize;
         let heads = t.row_offset[rows.clone()].iter().zip(&t.row_rest[rows.clone()]);
-        let states = t.state[rows.start * BLOCK..rows.end * BLOCK].chunks_exact(BLOCK);
-        for (k, ((&d, &(at, uniform)), state)) in rows.clone().zip(heads.zip(states)) {
+        let masks = t.live[rows.clone()].iter().zip(&t.brk[rows.clone()]);
+        for (k, ((&d, &(at, uniform)), (&live, &brk))) in rows.clone().zip(heads.zip(masks)) {
             let s = k * BLOCK;
             let (xj, yj) = if d != GATHER {
                 // A row of one offset: `BLOCK` places from `base + d`
@@ -274,8 +273,16 @@ fn blocks_with<T: Real, P: Path, const MIXED: bool>(p: &Pass<T>, o: &mut Out<T>,
                 (*row(&t.ex, at), *row(&t.ey, at))
             };
             let len = lens.at(s);
-            let state: &[u8; BLOCK] = state.try_into().expect("a row holds a block");
-            over |= row_forces::<T, P, MIXED>(p, &xj, &yj, (&ex, &ey), &len, state, (uix, uiy), (&mut fx, &mut fy));
+            over |= row_forces::<T, P, MIXED>(
+                p,
+                &xj,
+                &yj,
+                (&ex, &ey),
+                &len,
+                (live, brk),
+                (uix, uiy),
+                (&mut fx, &mut fy),
+            );
         }
         if over {
             for k in rows {

@@ -22,8 +22,9 @@
 //! one rest vector (bit for bit) stores it once. On a lattice (its data
 //! file) in the kernel's order almost every row is of one offset and one
 //! rest vector, so a row reads its atoms' positions, their neighbours' and
-//! a state byte a lane; a random network's rows gather and carry a rest
-//! vector a slot. One rest length serves all bonds where they share it
+//! two bit masks (its intact lanes, and those that may break: [`Table::live`],
+//! [`Table::brk`], kept beside the state bytes); a random network's rows
+//! gather and carry a rest vector a slot. One rest length serves all bonds where they share it
 //! ([`RestLength::All`]), else each slot carries its own.
 
 use super::renumber::Numbering;
@@ -72,6 +73,11 @@ pub(super) struct Table<T> {
     pub r0: RestLength<T>,
     /// [`INTACT`] | [`BREAKABLE`] bits (0: broken, or padding).
     pub state: Vec<u8>,
+    /// Per row, the lanes whose slot is intact, a bit a lane (the rows read
+    /// these, not the state bytes).
+    pub live: Vec<u32>,
+    /// Per row, the lanes whose slot is intact and may break.
+    pub brk: Vec<u32>,
     /// Bond id of the slot (`u32::MAX` for padding).
     pub bond: Vec<u32>,
     /// The two slots of each bond (of its first atom, of its second), or
@@ -235,6 +241,8 @@ impl<T: Real> Table<T> {
                 Some(_) => RestLength::Slots(r0),
             },
             state: vec![0; slots],
+            live: vec![0; slots / BLOCK],
+            brk: vec![0; slots / BLOCK],
             bond,
             slots_of,
         };
@@ -308,6 +316,15 @@ impl<T: Real> Table<T> {
                 b => slot_state(net, b as usize),
             };
         }
+        for (k, row) in self.state.chunks_exact(BLOCK).enumerate() {
+            let bits = |bit: u8| {
+                row.iter()
+                    .enumerate()
+                    .fold(0u32, |m, (l, &st)| m | (u32::from(st & bit != 0) << l))
+            };
+            self.live[k] = bits(INTACT);
+            self.brk[k] = bits(BREAKABLE);
+        }
     }
 
     /// Clears the slots of the broken bonds `ids`.
@@ -315,7 +332,11 @@ impl<T: Real> Table<T> {
         for &b in ids {
             for s in self.slots_of[b as usize] {
                 if s != NO_SLOT {
-                    self.state[s as usize] = 0;
+                    let s = s as usize;
+                    self.state[s] = 0;
+                    let off = !(1u32 << (s % BLOCK));
+                    self.live[s / BLOCK] &= off;
+                    self.brk[s / BLOCK] &= off;
                 }
             }
         }
