@@ -13,7 +13,7 @@
 //! place kicks without the damping terms and sums no damping power (the same
 //! bits, see `undamped_kick`).
 
-use super::neighbour_table::{RestLength, Table, BREAKABLE, GATHER};
+use super::neighbour_table::{RestLength, Table, GATHER};
 use super::paths::{self, Path};
 use super::{Real, BLOCK};
 use crate::breaking::Candidate;
@@ -294,7 +294,7 @@ fn blocks_with<T: Real, P: Path, const MIXED: bool>(p: &Pass<T>, o: &mut Out<T>,
                     let ry = ey + (p.uy[j] - uiy[l]);
                     let r2 = rx * rx + ry * ry;
                     let lim = p.dstar * t.rest_length(s);
-                    if t.state[s] & BREAKABLE != 0 && r2 > lim * lim {
+                    if t.breakable(s) && r2 > lim * lim {
                         o.over.push(Candidate {
                             bond: t.bond[s],
                             r2: r2.wide(),

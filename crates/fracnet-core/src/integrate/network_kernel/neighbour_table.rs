@@ -8,7 +8,7 @@
 //! row's lanes are vector instructions. Each lane takes its atom's bonds in
 //! increasing bond id, row after row, so an atom's force is summed in the
 //! order of the reference kernel's (`reference.rs`); lanes without a bond
-//! in a row are padding (state 0: no force, whatever their arithmetic).
+//! in a row are padding (not live: no force, whatever their arithmetic).
 //!
 //! Rows are built greedily, block by block. Where at least
 //! [`MIN_OFFSET_LANES`] lanes' next bonds reach their neighbours at the
@@ -23,7 +23,7 @@
 //! file) in the kernel's order almost every row is of one offset and one
 //! rest vector, so a row reads its atoms' positions, their neighbours' and
 //! two bit masks (its intact lanes, and those that may break: [`Table::live`],
-//! [`Table::brk`], kept beside the state bytes); a random network's rows
+//! [`Table::brk`]); a random network's rows
 //! gather and carry a rest vector a slot. One rest length serves all bonds where they share it
 //! ([`RestLength::All`]), else each slot carries its own.
 
@@ -31,10 +31,6 @@ use super::renumber::Numbering;
 use super::{Real, BLOCK};
 use crate::lattice::{role, BondState, Network};
 
-/// Slot state bit: the bond is intact.
-pub(super) const INTACT: u8 = 1;
-/// Slot state bit: the bond may break (not a grip).
-pub(super) const BREAKABLE: u8 = 2;
 /// A row whose lanes meet their neighbours at different offsets.
 pub(super) const GATHER: i32 = i32::MIN;
 /// Fewest lanes of one offset that make a row of it: a row costs its
@@ -71,12 +67,10 @@ pub(super) struct Table<T> {
     pub row_rest: Vec<(u32, bool)>,
     /// The rest lengths.
     pub r0: RestLength<T>,
-    /// [`INTACT`] | [`BREAKABLE`] bits (0: broken, or padding).
-    pub state: Vec<u8>,
-    /// Per row, the lanes whose slot is intact, a bit a lane (the rows read
-    /// these, not the state bytes).
+    /// Per row, the lanes whose bond is intact, a bit a lane (clear: broken,
+    /// or padding).
     pub live: Vec<u32>,
-    /// Per row, the lanes whose slot is intact and may break.
+    /// Per row, the lanes whose bond is intact and may break (not a grip).
     pub brk: Vec<u32>,
     /// Bond id of the slot (`u32::MAX` for padding).
     pub bond: Vec<u32>,
@@ -240,7 +234,6 @@ impl<T: Real> Table<T> {
                 None => RestLength::All(T::ONE),
                 Some(_) => RestLength::Slots(r0),
             },
-            state: vec![0; slots],
             live: vec![0; slots / BLOCK],
             brk: vec![0; slots / BLOCK],
             bond,
@@ -310,21 +303,23 @@ impl<T: Real> Table<T> {
 
     /// Re-reads every slot's state from `net`.
     pub fn sync(&mut self, net: &Network) {
-        for (st, &b) in self.state.iter_mut().zip(&self.bond) {
-            *st = match b {
-                u32::MAX => 0,
-                b => slot_state(net, b as usize),
-            };
+        self.live.fill(0);
+        self.brk.fill(0);
+        for (s, &b) in self.bond.iter().enumerate() {
+            if b != u32::MAX && net.bond_state[b as usize] == BondState::Intact {
+                let bit = 1u32 << (s % BLOCK);
+                self.live[s / BLOCK] |= bit;
+                if net.breakable(b as usize) {
+                    self.brk[s / BLOCK] |= bit;
+                }
+            }
         }
-        for (k, row) in self.state.chunks_exact(BLOCK).enumerate() {
-            let bits = |bit: u8| {
-                row.iter()
-                    .enumerate()
-                    .fold(0u32, |m, (l, &st)| m | (u32::from(st & bit != 0) << l))
-            };
-            self.live[k] = bits(INTACT);
-            self.brk[k] = bits(BREAKABLE);
-        }
+    }
+
+    /// Whether the bond of slot `s` is intact and may break.
+    #[inline]
+    pub fn breakable(&self, s: usize) -> bool {
+        (self.brk[s / BLOCK] >> (s % BLOCK)) & 1 != 0
     }
 
     /// Clears the slots of the broken bonds `ids`.
@@ -333,22 +328,12 @@ impl<T: Real> Table<T> {
             for s in self.slots_of[b as usize] {
                 if s != NO_SLOT {
                     let s = s as usize;
-                    self.state[s] = 0;
                     let off = !(1u32 << (s % BLOCK));
                     self.live[s / BLOCK] &= off;
                     self.brk[s / BLOCK] &= off;
                 }
             }
         }
-    }
-}
-
-/// The slot state of bond `b`.
-pub(super) fn slot_state(net: &Network, b: usize) -> u8 {
-    match net.bond_state[b] {
-        BondState::Intact if net.breakable(b) => INTACT | BREAKABLE,
-        BondState::Intact => INTACT,
-        _ => 0,
     }
 }
 
