@@ -112,6 +112,16 @@ impl Network {
         self.bond_state.iter().filter(|&&s| s == state).count()
     }
 
+    /// Bonds at each atom whose state `counted` takes.
+    pub fn bonds_per_atom(&self, counted: impl Fn(BondState) -> bool) -> Vec<usize> {
+        let mut n = vec![0; self.atoms()];
+        for b in (0..self.slots()).filter(|&b| counted(self.bond_state[b])) {
+            n[self.bond_i[b] as usize] += 1;
+            n[self.bond_j[b] as usize] += 1;
+        }
+        n
+    }
+
     /// Number of atoms present (not removed by the notch).
     pub fn present_atoms(&self) -> usize {
         self.flags.iter().filter(|&&f| f & role::REMOVED == 0).count()

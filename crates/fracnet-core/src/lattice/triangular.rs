@@ -225,13 +225,7 @@ mod tests {
             periodic_x: true,
         };
         let net = lat.build(1);
-        let mut degree = vec![0; net.atoms()];
-        for b in 0..net.slots() {
-            if net.bond_state[b] == BondState::Intact {
-                degree[net.bond_i[b] as usize] += 1;
-                degree[net.bond_j[b] as usize] += 1;
-            }
-        }
+        let degree = net.bonds_per_atom(|s| s == BondState::Intact);
         for c in 0..6 {
             for r in 1..4 {
                 assert_eq!(degree[lat.index(c, r)], 6, "atom ({c},{r})");

@@ -151,15 +151,12 @@ pub fn relax_until(
 /// frozen end's `u` is 0, which only lowers the sum): `omega_max <= sqrt(2
 /// alpha n_max)`. On the triangular lattice, sqrt(12) against its sqrt(6).
 pub fn omega_bound(net: &Network, spring: &Harmonic) -> f64 {
-    let mut bonds = vec![0u32; net.atoms()];
-    for b in 0..net.slots() {
-        if net.bond_state[b] == BondState::Intact {
-            bonds[net.bond_i[b] as usize] += 1;
-            bonds[net.bond_j[b] as usize] += 1;
-        }
-    }
-    let most = bonds.iter().copied().max().unwrap_or(0);
-    (2.0 * spring.alpha * f64::from(most)).sqrt()
+    let most = net
+        .bonds_per_atom(|s| s == BondState::Intact)
+        .into_iter()
+        .max()
+        .unwrap_or(0);
+    (2.0 * spring.alpha * most as f64).sqrt()
 }
 
 /// The highest frequency omega_max of `net` with its frozen atoms held (unit

@@ -91,17 +91,17 @@ pub(super) enum RestLength<T> {
 /// Whether bond `b` of `net` has a place in the kernel: it exists, and is
 /// intact or broken (a removed bond never comes back).
 pub(super) fn tabled(net: &Network, b: usize) -> bool {
-    matches!(net.bond_state[b], BondState::Intact | BondState::Broken)
+    tabled_state(net.bond_state[b])
+}
+
+/// Whether a bond in state `s` has a place in the kernel.
+fn tabled_state(s: BondState) -> bool {
+    matches!(s, BondState::Intact | BondState::Broken)
 }
 
 /// The bonds of each atom in the table, for the order's sort.
 pub(super) fn bond_counts(net: &Network) -> Vec<usize> {
-    let mut count = vec![0; net.atoms()];
-    for b in (0..net.slots()).filter(|&b| tabled(net, b)) {
-        count[net.bond_i[b] as usize] += 1;
-        count[net.bond_j[b] as usize] += 1;
-    }
-    count
+    net.bonds_per_atom(tabled_state)
 }
 
 /// A bond seen from one of its atoms: (bond, the other atom, whether the
